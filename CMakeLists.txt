@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.25)
+project(lpvbox VERSION 0.1.0 DESCRIPTION "Guaranteed interval prediction for uncertain LPV systems"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(LPVBOX_BUILD_TESTS "Build the test suite" ON)
+option(LPVBOX_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(LPVBOX_BUILD_APPS "Build the lpvbox command line" ON)
+option(LPVBOX_BUILD_EXAMPLES "Build the C++ examples" ON)
+option(LPVBOX_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(LPVBOX_WARNINGS_AS_ERRORS "Treat warnings as errors" OFF)
+option(LPVBOX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+include(cmake/LpvboxWarnings.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+if(LPVBOX_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(src)
+
+if(LPVBOX_BUILD_APPS)
+  find_package(CLI11 2.1 REQUIRED)
+  add_subdirectory(apps)
+endif()
+
+if(LPVBOX_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+if(LPVBOX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(LPVBOX_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+if(LPVBOX_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+
+include(cmake/LpvboxInstall.cmake)

@@ -1,0 +1,12 @@
+add_executable(lpvbox_cli
+  lpvbox/main.cpp
+  lpvbox/predict_command.cpp
+  lpvbox/transform_command.cpp
+  lpvbox/demo_command.cpp
+  lpvbox/plots.cpp
+  lpvbox/prediction_flags.cpp
+)
+set_target_properties(lpvbox_cli PROPERTIES OUTPUT_NAME lpvbox)
+target_link_libraries(lpvbox_cli PRIVATE lpvbox::lpvbox CLI11::CLI11)
+lpvbox_set_warnings(lpvbox_cli)
+install(TARGETS lpvbox_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,23 @@
+# Installs the library with an exported target so that consumers can write
+#   find_package(lpvbox REQUIRED)  and  target_link_libraries(app PRIVATE lpvbox::lpvbox)
+include(CMakePackageConfigHelpers)
+
+install(TARGETS lpvbox EXPORT lpvboxTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/lpvbox DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${PROJECT_BINARY_DIR}/include/lpvbox/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lpvbox)
+
+set(LPVBOX_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/lpvbox)
+install(EXPORT lpvboxTargets NAMESPACE lpvbox:: DESTINATION ${LPVBOX_CMAKE_DIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/lpvboxConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/lpvboxConfig.cmake
+                              INSTALL_DESTINATION ${LPVBOX_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/lpvboxConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/lpvboxConfig.cmake ${PROJECT_BINARY_DIR}/lpvboxConfigVersion.cmake
+        DESTINATION ${LPVBOX_CMAKE_DIR})

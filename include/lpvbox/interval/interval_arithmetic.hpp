@@ -1,0 +1,47 @@
+#pragma once
+/// @file
+/// Lemma 1 of the paper: products of a (constant or interval) matrix with a box.
+///
+/// Notation (Section II-A): \f$A^+ = \max(0, A)\f$, \f$A^- = A^+ - A\f$ (both elementwise and
+/// nonnegative), so \f$A = A^+ - A^-\f$ and \f$|A| = A^+ + A^-\f$.
+
+#include <lpvbox/interval/box.hpp>
+#include <lpvbox/interval/interval_matrix.hpp>
+
+#include <Eigen/Core>
+
+namespace lpvbox {
+
+/// \f$A^+ = \max(0, A)\f$ elementwise.
+template <typename Derived>
+auto positive_part(const Eigen::MatrixBase<Derived>& a) {
+  return a.cwiseMax(typename Derived::Scalar(0));
+}
+
+/// \f$A^- = \max(0, -A)\f$ elementwise (so that \f$A = A^+ - A^-\f$).
+template <typename Derived>
+auto negative_part(const Eigen::MatrixBase<Derived>& a) {
+  return (-a).cwiseMax(typename Derived::Scalar(0));
+}
+
+/// Eq. (Interval1): for a constant \f$A\f$ and \f$\underline{x} \le x \le \overline{x}\f$,
+/// \f[ A^+\underline{x} - A^-\overline{x} \le Ax \le A^+\overline{x} - A^-\underline{x}. \f]
+/// The bound is exact: each row's extreme is reached at a corner of the box.
+Box multiply(const Eigen::MatrixXd& A, const Box& x);
+
+/// Eq. (Interval2): for \f$\underline{A} \le A \le \overline{A}\f$ and
+/// \f$\underline{x} \le x \le \overline{x}\f$,
+/// \f[ \underline{A}^+\underline{x}^+ - \overline{A}^+\underline{x}^- - \underline{A}^-\overline{x}^+
+///     + \overline{A}^-\overline{x}^- \le Ax \le
+///     \overline{A}^+\overline{x}^+ - \underline{A}^+\overline{x}^- - \overline{A}^-\underline{x}^+
+///     + \underline{A}^-\underline{x}^-. \f]
+Box multiply(const IntervalMatrix& A, const Box& x);
+
+/// Enclosure of \f$\{S^{-1} D S : \underline{D} \le D \le \overline{D}\}\f$ by an interval
+/// matrix: entry (i, j) is linear in D, so its exact range is the sum over (k, l) of the range of
+/// \f$(S^{-1})_{ik} S_{lj} D_{kl}\f$. Used to carry an interval-matrix model through a change of
+/// coordinates.
+IntervalMatrix similarity_enclosure(const Eigen::MatrixXd& S_inverse, const IntervalMatrix& D,
+                                    const Eigen::MatrixXd& S);
+
+}  // namespace lpvbox

@@ -1,0 +1,44 @@
+#pragma once
+/// @file
+/// Bounds \f$\underline{d}(t) \le d(t) \le \overline{d}(t)\f$ of the input (Assumption 2).
+
+#include <lpvbox/interval/box.hpp>
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace lpvbox {
+
+/// Piecewise-linear input bounds between samples, held constant after the last sample.
+/// A constant bound is a single sample at t = 0; a known input has lower == upper.
+class InputBounds {
+ public:
+  /// d = 0 for an input of dimension m.
+  static InputBounds zero(Eigen::Index m);
+  /// Constant bounds.
+  static InputBounds constant(Eigen::VectorXd lower, Eigen::VectorXd upper);
+  /// Samples (t_k, lower_k, upper_k), t strictly increasing from t_0 = 0.
+  /// @throws InputError on inconsistent sizes, lower > upper, non-finite values, bad times.
+  static InputBounds piecewise_linear(std::vector<double> times, std::vector<Eigen::VectorXd> lower,
+                                      std::vector<Eigen::VectorXd> upper);
+
+  Eigen::Index dimension() const { return lower_.front().size(); }
+  bool is_constant() const { return times_.size() == 1; }
+  const std::vector<double>& times() const { return times_; }
+  const std::vector<Eigen::VectorXd>& lower_samples() const { return lower_; }
+  const std::vector<Eigen::VectorXd>& upper_samples() const { return upper_; }
+
+  /// Writes the bounds at time t into `lower`, `upper` (sized m; no allocation).
+  void evaluate(double t, Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const;
+  /// The bounds at time t.
+  Box at(double t) const;
+
+ private:
+  InputBounds() = default;
+  std::vector<double> times_;
+  std::vector<Eigen::VectorXd> lower_;
+  std::vector<Eigen::VectorXd> upper_;
+};
+
+}  // namespace lpvbox

@@ -1,0 +1,74 @@
+#pragma once
+/// @file
+/// The top-level entry point: interval prediction of an LpvSystem over a horizon.
+
+#include <lpvbox/model/lpv_system.hpp>
+#include <lpvbox/transform/metzler_transform.hpp>
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace lpvbox {
+
+/// Which predictor.
+enum class Method {
+  novel,  ///< Theorem 1, eq. (IP_main), after the change of coordinates of lemmas 2-3
+  naive,  ///< eq. (IP_direct) on the elementwise hull, in the model's own coordinates
+};
+
+/// Which time integration.
+enum class IntegratorKind {
+  euler,  ///< explicit Euler (spec/cli.md); not sound for the continuous-time system
+};
+
+std::string_view to_string(Method method);
+std::string_view to_string(IntegratorKind integrator);
+
+struct PredictionOptions {
+  Method method = Method::novel;
+  IntegratorKind integrator = IntegratorKind::euler;
+  std::optional<double> dt;       ///< step [s]; default: the system's
+  std::optional<double> horizon;  ///< [s]; default: the system's
+  TransformOptions transform;
+};
+
+/// Row-major so that row k (the bounds at t_k) is contiguous.
+using TimeSeries = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// The bounds \f$\underline{x}(t_k) \le x(t_k) \le \overline{x}(t_k)\f$, \f$t_k = k\,dt\f$,
+/// k = 0..K, in the model's coordinates (centre included).
+struct Prediction {
+  std::string name;
+  std::vector<std::string> state_names;
+  Method method = Method::novel;
+  IntegratorKind integrator = IntegratorKind::euler;
+  double dt = 0.0;
+  Eigen::VectorXd t;  ///< K+1 times [s]
+  TimeSeries lower;   ///< (K+1) x n
+  TimeSeries upper;   ///< (K+1) x n
+  /// The change of coordinates used (novel method only).
+  std::optional<MetzlerTransform> transform;
+
+  Eigen::Index steps() const { return t.size() - 1; }
+  /// Index of the grid time nearest to `time` (clamped to the grid).
+  Eigen::Index index_at(double time) const;
+};
+
+/// Number of steps K for a horizon: the smallest K with K dt >= horizon (up to 1e-9 relative).
+/// @throws InputError when dt or horizon is not a positive finite number or K is too large.
+Eigen::Index step_count(double horizon, double dt);
+
+/// Predicts interval bounds of every trajectory of `system` over the horizon.
+///
+/// The novel method runs eq. (IP_main) in coordinates \f$z = S^{-1}(x - x_c)\f$ chosen by
+/// choose_metzler_transform: \f$A_0, \Delta A_i \to S^{-1}(\cdot)S\f$, \f$B \to S^{-1}B\f$, the
+/// initial box by Lemma 1 (eq. Interval1); each output box is mapped back by Lemma 1 and shifted
+/// by \f$x_c\f$. The naive method runs eq. (IP_direct) on \f$x - x_c\f$.
+/// @throws InputError for bad options, NumericalError when no change of coordinates applies.
+Prediction predict(const LpvSystem& system, const PredictionOptions& options = {});
+
+}  // namespace lpvbox

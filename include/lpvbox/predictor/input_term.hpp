@@ -1,0 +1,36 @@
+#pragma once
+/// @file
+/// The input term shared by both predictors.
+
+#include <lpvbox/model/input_bounds.hpp>
+
+#include <Eigen/Core>
+
+namespace lpvbox {
+
+/// Bounds of \f$B d(t)\f$ by eq. (Interval1):
+/// \f$B^+\underline{d}(t) - B^-\overline{d}(t) \le B d(t) \le B^+\overline{d}(t) - B^-\underline{d}(t)\f$.
+/// Constant input bounds are evaluated once; time-varying ones at each call, without allocation.
+/// Not thread-safe (it keeps scratch vectors); use one per thread.
+class InputTerm {
+ public:
+  InputTerm(const Eigen::MatrixXd& B, InputBounds input);
+
+  /// Writes the lower and upper bounds of B d(t) into `lower` and `upper` (size n).
+  void evaluate(double t, Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const;
+
+  const InputBounds& input() const { return input_; }
+  const Eigen::MatrixXd& B_plus() const { return B_plus_; }
+  const Eigen::MatrixXd& B_minus() const { return B_minus_; }
+
+ private:
+  Eigen::MatrixXd B_plus_;
+  Eigen::MatrixXd B_minus_;
+  InputBounds input_;
+  Eigen::VectorXd constant_lower_;
+  Eigen::VectorXd constant_upper_;
+  mutable Eigen::VectorXd d_lower_;
+  mutable Eigen::VectorXd d_upper_;
+};
+
+}  // namespace lpvbox

@@ -1,0 +1,80 @@
+#pragma once
+/// @file
+/// The change of coordinates of lemmas 2-3 that brings the polytope centre \f$A_0\f$ to a form
+/// the polytopic predictor (eq. IP_main) can use.
+
+#include <Eigen/Core>
+
+#include <string>
+#include <string_view>
+
+namespace lpvbox {
+
+/// Which change of coordinates was chosen.
+enum class TransformMethod {
+  identity,     ///< A0 is already Metzler: S = I.
+  eigen,        ///< A0 diagonalisable with real eigenvalues: S from its eigenvectors, S^-1 A0 S diagonal.
+  real_jordan,  ///< complex eigenvalues a +- ib: real block-diagonal form, blocks [[a, b], [-b, a]].
+  split,        ///< no transformation: A0 = M - N split in the model's own coordinates.
+};
+
+std::string_view to_string(TransformMethod method);
+
+/// \f$z = S^{-1}(x - x_c)\f$ and the split of the transformed centre \f$S^{-1} A_0 S = M - N\f$,
+/// with \f$M\f$ Metzler and \f$N \ge 0\f$ zero on the diagonal.
+///
+/// With \f$N \ne 0\f$ the predictor uses the exact crosswise bounds
+/// \f$\dot{\underline z} = M\underline z - N\overline z + \dots\f$,
+/// \f$\dot{\overline z} = M\overline z - N\underline z + \dots\f$, sound because \f$M\f$ is Metzler
+/// and \f$N(\overline z - z) \ge 0\f$. The linear part of the predictor on
+/// \f$(\underline z, \overline z)\f$ is then \f$\begin{bmatrix} M & -N \\ -N & M\end{bmatrix}\f$,
+/// whose eigenvalues are those of \f$M - N\f$ (similar to \f$A_0\f$) and of \f$M + N\f$: the
+/// symmetric mode. For a 2x2 block \f$[[a, b], [-b, a]]\f$, \f$M + N = [[a, |b|], [|b|, a]]\f$
+/// has eigenvalues \f$a \pm |b|\f$, so the split predictor is stable iff \f$a + |b| < 0\f$.
+struct MetzlerTransform {
+  TransformMethod method = TransformMethod::identity;
+  Eigen::MatrixXd S;             ///< columns: the new basis, in original coordinates
+  Eigen::MatrixXd S_inverse;
+  Eigen::MatrixXd transformed_A0;  ///< S^-1 A0 S
+  Eigen::MatrixXd metzler_part;    ///< M: transformed_A0 with negative off-diagonal entries zeroed
+  Eigen::MatrixXd remainder;       ///< N = M - transformed_A0 >= 0
+  double condition_number = 1.0;   ///< 2-norm condition number of S
+  /// Largest real part of the eigenvalues of M + N (the symmetric mode); < 0 means the linear part
+  /// of the predictor is Hurwitz.
+  double symmetric_mode_abscissa = 0.0;
+  /// Why this transformation was chosen, in a sentence.
+  std::string rationale;
+
+  bool is_metzler() const;  ///< true when N = 0
+};
+
+/// Options of the choice.
+struct TransformOptions {
+  /// Candidates whose S has a larger 2-norm condition number are not considered.
+  double max_condition_number = 1e8;
+  /// Relative tolerance for "an eigenvalue is real" and "A0 is defective".
+  double tolerance = 1e-9;
+};
+
+/// Chooses the change of coordinates for \f$A_0\f$ (the rule is documented in
+/// docs/architecture.md):
+/// 1. A0 Metzler: identity.
+/// 2. Otherwise every candidate that applies is built: `split` (always), `eigen` (real
+///    eigenvalues, diagonalisable, cond(S) bounded), `real_jordan` (complex eigenvalues,
+///    diagonalisable, cond(S) bounded). Among the candidates whose symmetric mode is Hurwitz
+///    (abscissa \f$\alpha < 0\f$), the one with the smallest cond(S) / |\f$\alpha\f$| is chosen:
+///    for a bounded input the steady-state width of a cooperative linear system scales like
+///    1/|\f$\alpha\f$|, and mapping back with Lemma 1 widens it by up to cond(S).
+/// 3. When no candidate is Hurwitz but some S-based one applies, the one with the smallest
+///    abscissa (the predictor may diverge; A0 itself may not be Hurwitz).
+/// @throws NumericalError when A0 is not Metzler, no S-based candidate applies (defective or
+///   ill-conditioned A0) and the direct split is unstable; the message says what to try.
+MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
+                                          const TransformOptions& options = {});
+
+/// Builds one specific candidate (for tests and for users who want to force a method).
+/// @throws NumericalError when that method does not apply to A0.
+MetzlerTransform make_metzler_transform(const Eigen::MatrixXd& A0, TransformMethod method,
+                                        const TransformOptions& options = {});
+
+}  // namespace lpvbox

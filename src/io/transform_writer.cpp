@@ -1,0 +1,38 @@
+#include <lpvbox/io/transform_writer.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace lpvbox::io {
+namespace {
+
+nlohmann::json matrix(const Eigen::MatrixXd& M) {
+  nlohmann::json out = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < M.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < M.cols(); ++j) row.push_back(M(i, j));
+    out.push_back(std::move(row));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string transform_to_json(const MetzlerTransform& transform) {
+  nlohmann::json j;
+  j["method"] = std::string(to_string(transform.method));
+  j["metzler"] = transform.is_metzler();
+  j["S"] = matrix(transform.S);
+  j["S_inverse"] = matrix(transform.S_inverse);
+  j["A0"] = matrix(transform.transformed_A0);
+  j["condition_number"] = transform.condition_number;
+  j["metzler_part"] = matrix(transform.metzler_part);
+  j["remainder"] = matrix(transform.remainder);
+  j["symmetric_mode_abscissa"] = transform.symmetric_mode_abscissa;
+  j["stable"] = transform.symmetric_mode_abscissa < 0.0;
+  j["rationale"] = transform.rationale;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace lpvbox::io

@@ -1,0 +1,48 @@
+#include <lpvbox/errors.hpp>
+#include <lpvbox/predictor/polytopic_predictor.hpp>
+
+#include <algorithm>
+
+namespace lpvbox {
+
+PolytopicPredictor::PolytopicPredictor(const UncertainDynamics& dynamics,
+                                       const Eigen::MatrixXd& B, InputBounds input)
+    : metzler_part_(dynamics.A0()),
+      remainder_(Eigen::MatrixXd::Zero(dynamics.dimension(), dynamics.dimension())),
+      delta_plus_(dynamics.delta_plus()),
+      delta_minus_(dynamics.delta_minus()),
+      input_term_(B, std::move(input)) {
+  LPVBOX_DEMAND(B.rows() == dynamics.dimension());
+  LPVBOX_DEMAND((delta_plus_.array() >= 0.0).all() && (delta_minus_.array() >= 0.0).all());
+  // A0 = M - N with M Metzler, N >= 0 (MetzlerTransform); N = 0 for a Metzler A0.
+  for (Eigen::Index j = 0; j < metzler_part_.cols(); ++j)
+    for (Eigen::Index i = 0; i < metzler_part_.rows(); ++i)
+      if (i != j && metzler_part_(i, j) < 0.0) {
+        remainder_(i, j) = -metzler_part_(i, j);
+        metzler_part_(i, j) = 0.0;
+        has_remainder_ = true;
+      }
+}
+
+void PolytopicPredictor::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                                    const Eigen::Ref<const Eigen::VectorXd>& upper,
+                                    Eigen::Ref<Eigen::VectorXd> lower_rate,
+                                    Eigen::Ref<Eigen::VectorXd> upper_rate) const {
+  input_term_.evaluate(t, lower_rate, upper_rate);
+  // eq. (IP_main), column by column: one pass over the matrices, no temporaries.
+  for (Eigen::Index j = 0; j < lower.size(); ++j) {
+    const double xl = lower(j), xu = upper(j);
+    const double xl_minus = std::max(-xl, 0.0), xu_plus = std::max(xu, 0.0);
+    lower_rate += xl * metzler_part_.col(j) - xl_minus * delta_plus_.col(j) -
+                  xu_plus * delta_minus_.col(j);
+    upper_rate += xu * metzler_part_.col(j) + xu_plus * delta_plus_.col(j) +
+                  xl_minus * delta_minus_.col(j);
+  }
+  if (has_remainder_) {
+    // Crosswise bounds of -N x for x in [lower, upper], N >= 0.
+    lower_rate.noalias() -= remainder_ * upper;
+    upper_rate.noalias() -= remainder_ * lower;
+  }
+}
+
+}  // namespace lpvbox

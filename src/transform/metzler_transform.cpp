@@ -1,0 +1,247 @@
+#include <lpvbox/errors.hpp>
+#include <lpvbox/transform/metzler_transform.hpp>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+namespace lpvbox {
+namespace {
+
+using Complex = std::complex<double>;
+
+/// The candidate, or why it does not apply.
+struct Candidate {
+  std::optional<MetzlerTransform> transform;
+  std::string reason;
+};
+
+double condition_number(const Eigen::MatrixXd& S) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(S);
+  const auto& sigma = svd.singularValues();
+  const double smallest = sigma(sigma.size() - 1);
+  return smallest > 0.0 ? sigma(0) / smallest : std::numeric_limits<double>::infinity();
+}
+
+double spectral_abscissa(const Eigen::MatrixXd& M) {
+  const Eigen::EigenSolver<Eigen::MatrixXd> solver(M, /*computeEigenvectors=*/false);
+  return solver.eigenvalues().real().maxCoeff();
+}
+
+std::string format_number(double value) {
+  std::ostringstream out;
+  out.precision(4);
+  out << value;
+  return out.str();
+}
+
+/// Splits S^-1 A0 S = M - N and fills the derived fields.
+MetzlerTransform finish(TransformMethod method, Eigen::MatrixXd S, Eigen::MatrixXd S_inverse,
+                        const Eigen::MatrixXd& A0) {
+  MetzlerTransform t;
+  t.method = method;
+  t.transformed_A0 = method == TransformMethod::identity || method == TransformMethod::split
+                         ? A0
+                         : Eigen::MatrixXd(S_inverse * A0 * S);
+  t.S = std::move(S);
+  t.S_inverse = std::move(S_inverse);
+  const Eigen::Index n = A0.rows();
+  t.metzler_part = t.transformed_A0;
+  t.remainder = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (i != j && t.metzler_part(i, j) < 0.0) {
+        t.remainder(i, j) = -t.metzler_part(i, j);
+        t.metzler_part(i, j) = 0.0;
+      }
+  t.condition_number = condition_number(t.S);
+  t.symmetric_mode_abscissa = spectral_abscissa(t.metzler_part + t.remainder);
+  return t;
+}
+
+bool is_real(const Complex& lambda, double tolerance) {
+  return std::abs(lambda.imag()) <= tolerance * std::max(1.0, std::abs(lambda));
+}
+
+/// Columns of S from the eigenvectors of A0: a real eigenvector for each real eigenvalue, and
+/// (Re v, Im v) for each pair a +- ib (b > 0), which gives the real block [[a, b], [-b, a]].
+Candidate spectral_candidate(const Eigen::MatrixXd& A0, TransformMethod method,
+                             const TransformOptions& options) {
+  const Eigen::Index n = A0.rows();
+  const Eigen::EigenSolver<Eigen::MatrixXd> solver(A0);
+  if (solver.info() != Eigen::Success) return {std::nullopt, "the eigenvalue solver failed"};
+  const Eigen::VectorXcd lambda = solver.eigenvalues();
+  const Eigen::MatrixXcd V = solver.eigenvectors();
+
+  // Order: by decreasing real part, then by imaginary part, so that S is deterministic.
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
+  std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
+    if (lambda(a).real() != lambda(b).real()) return lambda(a).real() > lambda(b).real();
+    return lambda(a).imag() > lambda(b).imag();
+  });
+
+  const bool all_real = std::all_of(lambda.begin(), lambda.end(),
+                                    [&](const Complex& l) { return is_real(l, options.tolerance); });
+  if (method == TransformMethod::eigen && !all_real) {
+    return {std::nullopt, "A0 has complex eigenvalues (use the real Jordan form)"};
+  }
+  if (method == TransformMethod::real_jordan && all_real) {
+    return {std::nullopt, "A0 has only real eigenvalues (the eigenvector basis applies)"};
+  }
+
+  Eigen::MatrixXd S(n, n);
+  Eigen::Index column = 0;
+  for (const Eigen::Index i : order) {
+    if (is_real(lambda(i), options.tolerance)) {
+      S.col(column++) = V.col(i).real().normalized();
+    } else if (lambda(i).imag() > 0.0) {
+      // Rotate v by a phase so that Re v is orthogonal to Im v (v^T v real): this leaves the
+      // block unchanged and keeps S as well conditioned as the pair allows.
+      Eigen::VectorXcd v = V.col(i);
+      const Complex vv = v.transpose() * v;
+      v *= std::polar(1.0, -0.5 * std::arg(vv));
+      S.col(column++) = v.real().normalized();
+      S.col(column++) = v.imag().normalized();
+    }
+  }
+  if (column != n) return {std::nullopt, "the eigenvalues of A0 are not in conjugate pairs"};
+  const double cond = condition_number(S);
+  if (!(cond <= options.max_condition_number)) {
+    return {std::nullopt, "its basis S is ill-conditioned (cond(S) = " + format_number(cond) +
+                              " > " + format_number(options.max_condition_number) +
+                              "): A0 is defective or nearly so"};
+  }
+  Eigen::MatrixXd S_inverse = S.partialPivLu().inverse();
+  return {finish(method, std::move(S), std::move(S_inverse), A0), {}};
+}
+
+bool is_metzler(const Eigen::MatrixXd& M) {
+  for (Eigen::Index j = 0; j < M.cols(); ++j)
+    for (Eigen::Index i = 0; i < M.rows(); ++i)
+      if (i != j && M(i, j) < 0.0) return false;
+  return true;
+}
+
+Candidate build(const Eigen::MatrixXd& A0, TransformMethod method, const TransformOptions& options) {
+  const Eigen::Index n = A0.rows();
+  switch (method) {
+    case TransformMethod::identity:
+      if (!is_metzler(A0)) return {std::nullopt, "A0 is not Metzler"};
+      [[fallthrough]];
+    case TransformMethod::split:
+      return {finish(method, Eigen::MatrixXd::Identity(n, n), Eigen::MatrixXd::Identity(n, n), A0),
+              {}};
+    case TransformMethod::eigen:
+    case TransformMethod::real_jordan:
+      return spectral_candidate(A0, method, options);
+  }
+  LPVBOX_DEMAND(false);
+}
+
+void require_valid(const Eigen::MatrixXd& A0) {
+  if (A0.rows() == 0 || A0.rows() != A0.cols() || !A0.allFinite()) {
+    throw InputError("A0: expected a finite non-empty square matrix, got " +
+                     std::to_string(A0.rows()) + "x" + std::to_string(A0.cols()));
+  }
+}
+
+}  // namespace
+
+std::string_view to_string(TransformMethod method) {
+  switch (method) {
+    case TransformMethod::identity: return "identity";
+    case TransformMethod::eigen: return "eigen";
+    case TransformMethod::real_jordan: return "real-jordan";
+    case TransformMethod::split: return "split";
+  }
+  return "unknown";
+}
+
+bool MetzlerTransform::is_metzler() const { return (remainder.array() == 0.0).all(); }
+
+MetzlerTransform make_metzler_transform(const Eigen::MatrixXd& A0, TransformMethod method,
+                                        const TransformOptions& options) {
+  require_valid(A0);
+  Candidate c = build(A0, method, options);
+  if (!c.transform) {
+    throw NumericalError("the " + std::string(to_string(method)) +
+                         " change of coordinates does not apply: " + c.reason);
+  }
+  c.transform->rationale = "requested explicitly";
+  return *std::move(c.transform);
+}
+
+MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
+                                          const TransformOptions& options) {
+  require_valid(A0);
+  if (is_metzler(A0)) {
+    MetzlerTransform t = *build(A0, TransformMethod::identity, options).transform;
+    t.rationale = "A0 is Metzler: no change of coordinates is needed";
+    return t;
+  }
+  std::vector<MetzlerTransform> applicable;
+  std::string why_not;
+  for (const TransformMethod method :
+       {TransformMethod::split, TransformMethod::eigen, TransformMethod::real_jordan}) {
+    Candidate c = build(A0, method, options);
+    if (c.transform) {
+      applicable.push_back(*std::move(c.transform));
+    } else {
+      why_not += "; " + std::string(to_string(method)) + ": " + c.reason;
+    }
+  }
+  // Hurwitz candidates: smallest cond(S) / |alpha| (the rule of choose_metzler_transform's doc).
+  const MetzlerTransform* best = nullptr;
+  double best_score = std::numeric_limits<double>::infinity();
+  for (const auto& t : applicable) {
+    if (t.symmetric_mode_abscissa < 0.0) {
+      const double score = t.condition_number / -t.symmetric_mode_abscissa;
+      if (score < best_score) {
+        best_score = score;
+        best = &t;
+      }
+    }
+  }
+  if (best != nullptr) {
+    MetzlerTransform t = *best;
+    t.rationale = std::string(to_string(t.method)) +
+                  ": the stable candidate with the smallest cond(S) / |alpha| (cond(S) = " +
+                  format_number(t.condition_number) +
+                  ", alpha = " + format_number(t.symmetric_mode_abscissa) + ")";
+    return t;
+  }
+  // None is Hurwitz: the least unstable S-based candidate, if any (A0 may itself be unstable).
+  for (const auto& t : applicable) {
+    if (t.method != TransformMethod::split &&
+        (best == nullptr || t.symmetric_mode_abscissa < best->symmetric_mode_abscissa)) {
+      best = &t;
+    }
+  }
+  if (best != nullptr) {
+    MetzlerTransform t = *best;
+    t.rationale = std::string(to_string(t.method)) +
+                  ": no candidate has a Hurwitz symmetric mode; this one is the least unstable "
+                  "(alpha = " + format_number(t.symmetric_mode_abscissa) +
+                  "), so the prediction may diverge";
+    return t;
+  }
+  const double split_alpha = applicable.front().symmetric_mode_abscissa;
+  throw NumericalError(
+      "no change of coordinates makes A0 usable by the polytopic predictor: A0 is not Metzler" +
+      why_not + "; and the direct split A0 = M - N is unstable (largest real eigenvalue of M + N = " +
+      format_number(split_alpha) +
+      "). What to try: give \"A0\" explicitly (beside \"affine\" or \"interval\") as a "
+      "diagonalisable matrix with distinct eigenvalues inside the admissible set, or use "
+      "--method naive");
+}
+
+}  // namespace lpvbox

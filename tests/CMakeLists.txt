@@ -1,0 +1,46 @@
+find_package(GTest REQUIRED)
+find_package(rapidcheck REQUIRED)
+include(GoogleTest)
+
+# Unit and property tests, mirroring src/.
+add_executable(lpvbox_tests
+  interval/test_interval_arithmetic.cpp
+  model/test_uncertain_dynamics.cpp
+  model/test_input_bounds.cpp
+  model/test_lpv_system.cpp
+  transform/test_metzler_transform.cpp
+  predictor/test_naive_predictor.cpp
+  predictor/test_polytopic_predictor.cpp
+  integrator/test_euler_integrator.cpp
+  test_prediction.cpp
+  io/test_model_reader.cpp
+  io/test_prediction_writer.cpp
+  io/test_svg_plot.cpp
+  io/test_atomic_file.cpp
+)
+target_link_libraries(lpvbox_tests PRIVATE lpvbox::lpvbox GTest::gtest_main GTest::gmock
+                                           rapidcheck rapidcheck_gtest nlohmann_json::nlohmann_json)
+target_compile_definitions(lpvbox_tests PRIVATE LPVBOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+lpvbox_set_warnings(lpvbox_tests)
+gtest_discover_tests(lpvbox_tests DISCOVERY_TIMEOUT 60)
+
+# No allocation inside a step (interposes malloc, so not under sanitizers).
+if(NOT LPVBOX_SANITIZE)
+  add_executable(lpvbox_allocation_tests test_no_allocation.cpp)
+  target_link_libraries(lpvbox_allocation_tests PRIVATE lpvbox::lpvbox GTest::gtest_main)
+  lpvbox_set_warnings(lpvbox_allocation_tests)
+  gtest_discover_tests(lpvbox_allocation_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+# The command line: exit codes, messages and outputs of spec/cli.md.
+if(LPVBOX_BUILD_APPS)
+  add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh
+           $<TARGET_FILE:lpvbox_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-work)
+endif()
+
+# find_package(lpvbox) from an installed copy, by a consumer project configured, built and run.
+if(NOT LPVBOX_SANITIZE)
+  add_test(NAME packaging_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/test_consumer.sh
+           ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/packaging/consumer
+           ${CMAKE_CURRENT_BINARY_DIR}/packaging-work)
+endif()

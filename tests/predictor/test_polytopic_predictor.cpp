@@ -1,0 +1,99 @@
+#include <lpvbox/predictor/polytopic_predictor.hpp>
+
+#include <gtest/gtest.h>
+
+namespace lpvbox {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+InputBounds scalar_input(double lo, double hi) {
+  return InputBounds::constant(VectorXd::Constant(1, lo), VectorXd::Constant(1, hi));
+}
+
+TEST(PolytopicPredictor, MotivatingExampleDerivativeByHand) {
+  // A0 = -1.5, Delta A_+ = 1, Delta A_- = 0 (the paper's "motivating, continue"):
+  // lower rate = -1.5 x_lo - 1 * x_lo^- - 0.1, upper rate = -1.5 x_hi + 1 * x_hi^+ + 0.1.
+  const auto dynamics = UncertainDynamics::polytope(MatrixXd::Constant(1, 1, -1.5),
+                                                    {MatrixXd::Zero(1, 1), MatrixXd::Ones(1, 1)});
+  const PolytopicPredictor p(dynamics, MatrixXd::Identity(1, 1), scalar_input(-0.1, 0.1));
+  VectorXd dl(1), du(1);
+  p.derivative(0.0, VectorXd::Constant(1, 1.0), VectorXd::Constant(1, 1.1), dl, du);
+  EXPECT_DOUBLE_EQ(dl(0), -1.6);
+  EXPECT_DOUBLE_EQ(du(0), -1.5 * 1.1 + 1.1 + 0.1);
+  p.derivative(0.0, VectorXd::Constant(1, -0.5), VectorXd::Constant(1, -0.2), dl, du);
+  EXPECT_DOUBLE_EQ(dl(0), 0.75 - 0.5 - 0.1);  // -1.5 (-0.5) - (0.5) - 0.1
+  EXPECT_DOUBLE_EQ(du(0), 0.3 + 0.0 + 0.1);   // -1.5 (-0.2) + 0 + 0.1
+}
+
+TEST(PolytopicPredictor, NonMetzlerCentreUsesCrosswiseBounds) {
+  // A0 = [[-2, -1], [0.5, -3]] = M - N with M = [[-2, 0], [0.5, -3]], N = [[0, 1], [0, 0]];
+  // no vertex uncertainty (a zero vertex), B = I, d = 0.
+  MatrixXd A0(2, 2);
+  A0 << -2, -1, 0.5, -3;
+  const auto dynamics = UncertainDynamics::polytope(A0, {MatrixXd::Zero(2, 2)});
+  const PolytopicPredictor p(dynamics, MatrixXd::Identity(2, 2), InputBounds::zero(2));
+  MatrixXd N(2, 2);
+  N << 0, 1, 0, 0;
+  EXPECT_EQ(p.remainder(), N);
+  VectorXd lo(2), hi(2), dl(2), du(2);
+  lo << 1, -1;
+  hi << 2, 3;
+  p.derivative(0.0, lo, hi, dl, du);
+  // lower_1 = -2 * 1 - 1 * 3 = -5 (x2 at its upper bound); upper_1 = -2 * 2 - 1 * (-1) = -3.
+  // lower_2 = 0.5 * 1 - 3 * (-1) = 3.5;                      upper_2 = 0.5 * 2 - 3 * 3 = -8.
+  EXPECT_DOUBLE_EQ(dl(0), -5.0);
+  EXPECT_DOUBLE_EQ(du(0), -3.0);
+  EXPECT_DOUBLE_EQ(dl(1), 3.5);
+  EXPECT_DOUBLE_EQ(du(1), -8.0);
+}
+
+TEST(PolytopicPredictor, TimeVaryingInputIsEvaluatedAtTheStepTime) {
+  const auto dynamics = UncertainDynamics::polytope(MatrixXd::Constant(1, 1, -1.0),
+                                                    {MatrixXd::Zero(1, 1)});
+  // d in [0, 0] at t = 0 rising linearly to [1, 2] at t = 2; B = -2 so B^- = 2.
+  const auto input = InputBounds::piecewise_linear(
+      {0.0, 2.0}, {VectorXd::Zero(1), VectorXd::Constant(1, 1.0)},
+      {VectorXd::Zero(1), VectorXd::Constant(1, 2.0)});
+  const PolytopicPredictor p(dynamics, MatrixXd::Constant(1, 1, -2.0), input);
+  VectorXd dl(1), du(1);
+  p.derivative(1.0, VectorXd::Zero(1), VectorXd::Zero(1), dl, du);
+  // At t = 1: d in [0.5, 1]; B d in [-2 * 1, -2 * 0.5] = [-2, -1].
+  EXPECT_DOUBLE_EQ(dl(0), -2.0);
+  EXPECT_DOUBLE_EQ(du(0), -1.0);
+}
+
+TEST(PolytopicPredictor, BoundaryRatesBoundEveryAdmissibleVectorField) {
+  // Kamke's condition for eq. (IP_main) with any A0 split into M - N: for x in the box with
+  // x_i at a bound, every admissible (A0 + sum lambda_j Delta A_j) x + B d is on the right side.
+  std::srand(5);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Index n = 1 + trial % 5, m = 1 + trial % 2, vertices = 1 + trial % 4;
+    const MatrixXd A0 = MatrixXd::Random(n, n);
+    std::vector<MatrixXd> delta;
+    for (Eigen::Index v = 0; v < vertices; ++v) delta.push_back(0.5 * MatrixXd::Random(n, n));
+    const MatrixXd B = MatrixXd::Random(n, m);
+    const VectorXd d_lo = VectorXd::Random(m), d_hi = d_lo + VectorXd::Random(m).cwiseAbs();
+    const PolytopicPredictor p(UncertainDynamics::polytope(A0, delta), B,
+                               InputBounds::constant(d_lo, d_hi));
+    const VectorXd x_lo = VectorXd::Random(n), x_hi = x_lo + VectorXd::Random(n).cwiseAbs();
+    VectorXd dl(n), du(n);
+    p.derivative(0.0, x_lo, x_hi, dl, du);
+    VectorXd lambda = (VectorXd::Random(vertices).array() + 1.0).matrix();
+    lambda /= lambda.sum();
+    MatrixXd A = A0;
+    for (Eigen::Index v = 0; v < vertices; ++v) A += lambda(v) * delta[static_cast<std::size_t>(v)];
+    const VectorXd d = d_lo + (0.5 * (VectorXd::Random(m).array() + 1.0)).matrix().cwiseProduct(d_hi - d_lo);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      VectorXd x = x_lo + (0.5 * (VectorXd::Random(n).array() + 1.0)).matrix().cwiseProduct(x_hi - x_lo);
+      x(i) = x_lo(i);
+      EXPECT_GE((A * x + B * d)(i), dl(i) - 1e-12);
+      x(i) = x_hi(i);
+      EXPECT_LE((A * x + B * d)(i), du(i) + 1e-12);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace lpvbox

@@ -1,0 +1,77 @@
+// No heap allocation inside a predictor step: malloc is interposed (glibc) and counted while a
+// step runs. Eigen allocates through std::malloc, so counting operator new alone would miss it.
+// Built without sanitizers only (they interpose malloc themselves).
+
+#include <lpvbox/integrator/euler_integrator.hpp>
+#include <lpvbox/predictor/naive_predictor.hpp>
+#include <lpvbox/predictor/polytopic_predictor.hpp>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstddef>
+
+extern "C" void* __libc_malloc(std::size_t size);
+extern "C" void* __libc_calloc(std::size_t count, std::size_t size);
+extern "C" void* __libc_realloc(void* pointer, std::size_t size);
+
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+}  // namespace
+
+extern "C" void* malloc(std::size_t size) {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1);
+  return __libc_malloc(size);
+}
+extern "C" void* calloc(std::size_t count, std::size_t size) {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1);
+  return __libc_calloc(count, size);
+}
+extern "C" void* realloc(void* pointer, std::size_t size) {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1);
+  return __libc_realloc(pointer, size);
+}
+
+namespace lpvbox {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+long allocations_in_steps(const IntervalPredictor& predictor, Eigen::Index n) {
+  EulerIntegrator euler(n);
+  VectorXd lo = -VectorXd::Ones(n), hi = VectorXd::Ones(n);
+  allocations = 0;
+  counting = true;
+  for (int k = 0; k < 100; ++k) euler.step(predictor, 0.01 * k, 0.01, lo, hi);
+  counting = false;
+  return allocations.load();
+}
+
+TEST(NoAllocation, CounterSeesEigenAllocations) {
+  allocations = 0;
+  counting = true;
+  VectorXd v = VectorXd::Ones(64);  // a heap allocation through Eigen
+  counting = false;
+  EXPECT_GE(allocations.load(), 1) << v.sum();
+}
+
+TEST(NoAllocation, PredictorStepsDoNotAllocate) {
+  for (const Eigen::Index n : {1, 4, 16}) {
+    MatrixXd A0 = MatrixXd::Random(n, n);  // not Metzler: exercises the crosswise remainder
+    std::vector<MatrixXd> vertices{MatrixXd::Random(n, n), MatrixXd::Random(n, n)};
+    const auto dynamics = UncertainDynamics::polytope(A0, vertices);
+    const MatrixXd B = MatrixXd::Random(n, 2);
+    const auto constant = InputBounds::constant(-VectorXd::Ones(2), VectorXd::Ones(2));
+    const auto varying = InputBounds::piecewise_linear(
+        {0.0, 0.5}, {-VectorXd::Ones(2), -2 * VectorXd::Ones(2)}, {VectorXd::Ones(2), VectorXd::Ones(2)});
+    for (const auto& input : {constant, varying}) {
+      EXPECT_EQ(allocations_in_steps(PolytopicPredictor(dynamics, B, input), n), 0) << n;
+      EXPECT_EQ(allocations_in_steps(NaivePredictor(dynamics.hull(), B, input), n), 0) << n;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace lpvbox

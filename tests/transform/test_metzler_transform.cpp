@@ -1,0 +1,137 @@
+// The change of coordinates of lemmas 2-3 and the rule that chooses it.
+
+#include <lpvbox/errors.hpp>
+#include <lpvbox/transform/metzler_transform.hpp>
+
+#include <Eigen/Eigenvalues>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace lpvbox {
+namespace {
+
+using Eigen::MatrixXd;
+using testing::ContainsRegex;
+using testing::ThrowsMessage;
+
+MatrixXd mat2(double a, double b, double c, double d) {
+  MatrixXd m(2, 2);
+  m << a, b, c, d;
+  return m;
+}
+
+void expect_consistent(const MetzlerTransform& t, const MatrixXd& A0) {
+  const auto n = A0.rows();
+  EXPECT_TRUE((t.S * t.S_inverse).isApprox(MatrixXd::Identity(n, n), 1e-12));
+  EXPECT_TRUE((t.S_inverse * A0 * t.S).isApprox(t.transformed_A0, 1e-12));
+  EXPECT_TRUE((t.metzler_part - t.remainder).isApprox(t.transformed_A0, 1e-15));
+  EXPECT_TRUE((t.remainder.array() >= 0.0).all());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    EXPECT_EQ(t.remainder(i, i), 0.0);
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (i != j) {
+        EXPECT_GE(t.metzler_part(i, j), 0.0);
+      }
+  }
+}
+
+TEST(MetzlerTransform, MetzlerCentreNeedsNoChange) {
+  const MatrixXd A0 = mat2(-2, 1, 0.5, -3);
+  const auto t = choose_metzler_transform(A0);
+  EXPECT_EQ(t.method, TransformMethod::identity);
+  EXPECT_TRUE(t.is_metzler());
+  EXPECT_EQ(t.S, MatrixXd::Identity(2, 2));
+  EXPECT_EQ(t.condition_number, 1.0);
+  expect_consistent(t, A0);
+}
+
+TEST(MetzlerTransform, RealEigenvaluesGiveADiagonalCentreWhenTheSplitIsUnstable) {
+  // A0 = [[-1, 4], [-2, -7]]: trace -8, det 15, eigenvalues -3 and -5 (by hand).
+  // Direct split: M + N = [[-1, 4], [2, -7]] has det -1 < 0, hence a positive eigenvalue.
+  const MatrixXd A0 = mat2(-1, 4, -2, -7);
+  const auto split = make_metzler_transform(A0, TransformMethod::split);
+  EXPECT_GT(split.symmetric_mode_abscissa, 0.0);
+  const auto t = choose_metzler_transform(A0);
+  EXPECT_EQ(t.method, TransformMethod::eigen);
+  EXPECT_TRUE(t.is_metzler() || t.remainder.maxCoeff() < 1e-12);
+  EXPECT_NEAR(t.transformed_A0(0, 0), -3.0, 1e-12);  // ordered by decreasing real part
+  EXPECT_NEAR(t.transformed_A0(1, 1), -5.0, 1e-12);
+  EXPECT_NEAR(t.symmetric_mode_abscissa, -3.0, 1e-9);
+  EXPECT_GT(t.condition_number, 1.0);
+  expect_consistent(t, A0);
+}
+
+TEST(MetzlerTransform, PrefersTheDirectSplitWhenItIsStableAndBetterConditioned) {
+  // A0 = [[-1, -3], [0, -4]]: the split M + N = [[-1, 3], [0, -4]] has eigenvalues -1, -4, the
+  // same abscissa as the eigenvector basis, and cond(S) = 1 < cond(eigenvectors).
+  const MatrixXd A0 = mat2(-1, -3, 0, -4);
+  const auto t = choose_metzler_transform(A0);
+  EXPECT_EQ(t.method, TransformMethod::split);
+  EXPECT_EQ(t.S, MatrixXd::Identity(2, 2));
+  EXPECT_EQ(t.remainder, mat2(0, 3, 0, 0));
+  EXPECT_NEAR(t.symmetric_mode_abscissa, -1.0, 1e-12);
+  expect_consistent(t, A0);
+}
+
+TEST(MetzlerTransform, ComplexEigenvaluesUseTheRealJordanForm) {
+  // Lane keeping at v = 20 m/s: A0 = [[0, 20], [-0.416, -5]], trace -5, det 8.32:
+  // eigenvalues -2.5 +- i sqrt(8.32 - 6.25) = -2.5 +- 1.4387i (by hand).
+  const MatrixXd A0 = mat2(0, 20, -0.416, -5);
+  const double b = std::sqrt(8.32 - 6.25);
+  const auto t = choose_metzler_transform(A0);
+  EXPECT_EQ(t.method, TransformMethod::real_jordan);
+  EXPECT_FALSE(t.is_metzler());
+  EXPECT_NEAR(t.transformed_A0(0, 0), -2.5, 1e-10);
+  EXPECT_NEAR(t.transformed_A0(1, 1), -2.5, 1e-10);
+  // Block [[a, b'], [-b'', a]] with b' b'' = b^2 (columns scaled separately), opposite signs.
+  EXPECT_NEAR(t.transformed_A0(0, 1) * t.transformed_A0(1, 0), -b * b, 1e-9);
+  // Stable split iff a + |b| < 0: here -2.5 + 1.4387 = -1.0613.
+  EXPECT_NEAR(t.symmetric_mode_abscissa, -2.5 + b, 1e-9);
+  // In the original coordinates the split would be unstable (det of M + N = -8.32 < 0).
+  EXPECT_GT(make_metzler_transform(A0, TransformMethod::split).symmetric_mode_abscissa, 0.0);
+  expect_consistent(t, A0);
+}
+
+TEST(MetzlerTransform, ComplexPairWithLargeRotationIsReportedUnstable) {
+  // a = -1, b = 3: a + |b| = 2 > 0 in any real Jordan basis; the split is no better.
+  const MatrixXd A0 = mat2(-1, 3, -3, -1);
+  const auto t = choose_metzler_transform(A0);
+  EXPECT_EQ(t.method, TransformMethod::real_jordan);
+  EXPECT_NEAR(t.symmetric_mode_abscissa, 2.0, 1e-9);
+  EXPECT_THAT(t.rationale, ContainsRegex("may diverge"));
+}
+
+TEST(MetzlerTransform, DefectiveCentreWithUnstableSplitIsANumericalFailure) {
+  // [[0, 20], [-0.3125, -5]]: trace -5, det 6.25, a double eigenvalue -2.5 with a Jordan
+  // block (A0 + 2.5 I != 0); the split M + N = [[0, 20], [0.3125, -5]] has det -6.25 < 0.
+  const MatrixXd A0 = mat2(0, 20, -0.3125, -5);
+  EXPECT_THAT([&] { choose_metzler_transform(A0); },
+              ThrowsMessage<NumericalError>(ContainsRegex("What to try")));
+  EXPECT_THAT([&] { make_metzler_transform(A0, TransformMethod::identity); },
+              ThrowsMessage<NumericalError>(ContainsRegex("not Metzler")));
+}
+
+TEST(MetzlerTransform, RandomDiagonalisableCentresAreTransformedConsistently) {
+  std::srand(7);
+  for (int trial = 0; trial < 50; ++trial) {
+    const auto n = static_cast<Eigen::Index>(1 + trial % 6);
+    const MatrixXd A0 = MatrixXd::Random(n, n) - 2.0 * MatrixXd::Identity(n, n);
+    const auto t = choose_metzler_transform(A0);
+    expect_consistent(t, A0);
+    EXPECT_LE(t.condition_number, 1e8);
+    // The symmetric mode is never more stable than A0 itself (M + N dominates |A0'|).
+    const double alpha_A0 =
+        Eigen::EigenSolver<MatrixXd>(A0, false).eigenvalues().real().maxCoeff();
+    EXPECT_GE(t.symmetric_mode_abscissa, alpha_A0 - 1e-9);
+  }
+}
+
+TEST(MetzlerTransform, RejectsANonSquareCentre) {
+  EXPECT_THAT([] { choose_metzler_transform(MatrixXd::Zero(2, 3)); },
+              ThrowsMessage<InputError>(ContainsRegex("expected a finite non-empty square")));
+}
+
+}  // namespace
+}  // namespace lpvbox
