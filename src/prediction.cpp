@@ -84,7 +84,7 @@ Prediction predict(const LpvSystem& system, const PredictionOptions& options) {
   p.integrator = options.integrator;
   p.dt = options.dt.value_or(system.dt);
   const Eigen::Index steps = step_count(options.horizon.value_or(system.horizon), p.dt);
-  p.t = Eigen::VectorXd::LinSpaced(steps + 1, 0.0, static_cast<double>(steps) * p.dt);
+  p.t.resize(steps + 1);
   for (Eigen::Index k = 0; k <= steps; ++k) p.t(k) = static_cast<double>(k) * p.dt;
 
   const Eigen::Index n = system.state_dimension();

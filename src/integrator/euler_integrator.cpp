@@ -8,7 +8,7 @@ EulerIntegrator::EulerIntegrator(Eigen::Index dimension)
 
 void EulerIntegrator::step(const IntervalPredictor& predictor, double t, double dt,
                            Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) {
-  LPVBOX_DEMAND(predictor.dimension() == lower_rate_.size());
+  LPVBOX_DEMAND(lower.size() == lower_rate_.size() && upper.size() == upper_rate_.size());
   predictor.derivative(t, lower, upper, lower_rate_, upper_rate_);
   lower += dt * lower_rate_;
   upper += dt * upper_rate_;

@@ -18,13 +18,8 @@ InputTerm::InputTerm(const Eigen::MatrixXd& B, InputBounds input)
   }
 }
 
-void InputTerm::evaluate(double t, Eigen::Ref<Eigen::VectorXd> lower,
-                         Eigen::Ref<Eigen::VectorXd> upper) const {
-  if (input_.is_constant()) {
-    lower = constant_lower_;
-    upper = constant_upper_;
-    return;
-  }
+void InputTerm::evaluate_varying(double t, Eigen::Ref<Eigen::VectorXd> lower,
+                                 Eigen::Ref<Eigen::VectorXd> upper) const {
   input_.evaluate(t, d_lower_, d_upper_);
   // eq. (Interval1) for B d(t).
   lower.noalias() = B_plus_ * d_lower_;

@@ -22,15 +22,22 @@ void NaivePredictor::derivative(double t, const Eigen::Ref<const Eigen::VectorXd
                                 Eigen::Ref<Eigen::VectorXd> lower_rate,
                                 Eigen::Ref<Eigen::VectorXd> upper_rate) const {
   input_term_.evaluate(t, lower_rate, upper_rate);
-  // eq. (IP_direct), one column of each matrix at a time so that the six products share a
+  // eq. (IP_direct), one column of each matrix at a time so that the eight products share a
   // single pass over memory and need no temporaries.
-  for (Eigen::Index j = 0; j < lower.size(); ++j) {
+  const Eigen::Index n = lower.size();
+  double* __restrict lr = lower_rate.data();
+  double* __restrict ur = upper_rate.data();
+  const double* __restrict alp = lower_plus_.data();
+  const double* __restrict alm = lower_minus_.data();
+  const double* __restrict aup = upper_plus_.data();
+  const double* __restrict aum = upper_minus_.data();
+  for (Eigen::Index j = 0; j < n; ++j, alp += n, alm += n, aup += n, aum += n) {
     const double lp = std::max(lower(j), 0.0), lm = std::max(-lower(j), 0.0);
     const double up = std::max(upper(j), 0.0), um = std::max(-upper(j), 0.0);
-    lower_rate += lp * lower_plus_.col(j) - lm * upper_plus_.col(j) - up * lower_minus_.col(j) +
-                  um * upper_minus_.col(j);
-    upper_rate += up * upper_plus_.col(j) - um * lower_plus_.col(j) - lp * upper_minus_.col(j) +
-                  lm * lower_minus_.col(j);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      lr[i] += lp * alp[i] - lm * aup[i] - up * alm[i] + um * aum[i];
+      ur[i] += up * aup[i] - um * alp[i] - lp * aum[i] + lm * alm[i];
+    }
   }
 }
 

@@ -29,14 +29,21 @@ void PolytopicPredictor::derivative(double t, const Eigen::Ref<const Eigen::Vect
                                     Eigen::Ref<Eigen::VectorXd> lower_rate,
                                     Eigen::Ref<Eigen::VectorXd> upper_rate) const {
   input_term_.evaluate(t, lower_rate, upper_rate);
-  // eq. (IP_main), column by column: one pass over the matrices, no temporaries.
-  for (Eigen::Index j = 0; j < lower.size(); ++j) {
+  // eq. (IP_main), column by column: one pass over the three matrices, no temporaries. Raw
+  // restrict pointers let the compiler keep the rates in registers across columns.
+  const Eigen::Index n = lower.size();
+  double* __restrict lr = lower_rate.data();
+  double* __restrict ur = upper_rate.data();
+  const double* __restrict m = metzler_part_.data();
+  const double* __restrict dp = delta_plus_.data();
+  const double* __restrict dm = delta_minus_.data();
+  for (Eigen::Index j = 0; j < n; ++j, m += n, dp += n, dm += n) {
     const double xl = lower(j), xu = upper(j);
     const double xl_minus = std::max(-xl, 0.0), xu_plus = std::max(xu, 0.0);
-    lower_rate += xl * metzler_part_.col(j) - xl_minus * delta_plus_.col(j) -
-                  xu_plus * delta_minus_.col(j);
-    upper_rate += xu * metzler_part_.col(j) + xu_plus * delta_plus_.col(j) +
-                  xl_minus * delta_minus_.col(j);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      lr[i] += xl * m[i] - xl_minus * dp[i] - xu_plus * dm[i];
+      ur[i] += xu * m[i] + xu_plus * dp[i] + xl_minus * dm[i];
+    }
   }
   if (has_remainder_) {
     // Crosswise bounds of -N x for x in [lower, upper], N >= 0.

@@ -62,7 +62,8 @@ MetzlerTransform finish(TransformMethod method, Eigen::MatrixXd S, Eigen::Matrix
         t.remainder(i, j) = -t.metzler_part(i, j);
         t.metzler_part(i, j) = 0.0;
       }
-  t.condition_number = condition_number(t.S);
+  // cond(I) = 1: no SVD when the coordinates are kept (keeps predict() cheap for Metzler A0).
+  t.condition_number = t.S.isIdentity(0.0) ? 1.0 : condition_number(t.S);
   t.symmetric_mode_abscissa = spectral_abscissa(t.metzler_part + t.remainder);
   return t;
 }

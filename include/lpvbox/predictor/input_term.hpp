@@ -17,13 +17,23 @@ class InputTerm {
   InputTerm(const Eigen::MatrixXd& B, InputBounds input);
 
   /// Writes the lower and upper bounds of B d(t) into `lower` and `upper` (size n).
-  void evaluate(double t, Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const;
+  void evaluate(double t, Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const {
+    if (input_.is_constant()) {  // the common case, inline: two copies of n numbers
+      lower = constant_lower_;
+      upper = constant_upper_;
+    } else {
+      evaluate_varying(t, lower, upper);
+    }
+  }
 
   const InputBounds& input() const { return input_; }
   const Eigen::MatrixXd& B_plus() const { return B_plus_; }
   const Eigen::MatrixXd& B_minus() const { return B_minus_; }
 
  private:
+  void evaluate_varying(double t, Eigen::Ref<Eigen::VectorXd> lower,
+                        Eigen::Ref<Eigen::VectorXd> upper) const;
+
   Eigen::MatrixXd B_plus_;
   Eigen::MatrixXd B_minus_;
   InputBounds input_;
