@@ -20,10 +20,18 @@ include(cmake/LpvboxWarnings.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
+# CSDP, the SDP solver of `certify` (issue 3): Debian's libsdp-dev has no CMake/pkg-config file.
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+find_package(CSDP REQUIRED)
 
 if(LPVBOX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Before any add_subdirectory, so that examples and python register their tests too.
+if(LPVBOX_BUILD_TESTS)
+  enable_testing()
 endif()
 
 add_subdirectory(src)
@@ -38,7 +46,6 @@ if(LPVBOX_BUILD_EXAMPLES)
 endif()
 
 if(LPVBOX_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 
@@ -49,6 +56,22 @@ endif()
 
 if(LPVBOX_BUILD_FUZZERS)
   add_subdirectory(fuzz)
+endif()
+
+# Python bindings (python/, issue 7), for Debian's /usr/bin/python3 only. ON by default when
+# pybind11 is found; never under the sanitizers or libFuzzer (the module would need their runtime).
+set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the bindings are built for")
+set(PYBIND11_FINDPYTHON ON)
+set(lpvbox_python_default OFF)
+if(NOT LPVBOX_SANITIZE AND NOT LPVBOX_BUILD_FUZZERS)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(pybind11_FOUND)
+    set(lpvbox_python_default ON)
+  endif()
+endif()
+option(LPVBOX_BUILD_PYTHON "Build the Python bindings (needs pybind11)" ${lpvbox_python_default})
+if(LPVBOX_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 include(cmake/LpvboxInstall.cmake)

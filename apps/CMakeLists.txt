@@ -3,6 +3,7 @@ add_executable(lpvbox_cli
   lpvbox/predict_command.cpp
   lpvbox/transform_command.cpp
   lpvbox/demo_command.cpp
+  lpvbox/certify_command.cpp
   lpvbox/plots.cpp
   lpvbox/prediction_flags.cpp
 )

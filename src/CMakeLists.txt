@@ -18,6 +18,11 @@ add_library(lpvbox
   io/transform_writer.cpp
   io/svg_plot.cpp
   io/atomic_file.cpp
+  certificate/csdp_solver.cpp
+  certificate/theorem1_lmi.cpp
+  certificate/theorem1_certificate.cpp
+  certificate/certification_diagnosis.cpp
+  certificate/certification_writer.cpp
 )
 add_library(lpvbox::lpvbox ALIAS lpvbox)
 target_include_directories(lpvbox PUBLIC
@@ -25,7 +30,16 @@ target_include_directories(lpvbox PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(lpvbox PUBLIC cxx_std_20)
 target_link_libraries(lpvbox PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+# Theorem 1's SDP (certificate/): CSDP stays private; its version is only reported.
+target_link_libraries(lpvbox PRIVATE CSDP::CSDP)
+set_source_files_properties(certificate/csdp_solver.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "LPVBOX_CSDP_VERSION=\"${CSDP_VERSION}\"")
+# A static lpvbox needs CSDP at the consumer's link time: lpvboxConfig.cmake calls this module.
+install(FILES ${PROJECT_SOURCE_DIR}/cmake/FindCSDP.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lpvbox)
 set_target_properties(lpvbox PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+# The static library is linked into the Python module (python/), a shared object.
+set_target_properties(lpvbox PROPERTIES POSITION_INDEPENDENT_CODE ON)
 lpvbox_set_warnings(lpvbox)
 configure_file(${PROJECT_SOURCE_DIR}/include/lpvbox/version.hpp.in
                ${PROJECT_BINARY_DIR}/include/lpvbox/version.hpp @ONLY)

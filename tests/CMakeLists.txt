@@ -17,6 +17,10 @@ add_executable(lpvbox_tests
   io/test_prediction_writer.cpp
   io/test_svg_plot.cpp
   io/test_atomic_file.cpp
+  certificate/test_csdp_solver.cpp
+  certificate/test_theorem1_lmi.cpp
+  certificate/test_certify.cpp
+  python_twins/test_python_twins.cpp  # twins of python/tests/test_twins.py
 )
 target_link_libraries(lpvbox_tests PRIVATE lpvbox::lpvbox GTest::gtest_main GTest::gmock
                                            rapidcheck rapidcheck_gtest nlohmann_json::nlohmann_json)

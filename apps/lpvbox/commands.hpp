@@ -15,5 +15,6 @@ using Command = std::function<int()>;
 Command add_predict_command(CLI::App& app);
 Command add_transform_command(CLI::App& app);
 Command add_demo_command(CLI::App& app);
+Command add_certify_command(CLI::App& app);
 
 }  // namespace lpvbox::cli

@@ -1,6 +1,7 @@
 #include "commands.hpp"
 #include "plots.hpp"
 
+#include <lpvbox/certificate/theorem1_certificate.hpp>
 #include <lpvbox/errors.hpp>
 #include <lpvbox/examples.hpp>
 #include <lpvbox/io/atomic_file.hpp>
@@ -72,6 +73,17 @@ int run_demo(const std::filesystem::path& directory) {
   for (const double t : {1.0, 2.0, 5.0, 10.0}) {
     std::printf("  %6.1f  %-30s  %-30s\n", t, interval_text(novel, t).c_str(),
                 interval_text(naive, t).c_str());
+  }
+  const CertificationResult certificate = certify(system);
+  if (certificate.feasible) {
+    std::printf("\n  Theorem 1 certificate (lpvbox certify): found, margin %.4g (%s); re-checked:\n"
+                "  max eig(Upsilon) = %.3g <= 0, smallest strict condition = %.3g > 0, so the\n"
+                "  novel predictor is input-to-state stable.\n",
+                certificate.margin.value_or(0.0), certificate.solver.c_str(),
+                certificate.check->max_eig_upsilon, certificate.check->min_positivity);
+  } else {
+    std::printf("\n  Theorem 1 certificate (lpvbox certify): none (%s): %s\n",
+                certificate.solver.c_str(), certificate.diagnosis.c_str());
   }
   std::cout << "\n  The naive predictor diverges although every admissible system is stable; the\n"
                "  novel one stays bounded (its steady state is near [-0.2, 0.2]).\n"

@@ -2,6 +2,8 @@
 #include "plots.hpp"
 #include "prediction_flags.hpp"
 
+#include <lpvbox/certificate/theorem1_certificate.hpp>
+#include <lpvbox/errors.hpp>
 #include <lpvbox/io/atomic_file.hpp>
 #include <lpvbox/io/model_reader.hpp>
 #include <lpvbox/io/prediction_writer.hpp>
@@ -20,11 +22,28 @@ struct PredictArguments {
   std::string format = "json";
   std::string output;
   std::string plot;
+  bool require_certificate = false;
 };
 
 int run_predict(const PredictArguments& args) {
   const PredictionOptions options = args.flags.to_options();
   const LpvSystem system = io::read_model_file(args.model);
+  if (args.require_certificate) {
+    // Theorem 1 is about the novel predictor; the naive one has no such certificate.
+    if (options.method != Method::novel) {
+      throw InputError("--require-certificate: expected --method novel (Theorem 1 certifies "
+                       "the novel predictor), got --method " + args.flags.method);
+    }
+    CertifyOptions certify_options;
+    certify_options.transform = options.transform;
+    const CertificationResult certificate = certify(system, certify_options);
+    if (!certificate.feasible) {
+      std::cerr << "lpvbox: predict: " << args.model
+                << " has no Theorem 1 certificate, refusing to predict (--require-certificate): "
+                << certificate.diagnosis << "\n";
+      return 1;
+    }
+  }
   const Prediction prediction = predict(system, options);
   const std::string text = args.format == "csv" ? io::prediction_to_csv(prediction)
                                                 : io::prediction_to_json(prediction);
@@ -58,6 +77,8 @@ Command add_predict_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--output", args->output, "output file (default: standard output)");
   sub->add_option("--plot", args->plot, "also write a plot of the bounds (.svg)");
+  sub->add_flag("--require-certificate", args->require_certificate,
+                "refuse (exit 1) unless Theorem 1 certifies the predictor (see certify)");
   return [args] { return run_predict(*args); };
 }
 

@@ -1,6 +1,9 @@
 #include "prediction_flags.hpp"
 
 #include <lpvbox/errors.hpp>
+#include <lpvbox/unavailable.hpp>
+
+#include <string>
 
 namespace lpvbox::cli {
 
@@ -30,14 +33,11 @@ void PredictionFlags::add_to(CLI::App& command) {
 PredictionOptions PredictionFlags::to_options() const {
   PredictionOptions options;
   if (method == "subdivision") {
-    throw InputError("--method: subdivision is not available in this version of lpvbox; use "
-                     "--method novel (or naive, the baseline)");
+    throw InputError(std::string(messages::subdivision_unavailable));
   }
   options.method = method == "naive" ? Method::naive : Method::novel;
   if (integrator == "guaranteed") {
-    throw InputError("--integrator: guaranteed integration is not available in this version of "
-                     "lpvbox; use --integrator euler, keeping in mind that it ignores the "
-                     "discretisation error (its bounds can miss a true trajectory)");
+    throw InputError(std::string(messages::guaranteed_integrator_unavailable));
   }
   options.integrator = IntegratorKind::euler;
   options.dt = dt;

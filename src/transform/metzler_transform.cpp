@@ -167,7 +167,12 @@ std::string_view to_string(TransformMethod method) {
   return "unknown";
 }
 
-bool MetzlerTransform::is_metzler() const { return (remainder.array() == 0.0).all(); }
+bool MetzlerTransform::is_metzler() const {
+  // S^-1 A0 S carries rounding residues of order eps |A0| off the diagonal (eigen method); the
+  // predictor keeps them in N (sound), but they do not make A0 "non-Metzler" for a reader.
+  const double scale = std::max(1.0, transformed_A0.cwiseAbs().maxCoeff());
+  return remainder.size() == 0 || remainder.maxCoeff() <= 1e-12 * scale;
+}
 
 MetzlerTransform make_metzler_transform(const Eigen::MatrixXd& A0, TransformMethod method,
                                         const TransformOptions& options) {

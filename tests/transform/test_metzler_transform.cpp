@@ -55,7 +55,7 @@ TEST(MetzlerTransform, RealEigenvaluesGiveADiagonalCentreWhenTheSplitIsUnstable)
   EXPECT_GT(split.symmetric_mode_abscissa, 0.0);
   const auto t = choose_metzler_transform(A0);
   EXPECT_EQ(t.method, TransformMethod::eigen);
-  EXPECT_TRUE(t.is_metzler() || t.remainder.maxCoeff() < 1e-12);
+  EXPECT_TRUE(t.is_metzler());  // up to rounding residues of S^-1 A0 S
   EXPECT_NEAR(t.transformed_A0(0, 0), -3.0, 1e-12);  // ordered by decreasing real part
   EXPECT_NEAR(t.transformed_A0(1, 1), -5.0, 1e-12);
   EXPECT_NEAR(t.symmetric_mode_abscissa, -3.0, 1e-9);

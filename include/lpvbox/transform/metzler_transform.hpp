@@ -45,7 +45,8 @@ struct MetzlerTransform {
   /// Why this transformation was chosen, in a sentence.
   std::string rationale;
 
-  bool is_metzler() const;  ///< true when N = 0
+  /// True when N = 0 up to rounding (every entry <= 1e-12 max(1, |S^-1 A0 S|_max)).
+  bool is_metzler() const;
 };
 
 /// Options of the choice.

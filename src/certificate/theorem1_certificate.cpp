@@ -1,0 +1,94 @@
+#include <lpvbox/certificate/certification_diagnosis.hpp>
+#include <lpvbox/certificate/csdp_solver.hpp>
+#include <lpvbox/certificate/theorem1_certificate.hpp>
+
+#include <cstdio>
+#include <string>
+
+namespace lpvbox {
+namespace {
+
+std::string number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", value);
+  return buffer;
+}
+
+std::string status_text(const SdpResult& result) {
+  switch (result.status) {
+    case SdpStatus::infeasible:
+      return "reports the LMIs infeasible";
+    case SdpStatus::unbounded:
+      return "reports the problem unbounded";
+    case SdpStatus::failed:
+      break;
+    case SdpStatus::optimal:
+    case SdpStatus::reduced_accuracy:
+      return "solved it";
+  }
+  return "stopped without a solution (return code " + std::to_string(result.solver_code) + ")";
+}
+
+}  // namespace
+
+CertificationResult certify(const LpvSystem& system, const CertifyOptions& options) {
+  static const CsdpSolver default_solver;
+  const SdpSolver& solver = options.solver ? *options.solver : default_solver;
+
+  CertificationResult result;
+  result.solver = solver.name();
+  // The coordinates of predict(): the dynamics move only for eigen and real_jordan.
+  result.transform = choose_metzler_transform(system.dynamics().A0(), options.transform);
+  const bool moves = result.transform.method == TransformMethod::eigen ||
+                     result.transform.method == TransformMethod::real_jordan;
+  const UncertainDynamics dynamics =
+      moves ? system.dynamics().similarity(result.transform.S, result.transform.S_inverse)
+            : system.dynamics();
+  // M and N of the dynamics the predictor actually runs on (PolytopicPredictor's split).
+  Eigen::MatrixXd M = dynamics.A0();
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(M.rows(), M.cols());
+  for (Eigen::Index j = 0; j < M.cols(); ++j)
+    for (Eigen::Index i = 0; i < M.rows(); ++i)
+      if (i != j && M(i, j) < 0.0) {
+        N(i, j) = -M(i, j);
+        M(i, j) = 0.0;
+      }
+  result.transform.metzler_part = M;
+  result.transform.remainder = N;
+  result.matrices = theorem1_matrices(M, N, dynamics.delta_plus(), dynamics.delta_minus());
+
+  const Theorem1Sdp sdp = theorem1_sdp(result.matrices);
+  const SdpResult solved = solver.solve(sdp.problem);
+  result.status = solved.status;
+  const bool solved_ok =
+      solved.status == SdpStatus::optimal || solved.status == SdpStatus::reduced_accuracy;
+  if (solved_ok) {
+    result.margin = solved.solution(sdp.margin_variable());
+    result.certificate = sdp.certificate(solved.solution);
+    result.check = check_certificate(result.matrices, *result.certificate);
+    result.feasible = *result.margin > options.margin_threshold && result.check->passes();
+  }
+  if (result.feasible) return result;
+
+  if (const auto obstruction = find_obstruction(system.dynamics(), dynamics, result.transform)) {
+    result.diagnosis = *obstruction;
+  } else if (!solved_ok) {
+    result.diagnosis = "the SDP solver (" + result.solver + ") " + status_text(solved) +
+                       "; no certificate could be computed";
+  } else if (*result.margin <= options.margin_threshold) {
+    result.diagnosis =
+        "the SDP of Theorem 1 proves that no certificate exists: its optimal margin t* = " +
+        number(*result.margin) + " is not above " + number(options.margin_threshold) +
+        " (no diagonal P, Q, ... with Upsilon + tI <= 0 and every strict condition >= t > 0); "
+        "the conditions are sufficient only, so the predictor may still be stable";
+  } else {
+    result.diagnosis = "the solver's candidate (margin " + number(*result.margin) +
+                       ") fails the independent re-check: largest eigenvalue of Upsilon " +
+                       number(result.check->max_eig_upsilon) + ", smallest strict condition " +
+                       number(result.check->min_positivity) +
+                       "; it is not reported as a certificate";
+  }
+  return result;
+}
+
+}  // namespace lpvbox
