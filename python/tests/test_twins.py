@@ -1,0 +1,86 @@
+"""Twins of tests/python_twins/test_python_twins.cpp (issue 7): the same tests, with the same
+names, through the Python module."""
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import lpvbox
+
+SOURCE_DIR = Path(__file__).resolve().parents[2]
+CPP_TWINS = SOURCE_DIR / "tests" / "python_twins" / "test_python_twins.cpp"
+
+
+def vehicle_system():
+    """The paper's two-vehicle longitudinal model, as in the C++ twin (see its comment)."""
+    A = np.zeros((4, 4))
+    A[0, 2] = A[1, 3] = 1.0
+    M1, M2, M3, M4 = (np.zeros((4, 4)) for _ in range(4))
+    M1[2, 2] = -1.0
+    M2[2, 2], M2[2, 3] = -1.0, 1.0
+    M3[2, 0], M3[2, 1], M3[2, 2] = -1.0, 1.0, -1.0
+    M4[3, 3] = -1.0
+    d = [20.0, 20.0, 0.0, 0.0]
+    return lpvbox.System.affine(
+        A=A,
+        terms=[("theta_1", 0.2, 0.4, M1), ("theta_2", 0.1, 0.3, M2),
+               ("theta_3", 0.05, 0.15, M3), ("theta_f1", 0.2, 0.4, M4)],
+        B=np.eye(4), d_lower=d, d_upper=d,
+        x0_lower=[0.0, 30.0, 19.0, 19.0], x0_upper=[1.0, 31.0, 21.0, 21.0],
+        center=[-30.0, 0.0, 20.0, 20.0])
+
+
+def test_motivating_example_novel_bounds():
+    p = lpvbox.predict(lpvbox.motivating_example(), method="novel", integrator="euler",
+                       dt=0.01, horizon=1.0)
+    k = p.index_at(1.0)
+    assert p.t[k] == pytest.approx(1.0, abs=1e-15)
+    assert p.lower[k, 0] == pytest.approx(0.168650, abs=5e-7)
+    assert p.upper[k, 0] == pytest.approx(0.745193, abs=5e-7)
+
+
+def test_motivating_example_naive_bounds():
+    p = lpvbox.predict(lpvbox.motivating_example(), method="naive", integrator="euler",
+                       dt=0.01, horizon=1.0)
+    k = p.index_at(1.0)
+    assert p.lower[k, 0] == pytest.approx(-0.677791, abs=5e-7)
+    assert p.upper[k, 0] == pytest.approx(1.235477, abs=5e-7)
+
+
+def test_vehicle_size_system():
+    system = vehicle_system()
+    p = lpvbox.predict(system, method="novel", dt=0.01, horizon=2.0)
+    assert p.t.shape == (201,)
+    assert p.lower.shape == p.upper.shape == (201, 4)
+    assert np.isfinite(p.lower).all() and np.isfinite(p.upper).all()
+    assert (p.lower <= p.upper).all()
+    assert (p.lower[0] <= system.x0_lower).all() and (p.upper[0] >= system.x0_upper).all()
+    # Pinned from the C++ run; the C++ twin checks the same numbers.
+    assert p.lower[200, 0] == pytest.approx(-1329.5246726028267, rel=1e-9)
+    assert p.upper[200, 0] == pytest.approx(1410.5246726028267, rel=1e-9)
+
+
+def test_bad_input_message():
+    with pytest.raises(ValueError) as error:
+        lpvbox.parse_model('{"format": "lpvbox/2"}', "bad.json")
+    assert str(error.value) == 'bad.json: format: expected "lpvbox/1", got "lpvbox/2"'
+    system = lpvbox.motivating_example()
+    with pytest.raises(ValueError) as error:
+        lpvbox.predict(system, method="subdivision")
+    assert str(error.value) == ("--method: subdivision is not available in this version of "
+                                "lpvbox; use --method novel (or naive, the baseline)")
+    with pytest.raises(ValueError) as error:
+        lpvbox.predict(system, integrator="guaranteed")
+    assert str(error.value) == (
+        "--integrator: guaranteed integration is not available in this version of lpvbox; use "
+        "--integrator euler, keeping in mind that it ignores the discretisation error (its "
+        "bounds can miss a true trajectory)")
+
+
+def test_twins_have_the_same_names():
+    cpp_names = set(re.findall(r"TEST\(PythonTwins, (\w+)\)", CPP_TWINS.read_text()))
+    python_names = {name for name in globals() if name.startswith("test_")}
+    python_names.discard("test_twins_have_the_same_names")
+    assert cpp_names == python_names

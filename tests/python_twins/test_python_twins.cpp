@@ -1,0 +1,114 @@
+// Twins of python/tests/test_twins.py (issue 7): the same tests, with the same names, through
+// the C++ API; the Python file checks that both name the same tests.
+
+#include <lpvbox/errors.hpp>
+#include <lpvbox/examples.hpp>
+#include <lpvbox/io/model_reader.hpp>
+#include <lpvbox/prediction.hpp>
+#include <lpvbox/unavailable.hpp>
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace lpvbox {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+PredictionOptions euler(Method method, double dt, double horizon) {
+  PredictionOptions options;
+  options.method = method;
+  options.integrator = IntegratorKind::euler;
+  options.dt = dt;
+  options.horizon = horizon;
+  return options;
+}
+
+/// The paper's two-vehicle longitudinal model (Section VI-D, LPV formulation), Z = (x_i, x_f,
+/// v_i, v_f): v0 = 20 m/s, d0 = 10 m, time gap T = 1 s, so Z_c = (-d0 - v0 T, 0, v0, v0) and
+/// d = (v0, v0, 0, 0); theta_1 in [0.2, 0.4], theta_2 in [0.1, 0.3], theta_3 in [0.05, 0.15],
+/// theta_f1 in [0.2, 0.4] (1/s).
+LpvSystem vehicle_system() {
+  MatrixXd A = MatrixXd::Zero(4, 4);
+  A(0, 2) = 1.0;
+  A(1, 3) = 1.0;
+  MatrixXd M1 = MatrixXd::Zero(4, 4), M2 = MatrixXd::Zero(4, 4), M3 = MatrixXd::Zero(4, 4),
+           M4 = MatrixXd::Zero(4, 4);
+  M1(2, 2) = -1.0;
+  M2(2, 2) = -1.0;
+  M2(2, 3) = 1.0;
+  M3(2, 0) = -1.0;
+  M3(2, 1) = 1.0;
+  M3(2, 2) = -1.0;
+  M4(3, 3) = -1.0;
+  const std::vector<AffineTerm> terms = {{"theta_1", 0.2, 0.4, M1},
+                                         {"theta_2", 0.1, 0.3, M2},
+                                         {"theta_3", 0.05, 0.15, M3},
+                                         {"theta_f1", 0.2, 0.4, M4}};
+  VectorXd d(4), center(4), x0_lower(4), x0_upper(4);
+  d << 20.0, 20.0, 0.0, 0.0;
+  center << -30.0, 0.0, 20.0, 20.0;
+  x0_lower << 0.0, 30.0, 19.0, 19.0;
+  x0_upper << 1.0, 31.0, 21.0, 21.0;
+  return LpvSystem(UncertainDynamics::affine(A, terms), MatrixXd::Identity(4, 4),
+                   InputBounds::constant(d, d), Box(x0_lower, x0_upper), center);
+}
+
+std::string input_error_message(const auto& action) {
+  try {
+    action();
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "(no InputError)";
+}
+
+TEST(PythonTwins, test_motivating_example_novel_bounds) {
+  const Prediction p = predict(examples::motivating_example(), euler(Method::novel, 0.01, 1.0));
+  const Eigen::Index k = p.index_at(1.0);
+  EXPECT_DOUBLE_EQ(p.t(k), 1.0);
+  EXPECT_NEAR(p.lower(k, 0), 0.168650, 5e-7);
+  EXPECT_NEAR(p.upper(k, 0), 0.745193, 5e-7);
+}
+
+TEST(PythonTwins, test_motivating_example_naive_bounds) {
+  const Prediction p = predict(examples::motivating_example(), euler(Method::naive, 0.01, 1.0));
+  const Eigen::Index k = p.index_at(1.0);
+  EXPECT_NEAR(p.lower(k, 0), -0.677791, 5e-7);
+  EXPECT_NEAR(p.upper(k, 0), 1.235477, 5e-7);
+}
+
+TEST(PythonTwins, test_vehicle_size_system) {
+  const LpvSystem system = vehicle_system();
+  const Prediction p = predict(system, euler(Method::novel, 0.01, 2.0));
+  ASSERT_EQ(p.t.size(), 201);
+  ASSERT_EQ(p.lower.cols(), 4);
+  EXPECT_TRUE(p.lower.allFinite());
+  EXPECT_TRUE(p.upper.allFinite());
+  EXPECT_TRUE((p.lower.array() <= p.upper.array()).all());
+  EXPECT_TRUE((p.lower.row(0).transpose().array() <= system.x0().lower.array()).all());
+  EXPECT_TRUE((p.upper.row(0).transpose().array() >= system.x0().upper.array()).all());
+  // Pinned from the C++ run; the Python twin checks the same numbers.
+  EXPECT_NEAR(p.lower(200, 0), -1329.5246726028267, 1e-9 * 1329.5);
+  EXPECT_NEAR(p.upper(200, 0), 1410.5246726028267, 1e-9 * 1410.5);
+}
+
+TEST(PythonTwins, test_bad_input_message) {
+  EXPECT_EQ(input_error_message([] { io::parse_model(R"({"format": "lpvbox/2"})", "bad.json"); }),
+            R"(bad.json: format: expected "lpvbox/1", got "lpvbox/2")");
+  EXPECT_EQ(std::string(messages::subdivision_unavailable),
+            "--method: subdivision is not available in this version of lpvbox; use --method "
+            "novel (or naive, the baseline)");
+  EXPECT_EQ(std::string(messages::guaranteed_integrator_unavailable),
+            "--integrator: guaranteed integration is not available in this version of lpvbox; "
+            "use --integrator euler, keeping in mind that it ignores the discretisation error "
+            "(its bounds can miss a true trajectory)");
+}
+
+}  // namespace
+}  // namespace lpvbox
