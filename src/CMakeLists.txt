@@ -6,6 +6,7 @@ add_library(lpvbox
   model/uncertain_dynamics.cpp
   model/input_bounds.cpp
   model/lpv_system.cpp
+  transform/metzler_split.cpp
   transform/metzler_transform.cpp
   predictor/input_term.cpp
   predictor/naive_predictor.cpp

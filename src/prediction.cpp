@@ -97,14 +97,11 @@ Prediction predict(const LpvSystem& system, const PredictionOptions& options) {
     integrate(predictor, *integrator, shifted_x0, p.dt, steps, p.lower, p.upper);
   } else {
     MetzlerTransform transform = choose_metzler_transform(system.dynamics().A0(), options.transform);
-    const bool moves = transform.method == TransformMethod::eigen ||
-                       transform.method == TransformMethod::real_jordan;
     TimeSeries z_lower, z_upper;
-    if (moves) {
+    if (transform.changes_coordinates()) {
       // z = S^-1 (x - x_c): A0, every Delta A_i and B are transformed; the initial box by
       // eq. (Interval1), which is exact for each coordinate (mapping two corners is not).
-      const UncertainDynamics dynamics =
-          system.dynamics().similarity(transform.S, transform.S_inverse);
+      const UncertainDynamics dynamics = transform.apply(system.dynamics());
       const Eigen::MatrixXd B = transform.S_inverse * system.B();
       const PolytopicPredictor predictor(dynamics, B, system.input());
       integrate(predictor, *integrator, multiply(transform.S_inverse, shifted_x0), p.dt, steps,

@@ -1,6 +1,7 @@
 #include <lpvbox/certificate/certification_diagnosis.hpp>
 #include <lpvbox/certificate/csdp_solver.hpp>
 #include <lpvbox/certificate/theorem1_certificate.hpp>
+#include <lpvbox/transform/metzler_split.hpp>
 
 #include <cstdio>
 #include <string>
@@ -39,23 +40,13 @@ CertificationResult certify(const LpvSystem& system, const CertifyOptions& optio
   result.solver = solver.name();
   // The coordinates of predict(): the dynamics move only for eigen and real_jordan.
   result.transform = choose_metzler_transform(system.dynamics().A0(), options.transform);
-  const bool moves = result.transform.method == TransformMethod::eigen ||
-                     result.transform.method == TransformMethod::real_jordan;
-  const UncertainDynamics dynamics =
-      moves ? system.dynamics().similarity(result.transform.S, result.transform.S_inverse)
-            : system.dynamics();
+  const UncertainDynamics dynamics = result.transform.apply(system.dynamics());
   // M and N of the dynamics the predictor actually runs on (PolytopicPredictor's split).
-  Eigen::MatrixXd M = dynamics.A0();
-  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(M.rows(), M.cols());
-  for (Eigen::Index j = 0; j < M.cols(); ++j)
-    for (Eigen::Index i = 0; i < M.rows(); ++i)
-      if (i != j && M(i, j) < 0.0) {
-        N(i, j) = -M(i, j);
-        M(i, j) = 0.0;
-      }
-  result.transform.metzler_part = M;
-  result.transform.remainder = N;
-  result.matrices = theorem1_matrices(M, N, dynamics.delta_plus(), dynamics.delta_minus());
+  MetzlerSplit split(dynamics.A0());
+  result.transform.metzler_part = std::move(split.metzler_part);
+  result.transform.remainder = std::move(split.remainder);
+  result.matrices = theorem1_matrices(result.transform.metzler_part, result.transform.remainder,
+                                      dynamics.delta_plus(), dynamics.delta_minus());
 
   const Theorem1Sdp sdp = theorem1_sdp(result.matrices);
   const SdpResult solved = solver.solve(sdp.problem);

@@ -7,21 +7,14 @@ namespace lpvbox {
 
 PolytopicPredictor::PolytopicPredictor(const UncertainDynamics& dynamics,
                                        const Eigen::MatrixXd& B, InputBounds input)
-    : metzler_part_(dynamics.A0()),
-      remainder_(Eigen::MatrixXd::Zero(dynamics.dimension(), dynamics.dimension())),
+    : split_(dynamics.A0()),
       delta_plus_(dynamics.delta_plus()),
       delta_minus_(dynamics.delta_minus()),
       input_term_(B, std::move(input)) {
   LPVBOX_DEMAND(B.rows() == dynamics.dimension());
   LPVBOX_DEMAND((delta_plus_.array() >= 0.0).all() && (delta_minus_.array() >= 0.0).all());
-  // A0 = M - N with M Metzler, N >= 0 (MetzlerTransform); N = 0 for a Metzler A0.
-  for (Eigen::Index j = 0; j < metzler_part_.cols(); ++j)
-    for (Eigen::Index i = 0; i < metzler_part_.rows(); ++i)
-      if (i != j && metzler_part_(i, j) < 0.0) {
-        remainder_(i, j) = -metzler_part_(i, j);
-        metzler_part_(i, j) = 0.0;
-        has_remainder_ = true;
-      }
+  // A0 = M - N (MetzlerSplit); N = 0 for a Metzler A0 and then its product is skipped.
+  has_remainder_ = !split_.is_exact();
 }
 
 void PolytopicPredictor::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& lower,
@@ -34,7 +27,7 @@ void PolytopicPredictor::derivative(double t, const Eigen::Ref<const Eigen::Vect
   const Eigen::Index n = lower.size();
   double* __restrict lr = lower_rate.data();
   double* __restrict ur = upper_rate.data();
-  const double* __restrict m = metzler_part_.data();
+  const double* __restrict m = split_.metzler_part.data();
   const double* __restrict dp = delta_plus_.data();
   const double* __restrict dm = delta_minus_.data();
   for (Eigen::Index j = 0; j < n; ++j, m += n, dp += n, dm += n) {
@@ -47,8 +40,8 @@ void PolytopicPredictor::derivative(double t, const Eigen::Ref<const Eigen::Vect
   }
   if (has_remainder_) {
     // Crosswise bounds of -N x for x in [lower, upper], N >= 0.
-    lower_rate.noalias() -= remainder_ * upper;
-    upper_rate.noalias() -= remainder_ * lower;
+    lower_rate.noalias() -= split_.remainder * upper;
+    upper_rate.noalias() -= split_.remainder * lower;
   }
 }
 

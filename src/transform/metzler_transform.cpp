@@ -1,4 +1,5 @@
 #include <lpvbox/errors.hpp>
+#include <lpvbox/transform/metzler_split.hpp>
 #include <lpvbox/transform/metzler_transform.hpp>
 
 #include <Eigen/Eigenvalues>
@@ -53,15 +54,9 @@ MetzlerTransform finish(TransformMethod method, Eigen::MatrixXd S, Eigen::Matrix
                          : Eigen::MatrixXd(S_inverse * A0 * S);
   t.S = std::move(S);
   t.S_inverse = std::move(S_inverse);
-  const Eigen::Index n = A0.rows();
-  t.metzler_part = t.transformed_A0;
-  t.remainder = Eigen::MatrixXd::Zero(n, n);
-  for (Eigen::Index j = 0; j < n; ++j)
-    for (Eigen::Index i = 0; i < n; ++i)
-      if (i != j && t.metzler_part(i, j) < 0.0) {
-        t.remainder(i, j) = -t.metzler_part(i, j);
-        t.metzler_part(i, j) = 0.0;
-      }
+  MetzlerSplit split(t.transformed_A0);
+  t.metzler_part = std::move(split.metzler_part);
+  t.remainder = std::move(split.remainder);
   // cond(I) = 1: no SVD when the coordinates are kept (keeps predict() cheap for Metzler A0).
   t.condition_number = t.S.isIdentity(0.0) ? 1.0 : condition_number(t.S);
   t.symmetric_mode_abscissa = spectral_abscissa(t.metzler_part + t.remainder);
@@ -125,13 +120,6 @@ Candidate spectral_candidate(const Eigen::MatrixXd& A0, TransformMethod method,
   return {finish(method, std::move(S), std::move(S_inverse), A0), {}};
 }
 
-bool is_metzler(const Eigen::MatrixXd& M) {
-  for (Eigen::Index j = 0; j < M.cols(); ++j)
-    for (Eigen::Index i = 0; i < M.rows(); ++i)
-      if (i != j && M(i, j) < 0.0) return false;
-  return true;
-}
-
 Candidate build(const Eigen::MatrixXd& A0, TransformMethod method, const TransformOptions& options) {
   const Eigen::Index n = A0.rows();
   switch (method) {
@@ -165,6 +153,14 @@ std::string_view to_string(TransformMethod method) {
     case TransformMethod::split: return "split";
   }
   return "unknown";
+}
+
+bool MetzlerTransform::changes_coordinates() const {
+  return method == TransformMethod::eigen || method == TransformMethod::real_jordan;
+}
+
+UncertainDynamics MetzlerTransform::apply(const UncertainDynamics& dynamics) const {
+  return changes_coordinates() ? dynamics.similarity(S, S_inverse) : dynamics;
 }
 
 bool MetzlerTransform::is_metzler() const {

@@ -5,6 +5,7 @@
 #include <lpvbox/model/uncertain_dynamics.hpp>
 #include <lpvbox/predictor/input_term.hpp>
 #include <lpvbox/predictor/interval_predictor.hpp>
+#include <lpvbox/transform/metzler_split.hpp>
 
 namespace lpvbox {
 
@@ -23,18 +24,19 @@ class PolytopicPredictor final : public IntervalPredictor {
   PolytopicPredictor(const UncertainDynamics& dynamics, const Eigen::MatrixXd& B,
                      InputBounds input);
 
-  Eigen::Index dimension() const override { return metzler_part_.rows(); }
+  Eigen::Index dimension() const override { return split_.metzler_part.rows(); }
   std::string_view equation() const override { return "IP_main"; }
   void derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& lower,
                   const Eigen::Ref<const Eigen::VectorXd>& upper,
                   Eigen::Ref<Eigen::VectorXd> lower_rate,
                   Eigen::Ref<Eigen::VectorXd> upper_rate) const override;
 
-  const Eigen::MatrixXd& metzler_part() const { return metzler_part_; }
-  const Eigen::MatrixXd& remainder() const { return remainder_; }
+  const Eigen::MatrixXd& metzler_part() const { return split_.metzler_part; }
+  const Eigen::MatrixXd& remainder() const { return split_.remainder; }
 
  private:
-  Eigen::MatrixXd metzler_part_, remainder_, delta_plus_, delta_minus_;
+  MetzlerSplit split_;
+  Eigen::MatrixXd delta_plus_, delta_minus_;
   bool has_remainder_ = false;
   InputTerm input_term_;
 };

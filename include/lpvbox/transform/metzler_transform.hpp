@@ -3,6 +3,8 @@
 /// The change of coordinates of lemmas 2-3 that brings the polytope centre \f$A_0\f$ to a form
 /// the polytopic predictor (eq. IP_main) can use.
 
+#include <lpvbox/model/uncertain_dynamics.hpp>
+
 #include <Eigen/Core>
 
 #include <string>
@@ -45,6 +47,11 @@ struct MetzlerTransform {
   /// Why this transformation was chosen, in a sentence.
   std::string rationale;
 
+  /// True for eigen and real_jordan (S != I); identity and split keep the coordinates.
+  bool changes_coordinates() const;
+  /// The admissible set in the predictor's coordinates: \f$S^{-1} A(\theta) S\f$ when the
+  /// coordinates change, the set itself otherwise (no rounding from multiplying by I).
+  UncertainDynamics apply(const UncertainDynamics& dynamics) const;
   /// True when N = 0 up to rounding (every entry <= 1e-12 max(1, |S^-1 A0 S|_max)).
   bool is_metzler() const;
 };
