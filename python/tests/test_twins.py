@@ -13,6 +13,14 @@ SOURCE_DIR = Path(__file__).resolve().parents[2]
 CPP_TWINS = SOURCE_DIR / "tests" / "python_twins" / "test_python_twins.cpp"
 
 
+def vehicle_matrix(s):
+    """A(theta) of that model with each theta_j = lo_j + s (hi_j - lo_j), written out from the
+    paper's matrix (rows x_i, x_f, v_i, v_f)."""
+    th1, th2, th3, thf = 0.2 + 0.2 * s, 0.1 + 0.2 * s, 0.05 + 0.1 * s, 0.2 + 0.2 * s
+    return np.array([[0, 0, 1, 0], [0, 0, 0, 1],
+                     [-th3, th3, -th1 - th2 - th3, th2], [0, 0, 0, -thf]], dtype=float)
+
+
 def vehicle_system():
     """The paper's two-vehicle longitudinal model, as in the C++ twin (see its comment)."""
     A = np.zeros((4, 4))
@@ -57,9 +65,30 @@ def test_vehicle_size_system():
     assert np.isfinite(p.lower).all() and np.isfinite(p.upper).all()
     assert (p.lower <= p.upper).all()
     assert (p.lower[0] <= system.x0_lower).all() and (p.upper[0] >= system.x0_upper).all()
-    # Pinned from the C++ run; the C++ twin checks the same numbers.
-    assert p.lower[200, 0] == pytest.approx(-1329.5246726028267, rel=1e-9)
-    assert p.upper[200, 0] == pytest.approx(1410.5246726028267, rel=1e-9)
+    # True trajectories, independently of the predictor: constant theta at the lowest, middle
+    # and highest corner of the parameter box, x0 at both corners of the initial box, each
+    # integrated by classical RK4 (step 1e-3 s) on dz/dt = A(theta) z + d, z = x - x_c. They
+    # must lie in the Euler bounds up to Euler's O(dt) error (10 dt relative).
+    center = np.array([-30.0, 0.0, 20.0, 20.0])
+    d = np.array([20.0, 20.0, 0.0, 0.0])
+    for s in (0.0, 0.5, 1.0):
+        At = vehicle_matrix(s)
+        for corner in (system.x0_lower, system.x0_upper):
+            z = np.asarray(corner, dtype=float) - center
+            h = 1e-3
+            for step in range(1, 2001):
+                k1 = At @ z + d
+                k2 = At @ (z + 0.5 * h * k1) + d
+                k3 = At @ (z + 0.5 * h * k2) + d
+                k4 = At @ (z + h * k3) + d
+                z = z + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+                if step % 1000:
+                    continue
+                k = p.index_at(step * h)
+                x = z + center
+                tol = 0.1 * (1.0 + np.abs(x))
+                assert (x >= p.lower[k] - tol).all(), (s, x, p.lower[k])
+                assert (x <= p.upper[k] + tol).all(), (s, x, p.upper[k])
 
 
 def test_bad_input_message():

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <string>
+#include <cmath>
 #include <vector>
 
 namespace lpvbox {
@@ -33,6 +34,18 @@ PredictionOptions euler(Method method, double dt, double horizon) {
 /// v_i, v_f): v0 = 20 m/s, d0 = 10 m, time gap T = 1 s, so Z_c = (-d0 - v0 T, 0, v0, v0) and
 /// d = (v0, v0, 0, 0); theta_1 in [0.2, 0.4], theta_2 in [0.1, 0.3], theta_3 in [0.05, 0.15],
 /// theta_f1 in [0.2, 0.4] (1/s).
+/// A(theta) of that model with each theta_j = lo_j + s (hi_j - lo_j), written out from the
+/// paper's matrix (rows x_i, x_f, v_i, v_f).
+MatrixXd vehicle_matrix(double s) {
+  const double th1 = 0.2 + 0.2 * s, th2 = 0.1 + 0.2 * s, th3 = 0.05 + 0.1 * s, thf = 0.2 + 0.2 * s;
+  MatrixXd A(4, 4);
+  A << 0, 0, 1, 0,  //
+      0, 0, 0, 1,   //
+      -th3, th3, -th1 - th2 - th3, th2, //
+      0, 0, 0, -thf;
+  return A;
+}
+
 LpvSystem vehicle_system() {
   MatrixXd A = MatrixXd::Zero(4, 4);
   A(0, 2) = 1.0;
@@ -93,9 +106,31 @@ TEST(PythonTwins, test_vehicle_size_system) {
   EXPECT_TRUE((p.lower.array() <= p.upper.array()).all());
   EXPECT_TRUE((p.lower.row(0).transpose().array() <= system.x0().lower.array()).all());
   EXPECT_TRUE((p.upper.row(0).transpose().array() >= system.x0().upper.array()).all());
-  // Pinned from the C++ run; the Python twin checks the same numbers.
-  EXPECT_NEAR(p.lower(200, 0), -1329.5246726028267, 1e-9 * 1329.5);
-  EXPECT_NEAR(p.upper(200, 0), 1410.5246726028267, 1e-9 * 1410.5);
+  // True trajectories, independently of the predictor: constant theta at the lowest, middle
+  // and highest corner of the parameter box, x0 at both corners of the initial box, each
+  // integrated by classical RK4 (step 1e-3 s) on dz/dt = A(theta) z + d, z = x - x_c. They must
+  // lie in the Euler bounds up to Euler's O(dt) error (10 dt relative).
+  for (const double s : {0.0, 0.5, 1.0}) {
+    const MatrixXd At = vehicle_matrix(s);
+    for (const bool upper_corner : {false, true}) {
+      VectorXd z = (upper_corner ? system.x0().upper : system.x0().lower) - system.center();
+      const VectorXd d = system.input().at(0.0).lower;
+      const auto f = [&](const VectorXd& y) -> VectorXd { return At * y + d; };
+      for (int step = 1; step <= 2000; ++step) {
+        const double h = 1e-3;
+        const VectorXd k1 = f(z), k2 = f(z + 0.5 * h * k1), k3 = f(z + 0.5 * h * k2),
+                       k4 = f(z + h * k3);
+        z += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        if (step % 1000 != 0) continue;
+        const Eigen::Index k = p.index_at(step * h);
+        for (Eigen::Index i = 0; i < 4; ++i) {
+          const double x = z(i) + system.center()(i), tol = 0.1 * (1.0 + std::abs(x));
+          EXPECT_GE(x, p.lower(k, i) - tol) << "s = " << s << ", state " << i;
+          EXPECT_LE(x, p.upper(k, i) + tol) << "s = " << s << ", state " << i;
+        }
+      }
+    }
+  }
 }
 
 TEST(PythonTwins, test_bad_input_message) {
