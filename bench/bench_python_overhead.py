@@ -42,10 +42,10 @@ def interleaved_best(system, method, horizon, calls, repeats):
     a shared machine hits all of them alike."""
 
     def python_call():
-        return lpvbox.predict(system, method=method, dt=DT, horizon=horizon)
+        return lpvbox.predict(system, method=method, integrator="euler", dt=DT, horizon=horizon)
 
     def python_call_and_read():
-        q = lpvbox.predict(system, method=method, dt=DT, horizon=horizon)
+        q = lpvbox.predict(system, method=method, integrator="euler", dt=DT, horizon=horizon)
         return q.t, q.lower, q.upper
 
     p = python_call()

@@ -11,7 +11,11 @@ add_library(lpvbox
   predictor/input_term.cpp
   predictor/naive_predictor.cpp
   predictor/polytopic_predictor.cpp
+  integrator/integrator.cpp
   integrator/euler_integrator.cpp
+  integrator/metzler_exponential.cpp
+  integrator/guaranteed_integrator.cpp
+  subdivision.cpp
   prediction.cpp
   examples.cpp
   io/model_reader.cpp

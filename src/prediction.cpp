@@ -1,9 +1,13 @@
 #include <lpvbox/errors.hpp>
 #include <lpvbox/integrator/euler_integrator.hpp>
+#include <lpvbox/integrator/guaranteed_integrator.hpp>
 #include <lpvbox/interval/interval_arithmetic.hpp>
+#include <lpvbox/interval/rounding.hpp>
 #include <lpvbox/prediction.hpp>
 #include <lpvbox/predictor/naive_predictor.hpp>
 #include <lpvbox/predictor/polytopic_predictor.hpp>
+
+#include "prediction_detail.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,44 +19,170 @@ namespace {
 
 constexpr double max_steps = 1e8;  // (K+1) x n x 2 doubles must fit in memory
 
+/// Lemma 1 (eq. Interval1) for every row at once: bounds of S z for z in [z_lower, z_upper].
+void map_rows(const Eigen::MatrixXd& S, const TimeSeries& z_lower, const TimeSeries& z_upper,
+              TimeSeries& lower, TimeSeries& upper) {
+  const Eigen::MatrixXd Sp = positive_part(S), Sm = negative_part(S);
+  lower = z_lower * Sp.transpose() - z_upper * Sm.transpose();
+  upper = z_upper * Sp.transpose() - z_lower * Sm.transpose();
+}
+
+template <typename Enum, std::size_t N>
+Enum parse_enum(std::string_view text, std::string_view field, const Enum (&values)[N]) {
+  std::string accepted;
+  for (const Enum value : values) {
+    if (text == to_string(value)) return value;
+    accepted += (accepted.empty() ? "" : ", ") + std::string(to_string(value));
+  }
+  throw InputError(std::string(field) + ": expected one of " + accepted + ", got '" +
+                   std::string(text) + "'");
+}
+
+/// Adds the centre x_c to every row, rounded outward when guaranteed.
+void add_centre(TimeSeries& lower, TimeSeries& upper, const Eigen::VectorXd& c, bool outward) {
+  lower.rowwise() += c.transpose();
+  upper.rowwise() += c.transpose();
+  if (!outward) return;
+  for (Eigen::Index i = 0; i < c.size(); ++i) {
+    if (c(i) == 0.0) continue;  // exact
+    for (Eigen::Index k = 0; k < lower.rows(); ++k) {
+      lower(k, i) = rounding::down(lower(k, i));
+      upper(k, i) = rounding::up(upper(k, i));
+    }
+  }
+}
+
+/// The floating-point error of running in coordinates z = P x with P = S_inverse and mapping back
+/// with S (docs/soundness.md): Q = P^{-1} differs from S, and P A S, P B are rounded.
+struct CoordinateError {
+  Eigen::VectorXd state_rows;   ///< |P A Q - fl(P A S)| 1, per ||z||_inf, over admissible A
+  Eigen::VectorXd input_pad;    ///< |P B - fl(P B)| 1 max |d|
+  Eigen::VectorXd forward_rows; ///< z0 = P x0 is rounded: per ||x0 - x_c||_inf
+  Eigen::VectorXd back_rows;    ///< x = Q z, computed with S: per ||z||_inf
+};
+
+CoordinateError coordinate_error(const MetzlerTransform& transform, const LpvSystem& system) {
+  const Eigen::MatrixXd& P = transform.S_inverse;
+  const Eigen::MatrixXd& S = transform.S;
+  const Eigen::Index n = S.rows();
+  const int m = static_cast<int>(n);
+  const Eigen::MatrixXd Pa = P.cwiseAbs(), Sa = S.cwiseAbs();
+  // R = I - P S; entries of Q - S = S R (I - R)^{-1} are at most ||S|| ||R|| / (1 - ||R||).
+  const Eigen::MatrixXd R = Eigen::MatrixXd::Identity(n, n) - P * S;
+  const double r = (R.cwiseAbs() + rounding::gamma(m + 1) * Pa * Sa).rowwise().sum().maxCoeff();
+  if (!(r < 0.5)) {
+    throw NumericalError("the change of coordinates is too ill-conditioned for guaranteed "
+                         "bounds (||I - S^-1 S|| = " + std::to_string(r) +
+                         "); use --integrator euler or another model");
+  }
+  const double delta = Sa.rowwise().sum().maxCoeff() * r / (1.0 - r) * (1.0 + 1e-10);
+  // |A(theta)| <= |A0| + max_i |Delta A_i| elementwise (or the hull's for the interval form).
+  const UncertainDynamics& d = system.dynamics();
+  Eigen::MatrixXd A_abs = d.hull().lower.cwiseAbs().cwiseMax(d.hull().upper.cwiseAbs());
+  if (!d.vertices().empty()) {
+    Eigen::MatrixXd vertex_abs = Eigen::MatrixXd::Zero(n, n);
+    for (const auto& v : d.vertices()) vertex_abs = vertex_abs.cwiseMax(v.cwiseAbs());
+    A_abs = A_abs.cwiseMax(d.A0().cwiseAbs() + vertex_abs);
+  }
+  const Eigen::MatrixXd PA = Pa * A_abs;
+  CoordinateError e;
+  e.state_rows = (rounding::gamma(2 * m + 2) * (PA * Sa) +
+                  delta * PA * Eigen::MatrixXd::Ones(n, n)).rowwise().sum() * (1.0 + 1e-10);
+  double d_max = 0.0;
+  for (const auto& sample : system.input().lower_samples()) d_max = std::max(d_max, sample.cwiseAbs().maxCoeff());
+  for (const auto& sample : system.input().upper_samples()) d_max = std::max(d_max, sample.cwiseAbs().maxCoeff());
+  const int inputs = static_cast<int>(system.B().cols());
+  e.input_pad = rounding::gamma(inputs + 2) * (Pa * system.B().cwiseAbs()).rowwise().sum() * d_max;
+  e.forward_rows = rounding::gamma(2 * m + 2) * Pa.rowwise().sum();
+  e.back_rows = (rounding::gamma(2 * m + 2) * Sa.rowwise().sum()).array() + delta * static_cast<double>(n);
+  return e;
+}
+
+}  // namespace
+
+namespace detail {
+
 std::unique_ptr<Integrator> make_integrator(IntegratorKind kind, Eigen::Index n) {
   switch (kind) {
     case IntegratorKind::euler: return std::make_unique<EulerIntegrator>(n);
+    case IntegratorKind::guaranteed: return std::make_unique<GuaranteedIntegrator>(n);
   }
   LPVBOX_DEMAND(false);
 }
 
-/// Runs `predictor` from z0 and stores every step in the rows of `lower`, `upper`.
-void integrate(const IntervalPredictor& predictor, Integrator& integrator, const Box& z0, double dt,
-               Eigen::Index steps, TimeSeries& lower, TimeSeries& upper) {
+Trajectory integrate(const IntervalPredictor& predictor, Integrator& integrator, const Box& z0,
+                     double dt, Eigen::Index steps) {
   const Eigen::Index n = z0.size();
-  lower.resize(steps + 1, n);
-  upper.resize(steps + 1, n);
+  integrator.reset();  // a new run: nothing carried over from another predictor or box
+  Trajectory out;
+  out.lower.resize(steps + 1, n);
+  out.upper.resize(steps + 1, n);
   Eigen::VectorXd lo = z0.lower, hi = z0.upper;
-  lower.row(0) = lo.transpose();
-  upper.row(0) = hi.transpose();
-  for (Eigen::Index k = 0; k < steps; ++k) {
-    integrator.step(predictor, static_cast<double>(k) * dt, dt, lo, hi);
-    lower.row(k + 1) = lo.transpose();
-    upper.row(k + 1) = hi.transpose();
+  out.lower.row(0) = lo.transpose();
+  out.upper.row(0) = hi.transpose();
+  if (integrator.encloses_steps()) {
+    out.tube_lower.emplace(steps, n);
+    out.tube_upper.emplace(steps, n);
+    Eigen::VectorXd tube_lo(n), tube_hi(n);
+    for (Eigen::Index k = 0; k < steps; ++k) {
+      integrator.step_enclosed(predictor, static_cast<double>(k) * dt, dt, lo, hi, tube_lo, tube_hi);
+      out.lower.row(k + 1) = lo.transpose();
+      out.upper.row(k + 1) = hi.transpose();
+      out.tube_lower->row(k) = tube_lo.transpose();
+      out.tube_upper->row(k) = tube_hi.transpose();
+    }
+  } else {
+    for (Eigen::Index k = 0; k < steps; ++k) {
+      integrator.step(predictor, static_cast<double>(k) * dt, dt, lo, hi);
+      out.lower.row(k + 1) = lo.transpose();
+      out.upper.row(k + 1) = hi.transpose();
+    }
   }
+  return out;
 }
 
-}  // namespace
+}  // namespace detail
 
 std::string_view to_string(Method method) {
   switch (method) {
     case Method::novel: return "novel";
     case Method::naive: return "naive";
+    case Method::subdivision: return "subdivision";
   }
   return "unknown";
 }
 
 std::string_view to_string(IntegratorKind integrator) {
   switch (integrator) {
+    case IntegratorKind::guaranteed: return "guaranteed";
     case IntegratorKind::euler: return "euler";
   }
   return "unknown";
+}
+
+std::string_view to_string(Aggregation aggregation) {
+  switch (aggregation) {
+    case Aggregation::sum: return "sum";
+    case Aggregation::max: return "max";
+    case Aggregation::max_lemma1: return "max-lemma1";
+  }
+  return "unknown";
+}
+
+Method parse_method(std::string_view text, std::string_view field) {
+  static constexpr Method values[] = {Method::novel, Method::naive, Method::subdivision};
+  return parse_enum(text, field, values);
+}
+
+IntegratorKind parse_integrator(std::string_view text, std::string_view field) {
+  static constexpr IntegratorKind values[] = {IntegratorKind::guaranteed, IntegratorKind::euler};
+  return parse_enum(text, field, values);
+}
+
+Aggregation parse_aggregation(std::string_view text, std::string_view field) {
+  static constexpr Aggregation values[] = {Aggregation::sum, Aggregation::max,
+                                           Aggregation::max_lemma1};
+  return parse_enum(text, field, values);
 }
 
 Eigen::Index Prediction::index_at(double time) const {
@@ -82,42 +212,96 @@ Prediction predict(const LpvSystem& system, const PredictionOptions& options) {
   p.state_names = system.state_names;
   p.method = options.method;
   p.integrator = options.integrator;
+  p.aggregation = options.aggregation;
   p.dt = options.dt.value_or(system.dt);
   const Eigen::Index steps = step_count(options.horizon.value_or(system.horizon), p.dt);
   p.t.resize(steps + 1);
   for (Eigen::Index k = 0; k <= steps; ++k) p.t(k) = static_cast<double>(k) * p.dt;
 
+  if (options.method == Method::subdivision) {
+    detail::predict_subdivision(system, options, steps, p);
+    return p;
+  }
+
   const Eigen::Index n = system.state_dimension();
   const Eigen::VectorXd& c = system.center();
-  const Box shifted_x0{system.x0().lower - c, system.x0().upper - c};  // x - x_c
-  const auto integrator = make_integrator(options.integrator, n);
+  const bool outward = options.integrator == IntegratorKind::guaranteed;  // rounding counts
+  Box shifted_x0{system.x0().lower - c, system.x0().upper - c};  // x - x_c
+  if (outward) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (c(i) == 0.0) continue;
+      shifted_x0.lower(i) = rounding::down(shifted_x0.lower(i));
+      shifted_x0.upper(i) = rounding::up(shifted_x0.upper(i));
+    }
+  }
+  const auto integrator = detail::make_integrator(options.integrator, n);
 
+  detail::Trajectory run;
   if (options.method == Method::naive) {
     const NaivePredictor predictor(system.dynamics().hull(), system.B(), system.input());
-    integrate(predictor, *integrator, shifted_x0, p.dt, steps, p.lower, p.upper);
+    run = detail::integrate(predictor, *integrator, shifted_x0, p.dt, steps);
   } else {
     MetzlerTransform transform = choose_metzler_transform(system.dynamics().A0(), options.transform);
-    TimeSeries z_lower, z_upper;
     if (transform.changes_coordinates()) {
       // z = S^-1 (x - x_c): A0, every Delta A_i and B are transformed; the initial box by
       // eq. (Interval1), which is exact for each coordinate (mapping two corners is not).
       const UncertainDynamics dynamics = transform.apply(system.dynamics());
       const Eigen::MatrixXd B = transform.S_inverse * system.B();
-      const PolytopicPredictor predictor(dynamics, B, system.input());
-      integrate(predictor, *integrator, multiply(transform.S_inverse, shifted_x0), p.dt, steps,
-                z_lower, z_upper);
+      PolytopicPredictor predictor(dynamics, B, system.input(), options.aggregation);
+      Box z0 = multiply(transform.S_inverse, shifted_x0);
+      std::optional<CoordinateError> error;
+      if (outward) {
+        error = coordinate_error(transform, system);
+        predictor.widen_for_model_error(error->state_rows, error->input_pad);
+        const double norm = std::max(shifted_x0.lower.cwiseAbs().maxCoeff(),
+                                     shifted_x0.upper.cwiseAbs().maxCoeff());
+        for (Eigen::Index i = 0; i < n; ++i) {
+          const double pad = error->forward_rows(i) * norm + rounding::underflow(8);
+          z0.lower(i) = rounding::down(z0.lower(i) - pad);
+          z0.upper(i) = rounding::up(z0.upper(i) + pad);
+        }
+      }
+      run = detail::integrate(predictor, *integrator, z0, p.dt, steps);
       // Back to x - x_c by eq. (Interval1), all rows at once: x = S z.
-      const Eigen::MatrixXd Sp = positive_part(transform.S), Sm = negative_part(transform.S);
-      p.lower = z_lower * Sp.transpose() - z_upper * Sm.transpose();
-      p.upper = z_upper * Sp.transpose() - z_lower * Sm.transpose();
+      TimeSeries lower, upper;
+      const auto back = [&](TimeSeries& lo, TimeSeries& hi) {
+        map_rows(transform.S, lo, hi, lower, upper);
+        if (error) {
+          // The pad uses the norm of z, so it is computed before the rows are replaced.
+          for (Eigen::Index k = 0; k < lo.rows(); ++k) {
+            const double norm = std::max(lo.row(k).cwiseAbs().maxCoeff(), hi.row(k).cwiseAbs().maxCoeff());
+            for (Eigen::Index i = 0; i < n; ++i) {
+              const double pad = error->back_rows(i) * norm + rounding::underflow(8);
+              lower(k, i) = rounding::down(lower(k, i) - pad);
+              upper(k, i) = rounding::up(upper(k, i) + pad);
+            }
+          }
+        }
+        lo = std::move(lower);
+        hi = std::move(upper);
+      };
+      back(run.lower, run.upper);
+      if (run.tube_lower) back(*run.tube_lower, *run.tube_upper);
     } else {
-      const PolytopicPredictor predictor(system.dynamics(), system.B(), system.input());
-      integrate(predictor, *integrator, shifted_x0, p.dt, steps, p.lower, p.upper);
+      const PolytopicPredictor predictor(system.dynamics(), system.B(), system.input(),
+                                         options.aggregation);
+      run = detail::integrate(predictor, *integrator, shifted_x0, p.dt, steps);
     }
     p.transform = std::move(transform);
   }
-  p.lower.rowwise() += c.transpose();
-  p.upper.rowwise() += c.transpose();
+  p.lower = std::move(run.lower);
+  p.upper = std::move(run.upper);
+  add_centre(p.lower, p.upper, c, outward);
+  if (run.tube_lower) {
+    add_centre(*run.tube_lower, *run.tube_upper, c, outward);
+    p.tube_lower = std::move(run.tube_lower);
+    p.tube_upper = std::move(run.tube_upper);
+  }
+  if (!p.lower.allFinite() || !p.upper.allFinite()) {
+    throw NumericalError("the bounds overflowed to infinity (the " +
+                         std::string(to_string(options.method)) +
+                         " predictor diverges); shorten --horizon or use --method novel");
+  }
   return p;
 }
 

@@ -12,6 +12,8 @@ add_executable(lpvbox_tests
   predictor/test_naive_predictor.cpp
   predictor/test_polytopic_predictor.cpp
   integrator/test_euler_integrator.cpp
+  integrator/test_metzler_exponential.cpp
+  integrator/test_guaranteed_integrator.cpp
   test_prediction.cpp
   io/test_model_reader.cpp
   io/test_prediction_writer.cpp

@@ -3,6 +3,7 @@
 // Built without sanitizers only (they interpose malloc themselves).
 
 #include <lpvbox/integrator/euler_integrator.hpp>
+#include <lpvbox/integrator/guaranteed_integrator.hpp>
 #include <lpvbox/predictor/naive_predictor.hpp>
 #include <lpvbox/predictor/polytopic_predictor.hpp>
 
@@ -39,14 +40,27 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-long allocations_in_steps(const IntervalPredictor& predictor, Eigen::Index n) {
-  EulerIntegrator euler(n);
-  VectorXd lo = -VectorXd::Ones(n), hi = VectorXd::Ones(n);
+long allocations_in_steps(const IntervalPredictor& predictor, Integrator& integrator, Eigen::Index n) {
+  VectorXd lo = -VectorXd::Ones(n), hi = VectorXd::Ones(n), tube_lo(n), tube_hi(n);
+  // The first step builds what the integrator keeps for this predictor and dt (Phi(dt)).
+  integrator.step(predictor, 0.0, 0.01, lo, hi);
   allocations = 0;
   counting = true;
-  for (int k = 0; k < 100; ++k) euler.step(predictor, 0.01 * k, 0.01, lo, hi);
+  for (int k = 1; k < 100; ++k) {
+    if (integrator.encloses_steps()) {
+      integrator.step_enclosed(predictor, 0.01 * k, 0.01, lo, hi, tube_lo, tube_hi);
+    } else {
+      integrator.step(predictor, 0.01 * k, 0.01, lo, hi);
+    }
+  }
   counting = false;
   return allocations.load();
+}
+
+long allocations_in_steps(const IntervalPredictor& predictor, Eigen::Index n) {
+  EulerIntegrator euler(n);
+  GuaranteedIntegrator guaranteed(n);
+  return allocations_in_steps(predictor, euler, n) + allocations_in_steps(predictor, guaranteed, n);
 }
 
 TEST(NoAllocation, CounterSeesEigenAllocations) {
@@ -67,7 +81,9 @@ TEST(NoAllocation, PredictorStepsDoNotAllocate) {
     const auto varying = InputBounds::piecewise_linear(
         {0.0, 0.5}, {-VectorXd::Ones(2), -2 * VectorXd::Ones(2)}, {VectorXd::Ones(2), VectorXd::Ones(2)});
     for (const auto& input : {constant, varying}) {
-      EXPECT_EQ(allocations_in_steps(PolytopicPredictor(dynamics, B, input), n), 0) << n;
+      for (const Aggregation a : {Aggregation::sum, Aggregation::max, Aggregation::max_lemma1}) {
+        EXPECT_EQ(allocations_in_steps(PolytopicPredictor(dynamics, B, input, a), n), 0) << n;
+      }
       EXPECT_EQ(allocations_in_steps(NaivePredictor(dynamics.hull(), B, input), n), 0) << n;
     }
   }

@@ -28,7 +28,7 @@ std::string interval_text(const Prediction& p, double time) {
 int run_demo(const std::filesystem::path& directory) {
   namespace fs = std::filesystem;
   const LpvSystem system = examples::motivating_example();
-  PredictionOptions options;
+  PredictionOptions options;  // the defaults: guaranteed integrator, dt = 0.01 s
   options.method = Method::novel;
   const Prediction novel = predict(system, options);
   options.method = Method::naive;
@@ -64,11 +64,12 @@ int run_demo(const std::filesystem::path& directory) {
   plot("motivating-naive.svg",
        "Motivating example: the naive predictor (eq. IP_direct) diverges (cf. paper Fig. 1)",
        {plot_series(naive)}, std::nullopt);
-  plot("motivating-comparison.svg", "Motivating example: naive against novel (euler, dt = 0.01 s)",
+  plot("motivating-comparison.svg", "Motivating example: naive against novel (guaranteed, dt = 0.01 s)",
        {plot_series(naive), plot_series(novel)}, std::make_pair(-3.0, 3.0));
 
   std::cout << "lpvbox demo: the paper's motivating example, dx/dt = -theta(t) x + d(t),\n"
-               "  theta in [0.5, 1.5], d in [-0.1, 0.1], x(0) in [1.0, 1.1]; euler, dt = 0.01 s\n\n";
+               "  theta in [0.5, 1.5], d in [-0.1, 0.1], x(0) in [1.0, 1.1]; guaranteed integrator,\n"
+               "  dt = 0.01 s (sound for the continuous-time system, rounding included)\n\n";
   std::printf("  %6s  %-30s  %-30s\n", "t [s]", "novel (eq. IP_main)", "naive (eq. IP_direct)");
   for (const double t : {1.0, 2.0, 5.0, 10.0}) {
     std::printf("  %6.1f  %-30s  %-30s\n", t, interval_text(novel, t).c_str(),
@@ -86,9 +87,9 @@ int run_demo(const std::filesystem::path& directory) {
                 certificate.solver.c_str(), certificate.diagnosis.c_str());
   }
   std::cout << "\n  The naive predictor diverges although every admissible system is stable; the\n"
-               "  novel one stays bounded (its steady state is near [-0.2, 0.2]).\n"
-               "  Note: euler is the paper's discretisation and is not sound for the\n"
-               "  continuous-time system.\n\nWrote:\n";
+               "  novel one stays bounded (its steady state is near [-0.2, 0.2]). Both contain\n"
+               "  x(1) = 0.2 + 0.9 e^-0.5 = 0.745878 (theta = 0.5, d = 0.1 held), which the\n"
+               "  paper's Euler discretisation misses (0.745193; lpvbox validate --integrator euler).\n\nWrote:\n";
   for (const auto& path : written) std::cout << "  " << path << "\n";
   return 0;
 }

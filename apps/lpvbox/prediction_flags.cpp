@@ -1,7 +1,6 @@
 #include "prediction_flags.hpp"
 
 #include <lpvbox/errors.hpp>
-#include <lpvbox/unavailable.hpp>
 
 #include <string>
 
@@ -12,36 +11,42 @@ void PredictionFlags::add_to(CLI::App& command) {
       .add_option("--method", method,
                   "novel: Theorem 1, eq. IP_main, after the change of coordinates of lemmas 2-3; "
                   "naive: eq. IP_direct on the elementwise hull of the admissible set; "
-                  "subdivision: not available in this version")
+                  "subdivision: eq. IP_direct on a grid of sub-boxes of the parameter set and of "
+                  "the initial box, hull of the results (Leurent 2018) -- VALID ONLY WHEN THETA IS "
+                  "CONSTANT IN TIME")
       ->check(CLI::IsMember({"novel", "naive", "subdivision"}))
       ->capture_default_str();
   command
       .add_option("--integrator", integrator,
-                  "euler: x_{k+1} = x_k + dt f(x_k, t_k), the paper's discretisation, NOT sound "
-                  "for the continuous-time system; guaranteed: not available in this version")
-      ->check(CLI::IsMember({"euler", "guaranteed"}))
+                  "guaranteed: sound for the continuous-time system (every step enclosed, "
+                  "rounding included; docs/soundness.md); euler: x_{k+1} = x_k + dt f(x_k, t_k), "
+                  "the paper's discretisation, NOT sound (it can miss a true trajectory)")
+      ->check(CLI::IsMember({"guaranteed", "euler"}))
+      ->capture_default_str();
+  command
+      .add_option("--aggregation", aggregation,
+                  "how the novel predictor bounds the vertex term sum_i lambda_i dA_i x: sum (the "
+                  "paper's), max (elementwise max over the vertices), max-lemma1 (max over the "
+                  "vertices of Lemma 1's exact bound per vertex; never looser than max)")
+      ->check(CLI::IsMember({"sum", "max", "max-lemma1"}))
       ->capture_default_str();
   command.add_option("--dt", dt, "time step [s] (default: the model's dt)")
       ->check(CLI::PositiveNumber);
   command.add_option("--horizon", horizon, "prediction horizon [s] (default: the model's)")
       ->check(CLI::PositiveNumber);
   command.add_option("--split", split, "sub-boxes per uncertain dimension, for subdivision")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
 }
 
 PredictionOptions PredictionFlags::to_options() const {
   PredictionOptions options;
-  if (method == "subdivision") {
-    throw InputError(std::string(messages::subdivision_unavailable));
-  }
-  options.method = method == "naive" ? Method::naive : Method::novel;
-  if (integrator == "guaranteed") {
-    throw InputError(std::string(messages::guaranteed_integrator_unavailable));
-  }
-  options.integrator = IntegratorKind::euler;
+  options.method = parse_method(method, "--method");
+  options.integrator = parse_integrator(integrator, "--integrator");
+  options.aggregation = parse_aggregation(aggregation, "--aggregation");
   options.dt = dt;
   options.horizon = horizon;
+  options.split = split;
   return options;
 }
 

@@ -12,14 +12,15 @@ namespace lpvbox::cli {
 
 struct PredictionFlags {
   std::string method = "novel";
-  std::string integrator = "euler";
+  std::string integrator = "guaranteed";
+  std::string aggregation = "max-lemma1";
   std::optional<double> dt;
   std::optional<double> horizon;
   int split = 2;
 
-  /// Registers --method, --integrator, --dt, --horizon, --split on `command`.
+  /// Registers --method, --integrator, --aggregation, --dt, --horizon, --split on `command`.
   void add_to(CLI::App& command);
-  /// @throws InputError for a method or integrator this version does not provide.
+  /// @throws InputError for an unknown method, integrator or aggregation.
   PredictionOptions to_options() const;
 };
 

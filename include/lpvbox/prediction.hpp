@@ -3,6 +3,7 @@
 /// The top-level entry point: interval prediction of an LpvSystem over a horizon.
 
 #include <lpvbox/model/lpv_system.hpp>
+#include <lpvbox/predictor/aggregation.hpp>
 #include <lpvbox/transform/metzler_transform.hpp>
 
 #include <Eigen/Core>
@@ -16,23 +17,36 @@ namespace lpvbox {
 
 /// Which predictor.
 enum class Method {
-  novel,  ///< Theorem 1, eq. (IP_main), after the change of coordinates of lemmas 2-3
-  naive,  ///< eq. (IP_direct) on the elementwise hull, in the model's own coordinates
+  novel,        ///< Theorem 1, eq. (IP_main), after the change of coordinates of lemmas 2-3
+  naive,        ///< eq. (IP_direct) on the elementwise hull, in the model's own coordinates
+  subdivision,  ///< eq. (IP_direct) on sub-boxes of the parameter set and of the initial box,
+                ///< hull of the results (the paper's reference [Leurent 2018]); valid only for
+                ///< a parameter that is constant in time
 };
 
 /// Which time integration.
 enum class IntegratorKind {
-  euler,  ///< explicit Euler (spec/cli.md); not sound for the continuous-time system
+  guaranteed,  ///< sound for the continuous-time system, rounding included (docs/soundness.md)
+  euler,       ///< explicit Euler (spec/cli.md); not sound for the continuous-time system
 };
+
 
 std::string_view to_string(Method method);
 std::string_view to_string(IntegratorKind integrator);
+std::string_view to_string(Aggregation aggregation);
+/// Inverses of to_string, shared by the command line and the Python bindings.
+/// @throws InputError naming `field` and the accepted values.
+Method parse_method(std::string_view text, std::string_view field = "method");
+IntegratorKind parse_integrator(std::string_view text, std::string_view field = "integrator");
+Aggregation parse_aggregation(std::string_view text, std::string_view field = "aggregation");
 
 struct PredictionOptions {
   Method method = Method::novel;
-  IntegratorKind integrator = IntegratorKind::euler;
+  IntegratorKind integrator = IntegratorKind::guaranteed;
+  Aggregation aggregation = Aggregation::max_lemma1;
   std::optional<double> dt;       ///< step [s]; default: the system's
   std::optional<double> horizon;  ///< [s]; default: the system's
+  int split = 2;                  ///< sub-boxes per uncertain dimension (subdivision)
   TransformOptions transform;
 };
 
@@ -50,6 +64,9 @@ struct Prediction {
   Eigen::VectorXd t;  ///< K+1 times [s]
   TimeSeries lower;   ///< (K+1) x n
   TimeSeries upper;   ///< (K+1) x n
+  /// Guaranteed integrator only: row k bounds x(t) for every t in [t_k, t_{k+1}] (K rows).
+  std::optional<TimeSeries> tube_lower, tube_upper;
+  Aggregation aggregation = Aggregation::sum;  ///< novel method only
   /// The change of coordinates used (novel method only).
   std::optional<MetzlerTransform> transform;
 

@@ -7,7 +7,7 @@ returns bounds lower[k] <= x(t_k) <= upper[k] as NumPy arrays (times in seconds)
 
     import lpvbox
     system = lpvbox.load_model("examples/models/motivating-example.json")
-    p = lpvbox.predict(system, method="novel", integrator="euler", dt=0.01, horizon=1.0)
+    p = lpvbox.predict(system, method="novel", dt=0.01, horizon=1.0)  # guaranteed
     p.t, p.lower, p.upper
 
 Bad input raises ValueError with the command line's message; a numerical failure raises

@@ -14,7 +14,6 @@
 #include <lpvbox/model/uncertain_dynamics.hpp>
 #include <lpvbox/prediction.hpp>
 #include <lpvbox/transform/metzler_transform.hpp>
-#include <lpvbox/unavailable.hpp>
 #include <lpvbox/version.hpp>
 
 #include <pybind11/eigen.h>
@@ -105,26 +104,17 @@ lpvbox::LpvSystem make_system(lpvbox::UncertainDynamics dynamics, SystemArgs arg
 }
 
 lpvbox::PredictionOptions make_options(const std::string& method, const std::string& integrator,
+                                       const std::string& aggregation, int split,
                                        std::optional<double> dt, std::optional<double> horizon) {
+  // The same parsers and messages as the command line's --method, --integrator, --aggregation.
   lpvbox::PredictionOptions options;
-  if (method == "novel") {
-    options.method = lpvbox::Method::novel;
-  } else if (method == "naive") {
-    options.method = lpvbox::Method::naive;
-  } else if (method == "subdivision") {
-    throw lpvbox::InputError(std::string(lpvbox::messages::subdivision_unavailable));
-  } else {
-    throw lpvbox::InputError("method: expected one of novel, naive, subdivision, got '" + method +
-                             "'");
+  options.method = lpvbox::parse_method(method, "--method");
+  options.integrator = lpvbox::parse_integrator(integrator, "--integrator");
+  options.aggregation = lpvbox::parse_aggregation(aggregation, "--aggregation");
+  if (split < 1) {
+    throw lpvbox::InputError("--split: expected a number >= 1, got " + std::to_string(split));
   }
-  if (integrator == "guaranteed") {
-    throw lpvbox::InputError(std::string(lpvbox::messages::guaranteed_integrator_unavailable));
-  }
-  if (integrator != "euler") {
-    throw lpvbox::InputError("integrator: expected one of euler, guaranteed, got '" + integrator +
-                             "'");
-  }
-  options.integrator = lpvbox::IntegratorKind::euler;
+  options.split = split;
   options.dt = dt;
   options.horizon = horizon;
   return options;
@@ -199,12 +189,21 @@ const std::string kPredictDoc =
     "    \"naive\": " +
     lpvbox_docs::method_naive +
     ".\n"
-    "    \"subdivision\": not available in this version (ValueError).\n"
+    "    \"subdivision\": " +
+    lpvbox_docs::method_subdivision +
+    ".\n"
     "integrator : str\n"
+    "    \"guaranteed\" (default): " +
+    lpvbox_docs::integrator_guaranteed +
+    "; the result has a tube.\n"
     "    \"euler\": " +
     lpvbox_docs::integrator_euler +
     ": x_{k+1} = x_k + dt f(x_k, t_k), so the bounds can miss a true trajectory by O(dt).\n"
-    "    \"guaranteed\": not available in this version (ValueError).\n"
+    "aggregation : str\n"
+    "    How the novel predictor bounds the vertex term: \"sum\" (the paper's), \"max\", or\n"
+    "    \"max-lemma1\" (default), each never looser than the one before.\n"
+    "split : int\n"
+    "    Sub-boxes per uncertain dimension for \"subdivision\" (default 2).\n"
     "dt : float or None\n"
     "    Time step in seconds (" +
     lpvbox_docs::option_dt +
@@ -397,8 +396,17 @@ PYBIND11_MODULE(_lpvbox, m) {
           [](py::object self) { return view(self.cast<const lpvbox::Prediction&>().upper, self); },
           (std::string("upper bounds, ") + lpvbox_docs::prediction_lower).c_str())
       .def_property_readonly(
-          "tube", [](const lpvbox::Prediction&) { return py::none(); },
-          "the guaranteed tube between grid times: None in this version (euler only)")
+          "tube",
+          [](py::object self) -> py::object {
+            const auto& p = self.cast<const lpvbox::Prediction&>();
+            if (!p.tube_lower || !p.tube_upper) return py::none();
+            return py::make_tuple(view(*p.tube_lower, self), view(*p.tube_upper, self));
+          },
+          "(lower, upper), each K x n: row k bounds x(t) for every t in [t_k, t_{k+1}] "
+          "(guaranteed integrator); None for euler")
+      .def_property_readonly(
+          "aggregation",
+          [](const lpvbox::Prediction& p) { return std::string(lpvbox::to_string(p.aggregation)); })
       .def_readonly("transform", &lpvbox::Prediction::transform, lpvbox_docs::prediction_transform)
       .def_readonly("name", &lpvbox::Prediction::name)
       .def_readonly("state_names", &lpvbox::Prediction::state_names)
@@ -422,13 +430,15 @@ PYBIND11_MODULE(_lpvbox, m) {
   m.def(
       "predict",
       [](const lpvbox::LpvSystem& system, const std::string& method, const std::string& integrator,
-         std::optional<double> dt, std::optional<double> horizon) {
-        const lpvbox::PredictionOptions options = make_options(method, integrator, dt, horizon);
+         std::optional<double> dt, std::optional<double> horizon, const std::string& aggregation,
+         int split) {
+        const lpvbox::PredictionOptions options =
+            make_options(method, integrator, aggregation, split, dt, horizon);
         py::gil_scoped_release release;
         return lpvbox::predict(system, options);
       },
-      "system"_a, "method"_a = "novel", "integrator"_a = "euler", "dt"_a = py::none(),
-      "horizon"_a = py::none(), doc(lpvbox_docs::predict, kPredictDoc).c_str());
+      "system"_a, "method"_a = "novel", "integrator"_a = "guaranteed", "dt"_a = py::none(),
+      "horizon"_a = py::none(), "aggregation"_a = "max-lemma1", "split"_a = 2, doc(lpvbox_docs::predict, kPredictDoc).c_str());
 
   m.def(
       "transform",
@@ -531,7 +541,7 @@ PYBIND11_MODULE(_lpvbox, m) {
       "_time_native_predict",
       [](const lpvbox::LpvSystem& system, const std::string& method, double dt, double horizon,
          int calls, int repeats) {
-        const lpvbox::PredictionOptions options = make_options(method, "euler", dt, horizon);
+        const lpvbox::PredictionOptions options = make_options(method, "euler", "max-lemma1", 2, dt, horizon);
         py::gil_scoped_release release;
         double best = 0.0;
         for (int r = 0; r < repeats; ++r) {

@@ -28,8 +28,13 @@ def test_polytope_constructor_matches_the_builtin_example():
     b = lpvbox.predict(lpvbox.motivating_example(), dt=0.01, horizon=2.0)
     np.testing.assert_array_equal(a.lower, b.lower)
     np.testing.assert_array_equal(a.upper, b.upper)
-    assert a.method == "novel" and a.integrator == "euler" and a.steps == 200
-    assert a.tube is None
+    assert a.method == "novel" and a.integrator == "guaranteed" and a.steps == 200
+    tube_lower, tube_upper = a.tube
+    assert tube_lower.shape == tube_upper.shape == (200, 1)
+    assert (tube_lower[:, 0] <= np.minimum(a.lower[:-1, 0], a.lower[1:, 0])).all()
+    assert (tube_upper[:, 0] >= np.maximum(a.upper[:-1, 0], a.upper[1:, 0])).all()
+    assert a.aggregation == "max-lemma1"
+    assert lpvbox.predict(motivating_system(), integrator="euler", horizon=1.0).tube is None
     assert a.transform.method == "identity" and a.transform.is_metzler
 
 
@@ -115,10 +120,6 @@ def test_messages_match_the_command_line(tmp_path):
     bad.write_text('{"format": "lpvbox/2"}')
     cases = [
         ([str(bad)], lambda: lpvbox.load_model(bad)),
-        ([str(MODELS / "motivating-example.json"), "--method", "subdivision"],
-         lambda: lpvbox.predict(lpvbox.motivating_example(), method="subdivision")),
-        ([str(MODELS / "motivating-example.json"), "--integrator", "guaranteed"],
-         lambda: lpvbox.predict(lpvbox.motivating_example(), integrator="guaranteed")),
     ]
     for arguments, call in cases:
         cli = subprocess.run([os.environ["LPVBOX_CLI"], "predict", *arguments],
@@ -182,5 +183,5 @@ def test_docstrings_follow_the_cpp_headers():
 def test_help_of_predict_shows_the_math_and_the_units():
     text = lpvbox.predict.__doc__
     for needle in ("IP_main", "IP_direct", "Lemma 1", "seconds", "[s]", "S^{-1}(x - x_c)",
-                   "d(x_lo)/dt = Mx_lo - Nx_hi - Delta A_+x_lo^-", "d(x_hi)/dt"):
+                   "d(x_lo)/dt = Mx_lo - Nx_hi", "d(x_hi)/dt", "guaranteed", "max-lemma1"):
         assert needle in text, needle

@@ -97,15 +97,13 @@ def test_bad_input_message():
     assert str(error.value) == 'bad.json: format: expected "lpvbox/1", got "lpvbox/2"'
     system = lpvbox.motivating_example()
     with pytest.raises(ValueError) as error:
-        lpvbox.predict(system, method="subdivision")
-    assert str(error.value) == ("--method: subdivision is not available in this version of "
-                                "lpvbox; use --method novel (or naive, the baseline)")
+        lpvbox.predict(system, method="magic")
+    assert str(error.value) == ("--method: expected one of novel, naive, subdivision, got "
+                                "'magic'")
     with pytest.raises(ValueError) as error:
-        lpvbox.predict(system, integrator="guaranteed")
-    assert str(error.value) == (
-        "--integrator: guaranteed integration is not available in this version of lpvbox; use "
-        "--integrator euler, keeping in mind that it ignores the discretisation error (its "
-        "bounds can miss a true trajectory)")
+        lpvbox.predict(system, aggregation="mean")
+    assert str(error.value) == ("--aggregation: expected one of sum, max, max-lemma1, got "
+                                "'mean'")
 
 
 def test_twins_have_the_same_names():

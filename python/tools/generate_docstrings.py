@@ -25,6 +25,8 @@ ENTRIES = {
     "method_novel": ("prediction.hpp", r"^  novel,", "trailing"),
     "method_naive": ("prediction.hpp", r"^  naive,", "trailing"),
     "integrator_euler": ("prediction.hpp", r"^  euler,", "trailing"),
+    "integrator_guaranteed": ("prediction.hpp", r"^  guaranteed,", "trailing"),
+    "method_subdivision": ("prediction.hpp", r"^  subdivision,", "trailing"),
     "option_dt": ("prediction.hpp", r"std::optional<double> dt;", "trailing"),
     "option_horizon": ("prediction.hpp", r"std::optional<double> horizon;", "trailing"),
     "polytopic_predictor": ("predictor/polytopic_predictor.hpp", r"^class PolytopicPredictor",

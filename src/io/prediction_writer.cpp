@@ -37,6 +37,17 @@ std::string prediction_to_json(const Prediction& prediction) {
   j["t"] = std::vector<double>(prediction.t.data(), prediction.t.data() + prediction.t.size());
   j["lower"] = rows(prediction.lower);
   j["upper"] = rows(prediction.upper);
+  if (prediction.tube_lower && prediction.tube_upper) {
+    j["tube"] = {{"lower", rows(*prediction.tube_lower)}, {"upper", rows(*prediction.tube_upper)}};
+  }
+  if (prediction.method == Method::novel) {
+    j["aggregation"] = std::string(to_string(prediction.aggregation));
+  }
+  if (prediction.method == Method::subdivision) {
+    // The subdivision hull is sound only when theta does not vary in time (spec/cli.md).
+    j["assumption"] = "theta constant in time: the subdivision method is not valid for a "
+                      "time-varying parameter";
+  }
   if (prediction.transform) {
     j["transform"] = {{"method", std::string(to_string(prediction.transform->method))},
                       {"condition_number", prediction.transform->condition_number},

@@ -1,4 +1,5 @@
 #include <lpvbox/errors.hpp>
+#include <lpvbox/interval/rounding.hpp>
 #include <lpvbox/model/input_bounds.hpp>
 
 #include <algorithm>
@@ -81,6 +82,43 @@ void InputBounds::evaluate(double t, Eigen::Ref<Eigen::VectorXd> lower,
   const double w = (t - times_[k - 1]) / (times_[k] - times_[k - 1]);
   lower = (1.0 - w) * lower_[k - 1] + w * lower_[k];
   upper = (1.0 - w) * upper_[k - 1] + w * upper_[k];
+}
+
+void InputBounds::enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
+                          Eigen::Ref<Eigen::VectorXd> upper) const {
+  LPVBOX_DEMAND(t0 <= t1);
+  if (times_.size() == 1) {
+    lower = lower_.front();
+    upper = upper_.front();
+    return;
+  }
+  // The bounds are linear between samples: the extremes over [t0, t1] are at t0, t1 or at a
+  // sample inside. An interpolated value is within 8u (|a| + |b|) of the exact one (a, b the
+  // samples around it) and never outside [min(a, b), max(a, b)].
+  const auto value_at = [this](double t, Eigen::Index i, bool lower_side) {
+    const auto& samples = lower_side ? lower_ : upper_;
+    if (t <= times_.front()) return samples.front()(i);
+    if (t >= times_.back()) return samples.back()(i);
+    const auto it = std::upper_bound(times_.begin(), times_.end(), t);
+    const auto k = static_cast<std::size_t>(it - times_.begin());
+    const double a = samples[k - 1](i), b = samples[k](i);
+    const double w = (t - times_[k - 1]) / (times_[k] - times_[k - 1]);
+    const double v = (1.0 - w) * a + w * b;
+    const double pad = 8.0 * rounding::unit * (std::abs(a) + std::abs(b)) + rounding::underflow(4);
+    return lower_side ? std::max(v - pad, std::min(a, b)) : std::min(v + pad, std::max(a, b));
+  };
+  const auto first_inside = std::upper_bound(times_.begin(), times_.end(), t0);
+  for (Eigen::Index i = 0; i < lower.size(); ++i) {
+    double lo = std::min(value_at(t0, i, true), value_at(t1, i, true));
+    double hi = std::max(value_at(t0, i, false), value_at(t1, i, false));
+    for (auto it = first_inside; it != times_.end() && *it < t1; ++it) {
+      const auto k = static_cast<std::size_t>(it - times_.begin());
+      lo = std::min(lo, lower_[k](i));
+      hi = std::max(hi, upper_[k](i));
+    }
+    lower(i) = lo;
+    upper(i) = hi;
+  }
 }
 
 Box InputBounds::at(double t) const {

@@ -1,4 +1,6 @@
 #include <lpvbox/errors.hpp>
+#include <lpvbox/interval/interval_arithmetic.hpp>
+#include <lpvbox/interval/rounding.hpp>
 #include <lpvbox/predictor/polytopic_predictor.hpp>
 
 #include <algorithm>
@@ -6,15 +8,109 @@
 namespace lpvbox {
 
 PolytopicPredictor::PolytopicPredictor(const UncertainDynamics& dynamics,
-                                       const Eigen::MatrixXd& B, InputBounds input)
+                                       const Eigen::MatrixXd& B, InputBounds input,
+                                       Aggregation aggregation)
     : split_(dynamics.A0()),
       delta_plus_(dynamics.delta_plus()),
       delta_minus_(dynamics.delta_minus()),
-      input_term_(B, std::move(input)) {
+      per_entry_(dynamics.form() == DynamicsForm::interval),
+      aggregation_(aggregation),
+      input_term_(B, std::move(input)),
+      scratch_lower_(dynamics.dimension()),
+      scratch_upper_(dynamics.dimension()),
+      vertex_lower_(dynamics.dimension()),
+      vertex_upper_(dynamics.dimension()) {
   LPVBOX_DEMAND(B.rows() == dynamics.dimension());
   LPVBOX_DEMAND((delta_plus_.array() >= 0.0).all() && (delta_minus_.array() >= 0.0).all());
   // A0 = M - N (MetzlerSplit); N = 0 for a Metzler A0 and then its product is skipped.
   has_remainder_ = !split_.is_exact();
+  if (aggregation_ == Aggregation::sum || per_entry_) {
+    vertex_row_sums_ = (delta_plus_ + delta_minus_).rowwise().sum();
+  } else {
+    LPVBOX_DEMAND(!dynamics.vertices().empty());
+    vertex_row_sums_ = Eigen::VectorXd::Zero(dynamics.dimension());
+    for (const Eigen::MatrixXd& vertex : dynamics.vertices()) {
+      vertex_plus_.push_back(positive_part(vertex));
+      vertex_minus_.push_back(negative_part(vertex));
+      vertex_row_sums_ = vertex_row_sums_.cwiseMax(vertex.cwiseAbs().rowwise().sum());
+    }
+  }
+}
+
+void PolytopicPredictor::vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lower,
+                                     const Eigen::Ref<const Eigen::VectorXd>& upper,
+                                     Eigen::Ref<Eigen::VectorXd> w_lower,
+                                     Eigen::Ref<Eigen::VectorXd> w_upper) const {
+  const Eigen::Index n = lower.size();
+  double* __restrict wl = w_lower.data();
+  double* __restrict wu = w_upper.data();
+  if (per_entry_ && aggregation_ != Aggregation::sum) {
+    // Entry (r, j) ranges over [-a-, a+] independently of the others: the bound of each product
+    // delta x_j over the box is attained at a corner, and the row's bound is their sum.
+    const bool lemma1 = aggregation_ == Aggregation::max_lemma1;
+    for (Eigen::Index i = 0; i < n; ++i) wl[i] = wu[i] = 0.0;
+    const double* ap = delta_plus_.data();
+    const double* am = delta_minus_.data();
+    for (Eigen::Index j = 0; j < n; ++j, ap += n, am += n) {
+      const double xl = lower(j), xu = upper(j);
+      const double xl_minus = std::max(-xl, 0.0), xu_plus = std::max(xu, 0.0);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        if (lemma1) {
+          wu[i] += std::max(ap[i] * xu, -am[i] * xl);
+          wl[i] += std::min(ap[i] * xl, -am[i] * xu);
+        } else {
+          wu[i] += std::max(ap[i] * xu_plus, am[i] * xl_minus);
+          wl[i] -= std::max(ap[i] * xl_minus, am[i] * xu_plus);
+        }
+      }
+    }
+    return;
+  }
+  if (aggregation_ == Aggregation::sum) {
+    // Proof of Theorem 1: -DA+ x_lo^- - DA- x_hi^+ <= DA x <= DA+ x_hi^+ + DA- x_lo^-.
+    for (Eigen::Index i = 0; i < n; ++i) wl[i] = wu[i] = 0.0;
+    const double* __restrict dp = delta_plus_.data();
+    const double* __restrict dm = delta_minus_.data();
+    for (Eigen::Index j = 0; j < n; ++j, dp += n, dm += n) {
+      const double xl_minus = std::max(-lower(j), 0.0), xu_plus = std::max(upper(j), 0.0);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        wl[i] -= xl_minus * dp[i] + xu_plus * dm[i];
+        wu[i] += xu_plus * dp[i] + xl_minus * dm[i];
+      }
+    }
+    return;
+  }
+  // Sum_i lambda_i = 1: the vertex term lies between the elementwise min and max over vertices.
+  const bool lemma1 = aggregation_ == Aggregation::max_lemma1;
+  double* __restrict sl = vertex_lower_.data();
+  double* __restrict su = vertex_upper_.data();
+  for (std::size_t v = 0; v < vertex_plus_.size(); ++v) {
+    for (Eigen::Index i = 0; i < n; ++i) sl[i] = su[i] = 0.0;
+    const double* __restrict dp = vertex_plus_[v].data();
+    const double* __restrict dm = vertex_minus_[v].data();
+    for (Eigen::Index j = 0; j < n; ++j, dp += n, dm += n) {
+      const double xl = lower(j), xu = upper(j);
+      // Lemma 1 per vertex: DA_i x in [DA_i^+ x_lo - DA_i^- x_hi, DA_i^+ x_hi - DA_i^- x_lo];
+      // the paper's per-vertex form replaces x_lo by -x_lo^- and x_hi by x_hi^+.
+      const double a = lemma1 ? xl : -std::max(-xl, 0.0);
+      const double b = lemma1 ? xu : std::max(xu, 0.0);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        sl[i] += a * dp[i] - b * dm[i];
+        su[i] += b * dp[i] - a * dm[i];
+      }
+    }
+    if (v == 0) {
+      for (Eigen::Index i = 0; i < n; ++i) {
+        wl[i] = sl[i];
+        wu[i] = su[i];
+      }
+    } else {
+      for (Eigen::Index i = 0; i < n; ++i) {
+        wl[i] = std::min(wl[i], sl[i]);
+        wu[i] = std::max(wu[i], su[i]);
+      }
+    }
+  }
 }
 
 void PolytopicPredictor::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& lower,
@@ -22,26 +118,75 @@ void PolytopicPredictor::derivative(double t, const Eigen::Ref<const Eigen::Vect
                                     Eigen::Ref<Eigen::VectorXd> lower_rate,
                                     Eigen::Ref<Eigen::VectorXd> upper_rate) const {
   input_term_.evaluate(t, lower_rate, upper_rate);
-  // eq. (IP_main), column by column: one pass over the three matrices, no temporaries. Raw
-  // restrict pointers let the compiler keep the rates in registers across columns.
   const Eigen::Index n = lower.size();
   double* __restrict lr = lower_rate.data();
   double* __restrict ur = upper_rate.data();
   const double* __restrict m = split_.metzler_part.data();
-  const double* __restrict dp = delta_plus_.data();
-  const double* __restrict dm = delta_minus_.data();
-  for (Eigen::Index j = 0; j < n; ++j, m += n, dp += n, dm += n) {
-    const double xl = lower(j), xu = upper(j);
-    const double xl_minus = std::max(-xl, 0.0), xu_plus = std::max(xu, 0.0);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      lr[i] += xl * m[i] - xl_minus * dp[i] - xu_plus * dm[i];
-      ur[i] += xu * m[i] + xu_plus * dp[i] + xl_minus * dm[i];
+  if (aggregation_ == Aggregation::sum && !per_entry_) {
+    // eq. (IP_main), column by column: one pass over the three matrices, no temporaries. Raw
+    // restrict pointers let the compiler keep the rates in registers across columns.
+    const double* __restrict dp = delta_plus_.data();
+    const double* __restrict dm = delta_minus_.data();
+    for (Eigen::Index j = 0; j < n; ++j, m += n, dp += n, dm += n) {
+      const double xl = lower(j), xu = upper(j);
+      const double xl_minus = std::max(-xl, 0.0), xu_plus = std::max(xu, 0.0);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        lr[i] += xl * m[i] - xl_minus * dp[i] - xu_plus * dm[i];
+        ur[i] += xu * m[i] + xu_plus * dp[i] + xl_minus * dm[i];
+      }
     }
+  } else {
+    for (Eigen::Index j = 0; j < n; ++j, m += n) {
+      const double xl = lower(j), xu = upper(j);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        lr[i] += xl * m[i];
+        ur[i] += xu * m[i];
+      }
+    }
+    vertex_term(lower, upper, scratch_lower_, scratch_upper_);
+    lower_rate += scratch_lower_;
+    upper_rate += scratch_upper_;
   }
   if (has_remainder_) {
     // Crosswise bounds of -N x for x in [lower, upper], N >= 0.
     lower_rate.noalias() -= split_.remainder * upper;
     upper_rate.noalias() -= split_.remainder * lower;
+  }
+}
+
+void PolytopicPredictor::widen_for_model_error(Eigen::VectorXd state_rows,
+                                               Eigen::VectorXd input_pad) {
+  LPVBOX_DEMAND(state_rows.size() == dimension() && input_pad.size() == dimension());
+  LPVBOX_DEMAND((state_rows.array() >= 0.0).all() && (input_pad.array() >= 0.0).all());
+  model_error_rows_ = std::move(state_rows);
+  model_error_input_ = std::move(input_pad);
+}
+
+void PolytopicPredictor::remainder_bounds(double t0, double t1,
+                                          const Eigen::Ref<const Eigen::VectorXd>& lower,
+                                          const Eigen::Ref<const Eigen::VectorXd>& upper,
+                                          Eigen::Ref<Eigen::VectorXd> remainder_lower,
+                                          Eigen::Ref<Eigen::VectorXd> remainder_upper) const {
+  // The vertex term is monotone (nondecreasing in upper, nonincreasing in lower), so its value at
+  // the ends of the region bounds it over the region; the input over [t0, t1] by InputTerm.
+  input_term_.enclose(t0, t1, remainder_lower, remainder_upper);
+  vertex_term(lower, upper, scratch_lower_, scratch_upper_);
+  const Eigen::Index n = lower.size();
+  // Each row of the vertex term is a sum of at most 2n products of entries bounded in absolute
+  // value by vertex_row_sums_ times ||x||_inf; one more rounding for the addition.
+  const double x_norm = std::max(lower.cwiseAbs().maxCoeff(), upper.cwiseAbs().maxCoeff());
+  const double g = rounding::gamma(2 * static_cast<int>(n) + 2);
+  const double eta = rounding::underflow(2 * static_cast<int>(n) + 2);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double lo = remainder_lower(i) + scratch_lower_(i);
+    const double hi = remainder_upper(i) + scratch_upper_(i);
+    double pad = g * (vertex_row_sums_(i) * x_norm + std::abs(remainder_lower(i)) +
+                      std::abs(remainder_upper(i))) + eta;
+    if (model_error_rows_.size() != 0) {
+      pad += model_error_rows_(i) * x_norm + model_error_input_(i);
+    }
+    remainder_lower(i) = lo - pad;
+    remainder_upper(i) = hi + pad;
   }
 }
 

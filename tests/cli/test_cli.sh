@@ -350,14 +350,38 @@ rel = lambda a, b: abs(a - b) / max(1.0, abs(b))
 err = max(max(rel(d["lower"][k][0], r[k][0]), rel(d["upper"][k][0], r[k][1])) for k in range(1001))
 assert err < 1e-9, err'
 
-# The default integrator of spec/cli.md is guaranteed, not provided in this version: exit 2.
-expect_exit 2 predict motivating.json --integrator guaranteed
-expect_stderr_matches 'guaranteed' "--integrator guaranteed: the message names the integrator"
-expect_stderr_matches 'euler' "--integrator guaranteed: the message suggests euler"
-expect_stdout_empty "--integrator guaranteed: nothing on stdout"
-expect_exit 2 predict motivating.json --method subdivision --integrator euler
-expect_stderr_matches 'subdivision' "--method subdivision: the message names the method"
-expect_stdout_empty "--method subdivision: nothing on stdout"
+# The default integrator (spec/cli.md) is guaranteed: it contains the true trajectory Euler
+# misses (theta = 0.5, d = 0.1 held from 1.1: 0.2 + 0.9 e^-0.5 at 1 s) and gives a tube.
+expect_exit 0 predict motivating.json --output guaranteed.json
+expect_python "guaranteed is the default and contains x(1) = 0.2 + 0.9 e^-0.5 that Euler misses" guaranteed.json '
+d = json.load(open(path))
+assert d["integrator"] == "guaranteed", d["integrator"]
+assert d["upper"][100][0] >= 0.2 + 0.9 * math.exp(-0.5), d["upper"][100][0]
+assert d["lower"][100][0] <= -1 / 15 + 16 / 15 * math.exp(-1.5), d["lower"][100][0]'
+expect_python "guaranteed: a tube of K rows, each containing both ends of its step" guaranteed.json '
+d = json.load(open(path))
+tl, tu, lo, up = d["tube"]["lower"], d["tube"]["upper"], d["lower"], d["upper"]
+assert len(tl) == len(tu) == len(d["t"]) - 1, (len(tl), len(d["t"]))
+assert all(tl[k][0] <= min(lo[k][0], lo[k + 1][0]) and tu[k][0] >= max(up[k][0], up[k + 1][0]) for k in range(len(tl)))'
+expect_python "guaranteed: width at 10 s within 1 % of the continuous predictor (0.402669)" guaranteed.json '
+d = json.load(open(path))
+t1 = math.log(16) / 1.5
+exact = 0.2 + 0.9 * math.exp(-5) + 0.2 * (1 - math.exp(-(10 - t1) / 2))
+w = d["upper"][1000][0] - d["lower"][1000][0]
+assert exact <= w <= 1.01 * exact, (w, exact)'
+for aggregation in sum max max-lemma1; do
+  expect_exit 0 predict motivating.json --aggregation "$aggregation" --horizon 1 --output agg.json
+  expect_python "--aggregation $aggregation is reported" agg.json "
+d = json.load(open(path))
+assert d['aggregation'] == '$aggregation', d['aggregation']"
+done
+expect_exit 2 predict motivating.json --aggregation mean
+expect_stderr_matches 'aggregation' "--aggregation mean: the message names the option"
+expect_stdout_empty "--aggregation mean: nothing on stdout"
+expect_exit 0 predict motivating.json --method naive --horizon 1 --output naive-guaranteed.json
+expect_python "naive with guaranteed contains the extremes too" naive-guaranteed.json '
+d = json.load(open(path))
+assert d["upper"][100][0] >= 0.2 + 0.9 * math.exp(-0.5) and d["lower"][100][0] <= 0.171347, d'
 
 # ---------------------------------------------------------------------------------------------
 echo "# predict: formats, output file, overrides"
@@ -511,8 +535,12 @@ import re
 row = next(l for l in open(path) if re.match(r"^\s+1\.0\s+\[", l))
 nums = [float(x) for x in re.findall(r"[-+]?\d+\.?\d*(?:e[-+]?\d+)?", row)[1:]]
 assert len(nums) == 4, row
-assert abs(nums[0] - 0.168650) < 1e-5 and abs(nums[1] - 0.745193) < 1e-5, nums
-assert abs(nums[2] + 0.677791) < 1e-5 and abs(nums[3] - 1.235477) < 1e-5, nums'
+# Guaranteed: both contain the extreme true trajectories at 1 s, derived by hand:
+# theta = 1.5, d = -0.1 from 1: -1/15 + 16/15 e^-1.5; theta = 0.5, d = 0.1 from 1.1: 0.2 + 0.9 e^-0.5.
+lo, up = -1 / 15 + 16 / 15 * math.exp(-1.5), 0.2 + 0.9 * math.exp(-0.5)
+r = 5e-7  # the table prints 6 significant digits
+assert nums[0] <= lo + r and nums[1] >= up - r and nums[0] > lo - 1e-3 and nums[1] < up + 2e-3, nums
+assert nums[2] <= nums[0] and nums[3] >= nums[1] and nums[3] - nums[2] > 1.5, nums'
 for f in motivating-novel.csv motivating-naive.csv motivating-novel.svg motivating-naive.svg \
          motivating-comparison.svg; do
   expect_file_exists "demo-out/$f" "demo writes $f"

@@ -11,9 +11,10 @@
 namespace lpvbox::io {
 namespace {
 
-Prediction small_prediction(Method method) {
+Prediction small_prediction(Method method, IntegratorKind integrator = IntegratorKind::euler) {
   PredictionOptions o;
   o.method = method;
+  o.integrator = integrator;
   o.dt = 0.5;
   o.horizon = 1.0;
   return predict(examples::motivating_example(), o);
@@ -35,6 +36,27 @@ TEST(PredictionWriter, JsonHasTheFieldsOfTheSpec) {
   EXPECT_DOUBLE_EQ(j["upper"][1][0].get<double>(), 0.875);
   EXPECT_EQ(j["transform"]["method"], "identity");
   EXPECT_FALSE(j.contains("tube"));  // euler gives no tube
+}
+
+TEST(PredictionWriter, GuaranteedJsonHasATubeRowPerStep) {
+  const auto j = nlohmann::json::parse(
+      prediction_to_json(small_prediction(Method::novel, IntegratorKind::guaranteed)));
+  EXPECT_EQ(j["integrator"], "guaranteed");
+  EXPECT_EQ(j["aggregation"], "max-lemma1");
+  ASSERT_TRUE(j.contains("tube"));
+  ASSERT_EQ(j["tube"]["lower"].size(), 2U);  // K = 2 steps
+  ASSERT_EQ(j["tube"]["upper"].size(), 2U);
+  // Row 0 holds on [0, 0.5]: it contains both ends of the step.
+  EXPECT_LE(j["tube"]["lower"][0][0].get<double>(), j["lower"][1][0].get<double>());
+  EXPECT_LE(j["tube"]["lower"][0][0].get<double>(), 1.0);
+  EXPECT_GE(j["tube"]["upper"][0][0].get<double>(), 1.1);
+}
+
+TEST(PredictionWriter, SubdivisionJsonStatesItsAssumption) {
+  const auto j = nlohmann::json::parse(prediction_to_json(small_prediction(Method::subdivision)));
+  EXPECT_EQ(j["method"], "subdivision");
+  EXPECT_NE(j["assumption"].get<std::string>().find("constant"), std::string::npos);
+  EXPECT_FALSE(j.contains("aggregation"));
 }
 
 TEST(PredictionWriter, CsvHeaderAndRows) {

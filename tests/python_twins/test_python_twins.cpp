@@ -5,7 +5,6 @@
 #include <lpvbox/examples.hpp>
 #include <lpvbox/io/model_reader.hpp>
 #include <lpvbox/prediction.hpp>
-#include <lpvbox/unavailable.hpp>
 
 #include <gtest/gtest.h>
 
@@ -136,13 +135,10 @@ TEST(PythonTwins, test_vehicle_size_system) {
 TEST(PythonTwins, test_bad_input_message) {
   EXPECT_EQ(input_error_message([] { io::parse_model(R"({"format": "lpvbox/2"})", "bad.json"); }),
             R"(bad.json: format: expected "lpvbox/1", got "lpvbox/2")");
-  EXPECT_EQ(std::string(messages::subdivision_unavailable),
-            "--method: subdivision is not available in this version of lpvbox; use --method "
-            "novel (or naive, the baseline)");
-  EXPECT_EQ(std::string(messages::guaranteed_integrator_unavailable),
-            "--integrator: guaranteed integration is not available in this version of lpvbox; "
-            "use --integrator euler, keeping in mind that it ignores the discretisation error "
-            "(its bounds can miss a true trajectory)");
+  EXPECT_EQ(input_error_message([] { parse_method("magic", "--method"); }),
+            "--method: expected one of novel, naive, subdivision, got 'magic'");
+  EXPECT_EQ(input_error_message([] { parse_aggregation("mean", "--aggregation"); }),
+            "--aggregation: expected one of sum, max, max-lemma1, got 'mean'");
 }
 
 }  // namespace

@@ -33,6 +33,11 @@ class InputBounds {
   void evaluate(double t, Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const;
   /// The bounds at time t.
   Box at(double t) const;
+  /// Guaranteed bounds over a time interval: `lower` \f$\le \min_{t \in [t_0, t_1]}
+  /// \underline{d}(t)\f$ and `upper` \f$\ge \max_{t \in [t_0, t_1]} \overline{d}(t)\f$, the
+  /// rounding of the interpolation included (sized m; no allocation).
+  void enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
+               Eigen::Ref<Eigen::VectorXd> upper) const;
 
  private:
   InputBounds() = default;

@@ -26,6 +26,11 @@ class InputTerm {
     }
   }
 
+  /// Guaranteed bounds of B d(t) for every t in [t0, t1] and every admissible d(t), the
+  /// rounding of the products included (for GuaranteedIntegrator; no allocation).
+  void enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
+               Eigen::Ref<Eigen::VectorXd> upper) const;
+
   const InputBounds& input() const { return input_; }
   const Eigen::MatrixXd& B_plus() const { return B_plus_; }
   const Eigen::MatrixXd& B_minus() const { return B_minus_; }
@@ -39,6 +44,8 @@ class InputTerm {
   InputBounds input_;
   Eigen::VectorXd constant_lower_;
   Eigen::VectorXd constant_upper_;
+  Eigen::VectorXd enclosed_lower_, enclosed_upper_;  // constant input: enclose() is these
+  Eigen::VectorXd B_row_sums_;                       // sum_j |B_ij|, for the rounding bound
   mutable Eigen::VectorXd d_lower_;
   mutable Eigen::VectorXd d_upper_;
 };

@@ -28,6 +28,29 @@ class IntervalPredictor {
                           const Eigen::Ref<const Eigen::VectorXd>& upper,
                           Eigen::Ref<Eigen::VectorXd> lower_rate,
                           Eigen::Ref<Eigen::VectorXd> upper_rate) const = 0;
+
+  /// \name Cooperative form, for GuaranteedIntegrator (docs/soundness.md)
+  /// In \f$y = (\underline{x}, -\overline{x})\f$ the predictor reads
+  /// \f$\dot{y} = J y + \varphi(t, y)\f$ with \f$J = \begin{pmatrix} M & N \\ N & M
+  /// \end{pmatrix}\f$, \f$M\f$ Metzler, \f$N \ge 0\f$, and \f$\varphi(t, \cdot)\f$
+  /// nondecreasing: the lower rate's remainder \f$\varphi_{\underline{x}}\f$ is nondecreasing
+  /// in \f$\underline{x}\f$ and nonincreasing in \f$\overline{x}\f$, the upper rate's
+  /// remainder \f$-\varphi_{-\overline{x}}\f$ the other way round.
+  /// @{
+  /// \f$M\f$ (n x n, Metzler).
+  virtual const Eigen::MatrixXd& linear_metzler() const = 0;
+  /// \f$N\f$ (n x n, nonnegative; zero when \f$A_0\f$ is Metzler).
+  virtual const Eigen::MatrixXd& linear_cross() const = 0;
+  /// Guaranteed bounds of the remainder over a step: for every \f$t \in [t_0, t_1]\f$ and every
+  /// \f$\underline{x}' \ge\f$ `lower`, \f$\overline{x}' \le\f$ `upper`, the lower rate is at
+  /// least \f$(M\underline{x}' - N\overline{x}')\f$ + `remainder_lower` and the upper rate at
+  /// most \f$(M\overline{x}' - N\underline{x}')\f$ + `remainder_upper`. Floating-point rounding
+  /// is accounted for (the bounds are pushed outward by an error bound). No allocation.
+  virtual void remainder_bounds(double t0, double t1, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                                const Eigen::Ref<const Eigen::VectorXd>& upper,
+                                Eigen::Ref<Eigen::VectorXd> remainder_lower,
+                                Eigen::Ref<Eigen::VectorXd> remainder_upper) const = 0;
+  /// @}
 };
 
 }  // namespace lpvbox

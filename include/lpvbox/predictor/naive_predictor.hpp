@@ -26,7 +26,23 @@ class NaivePredictor final : public IntervalPredictor {
                   Eigen::Ref<Eigen::VectorXd> lower_rate,
                   Eigen::Ref<Eigen::VectorXd> upper_rate) const override;
 
+  /// Eq. (IP_direct) is inclusion-monotone as a whole (Lemma 1), so its linear part is taken as
+  /// zero and the whole right-hand side is the monotone remainder.
+  const Eigen::MatrixXd& linear_metzler() const override { return zero_; }
+  const Eigen::MatrixXd& linear_cross() const override { return zero_; }
+  void remainder_bounds(double t0, double t1, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                        const Eigen::Ref<const Eigen::VectorXd>& upper,
+                        Eigen::Ref<Eigen::VectorXd> remainder_lower,
+                        Eigen::Ref<Eigen::VectorXd> remainder_upper) const override;
+
  private:
+  /// Adds the state term of eq. (IP_direct) to the rates.
+  void add_state_term(const Eigen::Ref<const Eigen::VectorXd>& lower,
+                      const Eigen::Ref<const Eigen::VectorXd>& upper,
+                      Eigen::Ref<Eigen::VectorXd> lower_rate, Eigen::Ref<Eigen::VectorXd> upper_rate) const;
+
+  Eigen::MatrixXd zero_;
+  Eigen::VectorXd row_sums_;  // sum_j max(|A_lo,ij|, |A_hi,ij|), for the rounding bound
   Eigen::MatrixXd lower_plus_, lower_minus_, upper_plus_, upper_minus_;  // A_lo^+, A_lo^-, A_hi^+, A_hi^-
   InputTerm input_term_;
 };

@@ -3,26 +3,37 @@
 /// The polytopic interval predictor of Theorem 1, eq. (IP_main).
 
 #include <lpvbox/model/uncertain_dynamics.hpp>
+#include <lpvbox/predictor/aggregation.hpp>
 #include <lpvbox/predictor/input_term.hpp>
 #include <lpvbox/predictor/interval_predictor.hpp>
 #include <lpvbox/transform/metzler_split.hpp>
 
+#include <vector>
+
 namespace lpvbox {
 
 /// Eq. (IP_main) with the centre split \f$A_0 = M - N\f$ (\f$M\f$ Metzler, \f$N \ge 0\f$):
-/// \f[ \dot{\underline{x}} = M\underline{x} - N\overline{x} - \Delta A_+\underline{x}^-
-///     - \Delta A_-\overline{x}^+ + B^+\underline{d} - B^-\overline{d}, \f]
-/// \f[ \dot{\overline{x}} = M\overline{x} - N\underline{x} + \Delta A_+\overline{x}^+
-///     + \Delta A_-\underline{x}^- + B^+\overline{d} - B^-\underline{d}. \f]
-/// For a Metzler \f$A_0\f$, \f$N = 0\f$ and this is exactly eq. (IP_main). The crosswise
-/// \f$-N\overline{x}\f$ term keeps the error dynamics cooperative when \f$A_0\f$ is not Metzler
-/// (see MetzlerTransform), so the predictor is sound for any \f$A_0\f$; it is stable when the
-/// conditions of Theorem 1 hold for its linear part.
+/// \f[ \dot{\underline{x}} = M\underline{x} - N\overline{x} + \underline{w}(\underline{x},
+///     \overline{x}) + B^+\underline{d} - B^-\overline{d}, \qquad
+///     \dot{\overline{x}} = M\overline{x} - N\underline{x} + \overline{w}(\underline{x},
+///     \overline{x}) + B^+\overline{d} - B^-\underline{d}, \f]
+/// where \f$\underline{w} \le \Delta A\, x \le \overline{w}\f$ for every admissible
+/// \f$\Delta A = A(\theta) - A_0\f$ and \f$x \in [\underline{x}, \overline{x}]\f$ (Aggregation):
+/// with `sum`, \f$\overline{w} = \Delta A_+\overline{x}^+ + \Delta A_-\underline{x}^-\f$ and
+/// \f$\underline{w} = -\Delta A_+\underline{x}^- - \Delta A_-\overline{x}^+\f$, exactly eq.
+/// (IP_main) when \f$A_0\f$ is Metzler (\f$N = 0\f$); `max` and `max_lemma1` take the
+/// elementwise maximum (minimum) over the vertices instead of the sum, which is valid because
+/// \f$\sum_i \lambda_i = 1\f$ and never looser. For the interval form the vertices are the
+/// corners of each entry's range, which vary independently.
+/// The crosswise \f$-N\overline{x}\f$ term keeps the error dynamics cooperative when \f$A_0\f$ is
+/// not Metzler (see MetzlerTransform), so the predictor is sound for any \f$A_0\f$; it is stable
+/// when the conditions of Theorem 1 hold for its linear part (docs/soundness.md: the tighter
+/// aggregations are bounded by the `sum` predictor, by comparison).
 class PolytopicPredictor final : public IntervalPredictor {
  public:
   /// `dynamics` must already be in the coordinates the predictor runs in.
   PolytopicPredictor(const UncertainDynamics& dynamics, const Eigen::MatrixXd& B,
-                     InputBounds input);
+                     InputBounds input, Aggregation aggregation = Aggregation::sum);
 
   Eigen::Index dimension() const override { return split_.metzler_part.rows(); }
   std::string_view equation() const override { return "IP_main"; }
@@ -31,14 +42,39 @@ class PolytopicPredictor final : public IntervalPredictor {
                   Eigen::Ref<Eigen::VectorXd> lower_rate,
                   Eigen::Ref<Eigen::VectorXd> upper_rate) const override;
 
+  const Eigen::MatrixXd& linear_metzler() const override { return split_.metzler_part; }
+  const Eigen::MatrixXd& linear_cross() const override { return split_.remainder; }
+  void remainder_bounds(double t0, double t1, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                        const Eigen::Ref<const Eigen::VectorXd>& upper,
+                        Eigen::Ref<Eigen::VectorXd> remainder_lower,
+                        Eigen::Ref<Eigen::VectorXd> remainder_upper) const override;
+
+  /// Widens remainder_bounds by `state_rows`\f$_i \|x\|_\infty\f$ + `input_pad`\f$_i\f$: the
+  /// error of the dynamics themselves when they were computed in floating point (a change of
+  /// coordinates, docs/soundness.md). derivative() is not affected.
+  void widen_for_model_error(Eigen::VectorXd state_rows, Eigen::VectorXd input_pad);
+
   const Eigen::MatrixXd& metzler_part() const { return split_.metzler_part; }
   const Eigen::MatrixXd& remainder() const { return split_.remainder; }
+  Aggregation aggregation() const { return aggregation_; }
 
  private:
+  /// Writes (overwrites) the bounds \f$\underline{w}, \overline{w}\f$ of the vertex term.
+  void vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lower,
+                   const Eigen::Ref<const Eigen::VectorXd>& upper, Eigen::Ref<Eigen::VectorXd> w_lower,
+                   Eigen::Ref<Eigen::VectorXd> w_upper) const;
+
   MetzlerSplit split_;
-  Eigen::MatrixXd delta_plus_, delta_minus_;
+  Eigen::MatrixXd delta_plus_, delta_minus_;  // sum aggregation, and the interval form's ranges
+  std::vector<Eigen::MatrixXd> vertex_plus_, vertex_minus_;  // Delta A_i^+, Delta A_i^- (polytope)
+  bool per_entry_ = false;  // interval form: entries vary independently
   bool has_remainder_ = false;
+  Aggregation aggregation_;
+  Eigen::VectorXd vertex_row_sums_;
+  Eigen::VectorXd model_error_rows_, model_error_input_;  // empty unless widen_for_model_error  // bounds sum_j |Delta A_ij| over admissible Delta A, per row
   InputTerm input_term_;
+  mutable Eigen::VectorXd scratch_lower_, scratch_upper_;  // the vertex term's bounds
+  mutable Eigen::VectorXd vertex_lower_, vertex_upper_;    // one vertex's, inside vertex_term
 };
 
 }  // namespace lpvbox

@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// Sound time integration of an interval predictor: the bounds hold for the continuous-time
+/// system at the grid times and on the whole of every step, rounding included.
+
+#include <lpvbox/integrator/integrator.hpp>
+#include <lpvbox/integrator/metzler_exponential.hpp>
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace lpvbox {
+
+/// One step of the predictor in its cooperative form \f$\dot{y} = J y + \varphi(t, y)\f$,
+/// \f$y = (\underline{x}, -\overline{x})\f$ (IntervalPredictor, docs/soundness.md).
+///
+/// With \f$\Phi(h) = \int_0^h e^{J\tau} d\tau \ge 0\f$ (J is Metzler) and \f$\underline{Y}\f$ a
+/// lower bound of \f$y\f$ on the step (the tube),
+/// \f[ y(t_k + h) \ge y_k + \Phi(h)\,\bigl(J y_k + \underline{\varphi}\bigr), \qquad
+///     \underline{\varphi} \le \varphi(s, \underline{Y}),\ s \in [t_k, t_k + h], \f]
+/// because \f$e^{Jh} = I + \Phi(h) J\f$ and \f$\varphi\f$ is nondecreasing. The tube is proven by
+/// a first-exit argument: a candidate \f$\underline{Y}\f$ is accepted when
+/// \f$y_k - \Phi(h)\,(J y_k + \underline{\varphi}(\underline{Y}))^- > \underline{Y}\f$.
+/// \f$\Phi\f$ is enclosed rigorously once per step length (MetzlerExponential) and every product
+/// is pushed outward by a bound on its rounding error. A step whose tube cannot be proven is
+/// split in halves (up to 2^12 pieces). Converges to the continuous-time predictor as dt -> 0
+/// (first order).
+class GuaranteedIntegrator final : public Integrator {
+ public:
+  explicit GuaranteedIntegrator(Eigen::Index dimension);
+  std::string_view name() const override { return "guaranteed"; }
+  /// Drops Phi and the last tube: the next step rebuilds them (a predictor at the same address
+  /// may have other dynamics).
+  void reset() override;
+  void step(const IntervalPredictor& predictor, double t, double dt,
+            Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) override;
+  bool encloses_steps() const override { return true; }
+  void step_enclosed(const IntervalPredictor& predictor, double t, double dt,
+                     Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper,
+                     Eigen::Ref<Eigen::VectorXd> tube_lower,
+                     Eigen::Ref<Eigen::VectorXd> tube_upper) override;
+
+ private:
+  /// \f$\Phi(h)\f$ for one step length h, as the integrator uses it.
+  struct Level {
+    double h = 0.0;
+    Eigen::MatrixXd phi_diagonal;  ///< upper bound of the diagonal blocks of Phi (n x n)
+    Eigen::MatrixXd phi_cross;     ///< upper bound of the off-diagonal blocks (empty when N = 0)
+    Eigen::VectorXd phi_rows;      ///< row sums of phi_diagonal + phi_cross
+    Eigen::VectorXd radius_rows;   ///< row sums of the enclosure's width (upper - lower)
+    Eigen::VectorXd tube_lower, tube_upper;  // scratch for the halves of a split step
+  };
+
+  void bind(const IntervalPredictor& predictor, double dt);
+  const Level& level(int depth);
+  bool try_step(const IntervalPredictor& predictor, const Level& level, double t0,
+                Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper,
+                Eigen::Ref<Eigen::VectorXd> tube_lower, Eigen::Ref<Eigen::VectorXd> tube_upper);
+  void advance(const IntervalPredictor& predictor, double t0, int depth,
+               Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper,
+               Eigen::Ref<Eigen::VectorXd> tube_lower, Eigen::Ref<Eigen::VectorXd> tube_upper);
+
+  static constexpr int max_depth = 12;
+
+  Eigen::Index n_;
+  const IntervalPredictor* predictor_ = nullptr;  // levels_ are built for this predictor and dt
+  double dt_ = 0.0;
+  bool has_cross_ = false;
+  Eigen::VectorXd linear_rows_;  // row sums of |M| + N
+  std::vector<Level> levels_;    // levels_[j]: step dt / 2^j, built on first use
+  // Scratch, sized n.
+  Eigen::VectorXd linear_lower_, linear_upper_, remainder_lower_, remainder_upper_;
+  Eigen::VectorXd rate_lower_, rate_upper_, guess_lower_, guess_upper_, fall_, rise_;
+  Eigen::VectorXd next_lower_, next_upper_, enclosure_lower_, enclosure_upper_;
+  Eigen::VectorXd previous_fall_, previous_rise_;  // how far the last tube reached past its start
+  bool have_previous_ = false;
+  Eigen::VectorXd tube_lower_, tube_upper_;  // for step() without a tube
+};
+
+}  // namespace lpvbox

@@ -1,0 +1,31 @@
+#pragma once
+/// @file
+/// Bounds on floating-point rounding errors, for the computations that must be guaranteed
+/// (GuaranteedIntegrator and what it calls). docs/soundness.md gives the argument.
+
+#include <cmath>
+#include <limits>
+
+namespace lpvbox::rounding {
+
+/// The unit roundoff \f$u = 2^{-53}\f$ of IEEE double precision, round to nearest.
+inline constexpr double unit = 0x1p-53;
+
+/// An upper bound of Higham's \f$\gamma_m = m u / (1 - m u)\f$, doubled so that the rounding of
+/// the bound itself (and of the one addition or multiplication that applies it) is covered:
+/// a computed sum of m products satisfies
+/// \f$|\mathrm{fl}(\sum a_i b_i) - \sum a_i b_i| \le \gamma_m \sum |a_i b_i|\f$, in any order,
+/// with or without fused multiply-add.
+constexpr double gamma(int m) { return 2.0 * m * unit / (1.0 - m * unit); }
+
+/// The absolute error a sum of m products may add through underflow (each product at most half
+/// the smallest subnormal), doubled.
+constexpr double underflow(int m) { return 2.0 * m * std::numeric_limits<double>::denorm_min(); }
+
+/// \f$x\f$ rounded towards \f$-\infty\f$ by one unit in the last place: a lower bound of any real
+/// number whose round-to-nearest image is x.
+inline double down(double x) { return std::nextafter(x, -std::numeric_limits<double>::infinity()); }
+/// The mirror of down().
+inline double up(double x) { return std::nextafter(x, std::numeric_limits<double>::infinity()); }
+
+}  // namespace lpvbox::rounding

@@ -1,0 +1,140 @@
+#include <lpvbox/errors.hpp>
+#include <lpvbox/integrator/metzler_exponential.hpp>
+#include <lpvbox/interval/rounding.hpp>
+#include <lpvbox/transform/metzler_split.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace lpvbox {
+namespace {
+
+using Matrix = Eigen::MatrixXd;
+
+/// Lower and upper bounds of a nonnegative matrix.
+struct Nonnegative {
+  Matrix lower, upper;
+};
+
+/// Rounding of a computed nonnegative value v that approximates a nonnegative exact value with
+/// relative error at most g: the exact value lies in [v (1 - g), v (1 + g)] up to underflow.
+void widen(Nonnegative& a, double g, double absolute) {
+  a.lower = (a.lower * (1.0 - g)).array() - absolute;
+  a.lower = a.lower.cwiseMax(0.0);
+  a.upper = (a.upper * (1.0 + g)).array() + absolute;
+}
+
+/// Product of nonnegative enclosures: every term is nonnegative, so lower * lower and
+/// upper * upper bound the product, each within gamma(m) of its computed value.
+Nonnegative multiply(const Nonnegative& a, const Nonnegative& b) {
+  const int m = static_cast<int>(a.lower.cols());
+  Nonnegative c{a.lower * b.lower, a.upper * b.upper};
+  widen(c, rounding::gamma(m + 2), rounding::underflow(m + 2));
+  return c;
+}
+
+/// Enclosure of e^x for x in [x_lower, x_upper], 0 <= x <= 1/2 (positive Taylor terms).
+void enclose_scalar_exp(double x_lower, double x_upper, double& lower, double& upper) {
+  constexpr int order = 24;
+  double term_lower = 1.0, term_upper = 1.0, sum_lower = 1.0, sum_upper = 1.0;
+  for (int k = 1; k <= order; ++k) {
+    term_lower = rounding::down(rounding::down(term_lower * x_lower) / k);
+    term_upper = rounding::up(rounding::up(term_upper * x_upper) / k);
+    sum_lower = rounding::down(sum_lower + term_lower);
+    sum_upper = rounding::up(sum_upper + term_upper);
+  }
+  // Tail: sum_{k > order} x^k / k! <= term_order * x / (order + 1) / (1 - x / (order + 2)).
+  const double tail = term_upper * x_upper / (order + 1) / (1.0 - x_upper / (order + 2));
+  lower = sum_lower;
+  upper = rounding::up(sum_upper + rounding::up(2.0 * tail));
+}
+
+}  // namespace
+
+MetzlerExponential enclose_metzler_exponential(const Matrix& J, double h_lower, double h_upper) {
+  LPVBOX_DEMAND(J.rows() == J.cols() && is_metzler(J) && J.allFinite());
+  LPVBOX_DEMAND(std::isfinite(h_lower) && std::isfinite(h_upper) && 0.0 <= h_lower &&
+                h_lower <= h_upper);
+  const Eigen::Index m = J.rows();
+  const double c = std::max(0.0, -J.diagonal().minCoeff());
+
+  // K' = [[J + cI, I], [0, cI]] >= 0; J_ii + c is rounded, so it is bracketed.
+  Nonnegative shifted{Matrix::Zero(2 * m, 2 * m), Matrix::Zero(2 * m, 2 * m)};
+  for (Eigen::Index j = 0; j < m; ++j) {
+    for (Eigen::Index i = 0; i < m; ++i) {
+      if (i == j) {
+        const double v = J(i, i) + c;
+        shifted.lower(i, i) = std::max(0.0, rounding::down(v));
+        shifted.upper(i, i) = std::max(0.0, rounding::up(v));
+      } else {
+        shifted.lower(i, j) = shifted.upper(i, j) = J(i, j);
+      }
+    }
+    shifted.lower(j, m + j) = shifted.upper(j, m + j) = 1.0;
+    shifted.lower(m + j, m + j) = shifted.upper(m + j, m + j) = c;
+  }
+  if (c != 0.0) {  // c is exact, but c rounded up for the bottom block is harmless and simpler
+    for (Eigen::Index j = 0; j < m; ++j) shifted.upper(m + j, m + j) = rounding::up(c);
+  }
+
+  // Scale X = K' h / 2^s so that ||X||_inf <= 1/2 (powers of two scale exactly).
+  const double norm = shifted.upper.rowwise().sum().maxCoeff() * h_upper * (1.0 + 4 * rounding::unit);
+  if (!std::isfinite(norm)) {
+    throw NumericalError("guaranteed integrator: the step is too long for the dynamics (||J|| dt = " +
+                         std::to_string(norm) + "); use a smaller --dt");
+  }
+  int s = 0;
+  while (std::ldexp(norm, -s) > 0.5) ++s;
+  const double scale_lower = std::ldexp(h_lower, -s), scale_upper = std::ldexp(h_upper, -s);
+  Nonnegative X{shifted.lower * scale_lower, shifted.upper * scale_upper};
+  widen(X, rounding::gamma(1), 0.0);
+  const double x_norm = X.upper.rowwise().sum().maxCoeff();
+  LPVBOX_DEMAND(x_norm <= 0.5 * (1.0 + 1e-12));
+
+  // Taylor series of e^X with nonnegative terms; the tail's entries are bounded by
+  // sum_{k > q} ||X||^k / k! (every entry of X^k is at most ||X||_inf^k).
+  constexpr int order = 20;
+  const Matrix identity = Matrix::Identity(2 * m, 2 * m);
+  Nonnegative term{identity, identity};
+  Nonnegative sum{identity, identity};
+  double norm_power = 1.0;
+  for (int k = 1; k <= order; ++k) {
+    term = multiply(term, X);
+    term.lower /= k;
+    term.upper /= k;
+    widen(term, rounding::gamma(1), 0.0);
+    sum.lower += term.lower;
+    sum.upper += term.upper;
+    norm_power = norm_power * x_norm / k;
+  }
+  widen(sum, rounding::gamma(order + 1), 0.0);
+  const double tail = 2.0 * norm_power * x_norm / (order + 1) / (1.0 - x_norm / (order + 2));
+  sum.upper.array() += tail;
+
+  // e^{-c h / 2^s} = 1 / e^{c h / 2^s}, with c h / 2^s <= ||X|| <= 1/2 (c is on K' diagonal).
+  double e_lower = 1.0, e_upper = 1.0;
+  if (c > 0.0) {
+    double x_lo = rounding::down(c * scale_lower), x_hi = rounding::up(c * scale_upper);
+    x_lo = std::max(0.0, x_lo);
+    double exp_lo = 1.0, exp_hi = 1.0;
+    enclose_scalar_exp(x_lo, x_hi, exp_lo, exp_hi);
+    e_lower = rounding::down(1.0 / exp_hi);
+    e_upper = rounding::up(1.0 / exp_lo);
+  }
+  Nonnegative E{sum.lower * e_lower, sum.upper * e_upper};
+  widen(E, rounding::gamma(1), 0.0);
+  for (int k = 0; k < s; ++k) E = multiply(E, E);
+  if (!E.upper.allFinite()) {
+    throw NumericalError("guaranteed integrator: e^{J dt} overflows; use a smaller --dt");
+  }
+
+  MetzlerExponential out;
+  out.exp_lower = E.lower.topLeftCorner(m, m);
+  out.exp_upper = E.upper.topLeftCorner(m, m);
+  out.phi_lower = E.lower.topRightCorner(m, m);
+  out.phi_upper = E.upper.topRightCorner(m, m);
+  return out;
+}
+
+}  // namespace lpvbox

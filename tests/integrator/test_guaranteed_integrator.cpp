@@ -1,0 +1,170 @@
+#include <lpvbox/errors.hpp>
+#include <lpvbox/examples.hpp>
+#include <lpvbox/integrator/guaranteed_integrator.hpp>
+#include <lpvbox/prediction.hpp>
+#include <lpvbox/predictor/naive_predictor.hpp>
+#include <lpvbox/predictor/polytopic_predictor.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace lpvbox {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+// The continuous-time novel predictor of the motivating example (A = -1.5 + lambda, lambda in
+// [0, 1], |d| <= 0.1, x0 in [1, 1.1]) in closed form, derived by hand:
+// upper: x' = -0.5 x + 0.1 while x > 0, so x = 0.2 + 0.9 e^{-t/2};
+// lower: x' = -1.5 x - 0.1 while x > 0, so x = -1/15 + (16/15) e^{-1.5 t}, zero at
+// t1 = ln(16) / 1.5; then x' = -0.5 x - 0.1 from 0, so x = -0.2 (1 - e^{-(t - t1)/2}).
+double continuous_upper(double t) { return 0.2 + 0.9 * std::exp(-0.5 * t); }
+double continuous_lower(double t) {
+  const double t1 = std::log(16.0) / 1.5;
+  if (t <= t1) return -1.0 / 15.0 + 16.0 / 15.0 * std::exp(-1.5 * t);
+  return -0.2 * (1.0 - std::exp(-0.5 * (t - t1)));
+}
+
+Prediction guaranteed(const LpvSystem& system, double dt, double horizon,
+                      Method method = Method::novel) {
+  PredictionOptions o;
+  o.method = method;
+  o.integrator = IntegratorKind::guaranteed;
+  o.dt = dt;
+  o.horizon = horizon;
+  return predict(system, o);
+}
+
+TEST(GuaranteedIntegrator, MotivatingExampleContainsTheTrueTrajectoryEulerMisses) {
+  const Prediction p = guaranteed(examples::motivating_example(), 0.01, 1.0);
+  // theta = 0.5, d = 0.1 held from x0 = 1.1: x(1) = 0.2 + 0.9 e^{-0.5} = 0.745878..., above
+  // Euler's 0.745193 (test_prediction.cpp).
+  EXPECT_GE(p.upper(100, 0), 0.2 + 0.9 * std::exp(-0.5));
+  // theta = 1.5, d = -0.1 held from x0 = 1: x(1) = -1/15 + (16/15) e^{-1.5}.
+  EXPECT_LE(p.lower(100, 0), -1.0 / 15.0 + 16.0 / 15.0 * std::exp(-1.5));
+}
+
+TEST(GuaranteedIntegrator, EnclosesTheContinuousPredictorOnEveryStepAndConvergesFirstOrder) {
+  double previous_gap = 0.0;
+  for (const double dt : {0.02, 0.01, 0.005}) {
+    const Prediction p = guaranteed(examples::motivating_example(), dt, 4.0);
+    ASSERT_TRUE(p.tube_lower && p.tube_upper);
+    double gap = 0.0;
+    for (Eigen::Index k = 0; k < p.steps(); ++k) {
+      EXPECT_LE(p.lower(k + 1, 0), continuous_lower(p.t(k + 1)));
+      EXPECT_GE(p.upper(k + 1, 0), continuous_upper(p.t(k + 1)));
+      for (const double s : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+        const double t = p.t(k) + s * dt;
+        EXPECT_LE((*p.tube_lower)(k, 0), continuous_lower(t)) << t;
+        EXPECT_GE((*p.tube_upper)(k, 0), continuous_upper(t)) << t;
+      }
+      gap = std::max({gap, continuous_lower(p.t(k + 1)) - p.lower(k + 1, 0),
+                      p.upper(k + 1, 0) - continuous_upper(p.t(k + 1))});
+    }
+    EXPECT_LT(gap, 0.25 * dt) << dt;
+    if (previous_gap > 0.0) {
+      EXPECT_LT(gap, 0.6 * previous_gap) << dt;  // halves with dt
+    }
+    previous_gap = gap;
+  }
+}
+
+TEST(GuaranteedIntegrator, WidthAtTenSecondsIsWithinOnePercentOfTheContinuousPredictor) {
+  const Prediction p = guaranteed(examples::motivating_example(), 0.01, 10.0);
+  const double exact = continuous_upper(10.0) - continuous_lower(10.0);  // 0.40267
+  const double width = p.upper(1000, 0) - p.lower(1000, 0);
+  EXPECT_GE(width, exact);
+  EXPECT_LE(width, 1.01 * exact);
+}
+
+TEST(GuaranteedIntegrator, InputBoundsVaryingInsideAStepAreEnclosed) {
+  // x' = -x + d, d in [0, t] (a ramp), x0 = 0: the largest x is x(t) = t - 1 + e^{-t}.
+  auto dynamics = UncertainDynamics::polytope(MatrixXd::Constant(1, 1, -1.0), {MatrixXd::Zero(1, 1)});
+  LpvSystem system(std::move(dynamics), MatrixXd::Identity(1, 1),
+                   InputBounds::piecewise_linear({0.0, 2.0}, {VectorXd::Zero(1), VectorXd::Zero(1)},
+                                                 {VectorXd::Zero(1), VectorXd::Constant(1, 2.0)}),
+                   Box(VectorXd::Zero(1), VectorXd::Zero(1)));
+  const Prediction p = guaranteed(system, 0.5, 2.0);  // coarse steps: 4 of 0.5 s
+  for (Eigen::Index k = 0; k < p.steps(); ++k) {
+    const double t = p.t(k + 1);
+    EXPECT_GE(p.upper(k + 1, 0), t - 1.0 + std::exp(-t)) << t;
+    EXPECT_LE(p.lower(k + 1, 0), 0.0);
+    EXPECT_GE((*p.tube_upper)(k, 0), t - 1.0 + std::exp(-t)) << t;  // the end of the step
+  }
+}
+
+TEST(GuaranteedIntegrator, NonMetzlerCentreContainsTheExactFlow) {
+  // x' = A0 x, A0 = [[-2, -1], [-1, -2]] (not Metzler; no uncertainty, no input), run by the
+  // predictor in its own coordinates through the split A0 = M - N. Exact flow by eigenvectors:
+  // x(t) = (x1 + x2)/2 e^{-3t} [1, 1] + (x1 - x2)/2 e^{-t} [1, -1].
+  MatrixXd A0(2, 2);
+  A0 << -2, -1, -1, -2;
+  const auto dynamics = UncertainDynamics::polytope(A0, {MatrixXd::Zero(2, 2)});
+  const PolytopicPredictor predictor(dynamics, MatrixXd::Identity(2, 2), InputBounds::zero(2));
+  ASSERT_FALSE(predictor.linear_cross().isZero());
+  GuaranteedIntegrator integrator(2);
+  VectorXd lo(2), hi(2), tube_lo(2), tube_hi(2);
+  lo << 0.5, -1.0;
+  hi << 1.0, 0.0;
+  const double dt = 0.05;
+  for (int k = 0; k < 40; ++k) {
+    const VectorXd start_lo = lo, start_hi = hi;
+    integrator.step_enclosed(predictor, k * dt, dt, lo, hi, tube_lo, tube_hi);
+    for (const double x1 : {0.5, 1.0}) {
+      for (const double x2 : {-1.0, 0.0}) {
+        for (const double s : {0.0, 0.5, 1.0}) {
+          const double t = (k + s) * dt;
+          const double a = (x1 + x2) / 2 * std::exp(-3 * t), b = (x1 - x2) / 2 * std::exp(-t);
+          const VectorXd x = (VectorXd(2) << a + b, a - b).finished();
+          EXPECT_TRUE((tube_lo.array() <= x.array()).all() && (x.array() <= tube_hi.array()).all())
+              << t;
+          if (s == 1.0) {
+            EXPECT_TRUE((lo.array() <= x.array()).all() && (x.array() <= hi.array()).all()) << t;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(GuaranteedIntegrator, StiffLinearPartIsIntegratedExactlyWhereEulerDiverges) {
+  // x' = -1000 x + d, |d| <= 1: the bounds tend to +-1e-3. Euler with dt = 0.01 multiplies the
+  // error by 1 - 10 = -9 per step; the guaranteed step uses e^{-1000 dt} and stays bounded.
+  auto dynamics = UncertainDynamics::polytope(MatrixXd::Constant(1, 1, -1000.0), {MatrixXd::Zero(1, 1)});
+  LpvSystem system(std::move(dynamics), MatrixXd::Identity(1, 1),
+                   InputBounds::constant(VectorXd::Constant(1, -1.0), VectorXd::Constant(1, 1.0)),
+                   Box(VectorXd::Constant(1, -1.0), VectorXd::Constant(1, 1.0)));
+  const Prediction p = guaranteed(system, 0.01, 1.0);
+  EXPECT_LE(p.lower(100, 0), -1e-3);
+  EXPECT_GE(p.upper(100, 0), 1e-3);
+  EXPECT_LT(p.upper(100, 0), 1.1e-3);
+  EXPECT_GT(p.lower(100, 0), -1.1e-3);
+}
+
+TEST(GuaranteedIntegrator, LongStepsAreSplitUntilTheirTubeIsProven) {
+  // The naive predictor has no linear part: a 2 s step of the motivating example cannot be
+  // enclosed at once (1.5 x 2 > 1) and is split. The bounds still contain the extremes.
+  const Prediction p = guaranteed(examples::motivating_example(), 2.0, 4.0, Method::naive);
+  EXPECT_GE(p.upper(1, 0), 0.2 + 0.9 * std::exp(-1.0));
+  EXPECT_GE(p.upper(2, 0), 0.2 + 0.9 * std::exp(-2.0));
+  EXPECT_LE(p.lower(1, 0), -1.0 / 15.0 + 16.0 / 15.0 * std::exp(-3.0));
+  EXPECT_LE((*p.tube_lower)(0, 0), p.lower(1, 0));
+  EXPECT_GE((*p.tube_upper)(0, 0), 1.1);
+}
+
+TEST(GuaranteedIntegrator, EveryAggregationIsAsTightOnAOneVertexExample) {
+  // With one nonzero vertex the sum, the max and Lemma 1 per vertex coincide.
+  for (const Aggregation a : {Aggregation::sum, Aggregation::max, Aggregation::max_lemma1}) {
+    PredictionOptions o;
+    o.aggregation = a;
+    o.horizon = 2.0;
+    const Prediction p = predict(examples::motivating_example(), o);
+    EXPECT_NEAR(p.upper(200, 0), continuous_upper(2.0), 2e-3) << to_string(a);
+    EXPECT_NEAR(p.lower(200, 0), continuous_lower(2.0), 2e-3) << to_string(a);
+  }
+}
+
+}  // namespace
+}  // namespace lpvbox
