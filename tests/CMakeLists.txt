@@ -15,6 +15,7 @@ add_executable(lpvbox_tests
   integrator/test_metzler_exponential.cpp
   integrator/test_guaranteed_integrator.cpp
   test_prediction.cpp
+  test_subdivision.cpp
   io/test_model_reader.cpp
   io/test_prediction_writer.cpp
   io/test_svg_plot.cpp
@@ -42,6 +43,8 @@ endif()
 if(LPVBOX_BUILD_APPS)
   add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh
            $<TARGET_FILE:lpvbox_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-work)
+  add_test(NAME cli_subdivision COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_subdivision_cli.sh
+           $<TARGET_FILE:lpvbox_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-subdivision-work)
 endif()
 
 # find_package(lpvbox) from an installed copy, by a consumer project configured, built and run.
