@@ -9,10 +9,6 @@
 namespace lpvbox {
 namespace {
 
-double norm_inf(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b) {
-  return std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff());
-}
-
 /// The interval of real times that a computed time t stands for (t = k dt rounded).
 double time_below(double t) { return t - 64.0 * rounding::unit * std::abs(t); }
 double time_above(double t) { return t + 64.0 * rounding::unit * std::abs(t); }
@@ -143,120 +139,148 @@ bool GuaranteedIntegrator::try_step(const IntervalPredictor& predictor, const Le
   const double g = rounding::gamma(terms), eta = rounding::underflow(terms);
   // The real step is [t0, t0 + h] with t0 = k dt exactly; the computed times are widened.
   const double t_begin = time_below(t0), t_end = time_above(t0 + level.h);
-
-  // Linear part J y_k: (M lower - N upper, M upper - N lower), within e_linear.
-  const Eigen::MatrixXd& M = predictor.linear_metzler();
-  linear_lower_.noalias() = M * lower;
-  linear_upper_.noalias() = M * upper;
-  if (has_cross_) {
-    const Eigen::MatrixXd& N = predictor.linear_cross();
-    linear_lower_.noalias() -= N * upper;
-    linear_upper_.noalias() -= N * lower;
-  }
-  const double state_norm = norm_inf(lower, upper);
+  double* __restrict ll = linear_lower_.data();
+  double* __restrict lu = linear_upper_.data();
+  const double* xl = lower.data();  // not restrict: lower is written at the end
+  const double* xu = upper.data();
 
   // First guess of the tube: as far past the start as the last step's tube reached, doubled.
+  double* __restrict gl = guess_lower_.data();
+  double* __restrict gu = guess_upper_.data();
+  const double* __restrict pf = previous_fall_.data();
+  const double* __restrict pr = previous_rise_.data();
+  const bool reach = have_previous_;  // else the values are stale (another run) or unset
+  double state_norm = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
-    const double epsilon = 1e-12 * (std::abs(lower(i)) + std::abs(upper(i))) + 1e-300;
-    const double fall = have_previous_ ? 2.0 * previous_fall_(i) : 0.0;
-    const double rise = have_previous_ ? 2.0 * previous_rise_(i) : 0.0;
-    guess_lower_(i) = lower(i) - fall - epsilon;
-    guess_upper_(i) = upper(i) + rise + epsilon;
+    ll[i] = lu[i] = 0.0;
+    const double magnitude = std::max(std::abs(xl[i]), std::abs(xu[i]));
+    state_norm = std::max(state_norm, magnitude);
+    const double epsilon = 2e-12 * magnitude + 0x1p-900;
+    gl[i] = xl[i] - (reach ? 2.0 * pf[i] : 0.0) - epsilon;
+    gu[i] = xu[i] + (reach ? 2.0 * pr[i] : 0.0) + epsilon;
   }
+  // Linear part J y_k: (M lower - N upper, M upper - N lower), raw loops (no temporaries).
+  {
+    const double* __restrict m = predictor.linear_metzler().data();
+    for (Eigen::Index j = 0; j < n; ++j, m += n) {
+      const double a = xl[j], b = xu[j];
+      for (Eigen::Index i = 0; i < n; ++i) {
+        ll[i] += m[i] * a;
+        lu[i] += m[i] * b;
+      }
+    }
+    if (has_cross_) {
+      const double* __restrict c = predictor.linear_cross().data();
+      for (Eigen::Index j = 0; j < n; ++j, c += n) {
+        const double a = xl[j], b = xu[j];
+        for (Eigen::Index i = 0; i < n; ++i) {
+          ll[i] -= c[i] * b;
+          lu[i] -= c[i] * a;
+        }
+      }
+    }
+  }
+
 
   constexpr int attempts = 4;
   for (int attempt = 0; attempt < attempts; ++attempt) {
     predictor.remainder_bounds(t_begin, t_end, guess_lower_, guess_upper_, remainder_lower_,
                                remainder_upper_);
     // Rates J y_k + phi(guess): a lower bound of the lower rate and an upper bound of the upper
-    // rate once widened by rate_error.
-    double rate_error = 0.0, rate_norm = 0.0;
+    // rate once widened by rate_error (the matrix products' and this addition's rounding).
+    double* __restrict rl = rate_lower_.data();
+    double* __restrict ru = rate_upper_.data();
+    double* __restrict fa = fall_.data();
+    double* __restrict ri = rise_.data();
+    const double* __restrict wl = remainder_lower_.data();
+    const double* __restrict wu = remainder_upper_.data();
+    // e bounds the error of component i; rate_error, their maximum, enters the slack below.
+    const double* __restrict linear_rows = linear_rows_.data();
+    double rate_error = 0.0, rate_norm = 0.0, fall_norm = 0.0;
     for (Eigen::Index i = 0; i < n; ++i) {
-      rate_lower_(i) = linear_lower_(i) + remainder_lower_(i);
-      rate_upper_(i) = linear_upper_(i) + remainder_upper_(i);
-      const double e = g * (linear_rows_(i) * state_norm + std::abs(linear_lower_(i)) +
-                            std::abs(linear_upper_(i)) + std::abs(remainder_lower_(i)) +
-                            std::abs(remainder_upper_(i))) + eta;
+      rl[i] = ll[i] + wl[i];
+      ru[i] = lu[i] + wu[i];
+      const double e = g * (linear_rows[i] * state_norm + std::abs(ll[i]) + std::abs(lu[i]) +
+                            std::abs(wl[i]) + std::abs(wu[i])) + eta;
       rate_error = std::max(rate_error, e);
-      rate_norm = std::max({rate_norm, std::abs(rate_lower_(i)), std::abs(rate_upper_(i))});
-    }
-    double fall_norm = 0.0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      fall_(i) = std::max(rate_error - rate_lower_(i), 0.0);  // (lower rate)^-
-      rise_(i) = std::max(rate_upper_(i) + rate_error, 0.0);  // (upper rate)^+
-      fall_norm = std::max({fall_norm, fall_(i), rise_(i)});
+      rate_norm = std::max(rate_norm, std::max(std::abs(rl[i]), std::abs(ru[i])));
+      fa[i] = std::max(e - rl[i], 0.0);  // (lower rate)^-
+      ri[i] = std::max(ru[i] + e, 0.0);  // (upper rate)^+
+      fall_norm = std::max(fall_norm, std::max(fa[i], ri[i]));
     }
     // One pass over Phi's blocks: the tube y_k - Phi (rate)^- and the step y_k + Phi rate.
-    enclosure_lower_ = lower;
-    enclosure_upper_ = upper;
-    next_lower_ = lower;
-    next_upper_ = upper;
-    {
-      double* __restrict el = enclosure_lower_.data();
-      double* __restrict eu = enclosure_upper_.data();
-      double* __restrict nl = next_lower_.data();
-      double* __restrict nu = next_upper_.data();
-      const double* __restrict pd = level.phi_diagonal.data();
-      for (Eigen::Index j = 0; j < n; ++j, pd += n) {
-        const double f = fall_(j), r = rise_(j), rl = rate_lower_(j), ru = rate_upper_(j);
-        for (Eigen::Index i = 0; i < n; ++i) {
-          el[i] -= pd[i] * f;
-          eu[i] += pd[i] * r;
-          nl[i] += pd[i] * rl;
-          nu[i] += pd[i] * ru;
-        }
+    double* __restrict el = enclosure_lower_.data();
+    double* __restrict eu = enclosure_upper_.data();
+    double* __restrict nl = next_lower_.data();
+    double* __restrict nu = next_upper_.data();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      el[i] = nl[i] = xl[i];
+      eu[i] = nu[i] = xu[i];
+    }
+    const double* __restrict pd = level.phi_diagonal.data();
+    for (Eigen::Index j = 0; j < n; ++j, pd += n) {
+      const double f = fa[j], r = ri[j], a = rl[j], b = ru[j];
+      for (Eigen::Index i = 0; i < n; ++i) {
+        el[i] -= pd[i] * f;
+        eu[i] += pd[i] * r;
+        nl[i] += pd[i] * a;
+        nu[i] += pd[i] * b;
       }
-      if (has_cross_) {
-        const double* __restrict pc = level.phi_cross.data();
-        for (Eigen::Index j = 0; j < n; ++j, pc += n) {
-          const double f = fall_(j), r = rise_(j), rl = rate_lower_(j), ru = rate_upper_(j);
-          for (Eigen::Index i = 0; i < n; ++i) {
-            el[i] -= pc[i] * r;
-            eu[i] += pc[i] * f;
-            nl[i] -= pc[i] * ru;
-            nu[i] -= pc[i] * rl;
-          }
+    }
+    if (has_cross_) {
+      const double* __restrict pc = level.phi_cross.data();
+      for (Eigen::Index j = 0; j < n; ++j, pc += n) {
+        const double f = fa[j], r = ri[j], a = rl[j], b = ru[j];
+        for (Eigen::Index i = 0; i < n; ++i) {
+          el[i] -= pc[i] * r;
+          eu[i] += pc[i] * f;
+          nl[i] -= pc[i] * b;
+          nu[i] -= pc[i] * a;
         }
       }
     }
     // Outward by the rounding of these sums, the error of the rates and the width of Phi's
     // enclosure (Phi v >= Phi_upper v - (Phi_upper - Phi_lower) |v|).
     bool enclosed = true;
+    const double* __restrict phi_rows = level.phi_rows.data();
+    const double* __restrict radius_rows = level.radius_rows.data();
     for (Eigen::Index i = 0; i < n; ++i) {
-      const double start = std::max(std::abs(lower(i)), std::abs(upper(i)));
-      const double tube_slack = g * (start + level.phi_rows(i) * fall_norm) + eta;
-      const double step_slack = level.phi_rows(i) * rate_error +
-                                level.radius_rows(i) * rate_norm +
-                                g * (start + level.phi_rows(i) * rate_norm) + eta;
-      enclosure_lower_(i) -= tube_slack;
-      enclosure_upper_(i) += tube_slack;
-      next_lower_(i) -= step_slack;
-      next_upper_(i) += step_slack;
+      const double start = std::max(std::abs(xl[i]), std::abs(xu[i]));
+      const double tube_slack = g * (start + phi_rows[i] * fall_norm) + eta;
+      const double step_slack = phi_rows[i] * rate_error + radius_rows[i] * rate_norm +
+                                g * (start + phi_rows[i] * rate_norm) + eta;
+      el[i] -= tube_slack;
+      eu[i] += tube_slack;
+      nl[i] -= step_slack;
+      nu[i] += step_slack;
       // First exit: the tube computed from the guess must lie strictly inside the guess.
-      enclosed = enclosed && enclosure_lower_(i) > guess_lower_(i) &&
-                 enclosure_upper_(i) < guess_upper_(i);
+      enclosed = enclosed && el[i] > gl[i] && eu[i] < gu[i];
     }
     if (enclosed) {
+      double* pfw = previous_fall_.data();
+      double* prw = previous_rise_.data();
+      double* tl = tube_lower.data();
+      double* tu = tube_upper.data();
+      double* lo = lower.data();
+      double* hi = upper.data();
       for (Eigen::Index i = 0; i < n; ++i) {
-        previous_fall_(i) = lower(i) - enclosure_lower_(i);
-        previous_rise_(i) = enclosure_upper_(i) - upper(i);
+        pfw[i] = lo[i] - el[i];
+        prw[i] = eu[i] - hi[i];
+        tl[i] = el[i];
+        tu[i] = eu[i];
         // Both the tube and the step bound the end point; keep the tighter.
-        lower(i) = std::max(next_lower_(i), enclosure_lower_(i));
-        upper(i) = std::min(next_upper_(i), enclosure_upper_(i));
+        lo[i] = std::max(nl[i], el[i]);
+        hi[i] = std::min(nu[i], eu[i]);
       }
       have_previous_ = true;
-      tube_lower = enclosure_lower_;
-      tube_upper = enclosure_upper_;
       return true;
     }
     // Widen the guess past the tube it produced, more at each attempt.
     const double grow = 2.0 * (1 << attempt);
     for (Eigen::Index i = 0; i < n; ++i) {
-      const double epsilon = 1e-9 * (std::abs(lower(i)) + std::abs(upper(i))) + 1e-300;
-      guess_lower_(i) = std::min(guess_lower_(i),
-                                 lower(i) - grow * (lower(i) - enclosure_lower_(i)) - epsilon);
-      guess_upper_(i) = std::max(guess_upper_(i),
-                                 upper(i) + grow * (enclosure_upper_(i) - upper(i)) + epsilon);
+      const double epsilon = 1e-9 * (std::abs(xl[i]) + std::abs(xu[i])) + 0x1p-900;
+      gl[i] = std::min(gl[i], xl[i] - grow * (xl[i] - el[i]) - epsilon);
+      gu[i] = std::max(gu[i], xu[i] + grow * (eu[i] - xu[i]) + epsilon);
     }
   }
   return false;

@@ -17,9 +17,7 @@ PolytopicPredictor::PolytopicPredictor(const UncertainDynamics& dynamics,
       aggregation_(aggregation),
       input_term_(B, std::move(input)),
       scratch_lower_(dynamics.dimension()),
-      scratch_upper_(dynamics.dimension()),
-      vertex_lower_(dynamics.dimension()),
-      vertex_upper_(dynamics.dimension()) {
+      scratch_upper_(dynamics.dimension()) {
   LPVBOX_DEMAND(B.rows() == dynamics.dimension());
   LPVBOX_DEMAND((delta_plus_.array() >= 0.0).all() && (delta_minus_.array() >= 0.0).all());
   // A0 = M - N (MetzlerSplit); N = 0 for a Metzler A0 and then its product is skipped.
@@ -28,12 +26,21 @@ PolytopicPredictor::PolytopicPredictor(const UncertainDynamics& dynamics,
     vertex_row_sums_ = (delta_plus_ + delta_minus_).rowwise().sum();
   } else {
     LPVBOX_DEMAND(!dynamics.vertices().empty());
-    vertex_row_sums_ = Eigen::VectorXd::Zero(dynamics.dimension());
-    for (const Eigen::MatrixXd& vertex : dynamics.vertices()) {
-      vertex_plus_.push_back(positive_part(vertex));
-      vertex_minus_.push_back(negative_part(vertex));
+    const Eigen::Index n = dynamics.dimension();
+    vertex_count_ = static_cast<Eigen::Index>(dynamics.vertices().size());
+    // The vertices stacked into one (count n) x n matrix: one pass over its columns computes
+    // every vertex's bound at once, in a loop long enough to vectorise.
+    stacked_plus_.resize(vertex_count_ * n, n);
+    stacked_minus_.resize(vertex_count_ * n, n);
+    vertex_row_sums_ = Eigen::VectorXd::Zero(n);
+    for (Eigen::Index v = 0; v < vertex_count_; ++v) {
+      const Eigen::MatrixXd& vertex = dynamics.vertices()[static_cast<std::size_t>(v)];
+      stacked_plus_.middleRows(v * n, n) = positive_part(vertex);
+      stacked_minus_.middleRows(v * n, n) = negative_part(vertex);
       vertex_row_sums_ = vertex_row_sums_.cwiseMax(vertex.cwiseAbs().rowwise().sum());
     }
+    vertex_lower_.resize(vertex_count_ * n);
+    vertex_upper_.resize(vertex_count_ * n);
   }
 }
 
@@ -81,34 +88,34 @@ void PolytopicPredictor::vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lo
     return;
   }
   // Sum_i lambda_i = 1: the vertex term lies between the elementwise min and max over vertices.
+  // Lemma 1 per vertex: DA_i x in [DA_i^+ x_lo - DA_i^- x_hi, DA_i^+ x_hi - DA_i^- x_lo]; the
+  // paper's per-vertex form replaces x_lo by -x_lo^- and x_hi by x_hi^+.
   const bool lemma1 = aggregation_ == Aggregation::max_lemma1;
+  const Eigen::Index rows = vertex_count_ * n;
   double* __restrict sl = vertex_lower_.data();
   double* __restrict su = vertex_upper_.data();
-  for (std::size_t v = 0; v < vertex_plus_.size(); ++v) {
-    for (Eigen::Index i = 0; i < n; ++i) sl[i] = su[i] = 0.0;
-    const double* __restrict dp = vertex_plus_[v].data();
-    const double* __restrict dm = vertex_minus_[v].data();
-    for (Eigen::Index j = 0; j < n; ++j, dp += n, dm += n) {
-      const double xl = lower(j), xu = upper(j);
-      // Lemma 1 per vertex: DA_i x in [DA_i^+ x_lo - DA_i^- x_hi, DA_i^+ x_hi - DA_i^- x_lo];
-      // the paper's per-vertex form replaces x_lo by -x_lo^- and x_hi by x_hi^+.
-      const double a = lemma1 ? xl : -std::max(-xl, 0.0);
-      const double b = lemma1 ? xu : std::max(xu, 0.0);
-      for (Eigen::Index i = 0; i < n; ++i) {
-        sl[i] += a * dp[i] - b * dm[i];
-        su[i] += b * dp[i] - a * dm[i];
-      }
+  for (Eigen::Index i = 0; i < rows; ++i) sl[i] = su[i] = 0.0;
+  const double* __restrict dp = stacked_plus_.data();
+  const double* __restrict dm = stacked_minus_.data();
+  for (Eigen::Index j = 0; j < n; ++j, dp += rows, dm += rows) {
+    const double xl = lower(j), xu = upper(j);
+    const double a = lemma1 ? xl : -std::max(-xl, 0.0);
+    const double b = lemma1 ? xu : std::max(xu, 0.0);
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      sl[i] += a * dp[i] - b * dm[i];
+      su[i] += b * dp[i] - a * dm[i];
     }
-    if (v == 0) {
-      for (Eigen::Index i = 0; i < n; ++i) {
-        wl[i] = sl[i];
-        wu[i] = su[i];
-      }
-    } else {
-      for (Eigen::Index i = 0; i < n; ++i) {
-        wl[i] = std::min(wl[i], sl[i]);
-        wu[i] = std::max(wu[i], su[i]);
-      }
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    wl[i] = sl[i];
+    wu[i] = su[i];
+  }
+  for (Eigen::Index v = 1; v < vertex_count_; ++v) {
+    const double* __restrict vl = sl + v * n;
+    const double* __restrict vu = su + v * n;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      wl[i] = std::min(wl[i], vl[i]);
+      wu[i] = std::max(wu[i], vu[i]);
     }
   }
 }

@@ -18,9 +18,11 @@ inline constexpr double unit = 0x1p-53;
 /// with or without fused multiply-add.
 constexpr double gamma(int m) { return 2.0 * m * unit / (1.0 - m * unit); }
 
-/// The absolute error a sum of m products may add through underflow (each product at most half
-/// the smallest subnormal), doubled.
-constexpr double underflow(int m) { return 2.0 * m * std::numeric_limits<double>::denorm_min(); }
+/// An absolute bound on the error a sum of m products may add through underflow (each product at
+/// most half the smallest subnormal). It is deliberately far larger than that, 2^-960 m: a normal
+/// number, so that the bounds never carry subnormals (which cost a microcode assist per
+/// operation) and their products with factors down to 1e-15 stay normal too.
+constexpr double underflow(int m) { return m * 0x1p-960; }
 
 /// \f$x\f$ rounded towards \f$-\infty\f$ by one unit in the last place: a lower bound of any real
 /// number whose round-to-nearest image is x.

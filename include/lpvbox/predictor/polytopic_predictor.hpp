@@ -8,7 +8,6 @@
 #include <lpvbox/predictor/interval_predictor.hpp>
 #include <lpvbox/transform/metzler_split.hpp>
 
-#include <vector>
 
 namespace lpvbox {
 
@@ -66,7 +65,9 @@ class PolytopicPredictor final : public IntervalPredictor {
 
   MetzlerSplit split_;
   Eigen::MatrixXd delta_plus_, delta_minus_;  // sum aggregation, and the interval form's ranges
-  std::vector<Eigen::MatrixXd> vertex_plus_, vertex_minus_;  // Delta A_i^+, Delta A_i^- (polytope)
+  // Delta A_i^+ and Delta A_i^- (polytope, max aggregations), stacked: rows v n .. v n + n - 1.
+  Eigen::MatrixXd stacked_plus_, stacked_minus_;
+  Eigen::Index vertex_count_ = 0;
   bool per_entry_ = false;  // interval form: entries vary independently
   bool has_remainder_ = false;
   Aggregation aggregation_;
@@ -74,7 +75,7 @@ class PolytopicPredictor final : public IntervalPredictor {
   Eigen::VectorXd model_error_rows_, model_error_input_;  // empty unless widen_for_model_error  // bounds sum_j |Delta A_ij| over admissible Delta A, per row
   InputTerm input_term_;
   mutable Eigen::VectorXd scratch_lower_, scratch_upper_;  // the vertex term's bounds
-  mutable Eigen::VectorXd vertex_lower_, vertex_upper_;    // one vertex's, inside vertex_term
+  mutable Eigen::VectorXd vertex_lower_, vertex_upper_;    // every vertex's, inside vertex_term
 };
 
 }  // namespace lpvbox
