@@ -4,6 +4,7 @@ add_executable(lpvbox_cli
   lpvbox/transform_command.cpp
   lpvbox/demo_command.cpp
   lpvbox/certify_command.cpp
+  lpvbox/validate_command.cpp
   lpvbox/plots.cpp
   lpvbox/prediction_flags.cpp
 )

@@ -28,6 +28,9 @@ add_library(lpvbox
   certificate/theorem1_certificate.cpp
   certificate/certification_diagnosis.cpp
   certificate/certification_writer.cpp
+  validation/exact_trajectory.cpp
+  validation/random_systems.cpp
+  validation/validate.cpp
 )
 add_library(lpvbox::lpvbox ALIAS lpvbox)
 target_include_directories(lpvbox PUBLIC

@@ -24,12 +24,16 @@ add_executable(lpvbox_tests
   certificate/test_theorem1_lmi.cpp
   certificate/test_certify.cpp
   python_twins/test_python_twins.cpp  # twins of python/tests/test_twins.py
+  validation/test_exact_trajectory.cpp
+  validation/test_random_systems.cpp
+  validation/test_validate.cpp
 )
 target_link_libraries(lpvbox_tests PRIVATE lpvbox::lpvbox GTest::gtest_main GTest::gmock
                                            rapidcheck rapidcheck_gtest nlohmann_json::nlohmann_json)
 target_compile_definitions(lpvbox_tests PRIVATE LPVBOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lpvbox_set_warnings(lpvbox_tests)
 gtest_discover_tests(lpvbox_tests DISCOVERY_TIMEOUT 60)
+
 
 # No allocation inside a step (interposes malloc, so not under sanitizers).
 if(NOT LPVBOX_SANITIZE)
@@ -45,6 +49,8 @@ if(LPVBOX_BUILD_APPS)
            $<TARGET_FILE:lpvbox_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-work)
   add_test(NAME cli_subdivision COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_subdivision_cli.sh
            $<TARGET_FILE:lpvbox_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-subdivision-work)
+  add_test(NAME cli_validate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_validate_cli.sh
+           $<TARGET_FILE:lpvbox_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-validate-work)
 endif()
 
 # find_package(lpvbox) from an installed copy, by a consumer project configured, built and run.

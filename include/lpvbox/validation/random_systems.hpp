@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// Seeded random uncertain LPV systems for tests and benchmarks, all of which the novel predictor
+/// can run: choose_metzler_transform succeeds and the predictor's symmetric mode stays Hurwitz
+/// with the uncertainty included, so the bounds stay bounded.
+
+#include <lpvbox/model/lpv_system.hpp>
+#include <lpvbox/model/uncertain_dynamics.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+namespace lpvbox::validation {
+
+/// Which kind of centre \f$A_0\f$.
+enum class SystemFamily {
+  metzler,              ///< Metzler and strictly diagonally dominant (hence Hurwitz)
+  real_eigenvalues,     ///< \f$V D V^{-1}\f$, D negative diagonal, not Metzler (n >= 2)
+  complex_eigenvalues,  ///< \f$V\,\mathrm{diag}([[a, b], [-b, a]], \dots)\,V^{-1}\f$ with
+                        ///< \f$a + |b| < 0\f$ (the real-Jordan predictor is stable), n >= 2
+};
+
+std::string_view to_string(SystemFamily family);
+
+/// What to draw.
+struct RandomSystemSpec {
+  SystemFamily family = SystemFamily::metzler;
+  DynamicsForm form = DynamicsForm::polytope;
+  Eigen::Index dimension = 2;       ///< n, 1 to 8 (complex_eigenvalues and real_eigenvalues: >= 2)
+  bool time_varying_input = false;  ///< piecewise-linear input bounds with several samples
+};
+
+/// A random system of the given kind, a deterministic function of (spec, seed) (std::mt19937_64,
+/// portable draws).
+///
+/// The centre \f$A_0\f$ has spectral abscissa at most -0.5; the uncertainty (vertices
+/// \f$\Delta A_i\f$, affine terms, or the interval box) is scaled down until, in the coordinates
+/// chosen by choose_metzler_transform, the symmetric mode
+/// \f$M + N + \Delta A_+ + \Delta A_-\f$ of the predictor has abscissa at most half that of
+/// \f$M + N\f$: the uncertainty uses at most half of the stability margin. The input matrix B,
+/// the input bounds (some components known exactly), the initial box (some widths zero) and
+/// the centre \f$x_c\f$ are random too; horizon in [1, 2] s, dt in {0.01, 0.02, 0.05} s.
+/// @throws InputError for a dimension outside 1..8 (or 1 for a non-Metzler family).
+LpvSystem random_system(const RandomSystemSpec& spec, std::uint64_t seed);
+
+/// The `index`-th spec of a suite that cycles through every family, every form, n = 1..8 and
+/// constant / time-varying input bounds: any 18 consecutive indices cover every (family, form,
+/// kind of input bounds), and n meets every family.
+RandomSystemSpec suite_spec(std::size_t index);
+
+}  // namespace lpvbox::validation
