@@ -23,3 +23,17 @@ lpvbox_set_warnings(bench_predictor_step)
 add_executable(bench_certify bench_certify.cpp)
 target_link_libraries(bench_certify PRIVATE lpvbox::lpvbox benchmark::benchmark)
 lpvbox_set_warnings(bench_certify)
+
+# Subdivision against the novel predictor (issue 4): time per predict() and widths.
+add_executable(bench_subdivision bench_subdivision.cpp)
+target_link_libraries(bench_subdivision PRIVATE lpvbox::lpvbox benchmark::benchmark)
+target_compile_definitions(bench_subdivision PRIVATE LPVBOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+lpvbox_set_warnings(bench_subdivision)
+
+# Issue 4, parts 2 and 5: tightness of the guaranteed integrator on the motivating example, and
+# the width of the aggregations sum / max / max_lemma1 (validate, exact trajectories) on random
+# (docs/benchmarks.md); not a Google Benchmark program, not run in CI.
+add_executable(measure_aggregation measure_aggregation.cpp)
+target_link_libraries(measure_aggregation PRIVATE lpvbox::lpvbox)
+lpvbox_set_warnings(measure_aggregation)
+

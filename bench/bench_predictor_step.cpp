@@ -20,6 +20,16 @@
 ///  - BM_Horizon*: a 2 s horizon at dt = 0.01 (200 steps), n = 4, 8 vertices: predict() for
 ///    the novel and the naive method, the bare 200-step loop, the loop storing each step into
 ///    preallocated arrays, and the set-up pieces of predict() on their own.
+///  - BM_AggregationEulerStep / BM_GuaranteedStep (issue 4): one EulerIntegrator::step resp. one
+///    GuaranteedIntegrator::step_enclosed (grid bounds and the tube of the step) of the polytopic
+///    predictor with aggregation 0 = sum, 1 = max, 2 = max_lemma1, same systems as above. The
+///    guaranteed integrator builds its enclosure of Phi(dt) on the first step: that step is done
+///    before timing (and before the allocation pass, which reports "first_step_allocs" apart).
+///  - BM_PairedGuaranteedEuler: euler step and guaranteed step of the same predictor timed in
+///    alternating 200-step chunks; counters give both per-step times and the ratio.
+///  - BM_HorizonPredictGuaranteed / BM_HorizonPredictEulerAgg: the 2 s horizon through
+///    predict(), novel method, guaranteed resp. euler, per aggregation (Phi is built inside each
+///    call, as predict() builds a fresh integrator).
 ///
 /// Every benchmark reports counters "allocs_per_step" (or "allocs_per_call"): calls to
 /// malloc/calloc/realloc/posix_memalign/aligned_alloc counted through the interposed
@@ -30,11 +40,13 @@
 /// naive predictor, which diverges, never reaches inf/NaN or denormals.
 
 #include <lpvbox/integrator/euler_integrator.hpp>
+#include <lpvbox/integrator/guaranteed_integrator.hpp>
 #include <lpvbox/interval/box.hpp>
 #include <lpvbox/model/input_bounds.hpp>
 #include <lpvbox/model/lpv_system.hpp>
 #include <lpvbox/model/uncertain_dynamics.hpp>
 #include <lpvbox/prediction.hpp>
+#include <lpvbox/predictor/aggregation.hpp>
 #include <lpvbox/predictor/naive_predictor.hpp>
 #include <lpvbox/predictor/polytopic_predictor.hpp>
 #include <lpvbox/transform/metzler_transform.hpp>
@@ -236,6 +248,111 @@ void BM_PolytopicDerivative(benchmark::State& state) {
   });
   for (auto _ : state) one();
   state.counters["allocs_per_step"] = static_cast<double>(allocations) / kAllocSteps;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Guaranteed integration and the aggregations (issue 4).
+
+lpvbox::Aggregation aggregation_arg(std::int64_t a) {
+  switch (a) {
+    case 0: return lpvbox::Aggregation::sum;
+    case 1: return lpvbox::Aggregation::max;
+    default: return lpvbox::Aggregation::max_lemma1;
+  }
+}
+
+/// One EulerIntegrator::step with the given aggregation (0 = sum is BM_PolytopicStep).
+void BM_AggregationEulerStep(benchmark::State& state) {
+  const TestCase tc = make_case(state.range(0), state.range(1));
+  const lpvbox::PolytopicPredictor predictor(tc.dynamics, tc.B, tc.input,
+                                             aggregation_arg(state.range(2)));
+  run_library_step(state, predictor, tc.x0);
+}
+
+/// One GuaranteedIntegrator::step_enclosed (bounds at t + dt and the tube on [t, t + dt]).
+void BM_GuaranteedStep(benchmark::State& state) {
+  const TestCase tc = make_case(state.range(0), state.range(1));
+  const lpvbox::PolytopicPredictor predictor(tc.dynamics, tc.B, tc.input,
+                                             aggregation_arg(state.range(2)));
+  const Eigen::Index n = predictor.dimension();
+  lpvbox::GuaranteedIntegrator integrator(n);
+  Eigen::VectorXd lower = tc.x0.lower, upper = tc.x0.upper, tube_lower(n), tube_upper(n);
+  int k = 0;
+  double t = 0.0;
+  const auto one_step = [&] {
+    integrator.step_enclosed(predictor, t, kDt, lower, upper, tube_lower, tube_upper);
+    benchmark::DoNotOptimize(lower.data());
+    benchmark::DoNotOptimize(upper.data());
+    benchmark::DoNotOptimize(tube_lower.data());
+    benchmark::DoNotOptimize(tube_upper.data());
+    benchmark::ClobberMemory();
+    if (++k == kResetPeriod) {
+      k = 0;
+      t = 0.0;
+      lower = tc.x0.lower;
+      upper = tc.x0.upper;
+    } else {
+      t += kDt;
+    }
+  };
+  // Warm-up: the first step builds the enclosure of Phi(dt).
+  const std::uint64_t first = count_allocations(one_step);
+  const std::uint64_t allocations = count_allocations([&] {
+    for (int s = 0; s < kAllocSteps; ++s) one_step();
+  });
+  if (!lower.allFinite() || !upper.allFinite()) state.SkipWithError("non-finite bounds");
+  for (auto _ : state) one_step();
+  state.counters["first_step_allocs"] = static_cast<double>(first);
+  state.counters["allocs_per_step"] = static_cast<double>(allocations) / kAllocSteps;
+  state.counters["n"] = static_cast<double>(n);
+}
+
+/// Euler and guaranteed steps of the same predictor in alternating 200-step chunks.
+void BM_PairedGuaranteedEuler(benchmark::State& state) {
+  using Clock = std::chrono::steady_clock;
+  const TestCase tc = make_case(state.range(0), state.range(1));
+  const lpvbox::PolytopicPredictor predictor(tc.dynamics, tc.B, tc.input,
+                                             aggregation_arg(state.range(2)));
+  const Eigen::Index n = predictor.dimension();
+  lpvbox::EulerIntegrator euler(n);
+  lpvbox::GuaranteedIntegrator guaranteed(n);
+  Eigen::VectorXd el = tc.x0.lower, eu = tc.x0.upper;
+  Eigen::VectorXd gl = tc.x0.lower, gu = tc.x0.upper, tl(n), tu(n);
+  guaranteed.step_enclosed(predictor, 0.0, kDt, gl, gu, tl, tu);  // warm-up: builds Phi
+  gl = tc.x0.lower;
+  gu = tc.x0.upper;
+  double euler_ns = 0.0, guaranteed_ns = 0.0;
+  std::int64_t chunks = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    for (int k = 0; k < kResetPeriod; ++k) {
+      euler.step(predictor, k * kDt, kDt, el, eu);
+      benchmark::DoNotOptimize(el.data());
+      benchmark::DoNotOptimize(eu.data());
+      benchmark::ClobberMemory();
+    }
+    const auto t1 = Clock::now();
+    for (int k = 0; k < kResetPeriod; ++k) {
+      guaranteed.step_enclosed(predictor, k * kDt, kDt, gl, gu, tl, tu);
+      benchmark::DoNotOptimize(gl.data());
+      benchmark::DoNotOptimize(gu.data());
+      benchmark::DoNotOptimize(tl.data());
+      benchmark::DoNotOptimize(tu.data());
+      benchmark::ClobberMemory();
+    }
+    const auto t2 = Clock::now();
+    euler_ns += std::chrono::duration<double, std::nano>(t1 - t0).count();
+    guaranteed_ns += std::chrono::duration<double, std::nano>(t2 - t1).count();
+    ++chunks;
+    el = tc.x0.lower;
+    eu = tc.x0.upper;
+    gl = tc.x0.lower;
+    gu = tc.x0.upper;
+  }
+  const double steps = static_cast<double>(chunks) * kResetPeriod;
+  state.counters["euler_ns"] = euler_ns / steps;
+  state.counters["guaranteed_ns"] = guaranteed_ns / steps;
+  state.counters["ratio"] = guaranteed_ns / euler_ns;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -459,6 +576,37 @@ void run_predict(benchmark::State& state, lpvbox::Method method) {
 void BM_HorizonPredictNovel(benchmark::State& state) { run_predict(state, lpvbox::Method::novel); }
 void BM_HorizonPredictNaive(benchmark::State& state) { run_predict(state, lpvbox::Method::naive); }
 
+/// predict(), novel method, with the given integrator and aggregation (range(0)).
+void run_predict_with(benchmark::State& state, lpvbox::IntegratorKind integrator) {
+  const lpvbox::LpvSystem system = make_horizon_system();
+  lpvbox::PredictionOptions options = horizon_options(lpvbox::Method::novel);
+  options.integrator = integrator;
+  options.aggregation = aggregation_arg(state.range(0));
+  {
+    const lpvbox::Prediction p = lpvbox::predict(system, options);
+    if (p.steps() != 200) state.SkipWithError("expected 200 steps");
+  }
+  const std::uint64_t allocations = count_allocations([&] {
+    lpvbox::Prediction p = lpvbox::predict(system, options);
+    benchmark::DoNotOptimize(p.lower.data());
+  });
+  for (auto _ : state) {
+    lpvbox::Prediction p = lpvbox::predict(system, options);
+    benchmark::DoNotOptimize(p.lower.data());
+    benchmark::DoNotOptimize(p.upper.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["allocs_per_call"] = static_cast<double>(allocations);
+  state.counters["steps"] = 200;
+}
+
+void BM_HorizonPredictGuaranteed(benchmark::State& state) {
+  run_predict_with(state, lpvbox::IntegratorKind::guaranteed);
+}
+void BM_HorizonPredictEulerAgg(benchmark::State& state) {
+  run_predict_with(state, lpvbox::IntegratorKind::euler);
+}
+
 /// 200 EulerIntegrator::step calls from x0 with a prebuilt predictor and integrator; nothing
 /// stored. `store` = true also copies each step into preallocated (K+1) x n arrays, as
 /// predict()'s integrate() does.
@@ -554,6 +702,17 @@ BENCHMARK(BM_HorizonStepLoopNovel)->Arg(0)->Arg(1)->ArgName("store")->Unit(bench
 BENCHMARK(BM_HorizonStepLoopNaive)->Arg(0)->Arg(1)->ArgName("store")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HorizonSetupTransform)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HorizonSetupPredictor)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AggregationEulerStep)
+    ->ArgsProduct({kDimensions, kVertexCounts, {0, 1, 2}})
+    ->ArgNames({"n", "vertices", "aggregation"});
+BENCHMARK(BM_GuaranteedStep)
+    ->ArgsProduct({kDimensions, kVertexCounts, {0, 1, 2}})
+    ->ArgNames({"n", "vertices", "aggregation"});
+BENCHMARK(BM_PairedGuaranteedEuler)
+    ->ArgsProduct({kDimensions, {8}, {0, 1, 2}})
+    ->ArgNames({"n", "vertices", "aggregation"});
+BENCHMARK(BM_HorizonPredictGuaranteed)->DenseRange(0, 2)->ArgName("aggregation")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_HorizonPredictEulerAgg)->DenseRange(0, 2)->ArgName("aggregation")->Unit(benchmark::kMicrosecond);
 
 // ---------------------------------------------------------------------------------------------
 // Self-checks run before the benchmarks.
