@@ -17,12 +17,15 @@ option(LPVBOX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 
 include(GNUInstallDirs)
 include(cmake/LpvboxWarnings.cmake)
+include(cmake/LpvboxEmbedText.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 # CSDP, the SDP solver of `certify` (issue 3): Debian's libsdp-dev has no CMake/pkg-config file.
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 find_package(CSDP REQUIRED)
+# libpng (Debian: libpng-dev) for scene.png of `lpvbox highway`.
+find_package(PNG REQUIRED)
 
 if(LPVBOX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)

@@ -5,10 +5,11 @@ add_executable(lpvbox_cli
   lpvbox/demo_command.cpp
   lpvbox/certify_command.cpp
   lpvbox/validate_command.cpp
+  lpvbox/highway_command.cpp
   lpvbox/plots.cpp
   lpvbox/prediction_flags.cpp
 )
 set_target_properties(lpvbox_cli PROPERTIES OUTPUT_NAME lpvbox)
-target_link_libraries(lpvbox_cli PRIVATE lpvbox::lpvbox CLI11::CLI11)
+target_link_libraries(lpvbox_cli PRIVATE lpvbox::lpvbox CLI11::CLI11 nlohmann_json::nlohmann_json)
 lpvbox_set_warnings(lpvbox_cli)
 install(TARGETS lpvbox_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

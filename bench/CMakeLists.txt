@@ -32,8 +32,13 @@ lpvbox_set_warnings(bench_subdivision)
 
 # Issue 4, parts 2 and 5: tightness of the guaranteed integrator on the motivating example, and
 # the width of the aggregations sum / max / max_lemma1 (validate, exact trajectories) on random
+# 4-state systems with 8 vertices and the two-vehicle model of spec/highway.md. Prints tables
 # (docs/benchmarks.md); not a Google Benchmark program, not run in CI.
 add_executable(measure_aggregation measure_aggregation.cpp)
 target_link_libraries(measure_aggregation PRIVATE lpvbox::lpvbox)
 lpvbox_set_warnings(measure_aggregation)
 
+# Issue 5: the highway application's per-vehicle predictor, 10 vehicles over 2 s (target < 0.2 ms).
+add_executable(bench_highway_prediction bench_highway_prediction.cpp)
+target_link_libraries(bench_highway_prediction PRIVATE lpvbox::lpvbox benchmark::benchmark)
+lpvbox_set_warnings(bench_highway_prediction)

@@ -33,15 +33,19 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "fuzzer-no-link")
                                         ${LPVBOX_FUZZ_COMPILE_FLAGS})
 endif()
 
-add_executable(fuzz_model_reader fuzz_model_reader.cpp)
-target_link_libraries(fuzz_model_reader PRIVATE lpvbox::lpvbox)
-target_compile_options(fuzz_model_reader PRIVATE -fsanitize=fuzzer,${LPVBOX_FUZZ_SANITIZERS}
-                                                 ${LPVBOX_FUZZ_COMPILE_FLAGS})
-target_link_options(fuzz_model_reader PRIVATE -fsanitize=fuzzer,${LPVBOX_FUZZ_SANITIZERS})
-lpvbox_set_warnings(fuzz_model_reader)
+# One target per reader: fuzz_model_reader (spec/model-format.md), fuzz_scenario_reader
+# (spec/highway.md scenario files).
+foreach(reader model_reader scenario_reader)
+  add_executable(fuzz_${reader} fuzz_${reader}.cpp)
+  target_link_libraries(fuzz_${reader} PRIVATE lpvbox::lpvbox)
+  target_compile_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer,${LPVBOX_FUZZ_SANITIZERS}
+                                                ${LPVBOX_FUZZ_COMPILE_FLAGS})
+  target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer,${LPVBOX_FUZZ_SANITIZERS})
+  lpvbox_set_warnings(fuzz_${reader})
 
-# With tests enabled, every seed input is run once (a regression check, not fuzzing).
-if(LPVBOX_BUILD_TESTS)
-  add_test(NAME fuzz_model_reader_corpus
-           COMMAND fuzz_model_reader -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/model_reader)
-endif()
+  # With tests enabled, every seed input is run once (a regression check, not fuzzing).
+  if(LPVBOX_BUILD_TESTS)
+    add_test(NAME fuzz_${reader}_corpus
+             COMMAND fuzz_${reader} -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${reader})
+  endif()
+endforeach()

@@ -12,6 +12,8 @@ packages=(
   pybind11-dev python3-numpy python3-pytest python3-matplotlib   # Python bindings and scripts
   python3-dev python3-venv                          # python/: headers; the venv of .ci/run
   librsvg2-bin                                      # rsvg-convert: SVG plots to PNG
+  libpng-dev                                        # scene.png of lpvbox highway
+  chromium                                          # headless test of viewer.html (tests/highway)
   ca-certificates
 )
 

@@ -27,13 +27,30 @@ add_executable(lpvbox_tests
   validation/test_exact_trajectory.cpp
   validation/test_random_systems.cpp
   validation/test_validate.cpp
+  highway/test_vehicle_model.cpp
+  highway/test_driver.cpp
+  highway/test_lane_change.cpp
+  highway/test_scenario_reader.cpp
+  highway/test_simulation.cpp
+  highway/test_prediction_callback.cpp
+  highway/test_vehicle_predictor.cpp
+  highway/test_scene_picture.cpp
 )
 target_link_libraries(lpvbox_tests PRIVATE lpvbox::lpvbox GTest::gtest_main GTest::gmock
                                            rapidcheck rapidcheck_gtest nlohmann_json::nlohmann_json)
 target_compile_definitions(lpvbox_tests PRIVATE LPVBOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lpvbox_set_warnings(lpvbox_tests)
 gtest_discover_tests(lpvbox_tests DISCOVERY_TIMEOUT 60)
+target_link_libraries(lpvbox_tests PRIVATE PNG::PNG)  # decodes scene.png (test_scene_picture)
 
+# viewer.html of `lpvbox highway` in headless Chromium (skipped only when /usr/bin/chromium is absent).
+add_executable(lpvbox_render_scene highway/render_scene.cpp)
+target_link_libraries(lpvbox_render_scene PRIVATE lpvbox::lpvbox nlohmann_json::nlohmann_json)
+lpvbox_set_warnings(lpvbox_render_scene)
+add_test(NAME viewer_chromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/highway/test_viewer_chromium.sh
+         $<TARGET_FILE:lpvbox_render_scene> ${CMAKE_CURRENT_SOURCE_DIR}/highway/data/scene_fixture.json
+         ${CMAKE_CURRENT_BINARY_DIR}/viewer-chromium-work)
+set_tests_properties(viewer_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
 
 # No allocation inside a step (interposes malloc, so not under sanitizers).
 if(NOT LPVBOX_SANITIZE)
@@ -51,6 +68,8 @@ if(LPVBOX_BUILD_APPS)
            $<TARGET_FILE:lpvbox_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-subdivision-work)
   add_test(NAME cli_validate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_validate_cli.sh
            $<TARGET_FILE:lpvbox_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-validate-work)
+  add_test(NAME cli_highway COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_highway_cli.sh
+           $<TARGET_FILE:lpvbox_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-highway-work)
 endif()
 
 # find_package(lpvbox) from an installed copy, by a consumer project configured, built and run.

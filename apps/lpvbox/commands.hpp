@@ -17,5 +17,6 @@ Command add_transform_command(CLI::App& app);
 Command add_demo_command(CLI::App& app);
 Command add_certify_command(CLI::App& app);
 Command add_validate_command(CLI::App& app);
+Command add_highway_command(CLI::App& app);
 
 }  // namespace lpvbox::cli

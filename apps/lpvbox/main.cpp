@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   std::map<CLI::App*, lpvbox::cli::Command> commands;
   for (auto add : {lpvbox::cli::add_predict_command, lpvbox::cli::add_transform_command,
                    lpvbox::cli::add_demo_command, lpvbox::cli::add_certify_command,
-                   lpvbox::cli::add_validate_command}) {
+                   lpvbox::cli::add_validate_command, lpvbox::cli::add_highway_command}) {
     const std::size_t before = app.get_subcommands({}).size();
     lpvbox::cli::Command run = add(app);
     commands[app.get_subcommands({}).at(before)] = std::move(run);

@@ -1,0 +1,38 @@
+#pragma once
+/// @file
+/// The lateral LPV model of a vehicle tracking a lane, with its speed as an uncertain parameter
+/// bounded by the longitudinal prediction (spec/highway.md; docs/highway.md "Lateral").
+
+#include <lpvbox/highway/longitudinal_model.hpp>
+#include <lpvbox/highway/prediction_options.hpp>
+#include <lpvbox/interval/box.hpp>
+#include <lpvbox/model/lpv_system.hpp>
+
+#include <vector>
+
+namespace lpvbox::highway {
+
+/// The lateral system in the frame of lane L, \f$e = [y - y_L,\ \psi - \psi_L]\f$:
+/// \f[ \dot e = \begin{bmatrix} 0 & v \\ -\theta_4\theta_5/v & -\theta_5 \end{bmatrix} e
+///     + \begin{bmatrix} \omega_y \\ 0 \end{bmatrix}, \f]
+/// affine in the three parameters \f$v \in [\underline v, \overline v]\f$,
+/// \f$q = \theta_4\theta_5/v \in [\underline{\theta_4\theta_5}/\overline v,
+/// \overline{\theta_4\theta_5}/\underline v]\f$ and \f$\theta_5\f$ (a superset of the exact set,
+/// since q and v are taken independent). Requires \f$\underline v > 0\f$.
+LpvSystem lateral_system(const Bounds& speed, const Box& e0, const HighwayPredictionOptions& options);
+
+/// Predicted lateral bounds (road frame) at the grid times.
+struct LateralTrack {
+  std::vector<Bounds> y, heading;  ///< K + 1 rows
+};
+
+/// Predicts y and heading: per lane a box in that lane's frame, run piecewise over sub-horizons
+/// (speed bounds refreshed from `own`, the vehicle's longitudinal track), re-anchored at every
+/// lane-change decision instant into the neighbouring lanes when the vehicle may change lanes;
+/// the output is the hull over the lanes.
+LateralTrack predict_lateral(const ObservedVehicle& vehicle,
+                             const LongitudinalTrack& own, int lanes, double lane_width,
+                             const std::vector<double>& decisions,
+                             const HighwayPredictionOptions& options);
+
+}  // namespace lpvbox::highway

@@ -1,0 +1,66 @@
+#pragma once
+/// @file
+/// The longitudinal LPV model of a vehicle and its front vehicle, with the front vehicle's
+/// predicted interval as a bounded input (spec/highway.md "LPV form for prediction";
+/// docs/highway.md "Longitudinal").
+
+#include <lpvbox/highway/prediction_options.hpp>
+#include <lpvbox/highway/traffic_snapshot.hpp>
+#include <lpvbox/model/lpv_system.hpp>
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace lpvbox::highway {
+
+/// A vehicle's predicted (or known) longitudinal motion: bounds at the grid times
+/// \f$t_k = k\,dt\f$ (k = 0..K, relative to t0) and on every step \f$[t_k, t_{k+1}]\f$.
+struct LongitudinalTrack {
+  std::vector<Bounds> x, v;            ///< K + 1 rows
+  std::vector<Bounds> x_tube, v_tube;  ///< K rows: valid for every t in [t_k, t_{k+1}]
+  /// Method that actually ran (subdivision falls back to novel where theta varies in time).
+  Method method = Method::novel;
+};
+
+/// The ego's track from its plan (exact at the samples). Between samples, x is monotone
+/// (forward driving, |psi| < pi/2) so it lies in the hull of the two samples, and
+/// \f$|\dot v| \le a_{max}\f$ keeps v within \f$a_{max}\,dt/2\f$ of the hull of the samples.
+/// @throws InputError when the plan has fewer than K + 1 states.
+LongitudinalTrack ego_track(const EgoPlan& plan, Eigen::Index steps, double dt, double max_acceleration);
+
+/// Which interaction terms of the true controller may be active over the horizon, and how.
+struct InteractionTerms {
+  bool speed = false;     ///< \f$\theta_2\min(v_f - v, 0)\f$ may be nonzero
+  bool distance = false;  ///< \f$\theta_3\min(x_f - x - d_0 - vT, 0)\f$ may be nonzero
+};
+
+/// The longitudinal LPV system of vehicle i in moving-frame coordinates
+/// \f$X = [x_i - p(t),\ v_i - v_0]\f$, \f$p(t) = p_0 + \hat v t\f$:
+/// \f[ \dot X = \begin{bmatrix} 0 & 1 \\ -\eta_3 & -(\theta_1 + \eta_2 + \eta_3 T)\end{bmatrix} X
+///     + \begin{bmatrix} \omega_x + v_0 - \hat v \\ e(t) \end{bmatrix}, \f]
+/// \f$\eta_2 \in [0, \overline\theta_2]\f$, \f$\eta_3 \in [0, \overline\theta_3]\f$ (time-varying:
+/// \f$\theta\min(s, 0) = \eta s\f$ with \f$\eta = \theta\,\mathbb{1}[s < 0]\f$), and the bounded
+/// input \f$e = \eta_2 (v_f - v_0) + \eta_3 (x_f - p(t) - d_0 - v_0 T)\f$ built from the front
+/// vehicles' tubes (docs/highway.md gives the derivation and the soundness argument).
+struct LongitudinalSystem {
+  LpvSystem system;
+  double p0 = 0.0;     ///< p(0)
+  double p_rate = 0.0; ///< \f$\hat v\f$
+  double v0 = 0.0;     ///< the vehicle's desired speed (centre of the speed state)
+  InteractionTerms terms;
+};
+
+/// Builds the system of `vehicle` with the candidate front vehicles `fronts` (any of them may be
+/// its front vehicle at any time; empty: no front vehicle).
+LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
+                                       const std::vector<const LongitudinalTrack*>& fronts,
+                                       Eigen::Index steps, const HighwayPredictionOptions& options);
+
+/// Predicts the vehicle's longitudinal track (road frame) with the library's predictor chosen
+/// by options.method.
+LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
+                                       const std::vector<const LongitudinalTrack*>& fronts,
+                                       Eigen::Index steps, const HighwayPredictionOptions& options);
+
+}  // namespace lpvbox::highway

@@ -1,0 +1,35 @@
+#pragma once
+/// @file
+/// The per-vehicle interval predictor of the highway application: every other vehicle's state
+/// box over the horizon, from the paper's LPV formulation (Section "Prediction for a self-driving
+/// vehicle"; spec/highway.md; docs/highway.md).
+
+#include <lpvbox/highway/lane_frames.hpp>
+#include <lpvbox/highway/lateral_model.hpp>
+#include <lpvbox/highway/longitudinal_model.hpp>
+#include <lpvbox/highway/prediction_options.hpp>
+#include <lpvbox/highway/traffic_snapshot.hpp>
+
+namespace lpvbox::highway {
+
+/// Predicts a box \f$[\underline z_i(t_k), \overline z_i(t_k)]\f$ of \f$z_i = [x, y, v, \psi]\f$
+/// for every vehicle of `snapshot.vehicles` and every \f$t_k = t_0 + k\,dt\f$, k = 0..K,
+/// \f$K = \lceil H/dt \rceil\f$.
+///
+/// Vehicles are processed front to back: a vehicle's candidate front vehicles (the nearest
+/// vehicles ahead that may be in a lane it may follow, the ego included, exact from its plan)
+/// are predicted first, and their tubes enter its longitudinal model as a bounded input. The
+/// longitudinal model runs eq. (IP_main) after the change of coordinates of lemmas 2-3 (novel),
+/// eq. (IP_direct) (naive), or the subdivision of \f$\Pi\f$; the lateral model likewise, per
+/// followed lane, with the speed bounded by the longitudinal prediction; boxes are mapped back
+/// to the road frame by Lemma 1 (eq. Interval1).
+///
+/// The bounds hold for every trajectory of the LPV model of docs/highway.md with admissible
+/// \f$\theta(t) \in \Pi\f$ (time-varying unless `theta_constant`), \f$|\omega_x| \le\f$
+/// `omega_x`, \f$|\omega_y| \le\f$ `omega_y`, provided the order of the vehicles along the road
+/// does not change within the horizon.
+/// @throws InputError for bad options or an inconsistent snapshot.
+TrafficPrediction predict_traffic(const TrafficSnapshot& snapshot,
+                                  const HighwayPredictionOptions& options = {});
+
+}  // namespace lpvbox::highway
