@@ -18,6 +18,7 @@ add_library(lpvbox
   subdivision.cpp
   prediction.cpp
   examples.cpp
+  io/json_messages.cpp
   io/model_reader.cpp
   io/prediction_writer.cpp
   io/transform_writer.cpp

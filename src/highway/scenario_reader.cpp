@@ -1,11 +1,13 @@
 // Reader of highway scenario files (spec/highway.md "Scenario file").
 //
 // Every malformed scenario is an InputError "SOURCE: PATH: expected ..., got ...", with PATH the
-// JSON path of the offending field, in the style of io/model_reader.cpp (whose helpers are
-// private to it; the few needed here are repeated).
+// JSON path of the offending field, with the message pieces of io/model_reader.cpp
+// (src/io/json_messages.hpp).
 
 #include <lpvbox/errors.hpp>
 #include <lpvbox/highway/scenario.hpp>
+
+#include "../io/json_messages.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -73,10 +75,7 @@ std::optional<long long> whole_steps(double seconds, double dt) {
 
 namespace {
 
-using nlohmann::json;
-
-constexpr std::size_t kMaxQuoted = 40;
-constexpr std::string_view kMissing = "nothing (missing field)";
+using namespace io::detail;  // JsonPath, quote, describe, ... (src/io/json_messages.hpp)
 constexpr int kMaxLanes = 20;
 constexpr double kMaxSpeed = 100.0;          // [m/s]: beyond, the scenario is surely a typo
 constexpr double kMaxDuration = 3600.0;      // [s]
@@ -87,104 +86,6 @@ constexpr double kMaxPosition = 1e7;         // [m]
 constexpr int kMaxTraffic = 1000;
 constexpr double kMinSpacing = 2.0 * 5.0;    // twice a vehicle's length [m]
 constexpr double kMaxSpacing = 1e4;          // [m]
-
-/// A JSON path such as "vehicles[2].theta"; the empty path prints as "(root)".
-class JsonPath {
- public:
-  JsonPath() = default;
-  [[nodiscard]] JsonPath key(std::string_view name) const;
-  [[nodiscard]] JsonPath index(std::size_t i) const {
-    return JsonPath{text_ + '[' + std::to_string(i) + ']'};
-  }
-  [[nodiscard]] std::string str() const { return text_.empty() ? "(root)" : text_; }
-
- private:
-  explicit JsonPath(std::string text) : text_(std::move(text)) {}
-  std::string text_;
-};
-
-bool is_identifier(std::string_view name) {
-  if (name.empty() || (name.front() >= '0' && name.front() <= '9')) return false;
-  return std::all_of(name.begin(), name.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
-  });
-}
-
-/// A JSON string literal, invalid UTF-8 replaced, cut to kMaxQuoted characters.
-std::string quote(std::string_view text) {
-  const bool cut = text.size() > kMaxQuoted;
-  std::string quoted = json(std::string(text.substr(0, kMaxQuoted)))
-                           .dump(-1, ' ', false, json::error_handler_t::replace);
-  if (cut) quoted.insert(quoted.size() - 1, "...");
-  return quoted;
-}
-
-JsonPath JsonPath::key(std::string_view name) const {
-  if (!is_identifier(name)) return JsonPath{text_ + '[' + quote(name) + ']'};
-  return JsonPath{text_.empty() ? std::string(name) : text_ + '.' + std::string(name)};
-}
-
-/// Shortest round-trip text of a double.
-std::string format_number(double value) {
-  std::array<char, 32> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-  return std::string(buffer.data(), result.ptr);
-}
-
-std::string describe(const json& value) {
-  switch (value.type()) {
-    case json::value_t::null:
-      return "null";
-    case json::value_t::boolean:
-      return value.get<bool>() ? "true" : "false";
-    case json::value_t::string:
-      return quote(value.get_ref<const std::string&>());
-    case json::value_t::array:
-      return value.empty() ? "an empty array"
-                           : "an array of " + std::to_string(value.size()) +
-                                 (value.size() == 1 ? " element" : " elements");
-    case json::value_t::object:
-      return value.empty() ? "an empty object" : "an object";
-    case json::value_t::number_integer:
-    case json::value_t::number_unsigned:
-    case json::value_t::number_float:
-      return format_number(value.get<double>());
-    default:
-      return "an unsupported value";
-  }
-}
-
-std::string join(std::initializer_list<std::string_view> words) {
-  std::string text;
-  for (const auto word : words) text += (text.empty() ? "" : ", ") + std::string(word);
-  return text;
-}
-
-/// Printable form of a parser message (the parser may echo raw bytes of the input).
-std::string printable(std::string_view text) {
-  std::string out;
-  for (const char c : text) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (byte >= 0x20 && byte < 0x7f) {
-      out += c;
-    } else {
-      constexpr std::string_view digits = "0123456789abcdef";
-      out += "\\x";
-      out += digits[byte >> 4U];
-      out += digits[byte & 0xfU];
-    }
-  }
-  return out;
-}
-
-/// Line and column (1-based) of the byte at `offset`.
-std::pair<std::size_t, std::size_t> line_and_column(std::string_view text, std::size_t offset) {
-  offset = std::min(offset, text.size());
-  const std::string_view before = text.substr(0, offset);
-  const auto line = 1 + static_cast<std::size_t>(std::count(before.begin(), before.end(), '\n'));
-  const auto newline = before.rfind('\n');
-  return {line, newline == std::string_view::npos ? offset + 1 : offset - newline};
-}
 
 std::string range_text(double low, double high) {
   return "[" + format_number(low) + ", " + format_number(high) + "]";
@@ -242,7 +143,7 @@ void Reader::check_keys(const json& object, const JsonPath& path,
                         std::initializer_list<std::string_view> allowed) const {
   for (const auto& item : object.items()) {
     if (std::find(allowed.begin(), allowed.end(), item.key()) == allowed.end()) {
-      fail_message(path.key(item.key()), "unknown field (expected one of " + join(allowed) + ")");
+      fail_message(path.key(item.key()), "unknown field (expected one of " + join(allowed, ", ") + ")");
     }
   }
 }

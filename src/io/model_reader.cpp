@@ -13,6 +13,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <lpvbox/errors.hpp>
+#include "json_messages.hpp"
 #include <lpvbox/io/model_reader.hpp>
 #include <lpvbox/model/input_bounds.hpp>
 #include <lpvbox/model/uncertain_dynamics.hpp>
@@ -32,56 +33,7 @@ using nlohmann::json;
 constexpr std::string_view kFormat = "lpvbox/1";
 // 2^p corners: beyond this the polytope is too large to enumerate (2^20 ~ one million).
 constexpr std::size_t kMaxAffineParams = 20;
-// Long strings and keys are cut in messages so that one error stays one line.
-constexpr std::size_t kMaxQuoted = 40;
-constexpr std::string_view kMissing = "nothing (missing field)";
-
-/// A JSON path such as "dynamics.vertices[2]"; the empty path prints as "(root)".
-class JsonPath {
- public:
-  JsonPath key(std::string_view name) const;
-  JsonPath index(std::size_t i) const { return JsonPath{text_ + '[' + std::to_string(i) + ']'}; }
-  std::string str() const { return text_.empty() ? "(root)" : text_; }
-
- private:
-  explicit JsonPath(std::string text = {}) : text_(std::move(text)) {}
-  friend JsonPath root_path();
-  std::string text_;
-};
-
-JsonPath root_path() { return JsonPath{}; }
-
-bool is_identifier(std::string_view name) {
-  if (name.empty() || (name.front() >= '0' && name.front() <= '9')) return false;
-  for (const char c : name) {
-    const bool ok =
-        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
-    if (!ok) return false;
-  }
-  return true;
-}
-
-/// A JSON string literal, invalid UTF-8 replaced, cut to kMaxQuoted characters.
-std::string quote(std::string_view text) {
-  const bool cut = text.size() > kMaxQuoted;
-  std::string quoted = json(std::string(text.substr(0, kMaxQuoted)))
-                           .dump(-1, ' ', false, json::error_handler_t::replace);
-  if (cut) quoted.insert(quoted.size() - 1, "...");
-  return quoted;
-}
-
-JsonPath JsonPath::key(std::string_view name) const {
-  // Keys that are not identifiers ("a.b", "") are bracketed so that the path stays unambiguous.
-  if (!is_identifier(name)) return JsonPath{text_ + '[' + quote(name) + ']'};
-  return JsonPath{text_.empty() ? std::string(name) : text_ + '.' + std::string(name)};
-}
-
-/// Shortest round-trip text of a double ("-0.1", "2", "1e+300").
-std::string format_number(double value) {
-  std::array<char, 32> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-  return std::string(buffer.data(), result.ptr);
-}
+using namespace detail;  // JsonPath, quote, describe, ... (json_messages.hpp)
 
 std::string shape(Eigen::Index rows, Eigen::Index cols) {
   return std::to_string(rows) + "x" + std::to_string(cols);
@@ -91,103 +43,6 @@ std::string count_of(std::size_t count, std::string_view noun) {
   return std::to_string(count) + " " + std::string(noun) + (count == 1 ? "" : "s");
 }
 
-/// What a value is, for the "got ..." part of a message.
-std::string describe(const json& value) {
-  switch (value.type()) {
-    case json::value_t::null:
-      return "null";
-    case json::value_t::boolean:
-      return value.get<bool>() ? "true" : "false";
-    case json::value_t::string:
-      return quote(value.get_ref<const std::string&>());
-    case json::value_t::array:
-      return value.empty() ? "an empty array" : "an array of " + count_of(value.size(), "element");
-    case json::value_t::object:
-      return value.empty() ? "an empty object" : "an object";
-    case json::value_t::number_integer:
-    case json::value_t::number_unsigned:
-    case json::value_t::number_float:
-      return format_number(value.get<double>());
-    default:
-      return "an unsupported value";
-  }
-}
-
-std::string join(std::initializer_list<std::string_view> words, std::string_view separator) {
-  std::string text;
-  for (const auto word : words) {
-    if (!text.empty()) text += separator;
-    text += word;
-  }
-  return text;
-}
-
-std::string keys_of(const json& object) {
-  std::string text;
-  for (const auto& item : object.items()) {
-    text += (text.empty() ? "" : ", ") + quote(item.key());
-  }
-  return text;
-}
-
-/// Printable form of a parser message (the parser may echo raw bytes of the input).
-std::string printable(std::string_view text) {
-  std::string out;
-  for (const char c : text) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (byte >= 0x20 && byte < 0x7f) {
-      out += c;
-    } else {
-      constexpr std::string_view digits = "0123456789abcdef";
-      out += "\\x";
-      out += digits[byte >> 4U];
-      out += digits[byte & 0xfU];
-    }
-  }
-  return out;
-}
-
-/// Line and column (1-based) of the byte at `offset` (one past the end counts as a column).
-std::pair<std::size_t, std::size_t> line_and_column(std::string_view text, std::size_t offset) {
-  offset = std::min(offset, text.size());
-  const std::string_view before = text.substr(0, offset);
-  const auto line = 1 + static_cast<std::size_t>(std::count(before.begin(), before.end(), '\n'));
-  const auto newline = before.rfind('\n');
-  return {line, newline == std::string_view::npos ? offset + 1 : offset - newline};
-}
-
-/// Line and column (1-based) of the first number token `token` outside strings, or {0, 0}.
-std::pair<std::size_t, std::size_t> locate_number(std::string_view text, std::string_view token) {
-  std::size_t line = 1;
-  std::size_t column = 1;
-  bool in_string = false;
-  bool escaped = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (in_string) {
-      if (escaped) {
-        escaped = false;
-      } else if (c == '\\') {
-        escaped = true;
-      } else if (c == '"') {
-        in_string = false;
-      }
-    } else if (c == '"') {
-      in_string = true;
-    } else if (text.substr(i, token.size()) == token &&
-               (i == 0 ||
-                std::string_view("0123456789.+-eE").find(text[i - 1]) == std::string_view::npos)) {
-      return {line, column};
-    }
-    if (c == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return {0, 0};
-}
 
 /// Reads one model; holds the source name for messages and the dimensions found so far.
 class Reader {
@@ -389,7 +244,7 @@ std::vector<std::string> Reader::names(const json& root, std::string_view key,
       result.push_back(std::string(prefix) + std::to_string(i));
     return result;
   }
-  const JsonPath path = root_path().key(key);
+  const JsonPath path = JsonPath{}.key(key);
   if (!found->is_array() || found->size() != size) {
     fail(path, "an array of " + count_of(size, "string") + " (one per " + std::string(per) + ")",
          describe(*found));
@@ -411,7 +266,7 @@ json Reader::parse(std::string_view text) const {
     const std::string what = error.what();
     const auto reason = what.find(": ", what.find("] "));
     const auto [line, column] = line_and_column(text, error.byte == 0 ? 0 : error.byte - 1);
-    fail(root_path(), "JSON",
+    fail(JsonPath{}, "JSON",
          "parse error at line " + std::to_string(line) + ", column " + std::to_string(column) +
              ": " + printable(reason == std::string::npos ? what : what.substr(reason + 2)));
   } catch (const json::out_of_range& error) {
@@ -419,28 +274,28 @@ json Reader::parse(std::string_view text) const {
     const std::string what = error.what();
     const auto open = what.find('\'');
     const auto close = what.rfind('\'');
-    if (open == std::string::npos || close <= open) fail(root_path(), "JSON", printable(what));
+    if (open == std::string::npos || close <= open) fail(JsonPath{}, "JSON", printable(what));
     const std::string token = what.substr(open + 1, close - open - 1);
     const auto [line, column] = locate_number(text, token);
-    fail(root_path(), "JSON with finite numbers",
+    fail(JsonPath{}, "JSON with finite numbers",
          "number overflow at line " + std::to_string(line) + ", column " + std::to_string(column) +
              ": " + printable(token) + " is beyond the range of a double");
   } catch (const json::exception& error) {
-    fail(root_path(), "JSON", printable(error.what()));
+    fail(JsonPath{}, "JSON", printable(error.what()));
   }
 }
 
 void Reader::read_format(const json& root) const {
   const auto found = root.find("format");
   if (found != root.end() && !(found->is_string() && found->get<std::string>() == kFormat)) {
-    fail(root_path().key("format"), quote(kFormat), describe(*found));
+    fail(JsonPath{}.key("format"), quote(kFormat), describe(*found));
   }
 }
 
 UncertainDynamics Reader::read_dynamics(const json& root) {
-  const JsonPath path = root_path().key("dynamics");
+  const JsonPath path = JsonPath{}.key("dynamics");
   constexpr std::string_view what = "an object in one of the three dynamics forms";
-  const json& dynamics = require(root, root_path(), "dynamics", what);
+  const json& dynamics = require(root, JsonPath{}, "dynamics", what);
   expect_object(dynamics, path, what);
   const bool polytope = dynamics.contains("vertices");
   const bool affine = dynamics.contains("affine");
@@ -571,7 +426,7 @@ UncertainDynamics Reader::read_interval(const json& dynamics, const JsonPath& pa
 Eigen::MatrixXd Reader::read_B(const json& root) const {
   const auto found = root.find("B");
   if (found == root.end()) return Eigen::MatrixXd::Identity(n_, n_);
-  const JsonPath path = root_path().key("B");
+  const JsonPath path = JsonPath{}.key("B");
   Eigen::MatrixXd B = matrix(*found, path);
   if (B.rows() != n_) {
     fail(path, "a matrix with n = " + std::to_string(n_) + " rows (n x m)",
@@ -583,7 +438,7 @@ Eigen::MatrixXd Reader::read_B(const json& root) const {
 InputBounds Reader::read_input(const json& root) const {
   const auto found = root.find("input");
   if (found == root.end()) return InputBounds::zero(m_);
-  const JsonPath path = root_path().key("input");
+  const JsonPath path = JsonPath{}.key("input");
   expect_object(*found, path, "an object {lower, upper} or {t, lower, upper}");
   check_keys(*found, path, {"t", "lower", "upper"});
   if (found->contains("t")) return read_varying_input(*found, path);
@@ -643,9 +498,9 @@ std::vector<Eigen::VectorXd> Reader::read_samples(const json& input, const JsonP
 }
 
 Box Reader::read_x0(const json& root) const {
-  const JsonPath path = root_path().key("x0");
+  const JsonPath path = JsonPath{}.key("x0");
   constexpr std::string_view what = "an object {\"lower\": [n], \"upper\": [n]}";
-  const json& x0 = require(root, root_path(), "x0", what);
+  const json& x0 = require(root, JsonPath{}, "x0", what);
   expect_object(x0, path, what);
   check_keys(x0, path, {"lower", "upper"});
   const auto expected = "an array of " + count_of(static_cast<std::size_t>(n_), "number");
@@ -659,14 +514,14 @@ Box Reader::read_x0(const json& root) const {
 Eigen::VectorXd Reader::read_center(const json& root) const {
   const auto found = root.find("center");
   if (found == root.end()) return Eigen::VectorXd::Zero(n_);
-  return vector(*found, root_path().key("center"), n_);
+  return vector(*found, JsonPath{}.key("center"), n_);
 }
 
 LpvSystem Reader::system(const json& root) {
-  if (!root.is_object()) fail(root_path(), "a JSON object (an lpvbox model)", describe(root));
+  if (!root.is_object()) fail(JsonPath{}, "a JSON object (an lpvbox model)", describe(root));
   // The version first: a file of another version may well have other fields.
   read_format(root);
-  check_keys(root, root_path(),
+  check_keys(root, JsonPath{},
              {"format", "name", "states", "inputs", "dynamics", "B", "input", "x0", "center",
               "horizon", "dt"});
   UncertainDynamics dynamics = read_dynamics(root);
@@ -678,20 +533,20 @@ LpvSystem Reader::system(const json& root) {
   Box x0 = read_x0(root);
   Eigen::VectorXd center = read_center(root);
 
-  LpvSystem system = build(root_path(), [&] {
+  LpvSystem system = build(JsonPath{}, [&] {
     return LpvSystem(std::move(dynamics), std::move(B), std::move(input), std::move(x0),
                      std::move(center));
   });
   if (const auto found = root.find("name"); found != root.end()) {
-    system.name = string(*found, root_path().key("name"));
+    system.name = string(*found, JsonPath{}.key("name"));
   }
   system.state_names = std::move(state_names);
   system.input_names = std::move(input_names);
   if (const auto found = root.find("horizon"); found != root.end()) {
-    system.horizon = positive(*found, root_path().key("horizon"));
+    system.horizon = positive(*found, JsonPath{}.key("horizon"));
   }
   if (const auto found = root.find("dt"); found != root.end()) {
-    system.dt = positive(*found, root_path().key("dt"));
+    system.dt = positive(*found, JsonPath{}.key("dt"));
   }
   return system;
 }
