@@ -4,10 +4,19 @@
 #include <lpvbox/certificate/theorem1_certificate.hpp>
 #include <lpvbox/errors.hpp>
 #include <lpvbox/examples.hpp>
+#include <lpvbox/highway/containment.hpp>
+#include <lpvbox/highway/prediction_callback.hpp>
+#include <lpvbox/highway/scenarios.hpp>
+#include <lpvbox/highway/scene_picture.hpp>
+#include <lpvbox/highway/simulation.hpp>
+#include <lpvbox/highway/trajectories_writer.hpp>
 #include <lpvbox/io/atomic_file.hpp>
 #include <lpvbox/io/prediction_writer.hpp>
 #include <lpvbox/prediction.hpp>
 
+#include <nlohmann/json.hpp>
+
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -23,6 +32,79 @@ std::string interval_text(const Prediction& p, double time) {
   char buffer[96];
   std::snprintf(buffer, sizeof buffer, "[%+.6g, %+.6g]", p.lower(k, 0), p.upper(k, 0));
   return buffer;
+}
+
+/// The y interval width of the target's box in the first prediction set, at `time` after t0.
+double target_lateral_width(const highway::Episode& episode, double time) {
+  if (episode.predictions.empty()) return std::nan("");
+  const highway::TrafficPrediction& p = episode.predictions.front();
+  for (std::size_t v = 0; v < episode.vehicles.size(); ++v) {
+    if (episode.vehicles[v].role != highway::VehicleRole::target) continue;
+    for (std::size_t i = 0; i < p.ids.size(); ++i) {
+      if (p.ids[i] != episode.vehicles[v].id) continue;
+      const auto k = static_cast<std::size_t>(std::lround(time / p.dt));
+      if (k >= p.boxes[i].size()) return std::nan("");
+      return p.boxes[i][k].y[1] - p.boxes[i][k].y[0];
+    }
+  }
+  return std::nan("");
+}
+
+/// Scenarios A (novel and naive, the paper's Fig. 3a/3b) and B (Fig. 3c): one directory each
+/// with trajectories.json, scene.svg, scene.png and viewer.html, and A's two scenes side by side.
+void run_highway_demo(const std::filesystem::path& directory, std::vector<std::string>& written) {
+  struct Run {
+    std::string name;
+    highway::Scenario scenario;
+  };
+  highway::Scenario a_novel = highway::scenario_lone_target();
+  a_novel.predictor = highway::PredictorKind::novel;
+  highway::Scenario a_naive = a_novel;
+  a_naive.predictor = highway::PredictorKind::naive;
+  const std::vector<Run> runs{{"highway-A-novel", a_novel},
+                              {"highway-A-naive", a_naive},
+                              {"highway-B-novel", highway::scenario_cut_in()}};
+  std::cout << "\nlpvbox demo: the highway scenarios of spec/highway.md (lpvbox highway), the\n"
+               "  target's lateral box predicted at t0 = 0 (width of y) and the truth against\n"
+               "  every box of the episode:\n\n";
+  std::printf("  %-16s  %12s  %12s  %s\n", "run", "y width 1 s", "y width 2 s", "truth outside boxes");
+  long long outside = 0;
+  for (const Run& run : runs) {
+    const highway::Episode episode =
+        highway::simulate(run.scenario, highway::make_prediction_callback(run.scenario));
+    const highway::ContainmentReport report = highway::check_containment(episode);
+    const std::filesystem::path out = directory / run.name;
+    std::error_code error;
+    std::filesystem::create_directories(out, error);
+    if (error) {
+      throw InputError(out.string() + ": cannot create the output directory (" + error.message() + ")");
+    }
+    highway::write_trajectories(out, episode);
+    highway::write_scene_pictures(out, nlohmann::json::parse(highway::trajectories_to_json(episode)));
+    for (const char* file : {"trajectories.json", "scene.svg", "scene.png", "viewer.html"}) {
+      written.push_back((out / file).string());
+    }
+    std::printf("  %-16s  %10.3g m  %10.3g m  %lld of %lld\n", run.name.c_str(),
+                target_lateral_width(episode, 1.0), target_lateral_width(episode, 2.0),
+                report.outside, report.checked);
+    outside += report.outside;
+  }
+  // Fig. 3a/3b: the two predictors on the same decision, one above the other.
+  io::write_file_atomically(
+      directory / "highway-A-comparison.html",
+      "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Scenario A: novel against "
+      "naive</title></head>\n<body style=\"font-family: sans-serif\">\n<h1>Scenario A: the "
+      "target's predicted boxes, novel (top) against naive (bottom)</h1>\n"
+      "<p>Cf. the paper's Fig. 3a/3b. Each picture links to its episode viewer.</p>\n"
+      "<a href=\"highway-A-novel/viewer.html\"><img src=\"highway-A-novel/scene.svg\" "
+      "alt=\"novel\" style=\"width: 100%\"></a>\n"
+      "<a href=\"highway-A-naive/viewer.html\"><img src=\"highway-A-naive/scene.svg\" "
+      "alt=\"naive\" style=\"width: 100%\"></a>\n</body></html>\n");
+  written.push_back((directory / "highway-A-comparison.html").string());
+  std::cout << "\n  The naive lateral box covers the road within about a second; the novel one stays\n"
+               "  bounded (docs/highway.md). "
+            << (outside == 0 ? "Every box contains the simulated truth.\n"
+                             : "Some boxes miss the simulated truth (see lpvbox highway).\n");
 }
 
 int run_demo(const std::filesystem::path& directory) {
@@ -89,7 +171,9 @@ int run_demo(const std::filesystem::path& directory) {
   std::cout << "\n  The naive predictor diverges although every admissible system is stable; the\n"
                "  novel one stays bounded (its steady state is near [-0.2, 0.2]). Both contain\n"
                "  x(1) = 0.2 + 0.9 e^-0.5 = 0.745878 (theta = 0.5, d = 0.1 held), which the\n"
-               "  paper's Euler discretisation misses (0.745193; lpvbox validate --integrator euler).\n\nWrote:\n";
+               "  paper's Euler discretisation misses (0.745193; lpvbox validate --integrator euler).\n";
+  run_highway_demo(directory, written);
+  std::cout << "\nWrote:\n";
   for (const auto& path : written) std::cout << "  " << path << "\n";
   return 0;
 }
@@ -99,8 +183,8 @@ int run_demo(const std::filesystem::path& directory) {
 Command add_demo_command(CLI::App& app) {
   auto directory = std::make_shared<std::string>("lpvbox-demo");
   CLI::App* sub = app.add_subcommand(
-      "demo", "Run the built-in examples (the paper's motivating example with both predictors) "
-              "and write their plots and CSV files");
+      "demo", "Run the built-in examples (the paper's motivating example with both predictors; "
+              "highway scenarios A, with both, and B) and write their plots, CSV files and scenes");
   sub->add_option("--output", *directory, "output directory")->capture_default_str();
   return [directory] { return run_demo(*directory); };
 }
