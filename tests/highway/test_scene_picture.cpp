@@ -13,7 +13,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -59,11 +58,19 @@ std::string unbalanced_tag(const std::string& xml) {
 }
 
 /// The `fill` of the element with class `kind` whose tag contains `fill="..."`, all of them.
+/// A plain scan, not std::regex: GCC 12 reports a false -Wmaybe-uninitialized inside libstdc++'s
+/// regex compiler in the sanitizer build.
 std::vector<std::string> fills_of(const std::string& svg, const std::string& kind) {
   std::vector<std::string> out;
-  const std::regex element("<polygon class=\"" + kind + "\"[^>]*fill=\"(#[0-9a-f]{6})\"");
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), element); it != std::sregex_iterator(); ++it) {
-    out.push_back((*it)[1]);
+  const std::string open = "<polygon class=\"" + kind + "\"";
+  for (std::size_t at = svg.find(open); at != std::string::npos; at = svg.find(open, at + 1)) {
+    const std::size_t end = svg.find('>', at);
+    const std::size_t fill = svg.find("fill=\"#", at);
+    if (end == std::string::npos || fill == std::string::npos || fill > end) continue;
+    const std::string colour = svg.substr(fill + 6, 7);  // "#rrggbb"
+    const bool hex = colour.size() == 7 &&
+                     colour.find_first_not_of("0123456789abcdef", 1) == std::string::npos;
+    if (hex) out.push_back(colour);
   }
   return out;
 }
