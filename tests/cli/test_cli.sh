@@ -9,118 +9,9 @@
 
 set -u
 
-if [[ $# -ne 3 ]]; then
-  echo "usage: bash test_cli.sh LPVBOX_BINARY SOURCE_DIR WORK_DIR" >&2
-  exit 2
-fi
-LPVBOX=$1
-SOURCE_DIR=$2
-WORK=$3
-PY=/usr/bin/python3  # Debian's interpreter (the first python3 on PATH may be another one)
-
-rm -rf "$WORK"
-mkdir -p "$WORK"
-cd "$WORK" || exit 2
-
-PASSED=0
-FAILED=0
-OUT="$WORK/stdout.txt"
-ERR="$WORK/stderr.txt"
-RC=0
-
-pass() { PASSED=$((PASSED + 1)); echo "ok   - $1"; }
-fail() {
-  FAILED=$((FAILED + 1))
-  echo "FAIL - $1"
-  shift
-  if [[ $# -gt 0 ]]; then printf '%s\n' "$@" | sed 's/^/       /'; fi
-}
-# Shows the captured output of the last command, indented, for a failure report.
-last_output() {
-  echo "exit status: $RC"
-  echo "stdout: $(head -c 600 "$OUT" | tr '\n' ' ')"
-  echo "stderr: $(head -c 600 "$ERR" | tr '\n' ' ')"
-}
-
-# run ARGS...: runs lpvbox with ARGS, capturing stdout, stderr and the exit status.
-run() {
-  "$LPVBOX" "$@" >"$OUT" 2>"$ERR"
-  RC=$?
-}
-
-# expect_exit CODE ARGS...: runs lpvbox ARGS and checks its exit status.
-expect_exit() {
-  local code=$1
-  shift
-  run "$@"
-  if [[ $RC -eq $code ]]; then
-    pass "lpvbox ${*:-(no arguments)} exits $code"
-  else
-    fail "lpvbox ${*:-(no arguments)} exits $code" "$(last_output)"
-  fi
-}
-
-# expect_stdout_matches REGEX [DESCRIPTION] (extended regex, on the last command's stdout)
-expect_stdout_matches() {
-  if grep -Eq -- "$1" "$OUT"; then
-    pass "${2:-stdout matches /$1/}"
-  else
-    fail "${2:-stdout matches /$1/}" "$(last_output)"
-  fi
-}
-
-# expect_stderr_matches REGEX [DESCRIPTION] (extended regex, on the last command's stderr)
-expect_stderr_matches() {
-  if grep -Eq -- "$1" "$ERR"; then
-    pass "${2:-stderr matches /$1/}"
-  else
-    fail "${2:-stderr matches /$1/}" "$(last_output)"
-  fi
-}
-
-# expect_fixed_in_stderr TEXT [DESCRIPTION]: literal text (file names contain regex characters).
-expect_fixed_in_stderr() {
-  local text=$1
-  local description=${2:-"stderr contains '$text'"}
-  if grep -Fq -- "$text" "$ERR"; then
-    pass "$description"
-  else
-    fail "$description" "$(last_output)"
-  fi
-}
-
-expect_stdout_empty() {
-  if [[ ! -s "$OUT" ]]; then
-    pass "${1:-nothing on stdout}"
-  else
-    fail "${1:-nothing on stdout}" "$(last_output)"
-  fi
-}
-
-expect_file_exists() {
-  if [[ -s "$1" ]]; then pass "${2:-$1 written}"; else fail "${2:-$1 written}" "missing or empty"; fi
-}
-
-expect_file_absent() {
-  if [[ ! -e "$1" ]]; then
-    pass "${2:-$1 not written}"
-  else
-    fail "${2:-$1 not written}" "it exists: $(head -c 200 "$1" | tr '\n' ' ')"
-  fi
-}
-
-# expect_python DESCRIPTION FILE CODE: runs CODE with `path` = FILE; it must exit 0
-# (a failing `assert` or an exception prints why).
-expect_python() {
-  local description=$1 file=$2 code=$3 message
-  if message=$("$PY" -c "import json, sys, math
-path = sys.argv[1]
-$code" "$file" 2>&1); then
-    pass "$description"
-  else
-    fail "$description" "$(echo "$message" | tail -n 3 | tr '\n' ' ')"
-  fi
-}
+# shellcheck source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+cli_test_init test_cli.sh "$@"
 
 # ---------------------------------------------------------------------------------------------
 # Models, written here so that the test does not depend on files edited elsewhere.
@@ -616,5 +507,4 @@ expect_exit 0 predict motivating.json --integrator euler --require-certificate -
 expect_exit 0 demo --output demo-certify
 expect_stdout_matches 'Theorem 1 certificate .*found, margin 0\.07' "demo prints the certificate status"
 
-echo "$PASSED passed, $FAILED failed"
-[[ $FAILED -eq 0 ]]
+cli_test_finish

@@ -11,83 +11,23 @@
 
 set -u
 
-if [[ $# -ne 3 ]]; then
-  echo "usage: bash test_subdivision_cli.sh LPVBOX_BINARY SOURCE_DIR WORK_DIR" >&2
-  exit 2
-fi
-LPVBOX=$1
-SOURCE_DIR=$2
-WORK=$3
-PY=/usr/bin/python3  # Debian's interpreter (the first python3 on PATH may be another one)
+# shellcheck source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+cli_test_init test_subdivision_cli.sh "$@"
 MODEL="$SOURCE_DIR/examples/models/motivating-example.json"
-
-rm -rf "$WORK"
-mkdir -p "$WORK"
-cd "$WORK" || exit 2
-
-PASSED=0
-FAILED=0
-OUT="$WORK/stdout.txt"
-ERR="$WORK/stderr.txt"
-RC=0
-
-pass() { PASSED=$((PASSED + 1)); echo "ok   - $1"; }
-fail() {
-  FAILED=$((FAILED + 1))
-  echo "FAIL - $1"
-  shift
-  if [[ $# -gt 0 ]]; then printf '%s\n' "$@" | sed 's/^/       /'; fi
-}
-last_output() {
-  echo "exit status: $RC"
-  echo "stdout: $(head -c 600 "$OUT" | tr '\n' ' ')"
-  echo "stderr: $(head -c 600 "$ERR" | tr '\n' ' ')"
-}
-run() {
-  "$LPVBOX" "$@" >"$OUT" 2>"$ERR"
-  RC=$?
-}
-expect_exit() {
-  local code=$1
-  shift
-  run "$@"
-  if [[ $RC -eq $code ]]; then
-    pass "lpvbox ${*} exits $code"
-  else
-    fail "lpvbox ${*} exits $code" "$(last_output)"
-  fi
-}
-expect_stdout_matches() {
-  if grep -Eiq -- "$1" "$OUT"; then pass "${2:-stdout matches /$1/}"; else fail "${2:-stdout matches /$1/}" "$(last_output)"; fi
-}
-expect_stderr_matches() {
-  if grep -Eq -- "$1" "$ERR"; then pass "${2:-stderr matches /$1/}"; else fail "${2:-stderr matches /$1/}" "$(last_output)"; fi
-}
-# expect_python DESCRIPTION CODE [FILES...]: runs CODE with `paths` = FILES; it must exit 0.
-expect_python() {
-  local description=$1 code=$2 message
-  shift 2
-  if message=$("$PY" -c "import json, sys, math
-paths = sys.argv[1:]
-$code" "$@" 2>&1); then
-    pass "$description"
-  else
-    fail "$description" "$(echo "$message" | tail -n 3 | tr '\n' ' ')"
-  fi
-}
 
 # ---------------------------------------------------------------------------------------------
 # predict --method subdivision on the paper's motivating example.
 
 expect_exit 0 predict "$MODEL" --method subdivision --split 4
 cp "$OUT" split4.json
-expect_python "split 4: JSON has method subdivision and the constant-theta assumption" '
+expect_python_files "split 4: JSON has method subdivision and the constant-theta assumption" '
 d = json.load(open(paths[0]))
 assert d["method"] == "subdivision", d["method"]
 assert "constant" in d["assumption"], d.get("assumption")
 assert len(d["t"]) == 1001 and len(d["lower"]) == 1001 and len(d["upper"]) == 1001' split4.json
 # Closed form for constant theta and d: x(t) = d/theta + (x0 - d/theta) exp(-theta t).
-expect_python "split 4: the bounds contain exact trajectories over a grid of theta, d, x0" '
+expect_python_files "split 4: the bounds contain exact trajectories over a grid of theta, d, x0" '
 d = json.load(open(paths[0]))
 for k, t in enumerate(d["t"]):
     lo, hi = d["lower"][k][0], d["upper"][k][0]
@@ -101,10 +41,10 @@ expect_exit 0 predict "$MODEL" --method subdivision --split 1 --horizon 2
 cp "$OUT" split1.json
 expect_exit 0 predict "$MODEL" --method naive --horizon 2
 cp "$OUT" naive.json
-expect_python "split 1 gives the naive bounds" '
+expect_python_files "split 1 gives the naive bounds" '
 a, b = (json.load(open(p)) for p in paths)
 assert a["lower"] == b["lower"] and a["upper"] == b["upper"]' split1.json naive.json
-expect_python "split 4 is tighter than split 1 at t = 1 s" '
+expect_python_files "split 4 is tighter than split 1 at t = 1 s" '
 a, b = (json.load(open(p)) for p in paths)
 k = 100
 assert abs(a["t"][k] - 1.0) < 1e-12 and abs(b["t"][k] - 1.0) < 1e-12
@@ -140,8 +80,7 @@ expect_stderr_matches '--split: expected at most 100000 .*runs.*got' \
 
 expect_exit 0 predict --help
 expect_stdout_matches 'subdivision' "predict --help describes subdivision"
-expect_stdout_matches 'constant' "predict --help says subdivision needs a constant theta"
+expect_stdout_matches 'constant|CONSTANT' "predict --help says subdivision needs a constant theta"
 expect_stdout_matches '--split' "predict --help describes --split"
 
-echo "$PASSED passed, $FAILED failed"
-[[ $FAILED -eq 0 ]]
+cli_test_finish

@@ -11,96 +11,10 @@
 
 set -u
 
-if [[ $# -ne 3 ]]; then
-  echo "usage: bash test_validate_cli.sh LPVBOX_BINARY SOURCE_DIR WORK_DIR" >&2
-  exit 2
-fi
-LPVBOX=$1
-SOURCE_DIR=$2
-WORK=$3
-PY=/usr/bin/python3  # Debian's interpreter (the first python3 on PATH may be another one)
+# shellcheck source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+cli_test_init test_validate_cli.sh "$@"
 MODEL="$SOURCE_DIR/examples/models/motivating-example.json"
-
-rm -rf "$WORK"
-mkdir -p "$WORK"
-cd "$WORK" || exit 2
-
-PASSED=0
-FAILED=0
-OUT="$WORK/stdout.txt"
-ERR="$WORK/stderr.txt"
-RC=0
-
-pass() { PASSED=$((PASSED + 1)); echo "ok   - $1"; }
-fail() {
-  FAILED=$((FAILED + 1))
-  echo "FAIL - $1"
-  shift
-  if [[ $# -gt 0 ]]; then printf '%s\n' "$@" | sed 's/^/       /'; fi
-}
-last_output() {
-  echo "exit status: $RC"
-  echo "stdout: $(head -c 600 "$OUT" | tr '\n' ' ')"
-  echo "stderr: $(head -c 600 "$ERR" | tr '\n' ' ')"
-}
-
-# run ARGS...: runs lpvbox with ARGS, capturing stdout, stderr and the exit status.
-run() {
-  "$LPVBOX" "$@" >"$OUT" 2>"$ERR"
-  RC=$?
-}
-
-# expect_exit CODE ARGS...: runs lpvbox ARGS and checks its exit status.
-expect_exit() {
-  local code=$1
-  shift
-  run "$@"
-  if [[ $RC -eq $code ]]; then
-    pass "lpvbox ${*:-(no arguments)} exits $code"
-  else
-    fail "lpvbox ${*:-(no arguments)} exits $code" "$(last_output)"
-  fi
-}
-
-# expect_fixed_in_stderr TEXT [DESCRIPTION]: literal text (file names contain regex characters).
-expect_fixed_in_stderr() {
-  local text=$1
-  local description=${2:-"stderr contains '$text'"}
-  if grep -Fq -- "$text" "$ERR"; then
-    pass "$description"
-  else
-    fail "$description" "$(last_output)"
-  fi
-}
-
-expect_stdout_empty() {
-  if [[ ! -s "$OUT" ]]; then
-    pass "${1:-nothing on stdout}"
-  else
-    fail "${1:-nothing on stdout}" "$(last_output)"
-  fi
-}
-
-expect_stderr_empty() {
-  if [[ ! -s "$ERR" ]]; then
-    pass "${1:-nothing on stderr}"
-  else
-    fail "${1:-nothing on stderr}" "$(last_output)"
-  fi
-}
-
-# expect_python DESCRIPTION FILE CODE: runs CODE with `path` = FILE; it must exit 0.
-expect_python() {
-  local description=$1 file=$2 code=$3 message
-  if message=$("$PY" -c "import json, sys, math
-path = sys.argv[1]
-d = json.load(open(path))
-$code" "$file" 2>&1); then
-    pass "$description"
-  else
-    fail "$description" "$(echo "$message" | tail -n 3 | tr '\n' ' ')"
-  fi
-}
 
 # ---------------------------------------------------------------------------------------------
 # Explicit Euler misses a true trajectory: the upper bound follows dx/dt = -0.5 x + 0.1 as the
@@ -109,7 +23,7 @@ $code" "$file" 2>&1); then
 
 expect_exit 1 validate "$MODEL" --integrator euler --horizon 1 --runs 20
 cp "$OUT" euler.json
-expect_python "euler: violations > 0 and max_violation = 0.9 (e^-0.5 - 0.995^100) = 6.85e-4" \
+expect_json "euler: violations > 0 and max_violation = 0.9 (e^-0.5 - 0.995^100) = 6.85e-4" \
   euler.json '
 expected = 0.9 * (math.exp(-0.5) - 0.995 ** 100)
 assert d["violations"] > 0, d
@@ -120,7 +34,7 @@ expect_stderr_empty "euler: nothing on stderr when stderr is not a terminal (no 
 # The default integrator, guaranteed, passes (model horizon 10 s, dt 0.01 s).
 expect_exit 0 validate "$MODEL" --runs 40
 cp "$OUT" guaranteed.json
-expect_python "guaranteed: the keys of spec/cli.md, 0 violations, tube checked, width ratio >= 1" \
+expect_json "guaranteed: the keys of spec/cli.md, 0 violations, tube checked, width ratio >= 1" \
   guaranteed.json '
 missing = {"runs", "violations", "max_violation", "width_ratio"} - d.keys()
 assert not missing, missing
@@ -133,7 +47,7 @@ for method in naive subdivision; do
   expect_exit 0 validate "$MODEL" --method "$method" --runs 20 --horizon 3
 done
 cp "$OUT" subdivision.json
-expect_python "subdivision: theta held constant in every run (the method assumes it)" \
+expect_json "subdivision: theta held constant in every run (the method assumes it)" \
   subdivision.json '
 assert d["method"] == "subdivision" and d["constant_parameter"] is True and d["violations"] == 0, d'
 
@@ -149,7 +63,7 @@ else
 fi
 run validate "$MODEL" --integrator euler --runs 30 --seed 8 --horizon 3
 cp "$OUT" seed8.json
-expect_python "--seed 8 draws other runs than --seed 7" seed8.json '
+expect_json "--seed 8 draws other runs than --seed 7" seed8.json '
 other = json.load(open("seed7-a.json"))
 assert d["seed"] == 8 and other["seed"] == 7, (d, other)
 assert (d["violating_runs"], d["violations"], d["width_ratio"]) != \
@@ -201,5 +115,4 @@ cat >defective.json <<'JSON'
 JSON
 expect_exit 3 validate defective.json --runs 5
 
-echo "$PASSED passed, $FAILED failed"
-[[ $FAILED -eq 0 ]]
+cli_test_finish
