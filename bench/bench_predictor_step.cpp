@@ -552,9 +552,9 @@ lpvbox::PredictionOptions horizon_options(lpvbox::Method method) {
   return options;
 }
 
-void run_predict(benchmark::State& state, lpvbox::Method method) {
+/// 200-step horizons through predict() with `options`: time, heap allocations per call.
+void run_predict(benchmark::State& state, const lpvbox::PredictionOptions& options) {
   const lpvbox::LpvSystem system = make_horizon_system();
-  const lpvbox::PredictionOptions options = horizon_options(method);
   {
     const lpvbox::Prediction p = lpvbox::predict(system, options);
     if (p.steps() != 200) state.SkipWithError("expected 200 steps");
@@ -573,31 +573,19 @@ void run_predict(benchmark::State& state, lpvbox::Method method) {
   state.counters["steps"] = 200;
 }
 
-void BM_HorizonPredictNovel(benchmark::State& state) { run_predict(state, lpvbox::Method::novel); }
-void BM_HorizonPredictNaive(benchmark::State& state) { run_predict(state, lpvbox::Method::naive); }
+void BM_HorizonPredictNovel(benchmark::State& state) {
+  run_predict(state, horizon_options(lpvbox::Method::novel));
+}
+void BM_HorizonPredictNaive(benchmark::State& state) {
+  run_predict(state, horizon_options(lpvbox::Method::naive));
+}
 
 /// predict(), novel method, with the given integrator and aggregation (range(0)).
 void run_predict_with(benchmark::State& state, lpvbox::IntegratorKind integrator) {
-  const lpvbox::LpvSystem system = make_horizon_system();
   lpvbox::PredictionOptions options = horizon_options(lpvbox::Method::novel);
   options.integrator = integrator;
   options.aggregation = aggregation_arg(state.range(0));
-  {
-    const lpvbox::Prediction p = lpvbox::predict(system, options);
-    if (p.steps() != 200) state.SkipWithError("expected 200 steps");
-  }
-  const std::uint64_t allocations = count_allocations([&] {
-    lpvbox::Prediction p = lpvbox::predict(system, options);
-    benchmark::DoNotOptimize(p.lower.data());
-  });
-  for (auto _ : state) {
-    lpvbox::Prediction p = lpvbox::predict(system, options);
-    benchmark::DoNotOptimize(p.lower.data());
-    benchmark::DoNotOptimize(p.upper.data());
-    benchmark::ClobberMemory();
-  }
-  state.counters["allocs_per_call"] = static_cast<double>(allocations);
-  state.counters["steps"] = 200;
+  run_predict(state, options);
 }
 
 void BM_HorizonPredictGuaranteed(benchmark::State& state) {
