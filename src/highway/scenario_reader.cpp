@@ -92,35 +92,18 @@ std::string range_text(double low, double high) {
 }
 
 /// Reads one scenario; holds the source name for messages and the lane count once known.
-class Reader {
+class Reader : public JsonReader {
  public:
-  explicit Reader(std::string_view source) : source_(source) {}
+  using JsonReader::JsonReader;
 
-  [[nodiscard]] json parse(std::string_view text) const;
   [[nodiscard]] Scenario scenario(const json& root);
 
  private:
-  [[noreturn]] void fail(const JsonPath& path, std::string_view expected,
-                         std::string_view got) const {
-    fail_message(path, "expected " + std::string(expected) + ", got " + std::string(got));
-  }
-  [[noreturn]] void fail_message(const JsonPath& path, std::string_view message) const {
-    throw InputError(source_ + ": " + path.str() + ": " + std::string(message));
-  }
-  void check_keys(const json& object, const JsonPath& path,
-                  std::initializer_list<std::string_view> allowed) const;
-  void expect_object(const json& value, const JsonPath& path, std::string_view what) const {
-    if (!value.is_object()) fail(path, what, describe(value));
-  }
-  const json& require(const json& object, const JsonPath& path, std::string_view key,
-                      std::string_view what) const;
-
   double number_in(const json& value, const JsonPath& path, double low, double high,
                    bool open_low) const;
   long long integer_in(const json& value, const JsonPath& path, long long low,
                        long long high) const;
   bool boolean(const json& value, const JsonPath& path) const;
-  std::string string(const json& value, const JsonPath& path) const;
   int lane(const json& value, const JsonPath& path) const;
   double speed(const json& value, const JsonPath& path) const {
     return number_in(value, path, 0.0, kMaxSpeed, true);
@@ -135,25 +118,10 @@ class Reader {
   DriverParameters read_theta(const json& value, const JsonPath& path) const;
   TrafficSpec read_traffic(const json& value, const JsonPath& path) const;
 
-  std::string source_;
   int lanes_ = 3;
 };
 
-void Reader::check_keys(const json& object, const JsonPath& path,
-                        std::initializer_list<std::string_view> allowed) const {
-  for (const auto& item : object.items()) {
-    if (std::find(allowed.begin(), allowed.end(), item.key()) == allowed.end()) {
-      fail_message(path.key(item.key()), "unknown field (expected one of " + join(allowed, ", ") + ")");
-    }
-  }
-}
 
-const json& Reader::require(const json& object, const JsonPath& path, std::string_view key,
-                            std::string_view what) const {
-  const auto found = object.find(key);
-  if (found == object.end()) fail(path.key(key), what, kMissing);
-  return *found;
-}
 
 double Reader::number_in(const json& value, const JsonPath& path, double low, double high,
                          bool open_low) const {
@@ -199,10 +167,6 @@ bool Reader::boolean(const json& value, const JsonPath& path) const {
   return value.get<bool>();
 }
 
-std::string Reader::string(const json& value, const JsonPath& path) const {
-  if (!value.is_string()) fail(path, "a string", describe(value));
-  return value.get<std::string>();
-}
 
 int Reader::lane(const json& value, const JsonPath& path) const {
   const std::string expected = "a lane index in [0, " + std::to_string(lanes_ - 1) +
@@ -224,21 +188,6 @@ double Reader::steps_of(const json& value, const JsonPath& path, double high, do
   return seconds;
 }
 
-json Reader::parse(std::string_view text) const {
-  try {
-    return json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& error) {
-    const std::string what = error.what();
-    const auto reason = what.find(": ", what.find("] "));
-    const auto [line, column] = line_and_column(text, error.byte == 0 ? 0 : error.byte - 1);
-    fail(JsonPath{}, "JSON",
-         "parse error at line " + std::to_string(line) + ", column " + std::to_string(column) +
-             ": " + printable(reason == std::string::npos ? what : what.substr(reason + 2)));
-  } catch (const json::exception& error) {
-    // Number overflow (1e400) and the like.
-    fail(JsonPath{}, "JSON with finite numbers", printable(error.what()));
-  }
-}
 
 EgoSpec Reader::read_ego(const json& root) const {
   const JsonPath path = JsonPath{}.key("ego");

@@ -2,6 +2,8 @@
 
 #include "json_messages.hpp"
 
+#include <lpvbox/errors.hpp>
+
 #include <algorithm>
 #include <charconv>
 #include <string>
@@ -139,6 +141,74 @@ std::pair<std::size_t, std::size_t> locate_number(std::string_view text, std::st
     }
   }
   return {0, 0};
+}
+
+// ---------------------------------------------------------------------------------------------
+// JsonReader
+
+void JsonReader::fail(const JsonPath& path, std::string_view expected, std::string_view got) const {
+  fail_message(path, "expected " + std::string(expected) + ", got " + std::string(got));
+}
+
+void JsonReader::fail_message(const JsonPath& path, std::string_view message) const {
+  throw InputError(source_ + ": " + path.str() + ": " + std::string(message));
+}
+
+void JsonReader::check_keys(const json& object, const JsonPath& path,
+                        std::initializer_list<std::string_view> allowed) const {
+  for (const auto& item : object.items()) {
+    bool known = false;
+    for (const auto key : allowed) known = known || item.key() == key;
+    if (!known) {
+      fail_message(path.key(item.key()),
+                   "unknown field (expected one of " + join(allowed, ", ") + ")");
+    }
+  }
+}
+
+const json& JsonReader::require(const json& object, const JsonPath& path, std::string_view key,
+                            std::string_view what) const {
+  const auto found = object.find(key);
+  if (found == object.end()) fail(path.key(key), what, kMissing);
+  return *found;
+}
+
+void JsonReader::expect_object(const json& value, const JsonPath& path, std::string_view what) const {
+  if (!value.is_object()) fail(path, what, describe(value));
+}
+
+std::string JsonReader::string(const json& value, const JsonPath& path) const {
+  if (!value.is_string()) fail(path, "a string", describe(value));
+  return value.get<std::string>();
+}
+
+json JsonReader::parse(std::string_view text) const {
+  // Duplicate keys are not an error: nlohmann keeps the last value of a repeated key silently.
+  try {
+    return json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& error) {
+    // what() is "[json.exception.parse_error.101] parse error at line L, column C: REASON", but
+    // its column is 0 when the lexer has just ungot a newline: recount from the byte offset.
+    const std::string what = error.what();
+    const auto reason = what.find(": ", what.find("] "));
+    const auto [line, column] = line_and_column(text, error.byte == 0 ? 0 : error.byte - 1);
+    fail(JsonPath{}, "JSON",
+         "parse error at line " + std::to_string(line) + ", column " + std::to_string(column) +
+             ": " + printable(reason == std::string::npos ? what : what.substr(reason + 2)));
+  } catch (const json::out_of_range& error) {
+    // Number overflow (1e400) has no position in nlohmann's message: find the literal.
+    const std::string what = error.what();
+    const auto open = what.find('\'');
+    const auto close = what.rfind('\'');
+    if (open == std::string::npos || close <= open) fail(JsonPath{}, "JSON", printable(what));
+    const std::string token = what.substr(open + 1, close - open - 1);
+    const auto [line, column] = locate_number(text, token);
+    fail(JsonPath{}, "JSON with finite numbers",
+         "number overflow at line " + std::to_string(line) + ", column " + std::to_string(column) +
+             ": " + printable(token) + " is beyond the range of a double");
+  } catch (const json::exception& error) {
+    fail(JsonPath{}, "JSON", printable(error.what()));
+  }
 }
 
 }  // namespace lpvbox::io::detail

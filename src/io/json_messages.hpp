@@ -1,6 +1,7 @@
 #pragma once
 // Internal to the library: the pieces of the file readers' messages, "SOURCE: PATH: expected
-// ..., got ...", shared by io/model_reader.cpp and highway/scenario_reader.cpp. Not installed.
+// ..., got ...", and the common base of the readers (JsonReader), shared by io/model_reader.cpp
+// and highway/scenario_reader.cpp. Not installed.
 
 #include <nlohmann/json.hpp>
 
@@ -46,5 +47,35 @@ std::string printable(std::string_view text);
 std::pair<std::size_t, std::size_t> line_and_column(std::string_view text, std::size_t offset);
 /// Line and column (1-based) of the first number token `token` outside strings, or {0, 0}.
 std::pair<std::size_t, std::size_t> locate_number(std::string_view text, std::string_view token);
+
+/// What every file reader does the same way: parse with located errors, fail with
+/// "SOURCE: PATH: expected ..., got ..." (an InputError), refuse unknown keys, require fields.
+class JsonReader {
+ public:
+  /// `source` names the origin (a file name) in every message.
+  explicit JsonReader(std::string_view source) : source_(source) {}
+
+  /// Parses `text`. Duplicate keys are not an error (nlohmann keeps the last value).
+  /// @throws InputError "SOURCE: (root): expected JSON, got parse error at line L, column C:
+  ///   ..." and, for a number beyond a double (1e400), "expected JSON with finite numbers, got
+  ///   number overflow at line L, column C: TOKEN ...".
+  [[nodiscard]] json parse(std::string_view text) const;
+
+ protected:
+  [[noreturn]] void fail(const JsonPath& path, std::string_view expected,
+                         std::string_view got) const;
+  [[noreturn]] void fail_message(const JsonPath& path, std::string_view message) const;
+  /// Fails on the first key of `object` that is not in `allowed`.
+  void check_keys(const json& object, const JsonPath& path,
+                  std::initializer_list<std::string_view> allowed) const;
+  /// object[key]; fails with `what` expected and "nothing (missing field)" got.
+  const json& require(const json& object, const JsonPath& path, std::string_view key,
+                      std::string_view what) const;
+  void expect_object(const json& value, const JsonPath& path, std::string_view what) const;
+  std::string string(const json& value, const JsonPath& path) const;
+
+ private:
+  std::string source_;
+};
 
 }  // namespace lpvbox::io::detail

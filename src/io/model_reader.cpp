@@ -45,28 +45,16 @@ std::string count_of(std::size_t count, std::string_view noun) {
 
 
 /// Reads one model; holds the source name for messages and the dimensions found so far.
-class Reader {
+class Reader : public JsonReader {
  public:
-  explicit Reader(std::string_view source) : source_(source) {}
+  using JsonReader::JsonReader;
 
-  json parse(std::string_view text) const;
   LpvSystem system(const json& root);
 
  private:
-  // Failures.
-  [[noreturn]] void fail(const JsonPath& path, std::string_view expected,
-                         std::string_view got) const;
-  [[noreturn]] void fail_message(const JsonPath& path, std::string_view message) const;
-  void check_keys(const json& object, const JsonPath& path,
-                  std::initializer_list<std::string_view> allowed) const;
-
   // Values.
-  const json& require(const json& object, const JsonPath& path, std::string_view key,
-                      std::string_view what) const;
-  void expect_object(const json& value, const JsonPath& path, std::string_view what) const;
   double number(const json& value, const JsonPath& path) const;
   double positive(const json& value, const JsonPath& path) const;
-  std::string string(const json& value, const JsonPath& path) const;
   Eigen::VectorXd vector(const json& value, const JsonPath& path, Eigen::Index size) const;
   Eigen::MatrixXd matrix(const json& value, const JsonPath& path) const;
   Eigen::MatrixXd square(const json& value, const JsonPath& path) const;
@@ -104,7 +92,6 @@ class Reader {
     }
   }
 
-  std::string source_;
   Eigen::Index n_ = 0;  // state dimension, from the dynamics
   Eigen::Index m_ = 0;  // input dimension, from B
 };
@@ -112,39 +99,13 @@ class Reader {
 // ---------------------------------------------------------------------------------------------
 // Failures
 
-void Reader::fail(const JsonPath& path, std::string_view expected, std::string_view got) const {
-  fail_message(path, "expected " + std::string(expected) + ", got " + std::string(got));
-}
 
-void Reader::fail_message(const JsonPath& path, std::string_view message) const {
-  throw InputError(source_ + ": " + path.str() + ": " + std::string(message));
-}
 
-void Reader::check_keys(const json& object, const JsonPath& path,
-                        std::initializer_list<std::string_view> allowed) const {
-  for (const auto& item : object.items()) {
-    bool known = false;
-    for (const auto key : allowed) known = known || item.key() == key;
-    if (!known) {
-      fail_message(path.key(item.key()),
-                   "unknown field (expected one of " + join(allowed, ", ") + ")");
-    }
-  }
-}
 
 // ---------------------------------------------------------------------------------------------
 // Values
 
-const json& Reader::require(const json& object, const JsonPath& path, std::string_view key,
-                            std::string_view what) const {
-  const auto found = object.find(key);
-  if (found == object.end()) fail(path.key(key), what, kMissing);
-  return *found;
-}
 
-void Reader::expect_object(const json& value, const JsonPath& path, std::string_view what) const {
-  if (!value.is_object()) fail(path, what, describe(value));
-}
 
 double Reader::number(const json& value, const JsonPath& path) const {
   if (!value.is_number()) fail(path, "a number", describe(value));
@@ -161,10 +122,6 @@ double Reader::positive(const json& value, const JsonPath& path) const {
   return result;
 }
 
-std::string Reader::string(const json& value, const JsonPath& path) const {
-  if (!value.is_string()) fail(path, "a string", describe(value));
-  return value.get<std::string>();
-}
 
 Eigen::VectorXd Reader::vector(const json& value, const JsonPath& path, Eigen::Index size) const {
   const auto expected = "an array of " + count_of(static_cast<std::size_t>(size), "number");
@@ -256,34 +213,6 @@ std::vector<std::string> Reader::names(const json& root, std::string_view key,
 // ---------------------------------------------------------------------------------------------
 // Sections
 
-json Reader::parse(std::string_view text) const {
-  // Duplicate keys are not an error: nlohmann keeps the last value of a repeated key silently.
-  try {
-    return json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& error) {
-    // what() is "[json.exception.parse_error.101] parse error at line L, column C: REASON", but
-    // its column is 0 when the lexer has just ungot a newline: recount from the byte offset.
-    const std::string what = error.what();
-    const auto reason = what.find(": ", what.find("] "));
-    const auto [line, column] = line_and_column(text, error.byte == 0 ? 0 : error.byte - 1);
-    fail(JsonPath{}, "JSON",
-         "parse error at line " + std::to_string(line) + ", column " + std::to_string(column) +
-             ": " + printable(reason == std::string::npos ? what : what.substr(reason + 2)));
-  } catch (const json::out_of_range& error) {
-    // Number overflow (1e400) has no position in nlohmann's message: find the literal.
-    const std::string what = error.what();
-    const auto open = what.find('\'');
-    const auto close = what.rfind('\'');
-    if (open == std::string::npos || close <= open) fail(JsonPath{}, "JSON", printable(what));
-    const std::string token = what.substr(open + 1, close - open - 1);
-    const auto [line, column] = locate_number(text, token);
-    fail(JsonPath{}, "JSON with finite numbers",
-         "number overflow at line " + std::to_string(line) + ", column " + std::to_string(column) +
-             ": " + printable(token) + " is beyond the range of a double");
-  } catch (const json::exception& error) {
-    fail(JsonPath{}, "JSON", printable(error.what()));
-  }
-}
 
 void Reader::read_format(const json& root) const {
   const auto found = root.find("format");
