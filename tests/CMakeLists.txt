@@ -5,6 +5,7 @@ include(GoogleTest)
 # Unit and property tests, mirroring src/.
 add_executable(lpvbox_tests
   interval/test_interval_arithmetic.cpp
+  interval/test_rounding.cpp
   model/test_uncertain_dynamics.cpp
   model/test_input_bounds.cpp
   model/test_lpv_system.cpp

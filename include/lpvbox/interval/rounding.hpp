@@ -3,7 +3,9 @@
 /// Bounds on floating-point rounding errors, for the computations that must be guaranteed
 /// (GuaranteedIntegrator and what it calls). docs/soundness.md gives the argument.
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace lpvbox::rounding {
@@ -25,9 +27,21 @@ constexpr double gamma(int m) { return 2.0 * m * unit / (1.0 - m * unit); }
 constexpr double underflow(int m) { return m * 0x1p-960; }
 
 /// \f$x\f$ rounded towards \f$-\infty\f$ by one unit in the last place: a lower bound of any real
-/// number whose round-to-nearest image is x.
-inline double down(double x) { return std::nextafter(x, -std::numeric_limits<double>::infinity()); }
-/// The mirror of down().
-inline double up(double x) { return std::nextafter(x, std::numeric_limits<double>::infinity()); }
+/// number whose round-to-nearest image is x. The same as std::nextafter(x, -inf) (NaN and -inf
+/// unchanged, +-0 to -denorm_min), by stepping the bits: nextafter is a library call, and it was
+/// 8-21 % of the highway predictor's instructions.
+inline double down(double x) {
+  if (!(x > -std::numeric_limits<double>::infinity())) return x;  // NaN or -inf
+  if (x == 0.0) return -std::numeric_limits<double>::denorm_min();
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  return std::bit_cast<double>(x > 0.0 ? bits - 1 : bits + 1);  // IEEE order is sign-magnitude
+}
+/// The mirror of down(): std::nextafter(x, +inf).
+inline double up(double x) {
+  if (!(x < std::numeric_limits<double>::infinity())) return x;  // NaN or +inf
+  if (x == 0.0) return std::numeric_limits<double>::denorm_min();
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  return std::bit_cast<double>(x > 0.0 ? bits + 1 : bits - 1);
+}
 
 }  // namespace lpvbox::rounding
