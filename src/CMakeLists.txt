@@ -49,6 +49,7 @@ add_library(lpvbox
   highway/longitudinal_model.cpp
   highway/lateral_model.cpp
   highway/vehicle_predictor.cpp
+  highway/traffic_predictor.cpp
   highway/scene_layout.cpp highway/scene_svg.cpp highway/scene_png.cpp highway/viewer_html.cpp
 )
 add_library(lpvbox::lpvbox ALIAS lpvbox)

@@ -11,8 +11,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace lpvbox {
 namespace {
@@ -143,6 +145,52 @@ Trajectory integrate(const IntervalPredictor& predictor, Integrator& integrator,
 
 }  // namespace detail
 
+struct PredictionCache::Impl {
+  struct Transform {
+    Eigen::MatrixXd A0;
+    TransformOptions options;
+    std::shared_ptr<const MetzlerTransform> transform;
+  };
+  struct Kept {
+    IntegratorKind kind;
+    Eigen::Index dimension;
+    std::unique_ptr<Integrator> integrator;
+  };
+  static constexpr std::size_t max_transforms = 256;
+  std::vector<Transform> transforms;
+  std::vector<Kept> integrators;
+};
+
+PredictionCache::PredictionCache() : impl_(std::make_unique<Impl>()) {}
+PredictionCache::~PredictionCache() = default;
+PredictionCache::PredictionCache(PredictionCache&&) noexcept = default;
+PredictionCache& PredictionCache::operator=(PredictionCache&&) noexcept = default;
+
+std::shared_ptr<const MetzlerTransform> PredictionCache::metzler_transform(const Eigen::MatrixXd& A0,
+                                                                           const TransformOptions& options) {
+  const auto same = [&](const Impl::Transform& t) {
+    return t.A0.rows() == A0.rows() && t.A0.cols() == A0.cols() &&
+           std::memcmp(t.A0.data(), A0.data(), static_cast<std::size_t>(A0.size()) * sizeof(double)) == 0 &&
+           t.options.max_condition_number == options.max_condition_number &&
+           t.options.tolerance == options.tolerance;
+  };
+  for (const Impl::Transform& t : impl_->transforms) {
+    if (same(t)) return t.transform;
+  }
+  auto transform = std::make_shared<const MetzlerTransform>(choose_metzler_transform(A0, options));
+  if (impl_->transforms.size() == Impl::max_transforms) impl_->transforms.clear();
+  impl_->transforms.push_back({A0, options, transform});
+  return transform;
+}
+
+Integrator& PredictionCache::integrator(IntegratorKind kind, Eigen::Index dimension) {
+  for (const Impl::Kept& k : impl_->integrators) {
+    if (k.kind == kind && k.dimension == dimension) return *k.integrator;
+  }
+  impl_->integrators.push_back({kind, dimension, detail::make_integrator(kind, dimension)});
+  return *impl_->integrators.back().integrator;
+}
+
 std::string_view to_string(Method method) {
   switch (method) {
     case Method::novel: return "novel";
@@ -206,7 +254,11 @@ Eigen::Index step_count(double horizon, double dt) {
   return static_cast<Eigen::Index>(steps);
 }
 
-Prediction predict(const LpvSystem& system, const PredictionOptions& options) {
+namespace {
+
+/// predict() with the integrator and the change of coordinates from `cache` when given, fresh
+/// ones otherwise (the same values: both are functions of their inputs only).
+Prediction predict_with(const LpvSystem& system, const PredictionOptions& options, PredictionCache* cache) {
   Prediction p;
   p.name = system.name;
   p.state_names = system.state_names;
@@ -234,14 +286,20 @@ Prediction predict(const LpvSystem& system, const PredictionOptions& options) {
       shifted_x0.upper(i) = rounding::up(shifted_x0.upper(i));
     }
   }
-  const auto integrator = detail::make_integrator(options.integrator, n);
+  std::unique_ptr<Integrator> fresh;
+  if (cache == nullptr) fresh = detail::make_integrator(options.integrator, n);
+  Integrator* integrator = cache != nullptr ? &cache->integrator(options.integrator, n) : fresh.get();
 
   detail::Trajectory run;
   if (options.method == Method::naive) {
     const NaivePredictor predictor(system.dynamics().hull(), system.B(), system.input());
     run = detail::integrate(predictor, *integrator, shifted_x0, p.dt, steps);
   } else {
-    MetzlerTransform transform = choose_metzler_transform(system.dynamics().A0(), options.transform);
+    std::shared_ptr<const MetzlerTransform> kept;
+    if (cache != nullptr) kept = cache->metzler_transform(system.dynamics().A0(), options.transform);
+    MetzlerTransform computed;
+    if (cache == nullptr) computed = choose_metzler_transform(system.dynamics().A0(), options.transform);
+    const MetzlerTransform& transform = cache != nullptr ? *kept : computed;
     if (transform.changes_coordinates()) {
       // z = S^-1 (x - x_c): A0, every Delta A_i and B are transformed; the initial box by
       // eq. (Interval1), which is exact for each coordinate (mapping two corners is not).
@@ -287,7 +345,7 @@ Prediction predict(const LpvSystem& system, const PredictionOptions& options) {
                                          options.aggregation);
       run = detail::integrate(predictor, *integrator, shifted_x0, p.dt, steps);
     }
-    p.transform = std::move(transform);
+    p.transform = cache != nullptr ? transform : std::move(computed);
   }
   p.lower = std::move(run.lower);
   p.upper = std::move(run.upper);
@@ -303,6 +361,16 @@ Prediction predict(const LpvSystem& system, const PredictionOptions& options) {
                          " predictor diverges); shorten --horizon or use --method novel");
   }
   return p;
+}
+
+}  // namespace
+
+Prediction predict(const LpvSystem& system, const PredictionOptions& options) {
+  return predict_with(system, options, nullptr);
+}
+
+Prediction predict(const LpvSystem& system, const PredictionOptions& options, PredictionCache& cache) {
+  return predict_with(system, options, &cache);
 }
 
 }  // namespace lpvbox

@@ -8,12 +8,15 @@
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace lpvbox {
+
+class Integrator;
 
 /// Which predictor.
 enum class Method {
@@ -79,6 +82,31 @@ struct Prediction {
 /// @throws InputError when dt or horizon is not a positive finite number or K is too large.
 Eigen::Index step_count(double horizon, double dt);
 
+/// What many predict() calls may share, so that each is set up once: the change of coordinates
+/// of each centre \f$A_0\f$ (choose_metzler_transform is a function of \f$A_0\f$ and the
+/// options) and one integrator per kind and dimension, whose enclosures of \f$\Phi(h)\f$ are
+/// kept per linear part and step (GuaranteedIntegrator). Pure memoisation: a prediction made
+/// with a cache equals, bit for bit, the one made without. Not thread-safe: one per thread (or
+/// per object that serialises its calls). Bounded: past a few hundred centres it starts afresh.
+class PredictionCache {
+ public:
+  PredictionCache();
+  ~PredictionCache();
+  PredictionCache(PredictionCache&&) noexcept;
+  PredictionCache& operator=(PredictionCache&&) noexcept;
+
+  /// choose_metzler_transform(A0, options), computed once per A0 (exact bits) and options.
+  /// @throws as choose_metzler_transform (nothing is kept then).
+  std::shared_ptr<const MetzlerTransform> metzler_transform(const Eigen::MatrixXd& A0,
+                                                            const TransformOptions& options = {});
+  /// The integrator of this kind and dimension, kept across calls (reset() it before a run).
+  Integrator& integrator(IntegratorKind kind, Eigen::Index dimension);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// Predicts interval bounds of every trajectory of `system` over the horizon.
 ///
 /// The novel method runs eq. (IP_main) in coordinates \f$z = S^{-1}(x - x_c)\f$ chosen by
@@ -87,5 +115,9 @@ Eigen::Index step_count(double horizon, double dt);
 /// by \f$x_c\f$. The naive method runs eq. (IP_direct) on \f$x - x_c\f$.
 /// @throws InputError for bad options, NumericalError when no change of coordinates applies.
 Prediction predict(const LpvSystem& system, const PredictionOptions& options = {});
+
+/// predict(system, options) with the transforms and integrators of `cache` (the same result,
+/// bit for bit; the subdivision method does not use the cache).
+Prediction predict(const LpvSystem& system, const PredictionOptions& options, PredictionCache& cache);
 
 }  // namespace lpvbox

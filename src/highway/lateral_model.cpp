@@ -39,7 +39,9 @@ LpvSystem lateral_system(const Bounds& speed, const Box& e0, const HighwayPredic
 
 LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalTrack& own, int lanes,
                              double lane_width, const std::vector<double>& decisions,
-                             const HighwayPredictionOptions& options) {
+                             const HighwayPredictionOptions& options, detail::HighwayCache* cache) {
+  std::optional<detail::HighwayCache> local;
+  if (cache == nullptr) cache = &local.emplace();
   const Eigen::Index steps = static_cast<Eigen::Index>(own.x_tube.size());
   const auto count = static_cast<std::size_t>(steps + 1);
   const auto n_lanes = static_cast<std::size_t>(lanes);
@@ -79,6 +81,7 @@ LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalT
   // Novel method: one fixed basis per lane for the whole horizon (no wrapping at refreshes), with
   // the centre A0 at the middle of the parameter box over the whole horizon.
   std::vector<std::optional<detail::FixedBasisRunner>> runner(n_lanes);
+  std::shared_ptr<const MetzlerTransform> transform;  // of A0, shared by every lane's runner
   Eigen::Matrix2d A0;
   {
     Bounds all{INFINITY, -INFINITY};
@@ -117,6 +120,7 @@ LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalT
     if (box[lane]) record(0, lane, {box[lane]->lower(0), box[lane]->upper(0)}, {box[lane]->lower(1), box[lane]->upper(1)});
   }
   bool kinematic = false;
+  TimeSeries lo, hi;  // one piece's rows, reused
   for (std::size_t b = 0; b + 1 < breaks.size(); ++b) {
     const double a = breaks[b], z = breaks[b + 1];
     if (b > 0 && is_decision(a)) reanchor();
@@ -147,32 +151,39 @@ LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalT
         }
         continue;
       }
-      const LpvSystem system = lateral_system(speed, e, options);
       const bool invariant = options.theta_constant && speed[0] == speed[1];
-      detail::ModelRun run;
       if (options.method == Method::novel || (options.method == Method::subdivision && !invariant)) {
-        if (!runner[lane]) runner[lane].emplace(A0, e, options.integrator, options.aggregation);
-        run.lower.resize(chunk_steps + 1, 2);
-        run.upper.resize(chunk_steps + 1, 2);
-        run.lower.row(0) = e.lower.transpose();
-        run.upper.row(0) = e.upper.transpose();
-        TimeSeries lo(chunk_steps, 2), hi(chunk_steps, 2);
-        runner[lane]->advance(system.dynamics(), input, chunk_dt, chunk_steps, lo, hi);
-        run.lower.bottomRows(chunk_steps) = lo;
-        run.upper.bottomRows(chunk_steps) = hi;
+        if (!transform) transform = cache->prediction.metzler_transform(A0);
+        if (!runner[lane]) {
+          runner[lane].emplace(transform, A0, e, cache->prediction.integrator(options.integrator, 2),
+                               options.integrator);
+        }
+        // The piece depends on the speed interval only (A0 and the options fixed): lanes and
+        // vehicles with the same interval share it.
+        const PolytopicPredictor& piece = cache->lateral.get(A0, speed, [&] {
+          const LpvSystem system = lateral_system(speed, e, options);
+          return detail::make_fixed_basis_piece(*transform, A0, system.dynamics(), input, options.aggregation,
+                                                options.integrator == IntegratorKind::guaranteed);
+        });
+        // Rows 0..chunk_steps-1 of lo / hi: the ends of the steps (the start is e).
+        lo.resize(chunk_steps, 2);
+        hi.resize(chunk_steps, 2);
+        runner[lane]->advance(piece, chunk_dt, chunk_steps, lo, hi);
       } else {
         runner[lane].reset();
-        run = detail::run_model(system, options, invariant, chunk_dt, chunk_steps);
+        const LpvSystem system = lateral_system(speed, e, options);
+        detail::ModelRun run = detail::run_model(system, options, invariant, chunk_dt, chunk_steps, &cache->prediction);
+        lo = run.lower.bottomRows(chunk_steps);
+        hi = run.upper.bottomRows(chunk_steps);
       }
       for (Eigen::Index j = 1; j <= chunk_steps; ++j) {
         const double at = integer_chunk ? a + static_cast<double>(j) : z;
         if (at == std::floor(at)) {
-          record(static_cast<std::size_t>(at), lane, {run.lower(j, 0), run.upper(j, 0)},
-                 {run.lower(j, 1), run.upper(j, 1)});
+          record(static_cast<std::size_t>(at), lane, {lo(j - 1, 0), hi(j - 1, 0)}, {lo(j - 1, 1), hi(j - 1, 1)});
         }
       }
-      e.lower = run.lower.row(chunk_steps).transpose();
-      e.upper = run.upper.row(chunk_steps).transpose();
+      e.lower = lo.row(chunk_steps - 1).transpose();
+      e.upper = hi.row(chunk_steps - 1).transpose();
     }
   }
   return out;

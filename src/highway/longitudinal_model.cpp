@@ -38,14 +38,6 @@ LongitudinalTrack ego_track(const EgoPlan& plan, Eigen::Index steps, double dt, 
   return track;
 }
 
-namespace {
-
-Bounds centre_at(double p0, double rate, Eigen::Index k, double dt) {
-  return add(multiply({rate, rate}, grid_time(k, dt)), p0);
-}
-
-}  // namespace
-
 LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
                                        const std::vector<const LongitudinalTrack*>& fronts,
                                        Eigen::Index steps, const HighwayPredictionOptions& options) {
@@ -64,10 +56,13 @@ LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
   // carries no disturbance, so v(t) <= v_max = max(v(0), v0) and
   // x(t) <= x(0) + (v_max + omega_x) t.
   const double v_max = std::max(v_init[1], v0);
-  const auto x_max = [&](Eigen::Index k) {
-    return rounding::up(x_init[1] + (v_max + options.omega_x) * grid_time(k, dt)[1] * (1.0 + 1e-15));
-  };
   const auto k_count = static_cast<std::size_t>(steps);
+  std::vector<Bounds> grid(k_count + 1);  // [k dt], computed once per grid point
+  for (std::size_t k = 0; k <= k_count; ++k) grid[k] = grid_time(static_cast<Eigen::Index>(k), dt);
+  std::vector<double> x_max_at(k_count + 1);
+  for (std::size_t k = 0; k <= k_count; ++k) {
+    x_max_at[k] = rounding::up(x_init[1] + (v_max + options.omega_x) * grid[k][1] * (1.0 + 1e-15));
+  }
   // Per front vehicle and step: may each term be active (nonzero) there?
   std::vector<std::vector<char>> speed_active(fronts.size(), std::vector<char>(k_count, 0));
   std::vector<std::vector<char>> distance_active(fronts.size(), std::vector<char>(k_count, 0));
@@ -77,8 +72,7 @@ LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
       // min(v_f - v, 0) < 0 requires v_f < v <= v_max.
       speed_active[f][k] = fronts[f]->v_tube[k][0] < v_max;
       // min(x_f - x - d0 - v T, 0) < 0 requires x_f < x + d0 + v T <= x_max + d0 + v_max T.
-      distance_active[f][k] =
-          fronts[f]->x_tube[k][0] < x_max(static_cast<Eigen::Index>(k) + 1) + d0 + v_max * T + 1e-9;
+      distance_active[f][k] = fronts[f]->x_tube[k][0] < x_max_at[k + 1] + d0 + v_max * T + 1e-9;
       terms.speed = terms.speed || speed_active[f][k];
       terms.distance = terms.distance || distance_active[f][k];
     }
@@ -99,9 +93,10 @@ LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
   // eta_2 (v_f - v0) + eta_3 (x_f - p(t) - d0 - v0 T), eta in [0, theta_max].
   const double offset = d0 + v0 * T;
   std::vector<Bounds> e(k_count, Bounds{0.0, 0.0});
+  std::vector<Bounds> centre(k_count + 1);
+  for (std::size_t k = 0; k <= k_count; ++k) centre[k] = add(multiply({rate, rate}, grid[k]), p0);
   for (std::size_t k = 0; k < k_count; ++k) {
-    const Eigen::Index kk = static_cast<Eigen::Index>(k);
-    const Bounds p = hull(centre_at(p0, rate, kk, dt), centre_at(p0, rate, kk + 1, dt));
+    const Bounds p = hull(centre[k], centre[k + 1]);
     for (std::size_t f = 0; f < fronts.size(); ++f) {
       Bounds term{0.0, 0.0};
       if (speed_active[f][k]) {
@@ -162,10 +157,12 @@ LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
 
 LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
                                        const std::vector<const LongitudinalTrack*>& fronts,
-                                       Eigen::Index steps, const HighwayPredictionOptions& options) {
+                                       Eigen::Index steps, const HighwayPredictionOptions& options,
+                                       detail::HighwayCache* cache) {
   const LongitudinalSystem model = longitudinal_system(vehicle, fronts, steps, options);
   const bool invariant = options.theta_constant && !model.terms.speed && !model.terms.distance;
-  const detail::ModelRun run = detail::run_model(model.system, options, invariant, options.dt, steps);
+  const detail::ModelRun run = detail::run_model(model.system, options, invariant, options.dt, steps,
+                                                 cache != nullptr ? &cache->prediction : nullptr);
   LongitudinalTrack track;
   track.method = run.method;
   const auto count = static_cast<std::size_t>(steps + 1);
@@ -177,9 +174,9 @@ LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
   // <= 0 and the speed has no disturbance, so v(t) <= v_max = max(v(0), v0) and
   // x(t) <= x(0) + (v_max + omega_x) t.
   const double v_max = std::max(vehicle.state.v + vehicle.observation_error.v, model.v0);
-  const auto x_cap = [&](Eigen::Index k) {
+  const auto x_cap = [&](const Bounds& time) {
     return rounding::up(vehicle.state.x + vehicle.observation_error.x +
-                        (v_max + options.omega_x) * grid_time(k, options.dt)[1] * (1.0 + 1e-15) + 1e-12);
+                        (v_max + options.omega_x) * time[1] * (1.0 + 1e-15) + 1e-12);
   };
   const auto cap = [](Bounds b, double hi) {
     b[1] = std::min(b[1], hi);
@@ -188,12 +185,14 @@ LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
   Bounds p_prev{};
   for (std::size_t k = 0; k < count; ++k) {
     const Eigen::Index kk = static_cast<Eigen::Index>(k);
-    const Bounds p = centre_at(model.p0, model.p_rate, kk, options.dt);
-    track.x[k] = cap(add(Bounds{run.lower(kk, 0), run.upper(kk, 0)}, p), x_cap(kk));
+    const Bounds time = grid_time(kk, options.dt);
+    const Bounds p = add(multiply({model.p_rate, model.p_rate}, time), model.p0);  // p(t_k)
+    const double x_hi = x_cap(time);
+    track.x[k] = cap(add(Bounds{run.lower(kk, 0), run.upper(kk, 0)}, p), x_hi);
     track.v[k] = cap(add(Bounds{run.lower(kk, 1), run.upper(kk, 1)}, model.v0), v_max);
     if (k > 0) {
       track.x_tube[k - 1] =
-          cap(add(Bounds{run.tube_lower(kk - 1, 0), run.tube_upper(kk - 1, 0)}, hull(p_prev, p)), x_cap(kk));
+          cap(add(Bounds{run.tube_lower(kk - 1, 0), run.tube_upper(kk - 1, 0)}, hull(p_prev, p)), x_hi);
       track.v_tube[k - 1] = cap(add(Bounds{run.tube_lower(kk - 1, 1), run.tube_upper(kk - 1, 1)}, model.v0), v_max);
     }
     p_prev = p;

@@ -2,7 +2,9 @@
 // Internal to the highway predictor: runs one LPV model through lpvbox::predict() with the
 // method of the options, and a few outward-rounded interval helpers. Not installed.
 
+#include <lpvbox/highway/longitudinal_model.hpp>
 #include <lpvbox/highway/prediction_options.hpp>
+#include <lpvbox/highway/traffic_snapshot.hpp>
 #include <lpvbox/model/lpv_system.hpp>
 #include <lpvbox/prediction.hpp>
 
@@ -21,8 +23,10 @@ struct ModelRun {
 /// model's parameters are constant in time along every true trajectory: subdivision is only
 /// sound then, otherwise the novel predictor runs instead. Without a tube (Euler integrator) the
 /// tube rows are the hull of the two grid rows (not guaranteed, as Euler itself).
+/// With `cache`, predict() shares its changes of coordinates and integrators (the same result).
 ModelRun run_model(const LpvSystem& system, const HighwayPredictionOptions& options,
-                   bool time_invariant_parameters, double dt, Eigen::Index steps);
+                   bool time_invariant_parameters, double dt, Eigen::Index steps,
+                   PredictionCache* cache = nullptr);
 
 /// [a + b] rounded outward.
 Bounds add(const Bounds& a, const Bounds& b);
@@ -42,11 +46,27 @@ Bounds grid_time(Eigen::Index k, double dt);
 #include <lpvbox/integrator/integrator.hpp>
 #include <lpvbox/interval/box.hpp>
 #include <lpvbox/model/uncertain_dynamics.hpp>
+#include <lpvbox/predictor/polytopic_predictor.hpp>
 #include <lpvbox/transform/metzler_transform.hpp>
 
+#include <array>
+#include <cstdint>
 #include <memory>
+#include <unordered_map>
+#include <vector>
 
 namespace lpvbox::highway::detail {
+
+/// One piece of the fixed-basis lateral run: eq. (IP_main) in the runner's coordinates z for
+/// one admissible set (its vertices re-expressed around the runner's centre A0), B = I and a
+/// constant input box, widened for the rounding of the coordinates and of the vertices
+/// (docs/soundness.md section 5). A function of (transform, A0, set, input, aggregation,
+/// integrator kind) only, so it is built once per such tuple (LateralPieceCache).
+std::unique_ptr<PolytopicPredictor> make_fixed_basis_piece(const MetzlerTransform& transform,
+                                                           const Eigen::MatrixXd& A0,
+                                                           const UncertainDynamics& dynamics,
+                                                           const Box& input, Aggregation aggregation,
+                                                           bool guaranteed);
 
 /// Eq. (IP_main) run piecewise in one fixed basis \f$z = S^{-1}x\f$ over successive sub-horizons
 /// whose admissible sets differ (the lateral model's speed bounds are refreshed): the z-box is
@@ -58,22 +78,105 @@ namespace lpvbox::highway::detail {
 /// initial box and of every output row.
 class FixedBasisRunner {
  public:
-  FixedBasisRunner(const Eigen::MatrixXd& A0, const Box& x0, IntegratorKind integrator,
-                   Aggregation aggregation);
-  /// Advances `steps` steps of `dt` with the admissible set `dynamics` (any A0; its vertices
-  /// are re-expressed around the runner's centre), B = I and the constant input box `input`.
-  /// Writes the x-boxes at the ends of the steps into rows 0..steps-1 of lower / upper.
-  void advance(const UncertainDynamics& dynamics, const Box& input, double dt, Eigen::Index steps,
-               TimeSeries& lower, TimeSeries& upper);
+  /// `transform` is choose_metzler_transform(A0); `integrator` (of `kind`, dimension of A0) is
+  /// borrowed and reset at every piece.
+  FixedBasisRunner(std::shared_ptr<const MetzlerTransform> transform, const Eigen::MatrixXd& A0,
+                   const Box& x0, Integrator& integrator, IntegratorKind kind);
+  /// Advances `steps` steps of `dt` with `piece` (make_fixed_basis_piece with this runner's
+  /// transform and A0). Writes the x-boxes at the ends of the steps into rows 0..steps-1 of
+  /// lower / upper.
+  void advance(const PolytopicPredictor& piece, double dt, Eigen::Index steps, TimeSeries& lower,
+               TimeSeries& upper);
 
  private:
-  MetzlerTransform transform_;
-  Eigen::MatrixXd A0_;
-  Aggregation aggregation_;
-  std::unique_ptr<Integrator> integrator_;
+  std::shared_ptr<const MetzlerTransform> transform_;
+  Integrator* integrator_;
   bool guaranteed_;
+  Eigen::MatrixXd S_plus_, S_minus_;
+  Eigen::VectorXd back_rows_;  // coordinate error of x = S z per ||z|| (guaranteed only)
   Eigen::VectorXd z_lower_, z_upper_;
+  Eigen::VectorXd tube_lower_, tube_upper_, row_lower_, row_upper_;  // scratch of advance()
   double t_ = 0.0;
 };
+
+/// The fixed-basis pieces already built, keyed by the exact bits of the runner's centre (2x2)
+/// and of the speed interval of the lateral model (the rest of a piece's inputs are the options,
+/// fixed for the cache's life). Hashed: a TrafficPredictor's cache sees thousands of speed
+/// intervals over a planner's decision. Bounded (starts afresh past a few thousand pieces).
+class LateralPieceCache {
+ public:
+  /// The piece for (A0, speed), built by `build` on first use.
+  template <typename Build>
+  const PolytopicPredictor& get(const Eigen::Matrix2d& A0, const Bounds& speed, Build&& build) {
+    const Key key = make_key(A0, speed);
+    if (const auto found = entries_.find(key); found != entries_.end()) return *found->second;
+    std::unique_ptr<PolytopicPredictor> piece = build();
+    if (entries_.size() == max_entries) entries_.clear();
+    return *entries_.emplace(key, std::move(piece)).first->second;
+  }
+
+ private:
+  using Key = std::array<std::uint64_t, 6>;
+  struct KeyHash {
+    std::size_t operator()(const Key& key) const {
+      std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+      for (const std::uint64_t word : key) h = (h ^ word) * 0x100000001b3ULL;
+      return static_cast<std::size_t>(h ^ (h >> 29));
+    }
+  };
+  static Key make_key(const Eigen::Matrix2d& A0, const Bounds& speed);
+  static constexpr std::size_t max_entries = 4096;
+  std::unordered_map<Key, std::unique_ptr<PolytopicPredictor>, KeyHash> entries_;
+};
+
+/// Everything predict_traffic's models can share within one options set: changes of coordinates,
+/// integrators with their Phi(h), lateral pieces. Pure memoisation (the same results as without).
+/// Not thread-safe: one per call or per object that serialises its calls.
+class HighwayCache {
+ public:
+  PredictionCache prediction;
+  LateralPieceCache lateral;
+};
+
+/// \name Internal to predict_traffic and TrafficPredictor (src/highway/vehicle_predictor.cpp)
+/// @{
+
+/// What predict_traffic decides before it predicts, independent of the ego's plan: the horizon
+/// in steps, the lane-change decision instants, the lanes each vehicle may target, and the
+/// order of the vehicles front to back.
+struct TrafficSetup {
+  Eigen::Index steps = 0;
+  std::vector<double> decisions;
+  std::vector<std::vector<int>> lanes;
+  std::vector<std::size_t> order;
+};
+
+/// Validates the options and the snapshot (not the ego) and builds the set-up.
+/// @throws InputError as predict_traffic.
+TrafficSetup traffic_setup(const TrafficSnapshot& snapshot, const HighwayPredictionOptions& options);
+
+/// The ego as a candidate front vehicle: its initial x, its track and the lanes it may target.
+struct EgoFront {
+  double x0 = 0.0;
+  LongitudinalTrack track;
+  std::vector<int> lanes;
+};
+
+/// @throws InputError when the plan is shorter than the horizon (ego_track).
+EgoFront ego_front(const TrafficSnapshot& snapshot, const EgoPlan& plan, Eigen::Index steps,
+                   const HighwayPredictionOptions& options);
+
+/// The candidate front vehicles of the vehicle of rank `rank` in setup.order, as indices into
+/// snapshot.vehicles (snapshot.vehicles.size() stands for the ego), nearest first per lane.
+std::vector<std::size_t> candidate_fronts(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                                          std::size_t rank, const EgoFront* ego);
+
+/// One vehicle's boxes (k = 0..K) from its candidate fronts' tracks; its longitudinal track
+/// goes to `track` (it feeds the vehicles behind).
+std::vector<StateBox> predict_vehicle(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                                      std::size_t vehicle_index, std::vector<const LongitudinalTrack*> fronts,
+                                      const HighwayPredictionOptions& options, HighwayCache& cache,
+                                      LongitudinalTrack& track);
+/// @}
 
 }  // namespace lpvbox::highway::detail

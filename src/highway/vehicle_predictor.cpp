@@ -1,9 +1,12 @@
 #include <lpvbox/errors.hpp>
 #include <lpvbox/highway/vehicle_predictor.hpp>
 
+#include "run_model.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <string>
 
 namespace lpvbox::highway {
@@ -51,96 +54,126 @@ void validate(const HighwayPredictionOptions& o) {
   }
 }
 
-TrafficPrediction predict_traffic(const TrafficSnapshot& snapshot, const HighwayPredictionOptions& options) {
+namespace detail {
+
+TrafficSetup traffic_setup(const TrafficSnapshot& snapshot, const HighwayPredictionOptions& options) {
   validate(options);
   if (snapshot.lanes < 1) throw InputError("lanes: expected >= 1, got " + std::to_string(snapshot.lanes));
   require(std::isfinite(snapshot.lane_width) && snapshot.lane_width > 0.0, "lane_width", "a number > 0",
           snapshot.lane_width);
-  const Eigen::Index steps = step_count(options.horizon, options.dt);
-  const std::vector<double> decisions =
-      decision_steps(snapshot.t0, static_cast<double>(steps), options.dt, options.decision_period);
-  const int decision_count = static_cast<int>(decisions.size());
+  TrafficSetup setup;
+  setup.steps = step_count(options.horizon, options.dt);
+  setup.decisions = decision_steps(snapshot.t0, static_cast<double>(setup.steps), options.dt, options.decision_period);
+  const int decision_count = static_cast<int>(setup.decisions.size());
   const std::size_t n = snapshot.vehicles.size();
-
-  // Lanes each vehicle may target during the horizon; the ego's from its plan.
-  std::vector<std::vector<int>> lanes(n);
+  // Lanes each vehicle may target during the horizon.
+  setup.lanes.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const ObservedVehicle& v = snapshot.vehicles[i];
     const VehicleState& e = v.observation_error;
     if (!(e.x >= 0.0 && e.y >= 0.0 && e.v >= 0.0 && e.heading >= 0.0)) {
       throw InputError("vehicles[" + std::to_string(i) + "].observation_error: expected every entry >= 0");
     }
-    lanes[i] = reachable_lanes(v, options.lane_model, snapshot.lanes, decision_count);
+    setup.lanes[i] = reachable_lanes(v, options.lane_model, snapshot.lanes, decision_count);
   }
-  const bool has_ego = !snapshot.ego.states.empty();
-  LongitudinalTrack ego;
-  std::vector<int> ego_lanes;
-  if (has_ego) {
-    ego = ego_track(snapshot.ego, steps, options.dt, options.ego_max_acceleration);
-    for (Eigen::Index k = 0; k <= steps; ++k) {
-      const auto ku = static_cast<std::size_t>(k);
-      ego_lanes.push_back(lane_of(snapshot.ego.states[ku].y, snapshot.lane_width, snapshot.lanes));
-      if (ku < snapshot.ego.target_lanes.size()) ego_lanes.push_back(snapshot.ego.target_lanes[ku]);
-    }
-    std::sort(ego_lanes.begin(), ego_lanes.end());
-    ego_lanes.erase(std::unique(ego_lanes.begin(), ego_lanes.end()), ego_lanes.end());
-  }
-
   // Front to back: a vehicle's front vehicles are ahead, hence predicted before it.
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+  setup.order.resize(n);
+  std::iota(setup.order.begin(), setup.order.end(), std::size_t{0});
+  std::stable_sort(setup.order.begin(), setup.order.end(), [&](std::size_t a, std::size_t b) {
     return snapshot.vehicles[a].state.x > snapshot.vehicles[b].state.x;
   });
+  return setup;
+}
+
+EgoFront ego_front(const TrafficSnapshot& snapshot, const EgoPlan& plan, Eigen::Index steps,
+                   const HighwayPredictionOptions& options) {
+  EgoFront ego;
+  ego.x0 = plan.states.empty() ? 0.0 : plan.states.front().x;
+  ego.track = ego_track(plan, steps, options.dt, options.ego_max_acceleration);
+  for (Eigen::Index k = 0; k <= steps; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    ego.lanes.push_back(lane_of(plan.states[ku].y, snapshot.lane_width, snapshot.lanes));
+    if (ku < plan.target_lanes.size()) ego.lanes.push_back(plan.target_lanes[ku]);
+  }
+  std::sort(ego.lanes.begin(), ego.lanes.end());
+  ego.lanes.erase(std::unique(ego.lanes.begin(), ego.lanes.end()), ego.lanes.end());
+  return ego;
+}
+
+std::vector<std::size_t> candidate_fronts(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                                          std::size_t rank, const EgoFront* ego) {
+  const std::size_t n = snapshot.vehicles.size();
+  const std::size_t i = setup.order[rank];
+  const double x = snapshot.vehicles[i].state.x;
+  // Candidates ahead, nearest first: the processed vehicles and the ego (index n).
+  struct Ahead {
+    double x;
+    std::size_t index;
+    const std::vector<int>* lanes;
+  };
+  std::vector<Ahead> ahead;
+  for (std::size_t r = 0; r < rank; ++r) {
+    const std::size_t j = setup.order[r];
+    if (snapshot.vehicles[j].state.x > x) ahead.push_back({snapshot.vehicles[j].state.x, j, &setup.lanes[j]});
+  }
+  if (ego != nullptr && ego->x0 > x) ahead.push_back({ego->x0, n, &ego->lanes});
+  std::sort(ahead.begin(), ahead.end(), [](const Ahead& a, const Ahead& b) { return a.x < b.x; });
+  // Per lane it may follow: every vehicle ahead that may be in that lane, up to and including
+  // the first one that surely stays in it (no vehicle behind that one can be the front).
+  std::vector<std::size_t> fronts;
+  for (const int lane : setup.lanes[i]) {
+    for (const Ahead& a : ahead) {
+      if (!contains(*a.lanes, lane)) continue;
+      if (std::find(fronts.begin(), fronts.end(), a.index) == fronts.end()) fronts.push_back(a.index);
+      if (a.lanes->size() == 1) break;
+    }
+  }
+  return fronts;
+}
+
+std::vector<StateBox> predict_vehicle(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                                      std::size_t vehicle_index, std::vector<const LongitudinalTrack*> fronts,
+                                      const HighwayPredictionOptions& options, HighwayCache& cache,
+                                      LongitudinalTrack& track) {
+  const ObservedVehicle& vehicle = snapshot.vehicles[vehicle_index];
+  std::stable_sort(fronts.begin(), fronts.end(), [](const LongitudinalTrack* a, const LongitudinalTrack* b) {
+    return a->x.front()[0] < b->x.front()[0];
+  });
+  track = predict_longitudinal(vehicle, fronts, setup.steps, options, &cache);
+  const LateralTrack lateral =
+      predict_lateral(vehicle, track, snapshot.lanes, snapshot.lane_width, setup.decisions, options, &cache);
+  std::vector<StateBox> boxes(static_cast<std::size_t>(setup.steps + 1));
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    boxes[k].x = track.x[k];
+    boxes[k].v = track.v[k];
+    boxes[k].y = lateral.y[k];
+    boxes[k].heading = lateral.heading[k];
+  }
+  return boxes;
+}
+
+}  // namespace detail
+
+TrafficPrediction predict_traffic(const TrafficSnapshot& snapshot, const HighwayPredictionOptions& options) {
+  const detail::TrafficSetup setup = detail::traffic_setup(snapshot, options);
+  const std::size_t n = snapshot.vehicles.size();
+  std::optional<detail::EgoFront> ego;
+  if (!snapshot.ego.states.empty()) ego = detail::ego_front(snapshot, snapshot.ego, setup.steps, options);
   std::vector<LongitudinalTrack> tracks(n);
+  detail::HighwayCache cache;  // this call's: shared by every vehicle's models
   TrafficPrediction out;
   out.t0 = snapshot.t0;
   out.dt = options.dt;
   out.ids.resize(n);
   out.boxes.resize(n);
   for (std::size_t rank = 0; rank < n; ++rank) {
-    const std::size_t i = order[rank];
-    const ObservedVehicle& vehicle = snapshot.vehicles[i];
-    // Candidates ahead, nearest first: the processed vehicles and the ego.
-    struct Ahead {
-      double x;
-      const LongitudinalTrack* track;
-      const std::vector<int>* lanes;
-    };
-    std::vector<Ahead> ahead;
-    for (std::size_t r = 0; r < rank; ++r) {
-      const std::size_t j = order[r];
-      if (snapshot.vehicles[j].state.x > vehicle.state.x) ahead.push_back({snapshot.vehicles[j].state.x, &tracks[j], &lanes[j]});
-    }
-    if (has_ego && snapshot.ego.states.front().x > vehicle.state.x) {
-      ahead.push_back({snapshot.ego.states.front().x, &ego, &ego_lanes});
-    }
-    std::sort(ahead.begin(), ahead.end(), [](const Ahead& a, const Ahead& b) { return a.x < b.x; });
-    // Per lane it may follow: every vehicle ahead that may be in that lane, up to and including
-    // the first one that surely stays in it (no vehicle behind that one can be the front).
+    const std::size_t i = setup.order[rank];
     std::vector<const LongitudinalTrack*> fronts;
-    for (const int lane : lanes[i]) {
-      for (const Ahead& a : ahead) {
-        if (!contains(*a.lanes, lane)) continue;
-        if (std::find(fronts.begin(), fronts.end(), a.track) == fronts.end()) fronts.push_back(a.track);
-        if (a.lanes->size() == 1) break;
-      }
+    for (const std::size_t j : detail::candidate_fronts(snapshot, setup, rank, ego ? &*ego : nullptr)) {
+      fronts.push_back(j == n ? &ego->track : &tracks[j]);
     }
-    std::stable_sort(fronts.begin(), fronts.end(), [](const LongitudinalTrack* a, const LongitudinalTrack* b) {
-      return a->x.front()[0] < b->x.front()[0];
-    });
-    tracks[i] = predict_longitudinal(vehicle, fronts, steps, options);
-    const LateralTrack lateral =
-        predict_lateral(vehicle, tracks[i], snapshot.lanes, snapshot.lane_width, decisions, options);
-    out.ids[i] = vehicle.id;
-    auto& boxes = out.boxes[i];
-    boxes.resize(static_cast<std::size_t>(steps + 1));
-    for (std::size_t k = 0; k < boxes.size(); ++k) {
-      boxes[k].x = tracks[i].x[k];
-      boxes[k].v = tracks[i].v[k];
-      boxes[k].y = lateral.y[k];
-      boxes[k].heading = lateral.heading[k];
-    }
+    out.ids[i] = snapshot.vehicles[i].id;
+    out.boxes[i] = detail::predict_vehicle(snapshot, setup, i, std::move(fronts), options, cache, tracks[i]);
   }
   return out;
 }

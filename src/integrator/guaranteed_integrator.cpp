@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 namespace lpvbox {
@@ -33,6 +34,16 @@ void GuaranteedIntegrator::reset() {
   have_previous_ = false;
 }
 
+namespace {
+
+/// The same bits (not only ==: -0.0 and 0.0 are told apart, Phi is looked up by identity).
+bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(double)) == 0;
+}
+
+}  // namespace
+
 void GuaranteedIntegrator::bind(const IntervalPredictor& predictor, double dt) {
   if (predictor_ == &predictor && dt_ == dt) return;
   LPVBOX_DEMAND(predictor.dimension() == n_ && std::isfinite(dt) && dt > 0.0);
@@ -43,16 +54,31 @@ void GuaranteedIntegrator::bind(const IntervalPredictor& predictor, double dt) {
   dt_ = dt;
   has_cross_ = (N.array() != 0.0).any();
   linear_rows_ = (M.cwiseAbs() + N).rowwise().sum();
-  levels_.clear();
-  levels_.reserve(max_depth + 1);
   have_previous_ = false;
+  current_ = nullptr;
+  for (LevelSet& set : level_sets_) {
+    if (std::memcmp(&set.dt, &dt, sizeof dt) == 0 && same_bits(set.M, M) && same_bits(set.N, N)) {
+      current_ = &set;
+      return;
+    }
+  }
+  if (level_sets_.size() == max_level_sets) level_sets_.clear();
+  if (level_sets_.capacity() == 0) level_sets_.reserve(max_level_sets);  // current_ stays valid
+  LevelSet set;
+  set.M = M;
+  set.N = N;
+  set.dt = dt;
+  set.levels.reserve(max_depth + 1);
+  level_sets_.push_back(std::move(set));
+  current_ = &level_sets_.back();
 }
 
 const GuaranteedIntegrator::Level& GuaranteedIntegrator::level(int depth) {
-  while (static_cast<int>(levels_.size()) <= depth) {
+  std::vector<Level>& levels = current_->levels;
+  while (static_cast<int>(levels.size()) <= depth) {
     Level l;
-    l.h = std::ldexp(dt_, -static_cast<int>(levels_.size()));  // exact
-    const Eigen::MatrixXd& M = predictor_->linear_metzler();
+    l.h = std::ldexp(dt_, -static_cast<int>(levels.size()));  // exact
+    const Eigen::MatrixXd& M = current_->M;
     if (!has_cross_) {
       // J = diag(M, M): Phi = diag(Phi_M, Phi_M).
       const MetzlerExponential e = enclose_metzler_exponential(M, l.h, l.h);
@@ -62,7 +88,7 @@ const GuaranteedIntegrator::Level& GuaranteedIntegrator::level(int depth) {
     } else {
       // J = [[M, N], [N, M]] is symmetric under swapping the halves, so the two diagonal blocks
       // of Phi are equal (and so are the off-diagonal ones): intersect their enclosures.
-      const Eigen::MatrixXd& N = predictor_->linear_cross();
+      const Eigen::MatrixXd& N = current_->N;
       Eigen::MatrixXd J(2 * n_, 2 * n_);
       J << M, N, N, M;
       const MetzlerExponential e = enclose_metzler_exponential(J, l.h, l.h);
@@ -80,9 +106,9 @@ const GuaranteedIntegrator::Level& GuaranteedIntegrator::level(int depth) {
     }
     l.tube_lower.resize(n_);
     l.tube_upper.resize(n_);
-    levels_.push_back(std::move(l));
+    levels.push_back(std::move(l));
   }
-  return levels_[static_cast<std::size_t>(depth)];
+  return levels[static_cast<std::size_t>(depth)];
 }
 
 void GuaranteedIntegrator::step(const IntervalPredictor& predictor, double t, double dt,
@@ -120,8 +146,9 @@ void GuaranteedIntegrator::advance(const IntervalPredictor& predictor, double t0
   // only at that level, so the recursion does not overwrite it.
   const Level& half = level(depth + 1);
   const double h = half.h;
-  Eigen::Ref<Eigen::VectorXd> first_lower = levels_[static_cast<std::size_t>(depth + 1)].tube_lower;
-  Eigen::Ref<Eigen::VectorXd> first_upper = levels_[static_cast<std::size_t>(depth + 1)].tube_upper;
+  std::vector<Level>& levels = current_->levels;
+  Eigen::Ref<Eigen::VectorXd> first_lower = levels[static_cast<std::size_t>(depth + 1)].tube_lower;
+  Eigen::Ref<Eigen::VectorXd> first_upper = levels[static_cast<std::size_t>(depth + 1)].tube_upper;
   advance(predictor, t0, depth + 1, lower, upper, first_lower, first_upper);
   // The second half splits, if at all, into levels deeper than depth + 1: first_* survive it.
   advance(predictor, t0 + h, depth + 1, lower, upper, tube_lower, tube_upper);

@@ -273,6 +273,58 @@ TEST(HighwayVehiclePredictor, LaneHelpers) {
   EXPECT_EQ(lane_of(5.9, 4.0, 3), 1);
 }
 
+// predict_traffic shares changes of coordinates and integrators (with their enclosures of Phi)
+// across its models through a PredictionCache: memoisation only, so every model's bounds must be
+// those of a fresh predict(), whatever ran before on the cache (same and other centres, the same
+// predictor storage reused, euler and guaranteed).
+TEST(HighwayVehiclePredictor, SharedPredictionCacheGivesTheBoundsOfFreshPredictions) {
+  HighwayPredictionOptions o;
+  std::vector<LpvSystem> systems;
+  for (const Bounds speed : {Bounds{23.0, 23.0}, Bounds{18.0, 24.0}, Bounds{23.0, 23.0}, Bounds{5.0, 30.0}}) {
+    systems.push_back(lateral_system(speed, Box(Eigen::Vector2d(-0.2, -0.01), Eigen::Vector2d(0.3, 0.02)), o));
+  }
+  const TrafficSnapshot snap = scenario_a();
+  LongitudinalTrack lead;  // a front vehicle 20 m ahead at 20 m/s: the distance term may act
+  for (int k = 0; k <= 30; ++k) {
+    const double x = 120.0 + 20.0 * k / 15.0;
+    lead.x.push_back({x - 0.5, x + 0.5});
+    lead.v.push_back({19.0, 21.0});
+    if (k > 0) {
+      lead.x_tube.push_back({lead.x[static_cast<std::size_t>(k) - 1][0], x + 0.5});
+      lead.v_tube.push_back({19.0, 21.0});
+    }
+  }
+  systems.push_back(longitudinal_system(snap.vehicles[0], {&lead}, 30, o).system);
+  systems.push_back(longitudinal_system(snap.vehicles[0], {}, 30, o).system);
+  PredictionCache cache;
+  for (const IntegratorKind integrator : {IntegratorKind::guaranteed, IntegratorKind::euler}) {
+    PredictionOptions po;
+    po.integrator = integrator;
+    po.dt = o.dt;
+    po.horizon = 2.0;
+    for (int round = 0; round < 2; ++round) {
+      for (std::size_t i = 0; i < systems.size(); ++i) {
+        const Prediction fresh = predict(systems[i], po);
+        const Prediction shared = predict(systems[i], po, cache);
+        ASSERT_EQ(fresh.lower.rows(), shared.lower.rows());
+        // Exact equality, every bound.
+        EXPECT_TRUE((fresh.lower.array() == shared.lower.array()).all()) << i;
+        EXPECT_TRUE((fresh.upper.array() == shared.upper.array()).all()) << i;
+        ASSERT_EQ(fresh.tube_lower.has_value(), shared.tube_lower.has_value());
+        if (fresh.tube_lower) {
+          EXPECT_TRUE((fresh.tube_lower->array() == shared.tube_lower->array()).all()) << i;
+          EXPECT_TRUE((fresh.tube_upper->array() == shared.tube_upper->array()).all()) << i;
+        }
+        ASSERT_TRUE(fresh.transform && shared.transform);
+        EXPECT_TRUE(fresh.transform->S == shared.transform->S) << i;
+      }
+    }
+  }
+  // The transform is computed once per centre: the same object for the same A0.
+  const Eigen::MatrixXd A0 = systems[0].dynamics().A0();
+  EXPECT_EQ(cache.metzler_transform(A0).get(), cache.metzler_transform(A0).get());
+}
+
 TEST(HighwayVehiclePredictor, RejectsBadOptions) {
   HighwayPredictionOptions o;
   o.method = Method::subdivision;

@@ -29,10 +29,12 @@ struct LateralTrack {
 /// Predicts y and heading: per lane a box in that lane's frame, run piecewise over sub-horizons
 /// (speed bounds refreshed from `own`, the vehicle's longitudinal track), re-anchored at every
 /// lane-change decision instant into the neighbouring lanes when the vehicle may change lanes;
-/// the output is the hull over the lanes.
+/// the output is the hull over the lanes. `cache` (internal; made for these options) shares the
+/// set-up of the models across calls; the result is the same without it.
 LateralTrack predict_lateral(const ObservedVehicle& vehicle,
                              const LongitudinalTrack& own, int lanes, double lane_width,
                              const std::vector<double>& decisions,
-                             const HighwayPredictionOptions& options);
+                             const HighwayPredictionOptions& options,
+                             detail::HighwayCache* cache = nullptr);
 
 }  // namespace lpvbox::highway

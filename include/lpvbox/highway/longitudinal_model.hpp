@@ -14,6 +14,10 @@
 
 namespace lpvbox::highway {
 
+namespace detail {
+class HighwayCache;  // src/highway/run_model.hpp: set-ups shared across models (internal)
+}  // namespace detail
+
 /// A vehicle's predicted (or known) longitudinal motion: bounds at the grid times
 /// \f$t_k = k\,dt\f$ (k = 0..K, relative to t0) and on every step \f$[t_k, t_{k+1}]\f$.
 struct LongitudinalTrack {
@@ -58,9 +62,11 @@ LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
                                        Eigen::Index steps, const HighwayPredictionOptions& options);
 
 /// Predicts the vehicle's longitudinal track (road frame) with the library's predictor chosen
-/// by options.method.
+/// by options.method. `cache` (internal; made for these options) shares the set-up of the
+/// models across calls; the result is the same without it.
 LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
                                        const std::vector<const LongitudinalTrack*>& fronts,
-                                       Eigen::Index steps, const HighwayPredictionOptions& options);
+                                       Eigen::Index steps, const HighwayPredictionOptions& options,
+                                       detail::HighwayCache* cache = nullptr);
 
 }  // namespace lpvbox::highway

@@ -26,12 +26,20 @@ namespace lpvbox {
 /// is pushed outward by a bound on its rounding error. A step whose tube cannot be proven is
 /// split in halves (up to 2^12 pieces). Converges to the continuous-time predictor as dt -> 0
 /// (first order).
+///
+/// \f$\Phi\f$ depends only on the linear part (M, N) and the step length, so the enclosures
+/// are kept, keyed by the exact bits of M, N and dt, across predictors and reset(): an
+/// integrator reused for many predictors with the same linear part (the highway predictor's
+/// models) encloses each \f$\Phi\f$ once. The results are those of a fresh integrator.
 class GuaranteedIntegrator final : public Integrator {
  public:
   explicit GuaranteedIntegrator(Eigen::Index dimension);
+  GuaranteedIntegrator(const GuaranteedIntegrator&) = delete;  // current_ points into itself
+  GuaranteedIntegrator& operator=(const GuaranteedIntegrator&) = delete;
   std::string_view name() const override { return "guaranteed"; }
-  /// Drops Phi and the last tube: the next step rebuilds them (a predictor at the same address
-  /// may have other dynamics).
+  /// Forgets the predictor and the last tube: the next step looks Phi up again from the
+  /// predictor's M, N and dt (a predictor at the same address may have other dynamics), and
+  /// its first tube guess starts from the step's own box, as in a fresh integrator.
   void reset() override;
   void step(const IntervalPredictor& predictor, double t, double dt,
             Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) override;
@@ -52,6 +60,13 @@ class GuaranteedIntegrator final : public Integrator {
     Eigen::VectorXd tube_lower, tube_upper;  // scratch for the halves of a split step
   };
 
+  /// The enclosures of Phi for one linear part and dt: levels[j] for the step dt / 2^j.
+  struct LevelSet {
+    Eigen::MatrixXd M, N;
+    double dt = 0.0;
+    std::vector<Level> levels;
+  };
+
   void bind(const IntervalPredictor& predictor, double dt);
   const Level& level(int depth);
   bool try_step(const IntervalPredictor& predictor, const Level& level, double t0,
@@ -62,13 +77,15 @@ class GuaranteedIntegrator final : public Integrator {
                Eigen::Ref<Eigen::VectorXd> tube_lower, Eigen::Ref<Eigen::VectorXd> tube_upper);
 
   static constexpr int max_depth = 12;
+  static constexpr std::size_t max_level_sets = 64;  // kept linear parts (then started afresh)
 
   Eigen::Index n_;
-  const IntervalPredictor* predictor_ = nullptr;  // levels_ are built for this predictor and dt
+  const IntervalPredictor* predictor_ = nullptr;  // current_ is the set of this predictor and dt
   double dt_ = 0.0;
   bool has_cross_ = false;
   Eigen::VectorXd linear_rows_;  // row sums of |M| + N
-  std::vector<Level> levels_;    // levels_[j]: step dt / 2^j, built on first use
+  std::vector<LevelSet> level_sets_;  // every linear part and dt seen, Phi built on first use
+  LevelSet* current_ = nullptr;       // the set of predictor_ and dt_
   // Scratch, sized n.
   Eigen::VectorXd linear_lower_, linear_upper_, remainder_lower_, remainder_upper_;
   Eigen::VectorXd rate_lower_, rate_upper_, guess_lower_, guess_upper_, fall_, rise_;

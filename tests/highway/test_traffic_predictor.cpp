@@ -1,0 +1,211 @@
+// TrafficPredictor (the planner's reuse of predict_traffic for many ego plans from one state):
+// bit-for-bit equal to predict_traffic for every plan, plans that cut in front of vehicles
+// behind included, and its input errors.
+
+#include <lpvbox/errors.hpp>
+#include <lpvbox/highway/traffic_predictor.hpp>
+#include <lpvbox/highway/vehicle_predictor.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <thread>
+
+namespace lpvbox::highway {
+namespace {
+
+/// The ego from (x0, lane `lane`, v0): constant acceleration a, and from step `switch_step` on
+/// (if >= 0) targeting lane `switch_lane`, in it from the next step (the state at t0 is fixed).
+EgoPlan make_plan(double x0, double v0, int lane, double a, int switch_step, int switch_lane, long steps, double dt) {
+  EgoPlan plan;
+  plan.id = 0;
+  for (long k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const bool switched = switch_step >= 0 && k >= switch_step;
+    const int position_lane = switch_step >= 0 && k > switch_step ? switch_lane : lane;
+    plan.states.push_back({x0 + v0 * t + 0.5 * a * t * t, 4.0 * position_lane, v0 + a * t, 0.0});
+    plan.target_lanes.push_back(switched ? switch_lane : lane);
+  }
+  return plan;
+}
+
+/// Every candidate plan of a planner's decision: three accelerations, keep the lane or move to a
+/// neighbour at a few steps.
+std::vector<EgoPlan> plans_from(double x0, double v0, int lane, int lanes, long steps, double dt) {
+  std::vector<EgoPlan> plans;
+  for (const double a : {-3.0, 0.0, 2.0}) {
+    plans.push_back(make_plan(x0, v0, lane, a, -1, lane, steps, dt));
+    for (const int to : {lane - 1, lane + 1}) {
+      if (to < 0 || to >= lanes) continue;
+      for (const int at : {0, 7, 20}) plans.push_back(make_plan(x0, v0, lane, a, at, to, steps, dt));
+    }
+  }
+  return plans;
+}
+
+/// Random traffic around the ego: vehicles ahead of it and behind it, in every lane.
+TrafficSnapshot traffic_around(std::uint64_t seed, double ego_x, double ego_v, int ego_lane) {
+  std::mt19937_64 rng(seed);
+  const auto uniform = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  TrafficSnapshot snap;
+  snap.lanes = 3;
+  snap.t0 = std::bernoulli_distribution(0.5)(rng) ? 0.0 : uniform(0.0, 3.0);
+  double x = ego_x - 90.0;
+  for (int i = 0; i < 10; ++i) {
+    ObservedVehicle v;
+    v.id = i + 1;
+    v.target_lane = std::uniform_int_distribution<int>(0, 2)(rng);
+    v.state = {x, 4.0 * v.target_lane + uniform(-0.3, 0.3), uniform(19.0, 27.0), uniform(-0.02, 0.02)};
+    if (std::abs(v.state.x - ego_x) < 6.0) v.state.x = ego_x - 6.0;
+    v.desired_speed = uniform(20.0, 28.0);
+    v.lane_changes = std::bernoulli_distribution(0.3)(rng);
+    if (std::bernoulli_distribution(0.2)(rng)) v.observation_error = {0.5, 0.2, 0.3, 0.01};
+    snap.vehicles.push_back(v);
+    x += uniform(12.0, 25.0);
+  }
+  snap.ego = make_plan(ego_x, ego_v, ego_lane, 0.0, -1, ego_lane, 0, 1.0 / 15.0);  // the state at t0 only
+  return snap;
+}
+
+bool same_boxes(const std::vector<StateBox>& a, const std::vector<StateBox>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const StateBox& p, const StateBox& q) {
+    return p.x == q.x && p.y == q.y && p.v == q.v && p.heading == q.heading;
+  });
+}
+
+void expect_identical(const TrafficPrediction& got, const TrafficPrediction& want, const std::string& what) {
+  ASSERT_EQ(got.ids, want.ids) << what;
+  ASSERT_EQ(got.boxes.size(), want.boxes.size()) << what;
+  EXPECT_EQ(got.t0, want.t0) << what;
+  EXPECT_EQ(got.dt, want.dt) << what;
+  for (std::size_t i = 0; i < want.boxes.size(); ++i) {
+    ASSERT_EQ(got.boxes[i].size(), want.boxes[i].size()) << what;
+    for (std::size_t k = 0; k < want.boxes[i].size(); ++k) {
+      const StateBox& g = got.boxes[i][k];
+      const StateBox& w = want.boxes[i][k];
+      // Exact equality of every bound (the contract is bit for bit).
+      ASSERT_TRUE(g.x == w.x && g.y == w.y && g.v == w.v && g.heading == w.heading)
+          << what << ": vehicle " << i << " step " << k << " x [" << g.x[0] << ", " << g.x[1] << "] vs ["
+          << w.x[0] << ", " << w.x[1] << "], v [" << g.v[0] << ", " << g.v[1] << "] vs [" << w.v[0] << ", "
+          << w.v[1] << "]";
+    }
+  }
+}
+
+TEST(TrafficPredictor, EqualsPredictTrafficForEveryPlanBitForBit) {
+  int dependent_plans = 0;  // plans for which some vehicle behind the ego changed
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    HighwayPredictionOptions o;
+    o.horizon = seed % 3 == 0 ? 3.0 : 2.0;
+    o.lane_model = seed % 3 == 0 ? LaneModel::model : seed % 3 == 1 ? LaneModel::right : LaneModel::all;
+    if (seed % 4 == 0) o.method = Method::naive;
+    if (seed % 5 == 0) {
+      o.method = Method::subdivision;
+      o.theta_constant = true;
+    }
+    const int ego_lane = static_cast<int>(seed % 3);
+    const double ego_x = 100.0, ego_v = 24.0;
+    const TrafficSnapshot snap = traffic_around(seed, ego_x, ego_v, ego_lane);
+    const long steps = step_count(o.horizon, o.dt);
+    const TrafficPredictor predictor(snap, o);
+    TrafficPrediction first;
+    bool have_first = false;
+    for (const EgoPlan& plan : plans_from(ego_x, ego_v, ego_lane, snap.lanes, steps, o.dt)) {
+      TrafficSnapshot with_plan = snap;
+      with_plan.ego = plan;
+      const TrafficPrediction want = predict_traffic(with_plan, o);
+      const TrafficPrediction got = predictor.predict(plan);
+      expect_identical(got, want, "seed " + std::to_string(seed));
+      if (!have_first) {
+        first = want;
+        have_first = true;
+      } else {
+        for (std::size_t i = 0; i < want.boxes.size(); ++i) {
+          if (!same_boxes(first.boxes[i], want.boxes[i])) {
+            ++dependent_plans;
+            break;
+          }
+        }
+      }
+    }
+  }
+  // The plans do reach the vehicles behind (cut-ins, braking in front of them): without that the
+  // equality above would not test the re-prediction.
+  EXPECT_GE(dependent_plans, 50);
+}
+
+TEST(TrafficPredictor, VehiclesAheadOfTheEgoKeepTheirBoxesAndFollowersReact) {
+  // The ego in lane 1 between a vehicle ahead (lane 1) and one behind (lane 2). Braking while
+  // cutting into lane 2 right in front of the follower slows the follower's speed box; the
+  // vehicle ahead cannot see the ego.
+  TrafficSnapshot snap;
+  snap.lanes = 3;
+  ObservedVehicle ahead, behind;
+  ahead.id = 1;
+  ahead.target_lane = 1;
+  ahead.state = {140.0, 4.0, 24.0, 0.0};
+  ahead.desired_speed = 24.0;
+  behind.id = 2;
+  behind.target_lane = 2;
+  behind.state = {90.0, 8.0, 24.0, 0.0};
+  behind.desired_speed = 24.0;
+  snap.vehicles = {ahead, behind};
+  snap.ego = make_plan(100.0, 24.0, 1, 0.0, -1, 1, 0, 1.0 / 15.0);
+  const HighwayPredictionOptions o;
+  const TrafficPredictor predictor(snap, o);
+  const TrafficPrediction stay = predictor.predict(make_plan(100.0, 24.0, 1, 0.0, -1, 1, 30, o.dt));
+  const TrafficPrediction cut = predictor.predict(make_plan(100.0, 24.0, 1, -3.0, 0, 2, 30, o.dt));
+  EXPECT_TRUE(same_boxes(stay.boxes[0], cut.boxes[0]));
+  // Staying in lane 1, the ego is not the follower's candidate front: free driving at v0.
+  EXPECT_NEAR(stay.boxes[1].back().v[0], 24.0, 1e-9);
+  EXPECT_NEAR(stay.boxes[1].back().v[1], 24.0, 1e-9);
+  // Cut in at 10 m and braking: the distance term acts, the follower may brake (v below v0).
+  EXPECT_LT(cut.boxes[1].back().v[0], 23.0);
+}
+
+TEST(TrafficPredictor, ConcurrentCallsGiveTheSameBoxes) {
+  const HighwayPredictionOptions o;
+  const TrafficSnapshot snap = traffic_around(7, 100.0, 24.0, 1);
+  const TrafficPredictor predictor(snap, o);
+  const std::vector<EgoPlan> plans = plans_from(100.0, 24.0, 1, 3, 30, o.dt);
+  std::vector<TrafficPrediction> got(plans.size());
+  std::thread other([&] {
+    for (std::size_t p = 0; p < plans.size(); p += 2) got[p] = predictor.predict(plans[p]);
+  });
+  for (std::size_t p = 1; p < plans.size(); p += 2) got[p] = predictor.predict(plans[p]);
+  other.join();
+  for (std::size_t p = 0; p < plans.size(); ++p) {
+    TrafficSnapshot with_plan = snap;
+    with_plan.ego = plans[p];
+    expect_identical(got[p], predict_traffic(with_plan, o), "plan " + std::to_string(p));
+  }
+}
+
+TEST(TrafficPredictor, RejectsBadInput) {
+  const HighwayPredictionOptions o;
+  TrafficSnapshot snap = traffic_around(3, 100.0, 24.0, 1);
+  // The ego's state at t0 is required.
+  TrafficSnapshot no_ego = snap;
+  no_ego.ego.states.clear();
+  EXPECT_THROW(TrafficPredictor(no_ego, o), InputError);
+  // Bad options and an inconsistent snapshot, as predict_traffic.
+  HighwayPredictionOptions bad = o;
+  bad.method = Method::subdivision;  // without theta_constant
+  EXPECT_THROW(TrafficPredictor(snap, bad), InputError);
+  TrafficSnapshot bad_lane = snap;
+  bad_lane.vehicles[0].target_lane = 5;
+  EXPECT_THROW(TrafficPredictor(bad_lane, o), InputError);
+  const TrafficPredictor predictor(snap, o);
+  // Too short: 10 states for 30 steps.
+  EXPECT_THROW(static_cast<void>(predictor.predict(make_plan(100.0, 24.0, 1, 0.0, -1, 1, 9, o.dt))), InputError);
+  // Another start than the snapshot's state.
+  EXPECT_THROW(static_cast<void>(predictor.predict(make_plan(101.0, 24.0, 1, 0.0, -1, 1, 30, o.dt))), InputError);
+  EXPECT_THROW(static_cast<void>(predictor.predict(make_plan(100.0, 25.0, 1, 0.0, -1, 1, 30, o.dt))), InputError);
+  EXPECT_THROW(static_cast<void>(predictor.predict(EgoPlan{})), InputError);
+  EXPECT_EQ(predictor.snapshot().vehicles.size(), snap.vehicles.size());
+  EXPECT_EQ(predictor.options().horizon, o.horizon);
+}
+
+}  // namespace
+}  // namespace lpvbox::highway
