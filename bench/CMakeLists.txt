@@ -42,3 +42,8 @@ lpvbox_set_warnings(measure_aggregation)
 add_executable(bench_highway_prediction bench_highway_prediction.cpp)
 target_link_libraries(bench_highway_prediction PRIVATE lpvbox::lpvbox benchmark::benchmark)
 lpvbox_set_warnings(bench_highway_prediction)
+# Issue 5: containment of the nonlinear bicycle truth by the highway predictor over many seeds
+# (rate and largest miss per scenario). Prints a table; see docs/highway.md.
+add_executable(measure_highway_containment measure_highway_containment.cpp)
+target_link_libraries(measure_highway_containment PRIVATE lpvbox::lpvbox)
+lpvbox_set_warnings(measure_highway_containment)

@@ -37,6 +37,7 @@ add_executable(lpvbox_tests
   highway/test_vehicle_predictor.cpp
   highway/test_scene_picture.cpp
   highway/test_traffic_predictor.cpp
+  highway/test_bicycle_containment.cpp
 )
 target_link_libraries(lpvbox_tests PRIVATE lpvbox::lpvbox GTest::gtest_main GTest::gmock
                                            rapidcheck rapidcheck_gtest nlohmann_json::nlohmann_json)
