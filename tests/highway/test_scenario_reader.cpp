@@ -94,6 +94,15 @@ TEST(ScenarioReader, UnknownKeysAreErrors) {
   expect_error(base.dump(), R"(^s\.json: vehicles\[0\]\.speed: unknown field \(expected one of lane, x, v, v0, theta, lane_changes\))");
 }
 
+TEST(ScenarioReader, NotJsonIsLocated) {
+  expect_error("{\"lanes\": 3,\n \"dt\": }",
+               R"(^s\.json: \(root\): expected JSON, got parse error at line 2, column 8: )");
+  // nlohmann refuses 1e400 (it would be infinity); the reader locates the literal.
+  expect_error("{\"name\": \"1e400\",\n \"duration\": 1e400}",
+               R"(^s\.json: \(root\): expected JSON with finite numbers, got number overflow at )"
+               R"(line 2, column 14: 1e400)");
+}
+
 TEST(ScenarioReader, WrongTypes) {
   expect_error(patched(R"({"lanes": "3"})"),
                R"(^s\.json: lanes: expected an integer in \[1, 20\], got "3"$)");
