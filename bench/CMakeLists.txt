@@ -42,6 +42,12 @@ lpvbox_set_warnings(measure_aggregation)
 add_executable(bench_highway_prediction bench_highway_prediction.cpp)
 target_link_libraries(bench_highway_prediction PRIVATE lpvbox::lpvbox benchmark::benchmark)
 lpvbox_set_warnings(bench_highway_prediction)
+
+# Issue 6: the robust planner's decision latency, 10 vehicles, depth-3 search (target median < 10 ms).
+add_executable(bench_robust_planner bench_robust_planner.cpp)
+target_link_libraries(bench_robust_planner PRIVATE lpvbox::lpvbox benchmark::benchmark)
+lpvbox_set_warnings(bench_robust_planner)
+
 # Issue 5: containment of the nonlinear bicycle truth by the highway predictor over many seeds
 # (rate and largest miss per scenario). Prints a table; see docs/highway.md.
 add_executable(measure_highway_containment measure_highway_containment.cpp)

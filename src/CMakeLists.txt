@@ -50,6 +50,8 @@ add_library(lpvbox
   highway/lateral_model.cpp
   highway/vehicle_predictor.cpp
   highway/traffic_predictor.cpp
+  highway/robust_planner.cpp
+  highway/episode_metrics.cpp
   highway/scene_layout.cpp highway/scene_svg.cpp highway/scene_png.cpp highway/viewer_html.cpp
 )
 add_library(lpvbox::lpvbox ALIAS lpvbox)

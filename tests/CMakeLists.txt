@@ -38,6 +38,10 @@ add_executable(lpvbox_tests
   highway/test_scene_picture.cpp
   highway/test_traffic_predictor.cpp
   highway/test_bicycle_containment.cpp
+  highway/test_robust_planner.cpp
+  highway/test_planner_scenarios.cpp
+  highway/test_episode_metrics.cpp
+  highway/test_trajectories_writer.cpp
 )
 target_link_libraries(lpvbox_tests PRIVATE lpvbox::lpvbox GTest::gtest_main GTest::gmock
                                            rapidcheck rapidcheck_gtest nlohmann_json::nlohmann_json)

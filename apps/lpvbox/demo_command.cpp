@@ -5,7 +5,9 @@
 #include <lpvbox/errors.hpp>
 #include <lpvbox/examples.hpp>
 #include <lpvbox/highway/containment.hpp>
+#include <lpvbox/highway/episode_metrics.hpp>
 #include <lpvbox/highway/prediction_callback.hpp>
+#include <lpvbox/highway/robust_planner.hpp>
 #include <lpvbox/highway/scenarios.hpp>
 #include <lpvbox/highway/scene_picture.hpp>
 #include <lpvbox/highway/simulation.hpp>
@@ -50,8 +52,25 @@ double target_lateral_width(const highway::Episode& episode, double time) {
   return std::nan("");
 }
 
+/// Writes trajectories.json, scene.svg, scene.png and viewer.html of `episode` to `out`.
+void write_highway_run(const std::filesystem::path& out, const highway::Episode& episode,
+                       const highway::EpisodeMetrics& metrics, std::vector<std::string>& written) {
+  std::error_code error;
+  std::filesystem::create_directories(out, error);
+  if (error) {
+    throw InputError(out.string() + ": cannot create the output directory (" + error.message() + ")");
+  }
+  const std::string trajectories = highway::trajectories_to_json(episode, metrics);
+  io::write_file_atomically(out / "trajectories.json", trajectories);
+  highway::write_scene_pictures(out, nlohmann::json::parse(trajectories));
+  for (const char* file : {"trajectories.json", "scene.svg", "scene.png", "viewer.html"}) {
+    written.push_back((out / file).string());
+  }
+}
+
 /// Scenarios A (novel and naive, the paper's Fig. 3a/3b) and B (Fig. 3c): one directory each
-/// with trajectories.json, scene.svg, scene.png and viewer.html, and A's two scenes side by side.
+/// with trajectories.json, scene.svg, scene.png and viewer.html, and A's two scenes side by side;
+/// then A with the robust planner (issue 6; about 0.3 s on a 2-core machine).
 void run_highway_demo(const std::filesystem::path& directory, std::vector<std::string>& written) {
   struct Run {
     std::string name;
@@ -73,17 +92,7 @@ void run_highway_demo(const std::filesystem::path& directory, std::vector<std::s
     const highway::Episode episode =
         highway::simulate(run.scenario, highway::make_prediction_callback(run.scenario));
     const highway::ContainmentReport report = highway::check_containment(episode);
-    const std::filesystem::path out = directory / run.name;
-    std::error_code error;
-    std::filesystem::create_directories(out, error);
-    if (error) {
-      throw InputError(out.string() + ": cannot create the output directory (" + error.message() + ")");
-    }
-    highway::write_trajectories(out, episode);
-    highway::write_scene_pictures(out, nlohmann::json::parse(highway::trajectories_to_json(episode)));
-    for (const char* file : {"trajectories.json", "scene.svg", "scene.png", "viewer.html"}) {
-      written.push_back((out / file).string());
-    }
+    write_highway_run(directory / run.name, episode, highway::episode_metrics(episode), written);
     std::printf("  %-16s  %10.3g m  %10.3g m  %lld of %lld\n", run.name.c_str(),
                 target_lateral_width(episode, 1.0), target_lateral_width(episode, 2.0),
                 report.outside, report.checked);
@@ -105,6 +114,20 @@ void run_highway_demo(const std::filesystem::path& directory, std::vector<std::s
                "  bounded (docs/highway.md). "
             << (outside == 0 ? "Every box contains the simulated truth.\n"
                              : "Some boxes miss the simulated truth (see lpvbox highway).\n");
+
+  // Scenario A decided by the robust planner on the novel predictor (lpvbox highway --planner
+  // robust): the paper's point, an ego that overtakes safely because the boxes stay bounded.
+  const highway::RobustPlanner planner(highway::planner_options(a_novel));
+  const highway::Episode robust =
+      highway::simulate(a_novel, highway::make_prediction_callback(a_novel), {}, &planner);
+  const highway::EpisodeMetrics metrics = highway::episode_metrics(robust);
+  write_highway_run(directory / "highway-A-robust", robust, metrics, written);
+  char overtake[64] = "does not overtake the target";
+  if (metrics.overtake_time) {
+    std::snprintf(overtake, sizeof overtake, "overtakes the target at t = %.2f s", *metrics.overtake_time);
+  }
+  std::printf("\n  highway-A-robust (lpvbox highway --planner robust, novel): the ego %s, %d %s\n",
+              overtake, metrics.collisions, metrics.collisions == 1 ? "collision" : "collisions");
 }
 
 int run_demo(const std::filesystem::path& directory) {
@@ -184,7 +207,8 @@ Command add_demo_command(CLI::App& app) {
   auto directory = std::make_shared<std::string>("lpvbox-demo");
   CLI::App* sub = app.add_subcommand(
       "demo", "Run the built-in examples (the paper's motivating example with both predictors; "
-              "highway scenarios A, with both, and B) and write their plots, CSV files and scenes");
+              "highway scenarios A, with both and with the robust planner, and B) and write their "
+              "plots, CSV files and scenes");
   sub->add_option("--output", *directory, "output directory")->capture_default_str();
   return [directory] { return run_demo(*directory); };
 }

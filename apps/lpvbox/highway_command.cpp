@@ -1,14 +1,19 @@
 // `lpvbox highway SCENARIO --output DIR` (spec/highway.md "Output"): the true traffic of a
-// scenario, the ego's interval predictions at every decision time, DIR/trajectories.json.
+// scenario, the ego's interval predictions at every decision time, DIR/trajectories.json; with
+// `--planner robust` the ego's actions come from highway::RobustPlanner (issue 6,
+// docs/planner.md) instead of the scenario's script.
 #include "commands.hpp"
 
 #include <lpvbox/errors.hpp>
 #include <lpvbox/highway/containment.hpp>
+#include <lpvbox/highway/episode_metrics.hpp>
 #include <lpvbox/highway/prediction_callback.hpp>
+#include <lpvbox/highway/robust_planner.hpp>
 #include <lpvbox/highway/scenario.hpp>
 #include <lpvbox/highway/scene_picture.hpp>
 #include <lpvbox/highway/simulation.hpp>
 #include <lpvbox/highway/trajectories_writer.hpp>
+#include <lpvbox/io/atomic_file.hpp>
 
 #include <nlohmann/json.hpp>
 #include <unistd.h>
@@ -18,6 +23,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -32,6 +38,7 @@ struct HighwayArguments {
   double horizon = 0.0;
   std::uint64_t seed = 0;
   std::string lane_model;
+  std::string planner = "script";
   CLI::App* sub = nullptr;  // to ask which options were given
 
   [[nodiscard]] bool given(const std::string& option) const { return sub->count(option) > 0; }
@@ -85,8 +92,46 @@ void make_output_directory(const std::string& output) {
   }
 }
 
+/// `value` with `digits` digits after the point.
+std::string fixed_text(double value, int digits) {
+  std::ostringstream out;
+  out << std::fixed;
+  out.precision(digits);
+  out << value;
+  return out.str();
+}
+
+/// What the ego achieved (issue 6): collisions, the overtake, its speed, the planner's latency.
+void print_metrics(const highway::EpisodeMetrics& metrics, bool planned) {
+  std::cout << "ego (" << (planned ? "robust planner" : "scripted") << "): ";
+  if (metrics.collisions == 0) {
+    std::cout << "no collision";
+  } else {
+    std::cout << metrics.collisions << (metrics.collisions == 1 ? " collision" : " collisions");
+    if (metrics.first_collision_time) {
+      std::cout << " (first at t = " << number_text(*metrics.first_collision_time) << " s)";
+    }
+  }
+  if (metrics.overtake_time) {
+    std::cout << ", overtook the target at t = " << number_text(*metrics.overtake_time) << " s";
+    if (metrics.overtake_side) std::cout << " on the " << *metrics.overtake_side;
+  } else {
+    std::cout << ", no overtake";
+  }
+  std::cout << ", average speed " << fixed_text(metrics.average_speed, 2) << " m/s\n";
+  if (planned) {
+    std::cout << metrics.decisions << " planner decisions, latency";
+    if (metrics.latency_median && metrics.latency_max) {
+      std::cout << " median " << fixed_text(*metrics.latency_median * 1e3, 2) << " ms, max "
+                << fixed_text(*metrics.latency_max * 1e3, 2) << " ms\n";
+    } else {
+      std::cout << " not measured\n";
+    }
+  }
+}
+
 void print_summary(const highway::Episode& episode, const highway::ContainmentReport& report,
-                   const std::filesystem::path& written) {
+                   const highway::EpisodeMetrics& metrics, const std::filesystem::path& written) {
   const auto others = episode.vehicles.size() - 1;
   const auto steps = episode.states.size() - 1;
   std::cout << "scenario " << episode.scenario << ": the ego and " << others
@@ -96,7 +141,9 @@ void print_summary(const highway::Episode& episode, const highway::ContainmentRe
   std::cout << episode.decision_indices.size() << " decisions, predictor "
             << highway::to_string(episode.predictor) << ", lane model "
             << highway::to_string(episode.lane_model) << ", horizon "
-            << number_text(episode.horizon) << " s\n";
+            << number_text(episode.horizon) << " s, planner "
+            << (episode.plans.empty() ? "script" : "robust") << "\n";
+  print_metrics(metrics, !episode.plans.empty());
   std::cout << report.checked << " predicted boxes checked against the truth: ";
   if (report.outside == 0) {
     std::cout << "every one contains it\n";
@@ -122,15 +169,22 @@ int run_highway(const HighwayArguments& args) {
       if (done == total) std::cerr << "\n";
     };
   }
-  const highway::Episode episode = highway::simulate(scenario, predict, options);
+  // CLI::IsMember has checked the spelling: "script" or "robust".
+  std::optional<highway::RobustPlanner> planner;
+  if (args.planner == "robust") planner.emplace(highway::planner_options(scenario));
+  const highway::Episode episode =
+      highway::simulate(scenario, predict, options, planner ? &*planner : nullptr);
   const highway::ContainmentReport report = highway::check_containment(episode);
+  const highway::EpisodeMetrics metrics = highway::episode_metrics(episode);
+  // Everything is built before the directory is made: a failure leaves no partial output.
+  const std::string trajectories = highway::trajectories_to_json(episode, metrics);
+  const nlohmann::json document = nlohmann::json::parse(trajectories);
   make_output_directory(args.output);
-  highway::write_trajectories(args.output, episode);
+  io::write_file_atomically(std::filesystem::path(args.output) / "trajectories.json", trajectories);
   // scene.svg, scene.png (the first decision, as the paper's Fig. 3) and viewer.html, from the
   // document just written, so that the pictures show exactly what trajectories.json holds.
-  highway::write_scene_pictures(args.output,
-                                nlohmann::json::parse(highway::trajectories_to_json(episode)));
-  print_summary(episode, report, std::filesystem::path(args.output) / "trajectories.json");
+  highway::write_scene_pictures(args.output, document);
+  print_summary(episode, report, metrics, std::filesystem::path(args.output) / "trajectories.json");
   std::cout << "wrote " << (std::filesystem::path(args.output) / "scene.svg").string() << ", "
             << (std::filesystem::path(args.output) / "scene.png").string() << ", "
             << (std::filesystem::path(args.output) / "viewer.html").string() << "\n";
@@ -145,7 +199,7 @@ Command add_highway_command(CLI::App& app) {
       "highway",
       "Simulate the traffic of SCENARIO (spec/highway.md) and, at every decision time, predict "
       "the boxes of every other vehicle over the horizon; write DIR/trajectories.json and report "
-      "whether the truth stays in its boxes");
+      "whether the truth stays in its boxes, collisions, the overtake and the ego's speed");
   args->sub = sub;
   sub->add_option("SCENARIO", args->scenario, "scenario file (JSON, spec/highway.md)")
       ->required();
@@ -158,6 +212,12 @@ Command add_highway_command(CLI::App& app) {
   sub->add_option("--lane-model", args->lane_model,
                   "followed lanes: model, right or all (default: the scenario's)")
       ->check(CLI::IsMember({"model", "right", "all"}));
+  sub->add_option("--planner", args->planner,
+                  "the ego's actions: script (the scenario's scripted meta-actions) or robust "
+                  "(a depth-3 search whose value is the worst case over the interval "
+                  "predictions, docs/planner.md)")
+      ->check(CLI::IsMember({"script", "robust"}))
+      ->capture_default_str();
   return [args] { return run_highway(*args); };
 }
 

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <random>
 #include <span>
+#include <string>
 #include <utility>
 
 namespace lpvbox::highway {
@@ -28,30 +29,13 @@ std::string_view to_string(VehicleRole role) {
 
 namespace {
 
-constexpr double kTrafficGapLow = 0.8;     // factor of the spacing
+constexpr double kTrafficGapLow = 0.8;  // factor of the spacing
 constexpr double kTrafficGapHigh = 1.2;
 constexpr double kTrafficSpeedLow = 20.0;  // desired speeds of random traffic [m/s]
 constexpr double kTrafficSpeedHigh = 28.0;
 
 VehicleState on_lane(int lane, double x, double v) {
   return VehicleState{x, Road::lane_center(lane), v, 0.0};
-}
-
-/// The ego's derivative: its own state only (the same function for the truth and the plan).
-VehicleState ego_derivative(const EgoController& ego, const VehicleState& z) {
-  return bicycle_derivative(z, ego.control(z));
-}
-
-/// One simulation step of the ego alone: the plan of TrafficSnapshot::ego.
-void step_ego(const EgoController& ego, VehicleState& z, double dt, int substeps) {
-  std::array<VehicleState, 1> state{z};
-  const TrafficDerivative f = [&ego](std::span<const VehicleState> s,
-                                     std::span<VehicleState> ds) {
-    ds[0] = ego_derivative(ego, s[0]);
-  };
-  const double h = dt / substeps;
-  for (int k = 0; k < substeps; ++k) runge_kutta_step(state, f, h);
-  z = state[0];
 }
 
 /// The traffic between two steps: states, target lanes and the ego's targets.
@@ -72,9 +56,17 @@ class World {
   [[nodiscard]] const std::vector<VehicleState>& states() const { return states_; }
   [[nodiscard]] const std::vector<int>& lanes() const { return lanes_; }
 
-  /// Decision number `k` (at t = k s): the ego's scripted action, then the lane changes.
-  void decide(std::size_t k) {
-    if (k < scenario_.ego.actions.size()) ego_.apply(scenario_.ego.actions[k], road_);
+  [[nodiscard]] const EgoController& ego() const { return ego_; }
+
+  /// The actions the ego takes at the decisions after number `k`, as scripted.
+  [[nodiscard]] std::span<const MetaAction> scripted_after(std::size_t k) const {
+    const std::span<const MetaAction> script = scenario_.ego.actions;
+    return k + 1 < script.size() ? script.subspan(k + 1) : std::span<const MetaAction>{};
+  }
+
+  /// A decision (at t = k s): the ego's action, then the lane changes.
+  void decide(std::optional<MetaAction> action) {
+    if (action) ego_.apply(*action, road_);
     lanes_[0] = ego_.target_lane();
     const AccelerationModel acceleration = [this](std::size_t j, const VehicleState* front) {
       // The ego follows its script; as a follower it is judged as a nominal driver at its
@@ -99,12 +91,11 @@ class World {
       fronts[i] = front_vehicle(states_, lanes_, i, lanes_[i]);
     const TrafficDerivative f = [this, &fronts](std::span<const VehicleState> z,
                                                 std::span<VehicleState> dz) {
-      dz[0] = ego_derivative(ego_, z[0]);
+      dz[0] = bicycle_derivative(z[0], ego_.control(z[0]));
       for (std::size_t i = 1; i < z.size(); ++i) {
         const VehicleState* front = fronts[i] ? &z[*fronts[i]] : nullptr;
-        const Control control =
-            driver_control(*vehicles_[i].theta, vehicles_[i].desired_speed, z[i], front,
-                           Road::lane_center(lanes_[i]));
+        const Control control = driver_control(*vehicles_[i].theta, vehicles_[i].desired_speed,
+                                               z[i], front, Road::lane_center(lanes_[i]));
         dz[i] = bicycle_derivative(z[i], control);
       }
     };
@@ -112,9 +103,11 @@ class World {
     for (int k = 0; k < substeps_; ++k) runge_kutta_step(states_, f, h);
   }
 
-  /// What the ego knows at decision `k`, time t0, with its plan over K steps.
-  [[nodiscard]] TrafficSnapshot snapshot(double t0, std::size_t k, long long horizon_steps,
-                                         long long decision_steps, double dt) const {
+  /// What the ego knows at time t0, with its plan over K steps: its current targets, then
+  /// `later` at the next decisions (follow_actions).
+  [[nodiscard]] TrafficSnapshot snapshot(double t0, std::span<const MetaAction> later,
+                                         long long horizon_steps, long long decision_steps,
+                                         double dt) const {
     TrafficSnapshot snap;
     snap.t0 = t0;
     snap.lanes = scenario_.lanes;
@@ -128,20 +121,8 @@ class World {
       observed.lane_changes = vehicles_[i].lane_changes;
       snap.vehicles.push_back(observed);
     }
-    snap.ego.id = vehicles_[0].id;
-    EgoController plan = ego_;
-    VehicleState z = states_[0];
-    snap.ego.states.push_back(z);
-    snap.ego.target_lanes.push_back(plan.target_lane());
-    for (long long step = 1; step <= horizon_steps; ++step) {
-      step_ego(plan, z, dt, substeps_);
-      if (step % decision_steps == 0) {
-        const auto later = k + static_cast<std::size_t>(step / decision_steps);
-        if (later < scenario_.ego.actions.size()) plan.apply(scenario_.ego.actions[later], road_);
-      }
-      snap.ego.states.push_back(z);
-      snap.ego.target_lanes.push_back(plan.target_lane());
-    }
+    snap.ego = follow_actions(vehicles_[0].id, ego_, states_[0], later, horizon_steps,
+                              decision_steps, dt, substeps_, road_);
     return snap;
   }
 
@@ -192,8 +173,7 @@ std::vector<TrafficVehicle> build_traffic(const Scenario& scenario) {
       auto& far = cursor[static_cast<std::size_t>(lane)];
       far += scenario.traffic->spacing *
              (kTrafficGapLow + (kTrafficGapHigh - kTrafficGapLow) * unit_draw(rng));
-      const double v0 =
-          kTrafficSpeedLow + (kTrafficSpeedHigh - kTrafficSpeedLow) * unit_draw(rng);
+      const double v0 = kTrafficSpeedLow + (kTrafficSpeedHigh - kTrafficSpeedLow) * unit_draw(rng);
       vehicle.initial = on_lane(lane, far, v0);
       vehicle.lane = lane;
       vehicle.desired_speed = v0;
@@ -206,13 +186,26 @@ std::vector<TrafficVehicle> build_traffic(const Scenario& scenario) {
 }
 
 Episode simulate(const Scenario& scenario, const PredictionCallback& predict,
-                 const SimulationOptions& options) {
+                 const SimulationOptions& options, const RobustPlanner* planner) {
   LPVBOX_DEMAND(options.substeps >= 1);
   const auto total = whole_steps(scenario.duration, scenario.dt);
   const auto horizon = whole_steps(scenario.horizon, scenario.dt);
   const auto per_decision = whole_steps(1.0, scenario.dt);
   // parse_scenario() refuses these; a scenario built in code must respect them too.
   LPVBOX_DEMAND(total && horizon && per_decision);
+  if (planner) {
+    // Its plans are the truth only with the simulation's own integration of the ego.
+    const PlannerOptions& p = planner->options();
+    if (p.substeps != options.substeps)
+      throw InputError("planner.substeps: expected the simulation's " +
+                       std::to_string(options.substeps) + ", got " + std::to_string(p.substeps));
+    if (p.prediction.dt != scenario.dt)
+      throw InputError("planner.prediction.dt: expected the scenario's dt " +
+                       std::to_string(scenario.dt) + ", got " + std::to_string(p.prediction.dt));
+    if (p.prediction.decision_period != 1.0)
+      throw InputError("planner.prediction.decision_period: expected the simulation's 1 s, got " +
+                       std::to_string(p.prediction.decision_period));
+  }
 
   Episode episode;
   episode.scenario = scenario.name;
@@ -230,10 +223,23 @@ Episode simulate(const Scenario& scenario, const PredictionCallback& predict,
     const double t = static_cast<double>(s) * scenario.dt;
     if (s < *total && s % *per_decision == 0) {
       const auto k = static_cast<std::size_t>(s / *per_decision);
-      world.decide(k);
+      std::span<const MetaAction> later;
+      if (planner) {
+        // The planner sees the others before their lane changes of this instant (they depend
+        // on the ego's new target lane); the predictor lets them switch lanes at t0.
+        PlanDecision decision = planner->decide(
+            world.snapshot(t, {}, 0, *per_decision, scenario.dt), world.ego(), world.states()[0]);
+        world.decide(decision.action);
+        episode.plans.push_back(std::move(decision));
+        later = std::span<const MetaAction>(episode.plans.back().sequence).subspan(1);
+      } else {
+        world.decide(k < scenario.ego.actions.size()
+                         ? std::optional<MetaAction>(scenario.ego.actions[k])
+                         : std::nullopt);
+        later = world.scripted_after(k);
+      }
       episode.decision_indices.push_back(s);
-      episode.snapshots.push_back(
-          world.snapshot(t, k, *horizon, *per_decision, scenario.dt));
+      episode.snapshots.push_back(world.snapshot(t, later, *horizon, *per_decision, scenario.dt));
       if (predict) episode.predictions.push_back(predict(episode.snapshots.back()));
     }
     episode.t.push_back(t);

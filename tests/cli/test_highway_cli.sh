@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Tests of `lpvbox highway SCENARIO --output DIR` against spec/highway.md ("Scenario file",
 # "Output") and spec/cli.md (exit codes, nothing written on failure): the fields of
-# trajectories.json, the command-line overrides, and bad input (exit 2, naming file and field).
+# trajectories.json, the command-line overrides, and bad input (exit 2, naming file and field);
+# `--planner robust` (issue 6, docs/planner.md): the planner's decisions and the episode's metrics,
+# checked against the truth the file holds.
 #
 # Usage: bash test_highway_cli.sh LPVBOX_BINARY SOURCE_DIR WORK_DIR
 #
@@ -10,103 +12,10 @@
 
 set -u
 
-if [[ $# -ne 3 ]]; then
-  echo "usage: bash test_highway_cli.sh LPVBOX_BINARY SOURCE_DIR WORK_DIR" >&2
-  exit 2
-fi
-LPVBOX=$1
-SOURCE_DIR=$2
-WORK=$3
-PY=/usr/bin/python3  # Debian's interpreter (the first python3 on PATH may be another one)
+# shellcheck source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+cli_test_init test_highway_cli.sh "$@"
 SCENARIOS="$SOURCE_DIR/examples/scenarios"
-
-rm -rf "$WORK"
-mkdir -p "$WORK"
-cd "$WORK" || exit 2
-
-PASSED=0
-FAILED=0
-OUT="$WORK/stdout.txt"
-ERR="$WORK/stderr.txt"
-RC=0
-
-pass() { PASSED=$((PASSED + 1)); echo "ok   - $1"; }
-fail() {
-  FAILED=$((FAILED + 1))
-  echo "FAIL - $1"
-  shift
-  if [[ $# -gt 0 ]]; then printf '%s\n' "$@" | sed 's/^/       /'; fi
-}
-last_output() {
-  echo "exit status: $RC"
-  echo "stdout: $(head -c 600 "$OUT" | tr '\n' ' ')"
-  echo "stderr: $(head -c 600 "$ERR" | tr '\n' ' ')"
-}
-
-run() {
-  "$LPVBOX" "$@" >"$OUT" 2>"$ERR"
-  RC=$?
-}
-
-expect_exit() {
-  local code=$1
-  shift
-  run "$@"
-  if [[ $RC -eq $code ]]; then
-    pass "lpvbox ${*:-(no arguments)} exits $code"
-  else
-    fail "lpvbox ${*:-(no arguments)} exits $code" "$(last_output)"
-  fi
-}
-
-expect_fixed_in_stderr() {
-  local text=$1
-  local description=${2:-"stderr contains '$text'"}
-  if grep -Fq -- "$text" "$ERR"; then
-    pass "$description"
-  else
-    fail "$description" "$(last_output)"
-  fi
-}
-
-expect_fixed_in_stdout() {
-  local text=$1
-  local description=${2:-"stdout contains '$text'"}
-  if grep -Fq -- "$text" "$OUT"; then
-    pass "$description"
-  else
-    fail "$description" "$(last_output)"
-  fi
-}
-
-expect_stderr_empty() {
-  if [[ ! -s "$ERR" ]]; then
-    pass "${1:-nothing on stderr}"
-  else
-    fail "${1:-nothing on stderr}" "$(last_output)"
-  fi
-}
-
-expect_absent() {
-  if [[ ! -e "$1" ]]; then
-    pass "${2:-$1 not written}"
-  else
-    fail "${2:-$1 not written}" "$(ls -la "$1")"
-  fi
-}
-
-# expect_python DESCRIPTION FILE CODE: runs CODE with `d` = the JSON of FILE; it must exit 0.
-expect_python() {
-  local description=$1 file=$2 code=$3 message
-  if message=$("$PY" -c "import json, sys, math
-path = sys.argv[1]
-d = json.load(open(path))
-$code" "$file" 2>&1); then
-    pass "$description"
-  else
-    fail "$description" "$(echo "$message" | tail -n 3 | tr '\n' ' ')"
-  fi
-}
 
 # ---------------------------------------------------------------------------------------------
 # Scenario A: trajectories.json with the fields of the spec.
@@ -129,7 +38,7 @@ if grep -q '<svg' out-a/scene.svg 2>/dev/null && grep -q 'data-canvas-hash' out-
 else
   fail "A: scene.svg is an SVG and viewer.html is a self-contained viewer"
 fi
-expect_python "A: exactly the fields of spec/highway.md, with the scenario's values" out-a/trajectories.json '
+expect_json "A: exactly the fields of spec/highway.md, with the scenario's values" out-a/trajectories.json '
 assert set(d) == {"scenario", "dt", "horizon", "predictor", "lanes", "vehicles", "truth", "predictions"}, set(d)
 assert d["scenario"] == "A" and d["predictor"] == "novel" and d["lanes"] == 3, d["scenario"]
 assert abs(d["dt"] - 1 / 15) < 1e-15 and d["horizon"] == 2, (d["dt"], d["horizon"])
@@ -154,6 +63,14 @@ for k, p in enumerate(d["predictions"]):
         assert set(b) == {"x", "y", "v", "heading"}, b
         assert all(len(b[c]) == 2 and b[c][0] <= b[c][1] for c in b), b'
 
+# The scripted ego of A drives at 25 m/s in lane 1 (x = 75 + 25 t), the target at 23 m/s in lane 2
+# (x = 100 + 23 t): no collision, the ego rear passes the target front when 75 + 25 t - 2.5 =
+# 100 + 23 t + 2.5, t = 15 s (within a step), average speed 25 m/s (the console report; a
+# scripted trajectories.json keeps the spec's keys only).
+expect_fixed_in_stdout "planner script" "A: the summary names the planner"
+expect_stdout_matches 'ego \(scripted\): no collision, overtook the target at t = 15(\.0[0-9]*)? s on the left, average speed 25\.00 m/s' \
+  "A: the summary reports the scripted overtake and speed of the closed form"
+
 # The same scenario and seed give the same file; --seed draws another theta.
 expect_exit 0 highway "$SCENARIOS/A.json" --output out-a2
 if cmp -s out-a/trajectories.json out-a2/trajectories.json; then
@@ -162,14 +79,14 @@ else
   fail "A twice gives the same trajectories.json"
 fi
 expect_exit 0 highway "$SCENARIOS/A.json" --output out-a-seed --seed 5
-expect_python "--seed 5 draws another theta for the target" out-a-seed/trajectories.json '
+expect_json "--seed 5 draws another theta for the target" out-a-seed/trajectories.json '
 other = json.load(open("out-a/trajectories.json"))
 assert d["vehicles"][1]["theta"] != other["vehicles"][1]["theta"]'
 
 # Overrides: predictor, horizon, lane model.
 expect_exit 0 highway "$SCENARIOS/B.json" --output out-b --predictor naive --horizon 1 --lane-model all
 expect_fixed_in_stdout "predictor naive, lane model all, horizon 1 s" "overrides are reported"
-expect_python "B with --horizon 1: 16 boxes per prediction, predictor naive" out-b/trajectories.json '
+expect_json "B with --horizon 1: 16 boxes per prediction, predictor naive" out-b/trajectories.json '
 assert d["predictor"] == "naive" and d["horizon"] == 1 and d["scenario"] == "B"
 assert all(len(p["boxes"]["1"]) == 16 for p in d["predictions"])
 # the ego cuts into lane 2 at t = 0: after 5 s it is within 0.1 m of y = 8
@@ -177,9 +94,105 @@ assert abs(d["truth"]["states"]["0"][75][1] - 8) < 0.1'
 
 # Dense traffic: 10 random vehicles.
 expect_exit 0 highway "$SCENARIOS/D.json" --output out-d --horizon 1
-expect_python "D: the ego and 10 others, each predicted at every decision" out-d/trajectories.json '
+expect_json "D: the ego and 10 others, each predicted at every decision" out-d/trajectories.json '
 assert len(d["vehicles"]) == 11 and [v["role"] for v in d["vehicles"]].count("other") == 9
 assert all(set(p["boxes"]) == {str(i) for i in range(1, 11)} for p in d["predictions"])'
+
+# ---------------------------------------------------------------------------------------------
+# --planner robust (issue 6): the ego's actions from the planner, checked against the truth.
+
+# Checks of a planner episode shared by the predictors: one plan per decision, each starting from
+# the ego's true state; the first decision period of the planned path is the ego's truth (the
+# ego reacts to nobody, so its motion follows from the action alone); the chosen action has the
+# best worst-case value; a safe decision has no box against its own first action; no collision
+# where even the bounding boxes of the footprints (5 m x 2 m, rotated by the heading) never meet.
+PLAN_CHECKS='
+names = ["LANE_LEFT", "IDLE", "LANE_RIGHT", "FASTER", "SLOWER"]
+assert d["planner"] == "robust", d["planner"]
+plans, t, truth = d["plans"], d["truth"]["t"], d["truth"]["states"]
+assert len(plans) == len(d["predictions"]) == 20, (len(plans), len(d["predictions"]))
+assert d["metrics"]["decisions"] == 20, d["metrics"]
+per = round(1 / d["dt"])
+for k, p in enumerate(plans):
+    assert set(p) == {"t0", "action", "sequence", "value", "safe", "action_values", "constraints",
+                      "sequences", "distinct_plans", "latency", "plan"}, set(p)
+    assert abs(p["t0"] - k) < 1e-9 and p["t0"] == d["predictions"][k]["t0"], p["t0"]
+    assert p["action"] == p["sequence"][0] and all(a in names for a in p["sequence"]), p["sequence"]
+    assert set(p["action_values"]) == set(names), p["action_values"]
+    # A first action is unsafe when its best sequence is: then it has a constraint. The chosen
+    # action is a safe one of the highest value when there is a safe one.
+    assert p["action_values"][p["action"]] == p["value"], (p["action"], p["value"], p["action_values"])
+    ruled_out = {c["sequence"][0] for c in p["constraints"]}
+    safe_values = [v for a, v in p["action_values"].items() if a not in ruled_out]
+    assert p["safe"] == bool(safe_values), (p["safe"], ruled_out)
+    if safe_values:
+        assert p["value"] == max(safe_values), (p["value"], p["action_values"], ruled_out)
+    assert 0 < p["sequences"] <= p["distinct_plans"] <= 5 ** len(p["sequence"]) and p["latency"] >= 0, p
+    s = k * per
+    for j in range(per + 1):
+        if s + j < len(t):
+            assert all(abs(a - b) < 1e-6 for a, b in zip(p["plan"][j], truth["0"][s + j])), (k, j, p["plan"][j], truth["0"][s + j])
+    for c in p["constraints"]:
+        assert set(c) == {"sequence", "id", "t", "box"} and c["sequence"][0] in names, c
+        assert p["t0"] - 1e-9 <= c["t"] <= p["t0"] + len(p["sequence"]) + 1e-9, c["t"]
+        assert str(c["id"]) in truth and c["id"] != 0, c["id"]
+        if p["safe"]:
+            assert c["sequence"][0] != p["action"], (p["action"], c)
+def extent(z):
+    return (2.5 * abs(math.cos(z[3])) + abs(math.sin(z[3])), 2.5 * abs(math.sin(z[3])) + abs(math.cos(z[3])))
+separate = True
+for i in range(len(t)):
+    e = truth["0"][i]
+    for vid, rows in truth.items():
+        if vid == "0":
+            continue
+        o = rows[i]
+        (ex, ey), (ox, oy) = extent(e), extent(o)
+        if abs(e[0] - o[0]) < ex + ox and abs(e[1] - o[1]) < ey + oy:
+            separate = False
+if separate:
+    assert d["metrics"]["collisions"] == 0, d["metrics"]
+'
+
+expect_exit 0 highway "$SCENARIOS/A.json" --output out-robust --planner robust
+expect_fixed_in_stdout "planner robust" "robust on A: the summary names the planner"
+expect_fixed_in_stdout "ego (robust planner): no collision, overtook the target at t = " "robust on A: the summary reports the overtake"
+expect_fixed_in_stdout "20 planner decisions, latency median " "robust on A: the summary reports the latency"
+expect_json "robust on A (novel): plans consistent with the truth" out-robust/trajectories.json "$PLAN_CHECKS"
+# The paper's result: with the novel predictor the ego overtakes the target and never collides.
+# The overtake time is recomputed from the truth: the first time the ego's rear (x - 2.5 m along
+# its heading) is ahead of the target's front.
+expect_json "robust on A (novel): no collision, and the ego overtakes the target (from the truth)" out-robust/trajectories.json '
+m = d["metrics"]
+assert m["collisions"] == 0 and m["first_collision_time"] is None, m
+assert m["overtake_time"] is not None, m
+t, ego, target = d["truth"]["t"], d["truth"]["states"]["0"], d["truth"]["states"]["1"]
+first = next(s for s, e, o in zip(t, ego, target)
+             if e[0] - 2.5 * math.cos(e[3]) > o[0] + 2.5 * math.cos(o[3]))
+assert abs(m["overtake_time"] - first) <= d["dt"] + 1e-9, (m["overtake_time"], first)
+assert m["overtake_time"] < 20, m
+assert m["latency_median"] is not None and m["latency_max"] >= m["latency_median"] > 0, m
+n = len(t)
+assert abs(m["average_speed"] - sum(r[2] for r in ego) / n) < 0.5, (m["average_speed"], sum(r[2] for r in ego) / n)'
+if grep -q '"plans"' out-robust/viewer.html 2>/dev/null && grep -q 'id="plan"' out-robust/viewer.html; then
+  pass "robust on A: viewer.html carries the plans and the plan panel"
+else
+  fail "robust on A: viewer.html carries the plans and the plan panel"
+fi
+
+# The paper's other result: with the naive predictor the boxes cover the road, so the ego stays
+# behind the target.
+expect_exit 0 highway "$SCENARIOS/A.json" --output out-robust-naive --planner robust --predictor naive
+expect_fixed_in_stdout "ego (robust planner): no collision, no overtake" "robust on A (naive): the summary says no overtake"
+expect_json "robust on A (naive): plans consistent with the truth" out-robust-naive/trajectories.json "$PLAN_CHECKS"
+expect_json "robust on A (naive): no collision, no overtake (from the truth too)" out-robust-naive/trajectories.json '
+m = d["metrics"]
+assert m["collisions"] == 0 and m["overtake_time"] is None and m["overtake_side"] is None, m
+ego, target = d["truth"]["states"]["0"], d["truth"]["states"]["1"]
+assert all(e[0] - 2.5 * math.cos(e[3]) <= o[0] + 2.5 * math.cos(o[3]) for e, o in zip(ego, target))'
+
+expect_exit 0 highway "$SCENARIOS/A.json" --output out-robust-sub --planner robust --predictor subdivision
+expect_json "robust on A (subdivision): plans consistent with the truth" out-robust-sub/trajectories.json "$PLAN_CHECKS"
 
 # Progress goes to stderr only when it is a terminal.
 if command -v script >/dev/null 2>&1; then
@@ -197,21 +210,24 @@ fi
 
 expect_exit 2 highway does-not-exist.json --output out-missing
 expect_fixed_in_stderr "does-not-exist.json: (file): expected a readable scenario file, got no such file"
-expect_absent out-missing "missing scenario: no output directory"
+expect_file_absent out-missing "missing scenario: no output directory"
 expect_exit 2 highway "$SCENARIOS/A.json"
 expect_fixed_in_stderr "--output" "--output is required"
 printf '{"ego": {"lane": 1, "x": 0, "v": 25}, "vehicle": []}' >unknown-key.json
 expect_exit 2 highway unknown-key.json --output out-unknown
 expect_fixed_in_stderr "unknown-key.json: vehicle: unknown field" "unknown key: file and field named"
-expect_absent out-unknown "bad scenario: no output directory"
+expect_file_absent out-unknown "bad scenario: no output directory"
 printf '{"lanes": 2, "ego": {"lane": 2, "x": 0, "v": 25}}' >bad-lane.json
 expect_exit 2 highway bad-lane.json --output out-lane
 expect_fixed_in_stderr "bad-lane.json: ego.lane: expected a lane index in [0, 1] (the road has 2 lanes), got 2"
 expect_exit 2 highway "$SCENARIOS/A.json" --output out-h --horizon 0.05
 expect_fixed_in_stderr "--horizon: expected a number of seconds in (0, 60] that is a whole number of steps"
-expect_absent out-h "bad --horizon: no output directory"
+expect_file_absent out-h "bad --horizon: no output directory"
 expect_exit 2 highway "$SCENARIOS/A.json" --output out-p --predictor exact
 expect_fixed_in_stderr "--predictor" "bad --predictor: the message names the option"
+expect_exit 2 highway "$SCENARIOS/A.json" --output out-planner --planner bogus
+expect_fixed_in_stderr "--planner" "bad --planner: the message names the option"
+expect_file_absent out-planner "bad --planner: no output directory"
 expect_exit 2 highway "$SCENARIOS/A.json" --output out-l --lane-model left
 expect_exit 2 highway "$SCENARIOS/A.json" --output out-s --seed -3
 printf '{"theta_constant": false, "ego": {"lane": 1, "x": 0, "v": 25}}' >varying.json
@@ -221,5 +237,4 @@ touch a-file
 expect_exit 2 highway "$SCENARIOS/A.json" --output a-file
 expect_fixed_in_stderr "a-file: --output: expected a directory, got an existing file"
 
-echo "$PASSED passed, $FAILED failed"
-[[ $FAILED -eq 0 ]]
+cli_test_finish

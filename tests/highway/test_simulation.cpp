@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <lpvbox/errors.hpp>
 #include <lpvbox/highway/containment.hpp>
 #include <lpvbox/highway/scenarios.hpp>
 #include <lpvbox/highway/simulation.hpp>
@@ -109,6 +110,53 @@ TEST(Simulation, TheEgoPlanIsTheTruth) {
   EXPECT_EQ(episode.target_lanes[14][0], 1);
   EXPECT_EQ(episode.target_lanes[15][0], 2);
   EXPECT_EQ(episode.target_lanes[45][0], 1);
+}
+
+TEST(Simulation, WithAPlannerTheEgoFollowsItsDecisions) {
+  // Scenario A with the robust planner: one decision per second; the ego's truth over each
+  // decision period is the decision's plan bit for bit (step_ego, the same integration), the
+  // target lane in force is the plan's, and the snapshot's ego plan (for the prediction
+  // callback) follows the planned sequence: the decision's plan over the 2 s horizon.
+  const Scenario scenario = scenario_lone_target();
+  const RobustPlanner planner(planner_options(scenario));
+  const Episode episode = simulate(scenario, {}, {}, &planner);
+  ASSERT_EQ(episode.plans.size(), 20U);
+  ASSERT_EQ(episode.snapshots.size(), 20U);
+  for (std::size_t p = 0; p < episode.plans.size(); ++p) {
+    const PlanDecision& decision = episode.plans[p];
+    EXPECT_DOUBLE_EQ(decision.t0, static_cast<double>(p));
+    ASSERT_EQ(decision.plan.states.size(), 46U);
+    EXPECT_EQ(decision.action, decision.sequence.front());
+    const auto s0 = static_cast<std::size_t>(episode.decision_indices[p]);
+    for (std::size_t k = 0; k <= 15 && s0 + k < episode.states.size(); ++k) {
+      EXPECT_EQ(decision.plan.states[k].x, episode.states[s0 + k][0].x) << p << " " << k;
+      EXPECT_EQ(decision.plan.states[k].y, episode.states[s0 + k][0].y) << p << " " << k;
+      EXPECT_EQ(decision.plan.states[k].v, episode.states[s0 + k][0].v) << p << " " << k;
+      EXPECT_EQ(decision.plan.states[k].heading, episode.states[s0 + k][0].heading)
+          << p << " " << k;
+      if (k < 15) {
+        EXPECT_EQ(decision.plan.target_lanes[k], episode.target_lanes[s0 + k][0]);
+      }
+    }
+    const EgoPlan& snapshot_plan = episode.snapshots[p].ego;
+    ASSERT_EQ(snapshot_plan.states.size(), 31U);
+    for (std::size_t k = 0; k < snapshot_plan.states.size(); ++k) {
+      EXPECT_EQ(snapshot_plan.states[k].x, decision.plan.states[k].x) << p << " " << k;
+      EXPECT_EQ(snapshot_plan.states[k].y, decision.plan.states[k].y) << p << " " << k;
+      EXPECT_EQ(snapshot_plan.target_lanes[k], decision.plan.target_lanes[k]) << p << " " << k;
+    }
+  }
+  // The script is ignored: A's is empty (IDLE), the planner does not idle at t = 0 behind a
+  // slower target (it speeds up).
+  EXPECT_NE(episode.plans[0].action, MetaAction::idle);
+}
+
+TEST(Simulation, APlannerMustIntegrateTheEgoAsTheSimulation) {
+  const Scenario scenario = scenario_lone_target();
+  PlannerOptions options = planner_options(scenario);
+  options.substeps = 5;
+  const RobustPlanner planner(options);
+  EXPECT_THROW((void)simulate(scenario, {}, {}, &planner), InputError);
 }
 
 TEST(Simulation, SnapshotDescribesTheOthers) {
@@ -218,9 +266,8 @@ TEST(Containment, CountsAndLocatesMisses) {
 }
 
 TEST(TrajectoriesWriter, ExactlyTheFieldsOfTheSpec) {
-  const Episode episode = simulate(scenario_cut_in(), [](const TrafficSnapshot& s) {
-    return straight_line_boxes(s, 0.5, 30);
-  });
+  const Episode episode = simulate(
+      scenario_cut_in(), [](const TrafficSnapshot& s) { return straight_line_boxes(s, 0.5, 30); });
   const json root = json::parse(trajectories_to_json(episode));
   const auto keys = [](const json& object) {
     std::set<std::string> out;

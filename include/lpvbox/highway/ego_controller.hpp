@@ -12,6 +12,7 @@
 
 #include <array>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -53,9 +54,28 @@ class EgoController {
   /// The saturated command: \f$a = (v_t - v)/0.6\f$ and the lateral cascade on the target lane.
   [[nodiscard]] Control control(const VehicleState& state) const;
 
+  /// Same targets (then the same control law, hence the same motion from the same state).
+  bool operator==(const EgoController&) const = default;
+
  private:
   int target_lane_;
   int speed_index_;
 };
+
+/// One simulation step of length dt of the ego alone: `substeps` classical Runge-Kutta steps
+/// (runge_kutta_step) of \f$\dot z = f(z, \mathrm{control}(z))\f$. The ego reacts to nobody and
+/// runge_kutta_step computes each vehicle from its own stages only, so this is bit for bit the
+/// ego's state in the coupled simulation (simulation.hpp) and in every plan built from it.
+void step_ego(const EgoController& ego, VehicleState& state, double dt, int substeps);
+
+/// The ego's motion over `steps` steps of dt from `start` with the targets of `ego`, applying
+/// `later[m - 1]` at step \f$m \cdot\f$ `decision_steps` (m = 1, 2, ...; IDLE once `later` is
+/// exhausted): states and target lanes for k = 0..steps (the target lane at k is the one in
+/// force on [t_k, t_{k+1}), after a decision at k). The plan of TrafficSnapshot::ego, of the
+/// simulation's snapshots and of the planner's sequences alike.
+[[nodiscard]] EgoPlan follow_actions(int id, EgoController ego, const VehicleState& start,
+                                     std::span<const MetaAction> later, long long steps,
+                                     long long decision_steps, double dt, int substeps,
+                                     const Road& road);
 
 }  // namespace lpvbox::highway

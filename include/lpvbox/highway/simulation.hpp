@@ -8,17 +8,22 @@
 /// **Time.** Steps of dt (1/15 s), each integrated by `substeps` classical Runge-Kutta steps of
 /// the coupled closed loop (controllers evaluated at every stage); the front vehicles are fixed
 /// at the start of a step. A decision time is every 1 s (t = 0, 1, 2, ... before the end); there,
-/// in this order: the ego takes its scripted action, every vehicle with lane changes on decides
-/// on the states at that time (all at once, so the order of the vehicles does not matter), then
-/// the ego builds a TrafficSnapshot and calls the prediction callback.
+/// in this order: the ego takes its scripted action (with a planner: the planner decides on the
+/// others as they are before this instant's lane changes, which depend on the ego's new target
+/// lane — the predictor lets every vehicle with lane changes switch at t0 — and the ego takes
+/// its decision's action), every vehicle with lane changes on decides on the states at that
+/// time (all at once, so the order of the vehicles does not matter), then the ego builds a
+/// TrafficSnapshot and calls the prediction callback.
 ///
 /// **The ego's plan.** The ego reacts to nobody, so its states over the horizon follow from its
 /// state and its script alone: the snapshot's EgoPlan is the ego integrated by itself with the
-/// same scheme, which equals the truth bit for bit. Nor does it brake for anyone: a script that
-/// drives it into a slower vehicle makes the two overlap (there is no collision handling; the
+/// same scheme (follow_actions(), ego_controller.hpp), which equals the truth bit for bit; with
+/// a planner it follows the decision's sequence, then IDLE. Nor does it brake for anyone: a script
+/// that drives it into a slower vehicle makes the two overlap (there is no collision handling; the
 /// planner of issue 6 chooses actions that avoid it).
 
 #include <lpvbox/highway/driver.hpp>
+#include <lpvbox/highway/robust_planner.hpp>
 #include <lpvbox/highway/scenario.hpp>
 #include <lpvbox/highway/traffic_snapshot.hpp>
 
@@ -45,9 +50,9 @@ enum class VehicleRole {
 struct TrafficVehicle {
   int id = 0;
   VehicleRole role = VehicleRole::other;
-  VehicleState initial;      ///< on its lane's centre, heading 0
-  int lane = 0;              ///< initial target lane
-  double desired_speed = 0.0;            ///< v0 (the ego: its initial target speed)
+  VehicleState initial;                   ///< on its lane's centre, heading 0
+  int lane = 0;                           ///< initial target lane
+  double desired_speed = 0.0;             ///< v0 (the ego: its initial target speed)
   std::optional<DriverParameters> theta;  ///< true theta; nothing for the ego
   bool lane_changes = false;
 };
@@ -80,8 +85,8 @@ struct Episode {
   std::string scenario;
   double dt = 0.0;
   double horizon = 0.0;
-  long long horizon_steps = 0;  ///< K = horizon / dt
-  long long decision_steps = 0; ///< steps between two decisions (1 s / dt)
+  long long horizon_steps = 0;   ///< K = horizon / dt
+  long long decision_steps = 0;  ///< steps between two decisions (1 s / dt)
   int lanes = 0;
   PredictorKind predictor = PredictorKind::novel;
   LaneModel lane_model = LaneModel::model;
@@ -92,11 +97,17 @@ struct Episode {
   std::vector<long long> decision_indices;        ///< the step s of each decision
   std::vector<TrafficSnapshot> snapshots;         ///< one per decision
   std::vector<TrafficPrediction> predictions;     ///< one per decision (none without callback)
+  std::vector<PlanDecision> plans;  ///< one per decision with a planner (none with a script)
 };
 
 /// Runs `scenario`; `predict` (may be empty: no prediction) is called at every decision.
-/// @throws whatever `predict` throws.
+/// With a `planner`, the ego's action at every decision is the planner's (the scenario's script
+/// is ignored), and the snapshot's ego plan follows the planned sequence, then IDLE.
+/// @throws InputError when the planner does not integrate the ego as the simulation (its
+///   substeps, prediction.dt or decision_period differ from the simulation's), and whatever
+///   `predict` or the planner throws.
 [[nodiscard]] Episode simulate(const Scenario& scenario, const PredictionCallback& predict,
-                               const SimulationOptions& options = {});
+                               const SimulationOptions& options = {},
+                               const RobustPlanner* planner = nullptr);
 
 }  // namespace lpvbox::highway

@@ -1,0 +1,140 @@
+/// @file
+/// Decision latency of the robust planner (issue 6, target: median < 10 ms with 10 vehicles and
+/// a depth-3 search). Cases:
+/// - Free: 10 vehicles 100 m apart per lane, at their desired speeds, one behind the ego: the
+///   interaction terms stay off and the predictions tight (the planner's common case).
+/// - Mid: the ego in lane 1 amid 10 vehicles on 3 lanes (5 ahead, 5 behind, 50 m apart per
+///   lane, each at its desired speed): every vehicle behind the ego depends on its plan.
+/// - DenseStart: scenario D at t = 0 (the ego behind its 10 vehicles: none depends on the ego's
+///   plan; in D every sequence is unsafe, so every plan is predicted).
+/// - EmptyRoad: no vehicle: the search itself (ego motion of the distinct plans, rewards).
+/// Each also exhaustive (every distinct plan predicted). Counters: `plans` (distinct plans),
+/// `predicted` (plans whose prediction was computed).
+
+#include <lpvbox/highway/robust_planner.hpp>
+#include <lpvbox/highway/scenarios.hpp>
+#include <lpvbox/highway/simulation.hpp>
+
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <cstddef>
+#include <utility>
+
+namespace {
+
+using namespace lpvbox::highway;
+
+struct Case {
+  TrafficSnapshot snapshot;
+  EgoController ego{1, 25.0};
+  VehicleState state{0.0, 4.0, 25.0, 0.0};
+};
+
+Case mid_traffic() {
+  Case c;
+  c.snapshot.lanes = 3;
+  c.snapshot.ego.id = 0;
+  // Lane 1 (the ego's, at x = 0, 25 m/s): 50 m behind and ahead; lanes 0 and 2: four each,
+  // 50 m apart, staggered. Speeds 22-25 m/s, each at its desired speed; half change lanes.
+  const std::array<std::pair<int, double>, 10> places{{{1, -50.0},
+                                                       {1, 50.0},
+                                                       {0, -70.0},
+                                                       {0, -20.0},
+                                                       {0, 30.0},
+                                                       {0, 80.0},
+                                                       {2, -60.0},
+                                                       {2, -10.0},
+                                                       {2, 40.0},
+                                                       {2, 90.0}}};
+  for (int i = 0; i < 10; ++i) {
+    ObservedVehicle v;
+    v.id = i + 1;
+    v.target_lane = places[static_cast<std::size_t>(i)].first;
+    const double speed = 22.0 + (i % 4);
+    v.state = {places[static_cast<std::size_t>(i)].second, 4.0 * v.target_lane, speed, 0.0};
+    v.desired_speed = speed;
+    v.lane_changes = i % 2 == 0;
+    c.snapshot.vehicles.push_back(v);
+  }
+  return c;
+}
+
+Case free_traffic() {
+  Case c;
+  c.snapshot.lanes = 3;
+  c.snapshot.ego.id = 0;
+  // 100 m apart per lane (above d0 + v T = 72.5 m at 25 m/s: the interaction terms stay off,
+  // the predictions stay tight), the ego at x = 0 in lane 1 with one vehicle 100 m behind it.
+  const std::array<std::pair<int, double>, 10> places{{{1, -100.0},
+                                                       {1, 100.0},
+                                                       {1, 200.0},
+                                                       {0, -150.0},
+                                                       {0, -50.0},
+                                                       {0, 50.0},
+                                                       {0, 150.0},
+                                                       {2, -120.0},
+                                                       {2, 30.0},
+                                                       {2, 130.0}}};
+  for (int i = 0; i < 10; ++i) {
+    ObservedVehicle v;
+    v.id = i + 1;
+    v.target_lane = places[static_cast<std::size_t>(i)].first;
+    v.state = {places[static_cast<std::size_t>(i)].second, 4.0 * v.target_lane, 25.0, 0.0};
+    v.desired_speed = 25.0;
+    c.snapshot.vehicles.push_back(v);
+  }
+  return c;
+}
+
+Case dense_start() {
+  Scenario d = scenario_dense_traffic();
+  d.duration = 1.0;
+  const Episode episode = simulate(d, {});
+  Case c;
+  c.snapshot = episode.snapshots.front();
+  c.ego = EgoController(d.ego.lane, d.ego.v);
+  c.state = c.snapshot.ego.states.front();
+  return c;
+}
+
+Case empty_road() {
+  Case c;
+  c.snapshot.lanes = 3;
+  c.snapshot.ego.id = 0;
+  return c;
+}
+
+void run(benchmark::State& state, const Case& c, bool exhaustive) {
+  PlannerOptions options;
+  options.exhaustive = exhaustive;
+  const RobustPlanner planner(options);
+  PlanDecision decision;
+  for (auto _ : state) {
+    decision = planner.decide(c.snapshot, c.ego, c.state);
+    benchmark::DoNotOptimize(decision.value);
+  }
+  state.counters["vehicles"] = static_cast<double>(c.snapshot.vehicles.size());
+  state.counters["plans"] = static_cast<double>(decision.distinct_plans);
+  state.counters["predicted"] = static_cast<double>(decision.sequences);
+  state.counters["safe"] = decision.safe ? 1.0 : 0.0;
+}
+
+void BM_Planner_Free(benchmark::State& s) { run(s, free_traffic(), false); }
+void BM_Planner_Free_Exhaustive(benchmark::State& s) { run(s, free_traffic(), true); }
+void BM_Planner_Mid(benchmark::State& s) { run(s, mid_traffic(), false); }
+void BM_Planner_Mid_Exhaustive(benchmark::State& s) { run(s, mid_traffic(), true); }
+void BM_Planner_DenseStart(benchmark::State& s) { run(s, dense_start(), false); }
+void BM_Planner_EmptyRoad(benchmark::State& s) { run(s, empty_road(), false); }
+void BM_Planner_EmptyRoad_Exhaustive(benchmark::State& s) { run(s, empty_road(), true); }
+
+}  // namespace
+
+BENCHMARK(BM_Planner_Free)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Planner_Free_Exhaustive)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Planner_Mid)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Planner_Mid_Exhaustive)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Planner_DenseStart)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Planner_EmptyRoad)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Planner_EmptyRoad_Exhaustive)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
