@@ -40,7 +40,8 @@ LongitudinalTrack ego_track(const EgoPlan& plan, Eigen::Index steps, double dt, 
 
 LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
                                        const std::vector<const LongitudinalTrack*>& fronts,
-                                       Eigen::Index steps, const HighwayPredictionOptions& options) {
+                                       Eigen::Index steps, const HighwayPredictionOptions& options,
+                                       const std::vector<std::vector<char>>& present) {
   const double dt = options.dt;
   const double v0 = vehicle.desired_speed;
   const double d0 = options.jam_distance, T = options.time_gap;
@@ -52,6 +53,16 @@ LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
   for (const auto* f : fronts) {
     LPVBOX_DEMAND(f != nullptr && f->x_tube.size() == static_cast<std::size_t>(steps));
   }
+  LPVBOX_DEMAND(present.empty() || present.size() == fronts.size());
+  for (const auto& mask : present) LPVBOX_DEMAND(mask.empty() || mask.size() == static_cast<std::size_t>(steps));
+  // present[f][k]: front f may be the front vehicle on step k (empty: on every step).
+  const auto is_present = [&](std::size_t f, std::size_t k) {
+    return present.empty() || present[f].empty() || present[f][k] != 0;
+  };
+  const auto present_throughout = [&](std::size_t f) {
+    return present.empty() || present[f].empty() ||
+           std::all_of(present[f].begin(), present[f].end(), [](char c) { return c != 0; });
+  };
   // A-priori upper bounds of the true motion: the interaction terms are <= 0 and the speed
   // carries no disturbance, so v(t) <= v_max = max(v(0), v0) and
   // x(t) <= x(0) + (v_max + omega_x) t.
@@ -70,20 +81,28 @@ LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
   for (std::size_t f = 0; f < fronts.size(); ++f) {
     for (std::size_t k = 0; k < k_count; ++k) {
       // min(v_f - v, 0) < 0 requires v_f < v <= v_max.
-      speed_active[f][k] = fronts[f]->v_tube[k][0] < v_max;
+      // (Neither term exists on a step where f cannot be the front vehicle.)
+      speed_active[f][k] = is_present(f, k) && fronts[f]->v_tube[k][0] < v_max;
       // min(x_f - x - d0 - v T, 0) < 0 requires x_f < x + d0 + v T <= x_max + d0 + v_max T.
-      distance_active[f][k] = fronts[f]->x_tube[k][0] < x_max_at[k + 1] + d0 + v_max * T + 1e-9;
+      distance_active[f][k] =
+          is_present(f, k) && fronts[f]->x_tube[k][0] < x_max_at[k + 1] + d0 + v_max * T + 1e-9;
       terms.speed = terms.speed || speed_active[f][k];
       terms.distance = terms.distance || distance_active[f][k];
     }
   }
   // The moving frame p(t) = p0 + v_hat t: anchored at the desired position behind the nearest
   // front vehicle when the distance term may act (so that the large part of the gap error is a
-  // state, coupled to eta_3 in A), at the vehicle's own desired motion otherwise.
+  // state, coupled to eta_3 in A), at the vehicle's own desired motion otherwise. (Any p(t) is
+  // sound; the anchor is a front that may be the front vehicle over the whole horizon, not an
+  // overtaking ego that only may be on some steps.)
   double p0 = 0.5 * (x_init[0] + x_init[1]);
   double rate = v0;
-  if (terms.distance) {
-    const LongitudinalTrack& lead = *fronts.front();
+  std::size_t anchor = fronts.size();
+  for (std::size_t f = 0; f < fronts.size() && anchor == fronts.size(); ++f) {
+    if (present_throughout(f)) anchor = f;
+  }
+  if (terms.distance && anchor < fronts.size()) {
+    const LongitudinalTrack& lead = *fronts[anchor];
     const double start = 0.5 * (lead.x.front()[0] + lead.x.front()[1]);
     const double end = 0.5 * (lead.x.back()[0] + lead.x.back()[1]);
     rate = (end - start) / (static_cast<double>(steps) * dt);
@@ -136,7 +155,19 @@ LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
   Eigen::Matrix2d M_c;
   M_c << 0.0, 0.0, 0.0, -1.0;
   const double c_hi = terms.speed ? rounding::up(th.theta1[1] + th.theta2[1]) : th.theta1[1];
-  affine.push_back({"theta1+eta2", th.theta1[0], c_hi, M_c});
+  // Saturation a = clip(u, -a_max, a_max) of the true controller u: clip(u) = gamma(t) u with
+  // gamma = min(1, a_max / |u|) in (0, 1], so the saturated truth is the LPV system with
+  // gamma theta1 in (0, theta1_max], gamma eta2 in [0, theta2_max], gamma eta3 in [0, theta3_max]
+  // (the eta already include 0): the same model with theta1's lower bound replaced by 0 (the
+  // input e(t) uses eta in [0, theta_max] already). Where no interaction term may act, the
+  // speed moves monotonically towards v0, so |u| <= theta1_max max|v(0) - v0|: when that is
+  // <= a_max the clip never acts, gamma = 1, and the bound stays (subdivision stays sound).
+  const double a_max = options.max_acceleration;
+  const double free_command =
+      rounding::up(th.theta1[1] * std::max(std::abs(v_init[0] - v0), std::abs(v_init[1] - v0)) * (1.0 + 1e-15));
+  const bool saturates =
+      std::isfinite(a_max) && (terms.speed || terms.distance || !(free_command <= a_max));
+  affine.push_back({"theta1+eta2", saturates ? 0.0 : th.theta1[0], c_hi, M_c});
   if (terms.distance) {
     Eigen::Matrix2d M_3;
     M_3 << 0.0, 0.0, -1.0, -T;
@@ -147,7 +178,7 @@ LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
   Box x0(Eigen::Vector2d(dx0[0], dv0[0]), Eigen::Vector2d(dx0[1], dv0[1]));
   LongitudinalSystem out{LpvSystem(UncertainDynamics::affine(A, affine), Eigen::Matrix2d::Identity(),
                                    std::move(input), std::move(x0)),
-                         p0, rate, v0, terms};
+                         p0, rate, v0, terms, saturates};
   out.system.name = "longitudinal-" + std::to_string(vehicle.id);
   out.system.state_names = {"x - p(t)", "v - v0"};
   out.system.dt = dt;
@@ -158,9 +189,11 @@ LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
 LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
                                        const std::vector<const LongitudinalTrack*>& fronts,
                                        Eigen::Index steps, const HighwayPredictionOptions& options,
-                                       detail::HighwayCache* cache) {
-  const LongitudinalSystem model = longitudinal_system(vehicle, fronts, steps, options);
-  const bool invariant = options.theta_constant && !model.terms.speed && !model.terms.distance;
+                                       detail::HighwayCache* cache,
+                                       const std::vector<std::vector<char>>& present) {
+  const LongitudinalSystem model = longitudinal_system(vehicle, fronts, steps, options, present);
+  // The clip's gamma(t) varies in time: subdivision is only sound where it cannot act.
+  const bool invariant = options.theta_constant && !model.terms.speed && !model.terms.distance && !model.saturation;
   const detail::ModelRun run = detail::run_model(model.system, options, invariant, options.dt, steps,
                                                  cache != nullptr ? &cache->prediction : nullptr);
   LongitudinalTrack track;
@@ -182,6 +215,36 @@ LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
     b[1] = std::min(b[1], hi);
     return b;
   };
+  // With the saturation |v'| <= a_max (the true controller's clip):
+  // v(t) in [v_lo(0) - a_max t, v_hi(0) + a_max t] and, integrating x' = v + omega_x,
+  // x(t) in [x_lo(0) + (v_lo(0) - omega_x) t - a_max t^2/2, x_hi(0) + (v_hi(0) + omega_x) t + a_max t^2/2],
+  // evaluated in outward-rounded interval arithmetic over the enclosure of t_k. On a step
+  // [t_k, t_{k+1}] the hull of both ends bounds all of it: the speed bounds are affine in t,
+  // the x lower bound concave (its minimum is at an end) and the x upper bound convex (its
+  // maximum is at an end).
+  const double a_max = options.max_acceleration;
+  const bool saturated = std::isfinite(a_max);
+  const Bounds x_init = add({vehicle.state.x, vehicle.state.x},
+                            Bounds{-vehicle.observation_error.x, vehicle.observation_error.x});
+  const Bounds v_init = add({vehicle.state.v, vehicle.state.v},
+                            Bounds{-vehicle.observation_error.v, vehicle.observation_error.v});
+  const auto a_priori = [&](const Bounds& time) {
+    const Bounds dv = multiply({a_max, a_max}, time);
+    const Bounds dx = multiply(multiply({0.5 * a_max, 0.5 * a_max}, time), time);
+    const Bounds v{add({v_init[0], v_init[0]}, Bounds{-dv[1], -dv[0]})[0], add({v_init[1], v_init[1]}, dv)[1]};
+    const Bounds x_lo = add(add(multiply({v_init[0] - options.omega_x, v_init[0] - options.omega_x}, time),
+                                Bounds{-dx[1], -dx[0]}),
+                            x_init[0]);
+    const Bounds x_hi = add(add(multiply({v_init[1] + options.omega_x, v_init[1] + options.omega_x}, time), dx),
+                            x_init[1]);
+    // v_init +- omega_x is rounded to nearest: widen by one ulp of the product's size.
+    const double slack = 4.0 * rounding::unit * (std::abs(v_init[0]) + std::abs(v_init[1]) + options.omega_x) * time[1];
+    return std::array<Bounds, 2>{Bounds{rounding::down(x_lo[0] - slack), rounding::up(x_hi[1] + slack)}, v};
+  };
+  const auto intersect = [](const Bounds& b, const Bounds& limit) {
+    return Bounds{std::max(b[0], limit[0]), std::min(b[1], limit[1])};
+  };
+  std::array<Bounds, 2> prior_prev{};
   Bounds p_prev{};
   for (std::size_t k = 0; k < count; ++k) {
     const Eigen::Index kk = static_cast<Eigen::Index>(k);
@@ -194,6 +257,16 @@ LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
       track.x_tube[k - 1] =
           cap(add(Bounds{run.tube_lower(kk - 1, 0), run.tube_upper(kk - 1, 0)}, hull(p_prev, p)), x_hi);
       track.v_tube[k - 1] = cap(add(Bounds{run.tube_lower(kk - 1, 1), run.tube_upper(kk - 1, 1)}, model.v0), v_max);
+    }
+    if (saturated) {
+      const std::array<Bounds, 2> prior = a_priori(time);
+      track.x[k] = intersect(track.x[k], prior[0]);
+      track.v[k] = intersect(track.v[k], prior[1]);
+      if (k > 0) {
+        track.x_tube[k - 1] = intersect(track.x_tube[k - 1], hull(prior_prev[0], prior[0]));
+        track.v_tube[k - 1] = intersect(track.v_tube[k - 1], hull(prior_prev[1], prior[1]));
+      }
+      prior_prev = prior;
     }
     p_prev = p;
   }

@@ -159,7 +159,8 @@ TrafficSetup traffic_setup(const TrafficSnapshot& snapshot, const HighwayPredict
 struct EgoFront {
   double x0 = 0.0;
   LongitudinalTrack track;
-  std::vector<int> lanes;
+  std::vector<int> lanes;                    ///< over the horizon
+  std::vector<std::vector<int>> step_lanes;  ///< K rows: on step [t_k, t_k+1] (target and position)
 };
 
 /// @throws InputError when the plan is shorter than the horizon (ego_track).
@@ -172,11 +173,33 @@ std::vector<std::size_t> candidate_fronts(const TrafficSnapshot& snapshot, const
                                           std::size_t rank, const EgoFront* ego);
 
 /// One vehicle's boxes (k = 0..K) from its candidate fronts' tracks; its longitudinal track
-/// goes to `track` (it feeds the vehicles behind).
+/// goes to `track` (it feeds the vehicles behind). `present`: empty, or one mask per front
+/// (longitudinal_system()).
 std::vector<StateBox> predict_vehicle(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
                                       std::size_t vehicle_index, std::vector<const LongitudinalTrack*> fronts,
                                       const HighwayPredictionOptions& options, HighwayCache& cache,
-                                      LongitudinalTrack& track);
+                                      LongitudinalTrack& track, std::vector<std::vector<char>> present = {});
+
+/// Whether the ego, behind the vehicle at t0 (so not among candidate_fronts()), may become its
+/// front vehicle by overtaking it: it may target one of the vehicle's lanes within the horizon.
+bool ego_may_overtake(const TrafficSnapshot& snapshot, const TrafficSetup& setup, std::size_t vehicle_index,
+                      const EgoFront& ego);
+
+/// Adds to `present` (one entry per step) the steps k where the ego may be ahead of the
+/// vehicle of `track` in one of its `lanes`: ego x_tube[k] upper >= track.x_tube[k] lower and
+/// ego.step_lanes[k] meets `lanes`. Returns whether any was added.
+bool grow_ego_presence(const EgoFront& ego, const std::vector<int>& lanes, const LongitudinalTrack& track,
+                       std::vector<char>& present);
+
+/// The fixed point for an ego that may overtake the vehicle (ego_may_overtake()): `boxes` and
+/// `track` hold the vehicle's prediction from `fronts` without the ego; they are replaced by
+/// the prediction with the ego as a candidate front on the steps where it may be ahead, until
+/// those steps stop growing (docs/highway.md, "What is guaranteed"). Unchanged when the ego
+/// cannot get ahead of the first prediction's lower bound.
+void add_overtaking_ego(const TrafficSnapshot& snapshot, const TrafficSetup& setup, std::size_t vehicle_index,
+                        const std::vector<const LongitudinalTrack*>& fronts, const EgoFront& ego,
+                        const HighwayPredictionOptions& options, HighwayCache& cache,
+                        std::vector<StateBox>& boxes, LongitudinalTrack& track);
 /// @}
 
 }  // namespace lpvbox::highway::detail

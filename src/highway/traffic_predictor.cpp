@@ -15,8 +15,10 @@ namespace lpvbox::highway {
 // "base" prediction). For a plan, predict_traffic's choice of candidate fronts is replayed: a
 // vehicle whose candidates include neither the ego nor a vehicle that depends on the plan gets
 // exactly the candidates, and so the inputs, of the base run, so its base boxes are what
-// predict_traffic returns for it; only the others are predicted again. Vehicles ahead of the
-// ego's initial x never see it.
+// predict_traffic returns for it; only the others are predicted again. A vehicle the ego may
+// overtake (behind it at t0, in one of its lanes) runs predict_traffic's fixed point
+// (detail::add_overtaking_ego) from those base boxes: it depends on the plan only when the
+// plan's x tube reaches the base lower bound at some step, and is then predicted again too.
 struct TrafficPredictor::State {
   TrafficSnapshot snapshot;
   HighwayPredictionOptions options;
@@ -95,12 +97,20 @@ TrafficPrediction TrafficPredictor::predict(const EgoPlan& plan) const {
         fronts.push_back(&s.base_tracks[j]);
       }
     }
+    const bool may_overtake = detail::ego_may_overtake(s.snapshot, s.setup, i, ego);
     if (!depends) {
+      std::vector<char> probe(static_cast<std::size_t>(s.setup.steps), 0);
       out.boxes[i] = s.base_boxes[i];
+      if (may_overtake && detail::grow_ego_presence(ego, s.setup.lanes[i], s.base_tracks[i], probe)) {
+        detail::add_overtaking_ego(s.snapshot, s.setup, i, fronts, ego, s.options, cache, out.boxes[i],
+                                   replanned[i].emplace(s.base_tracks[i]));
+      }
       continue;
     }
-    out.boxes[i] =
-        detail::predict_vehicle(s.snapshot, s.setup, i, std::move(fronts), s.options, cache, replanned[i].emplace());
+    out.boxes[i] = detail::predict_vehicle(s.snapshot, s.setup, i, fronts, s.options, cache, replanned[i].emplace());
+    if (may_overtake) {
+      detail::add_overtaking_ego(s.snapshot, s.setup, i, fronts, ego, s.options, cache, out.boxes[i], *replanned[i]);
+    }
   }
   return out;
 }

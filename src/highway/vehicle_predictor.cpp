@@ -46,6 +46,8 @@ void validate(const HighwayPredictionOptions& o) {
   require(o.lateral_refresh_steps >= 1, "lateral_refresh_steps", "an integer >= 1", o.lateral_refresh_steps);
   require(std::isfinite(o.ego_max_acceleration) && o.ego_max_acceleration >= 0.0, "ego_max_acceleration",
           "a number >= 0", o.ego_max_acceleration);
+  require(o.max_acceleration > 0.0, "max_acceleration", "a number > 0 (infinity: no saturation)",
+          o.max_acceleration);
   require(std::isfinite(o.lateral_min_speed) && o.lateral_min_speed > 0.0, "lateral_min_speed", "a number > 0",
           o.lateral_min_speed);
   if (o.method == Method::subdivision && !o.theta_constant) {
@@ -97,6 +99,19 @@ EgoFront ego_front(const TrafficSnapshot& snapshot, const EgoPlan& plan, Eigen::
   }
   std::sort(ego.lanes.begin(), ego.lanes.end());
   ego.lanes.erase(std::unique(ego.lanes.begin(), ego.lanes.end()), ego.lanes.end());
+  // Per step [t_k, t_k+1]: the target lanes of the step and every lane the ego's y crosses
+  // between the two samples (y moves by far less than a lane within a step, so the lanes
+  // between the two samples' lanes are all it can be in).
+  ego.step_lanes.resize(static_cast<std::size_t>(steps));
+  for (std::size_t k = 0; k < ego.step_lanes.size(); ++k) {
+    const int a = lane_of(plan.states[k].y, snapshot.lane_width, snapshot.lanes);
+    const int b = lane_of(plan.states[k + 1].y, snapshot.lane_width, snapshot.lanes);
+    for (int lane = std::min(a, b); lane <= std::max(a, b); ++lane) ego.step_lanes[k].push_back(lane);
+    // The target may change within the step (a decision instant off the grid): both samples'.
+    for (std::size_t j = k; j <= k + 1 && j < plan.target_lanes.size(); ++j) {
+      ego.step_lanes[k].push_back(plan.target_lanes[j]);
+    }
+  }
   return ego;
 }
 
@@ -134,12 +149,22 @@ std::vector<std::size_t> candidate_fronts(const TrafficSnapshot& snapshot, const
 std::vector<StateBox> predict_vehicle(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
                                       std::size_t vehicle_index, std::vector<const LongitudinalTrack*> fronts,
                                       const HighwayPredictionOptions& options, HighwayCache& cache,
-                                      LongitudinalTrack& track) {
+                                      LongitudinalTrack& track, std::vector<std::vector<char>> present) {
   const ObservedVehicle& vehicle = snapshot.vehicles[vehicle_index];
-  std::stable_sort(fronts.begin(), fronts.end(), [](const LongitudinalTrack* a, const LongitudinalTrack* b) {
-    return a->x.front()[0] < b->x.front()[0];
+  LPVBOX_DEMAND(present.empty() || present.size() == fronts.size());
+  // Nearest first (by the lower bound at t0), each front with its presence mask.
+  std::vector<std::size_t> by_x(fronts.size());
+  std::iota(by_x.begin(), by_x.end(), std::size_t{0});
+  std::stable_sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) {
+    return fronts[a]->x.front()[0] < fronts[b]->x.front()[0];
   });
-  track = predict_longitudinal(vehicle, fronts, setup.steps, options, &cache);
+  std::vector<const LongitudinalTrack*> sorted(fronts.size());
+  std::vector<std::vector<char>> sorted_present(present.empty() ? 0 : fronts.size());
+  for (std::size_t r = 0; r < by_x.size(); ++r) {
+    sorted[r] = fronts[by_x[r]];
+    if (!present.empty()) sorted_present[r] = std::move(present[by_x[r]]);
+  }
+  track = predict_longitudinal(vehicle, sorted, setup.steps, options, &cache, sorted_present);
   const LateralTrack lateral =
       predict_lateral(vehicle, track, snapshot.lanes, snapshot.lane_width, setup.decisions, options, &cache);
   std::vector<StateBox> boxes(static_cast<std::size_t>(setup.steps + 1));
@@ -150,6 +175,53 @@ std::vector<StateBox> predict_vehicle(const TrafficSnapshot& snapshot, const Tra
     boxes[k].heading = lateral.heading[k];
   }
   return boxes;
+}
+
+bool ego_may_overtake(const TrafficSnapshot& snapshot, const TrafficSetup& setup, std::size_t vehicle_index,
+                      const EgoFront& ego) {
+  if (ego.x0 > snapshot.vehicles[vehicle_index].state.x) return false;  // ahead: a candidate already
+  const std::vector<int>& lanes = setup.lanes[vehicle_index];
+  return std::any_of(ego.lanes.begin(), ego.lanes.end(), [&](int lane) { return contains(lanes, lane); });
+}
+
+bool grow_ego_presence(const EgoFront& ego, const std::vector<int>& lanes, const LongitudinalTrack& track,
+                       std::vector<char>& present) {
+  bool grew = false;
+  for (std::size_t k = 0; k < present.size(); ++k) {
+    if (present[k] == 0 && ego.track.x_tube[k][1] >= track.x_tube[k][0] &&
+        std::any_of(ego.step_lanes[k].begin(), ego.step_lanes[k].end(),
+                    [&](int lane) { return contains(lanes, lane); })) {
+      present[k] = 1;
+      grew = true;
+    }
+  }
+  return grew;
+}
+
+void add_overtaking_ego(const TrafficSnapshot& snapshot, const TrafficSetup& setup, std::size_t vehicle_index,
+                        const std::vector<const LongitudinalTrack*>& fronts, const EgoFront& ego,
+                        const HighwayPredictionOptions& options, HighwayCache& cache,
+                        std::vector<StateBox>& boxes, LongitudinalTrack& track) {
+  // Fixed point (docs/highway.md, "What is guaranteed"): M = the steps where the ego's x tube
+  // reaches the vehicle's lower bound; predict with the ego as a candidate on M only; repeat
+  // until M stops growing (at most K times: M only grows). At the end every step outside M has
+  // ego_x_tube upper < the vehicle's x_tube lower, for the prediction made with M.
+  // Soundness, by induction over time: if the truth is in the boxes up to t_k and k is not in
+  // M, let tau be the last time of [t_k, t_k+1] up to which the ego has not been the front.
+  // Until tau the truth's input is inside the model's bounds, and the prediction encloses every
+  // trajectory with such inputs up to tau (causality: extend the input admissibly after tau), so
+  // x_i(tau) >= x_tube lower > ego upper >= x_ego(tau); by continuity the ego stays behind a
+  // while after tau, so tau = t_k+1: the ego is not the front on step k, whose bounds then hold.
+  // On the steps of M the ego is a candidate and its terms are in the bounds.
+  std::vector<char> present(static_cast<std::size_t>(setup.steps), 0);
+  if (!grow_ego_presence(ego, setup.lanes[vehicle_index], track, present)) return;
+  std::vector<const LongitudinalTrack*> with_ego = fronts;
+  with_ego.push_back(&ego.track);
+  do {
+    std::vector<std::vector<char>> masks(with_ego.size());
+    masks.back() = present;
+    boxes = predict_vehicle(snapshot, setup, vehicle_index, with_ego, options, cache, track, std::move(masks));
+  } while (grow_ego_presence(ego, setup.lanes[vehicle_index], track, present));
 }
 
 }  // namespace detail
@@ -173,7 +245,10 @@ TrafficPrediction predict_traffic(const TrafficSnapshot& snapshot, const Highway
       fronts.push_back(j == n ? &ego->track : &tracks[j]);
     }
     out.ids[i] = snapshot.vehicles[i].id;
-    out.boxes[i] = detail::predict_vehicle(snapshot, setup, i, std::move(fronts), options, cache, tracks[i]);
+    out.boxes[i] = detail::predict_vehicle(snapshot, setup, i, fronts, options, cache, tracks[i]);
+    if (ego && detail::ego_may_overtake(snapshot, setup, i, *ego)) {
+      detail::add_overtaking_ego(snapshot, setup, i, fronts, *ego, options, cache, out.boxes[i], tracks[i]);
+    }
   }
   return out;
 }

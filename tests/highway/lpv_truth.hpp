@@ -1,6 +1,7 @@
 #pragma once
 // Test helper: the LPV truth of docs/highway.md, simulated independently of the predictor with
-// RK4 on small sub-steps: every vehicle runs the same linear controller (exact min terms) with
+// RK4 on small sub-steps: every vehicle runs the same linear controller (exact min terms),
+// saturated as the true controller (clip to [-a_max, a_max], options.max_acceleration), with
 // its own admissible theta(t) (constant or switching), admissible disturbances, lane changes at
 // the decision instants, and the ego on an exact constant-acceleration path.
 
@@ -143,6 +144,7 @@ inline TruthRun simulate_truth(const TrafficSnapshot& snap, const std::vector<st
         const double vf = f[i].index == -2 ? ego->v(t) : st[static_cast<std::size_t>(f[i].index)][1];
         a += p.theta2 * std::min(vf - v, 0.0) + p.theta3 * std::min(xf - x - o.jam_distance - v * o.time_gap, 0.0);
       }
+      a = std::clamp(a, -o.max_acceleration, o.max_acceleration);  // the true controller's clip
       d[i] = {v + omega[i][0], a, v * st[i][3] + omega[i][1], -(p.k / v) * st[i][2] - p.theta5 * st[i][3]};
     }
     return d;

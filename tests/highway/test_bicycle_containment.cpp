@@ -271,13 +271,14 @@ TEST(BicycleContainment, WithoutDisturbanceBoundsTheCosLagExplainsEveryMiss) {
   EXPECT_GT(misses, 0) << "the experiment shows the cos lag (seed 34, vehicle 7)";
 }
 
-TEST(BicycleContainment, WithoutLaneChangesOnlyAnOrderChangeCanMiss) {
+TEST(BicycleContainment, WithoutLaneChangesNothingMissesEvenWhenTheEgoOvertakes) {
   // MOBIL off, the same vehicles: they start on their lane centres with heading 0 and no lane
   // changes, so y = y_L and psi = 0 stay exact and the lateral linearisation is never used off
-  // the centre. Then a miss needs an order change (or an inadmissible acceleration, which the
-  // scenarios never produce). Measured over seeds 0-999, lane changes off: 0 boxes outside with
-  // the defaults; with omega = 0, 2 (seed 288, vehicle 6, which the ego - it brakes for nobody -
-  // drives through and which then brakes behind it), both after an order change.
+  // the centre. Then a miss needs an order change among the others (or an inadmissible
+  // acceleration, which the scenarios never produce). Measured over seeds 0-999, lane changes
+  // off: 0 boxes outside with the defaults; with omega = 0, 2 before the predictor took an ego
+  // that gets ahead within the horizon as a front (seed 288, vehicle 6, which the ego - it brakes
+  // for nobody - drives through and which then brakes behind it), and 0 since.
   long long order_misses = 0;
   for (std::uint64_t seed = 286; seed < 290; ++seed) {
     const Scenario scenario = dense_traffic(seed, PredictorKind::novel, false);
@@ -302,7 +303,7 @@ TEST(BicycleContainment, WithoutLaneChangesOnlyAnOrderChangeCanMiss) {
       }
     }
   }
-  EXPECT_GT(order_misses, 0) << "the experiment shows the order change (seed 288, vehicle 6)";
+  EXPECT_EQ(order_misses, 0) << "seed 288, vehicle 6: the ego overtakes it, then it brakes behind";
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <thread>
 
@@ -94,9 +95,15 @@ void expect_identical(const TrafficPrediction& got, const TrafficPrediction& wan
 }
 
 TEST(TrafficPredictor, EqualsPredictTrafficForEveryPlanBitForBit) {
-  int dependent_plans = 0;  // plans for which some vehicle behind the ego changed
-  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+  // Without the saturation (max_acceleration infinite) the follower's boxes depend on the plan
+  // at every gap; with it (the default), braking in these gaps saturates and most boxes are the
+  // a-priori bounds |v'| <= a_max, which do not depend on the plan: both are checked, the count
+  // of plan-dependent predictions on the first.
+  int dependent_plans = 0;  // plans for which some vehicle behind the ego changed (no saturation)
+  for (std::uint64_t run = 1; run <= 24; ++run) {
+    const std::uint64_t seed = (run + 1) / 2;
     HighwayPredictionOptions o;
+    if (run % 2 == 1) o.max_acceleration = INFINITY;
     o.horizon = seed % 3 == 0 ? 3.0 : 2.0;
     o.lane_model = seed % 3 == 0 ? LaneModel::model : seed % 3 == 1 ? LaneModel::right : LaneModel::all;
     if (seed % 4 == 0) o.method = Method::naive;
@@ -116,7 +123,8 @@ TEST(TrafficPredictor, EqualsPredictTrafficForEveryPlanBitForBit) {
       with_plan.ego = plan;
       const TrafficPrediction want = predict_traffic(with_plan, o);
       const TrafficPrediction got = predictor.predict(plan);
-      expect_identical(got, want, "seed " + std::to_string(seed));
+      expect_identical(got, want, "seed " + std::to_string(seed) + (run % 2 == 1 ? " no saturation" : ""));
+      if (run % 2 == 0) continue;
       if (!have_first) {
         first = want;
         have_first = true;
@@ -162,6 +170,45 @@ TEST(TrafficPredictor, VehiclesAheadOfTheEgoKeepTheirBoxesAndFollowersReact) {
   EXPECT_NEAR(stay.boxes[1].back().v[1], 24.0, 1e-9);
   // Cut in at 10 m and braking: the distance term acts, the follower may brake (v below v0).
   EXPECT_LT(cut.boxes[1].back().v[0], 23.0);
+}
+
+TEST(TrafficPredictor, AnEgoBehindThatOvertakesAndCutsInIsTheVehiclesFront) {
+  // The vehicle 10 m ahead of the ego at t0, in the next lane, at its desired 20 m/s: the ego
+  // (28 m/s, +2 m/s^2) is ahead of it after about 1.1 s and moves into its lane at step 20
+  // (1.33 s, about 2.4 m ahead): the vehicle may brake for it. Keeping its lane, the ego is
+  // never its front: free driving at v0, v exact.
+  TrafficSnapshot snap;
+  snap.lanes = 3;
+  ObservedVehicle slow;
+  slow.id = 1;
+  slow.target_lane = 2;
+  slow.state = {110.0, 8.0, 20.0, 0.0};
+  slow.desired_speed = 20.0;
+  snap.vehicles = {slow};
+  snap.ego = make_plan(100.0, 28.0, 1, 0.0, -1, 1, 0, 1.0 / 15.0);
+  const HighwayPredictionOptions o;
+  const TrafficPredictor predictor(snap, o);
+  const EgoPlan keep = make_plan(100.0, 28.0, 1, 2.0, -1, 1, 30, o.dt);
+  const EgoPlan cut = make_plan(100.0, 28.0, 1, 2.0, 20, 2, 30, o.dt);
+  const TrafficPrediction kept = predictor.predict(keep);
+  const TrafficPrediction cut_in = predictor.predict(cut);
+  for (const EgoPlan* plan : {&keep, &cut}) {
+    TrafficSnapshot with_plan = snap;
+    with_plan.ego = *plan;
+    expect_identical(predictor.predict(*plan), predict_traffic(with_plan, o), "overtaking plan");
+  }
+  EXPECT_NEAR(kept.boxes[0].back().v[0], 20.0, 1e-9);
+  EXPECT_NEAR(kept.boxes[0].back().v[1], 20.0, 1e-9);
+  // Until the true ego gets ahead (x_ego > x: after 1.1 s at the least) the vehicle drives
+  // freely, so the cut-in's boxes contain the free-driving ones (which are the true hull).
+  for (std::size_t k = 0; k <= 15; ++k) {
+    const StateBox& free = kept.boxes[0][k];
+    const StateBox& b = cut_in.boxes[0][k];
+    EXPECT_TRUE(b.x[0] <= free.x[0] && free.x[1] <= b.x[1] && b.v[0] <= free.v[0] && free.v[1] <= b.v[1]) << "k " << k;
+  }
+  // At the end the vehicle may have braked for the ego.
+  EXPECT_LT(cut_in.boxes[0].back().v[0], 19.0);
+  EXPECT_NEAR(cut_in.boxes[0].back().v[1], 20.0, 1e-9);
 }
 
 TEST(TrafficPredictor, ConcurrentCallsGiveTheSameBoxes) {

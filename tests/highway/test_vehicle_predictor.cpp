@@ -258,6 +258,158 @@ TEST(HighwayVehiclePredictor, FrontVehicleIntervalFeedsTheFollower) {
   EXPECT_TRUE(std::isfinite(end.x[0]) && std::isfinite(end.x[1]));
 }
 
+// The a-priori bounds of the saturated truth (|v'| <= a_max, x' = v + omega_x), by hand, at t:
+// v in [v(0) - e_v - a t, v(0) + e_v + a t], x in [x(0) - e_x + (v(0) - e_v - omega_x) t - a t^2/2,
+// x(0) + e_x + (v(0) + e_v + omega_x) t + a t^2/2].
+struct HandBounds {
+  Bounds x, v;
+};
+HandBounds saturated_bounds(const ObservedVehicle& v, double t, const HighwayPredictionOptions& o) {
+  const double a = o.max_acceleration, ex = v.observation_error.x, ev = v.observation_error.v;
+  const double vl = v.state.v - ev, vh = v.state.v + ev;
+  return {{v.state.x - ex + (vl - o.omega_x) * t - 0.5 * a * t * t, v.state.x + ex + (vh + o.omega_x) * t + 0.5 * a * t * t},
+          {vl - a * t, vh + a * t}};
+}
+
+// One follower 20 m behind the ego (its leader, exact at 20 m/s), at 25 m/s: the gap is far
+// below d0 + v T = 72.5 m, so the distance term asks for 50-150 m/s^2 of braking, clipped to
+// 6 m/s^2 by the true controller.
+TrafficSnapshot close_follower(const EgoPath& ego) {
+  TrafficSnapshot snap;
+  snap.lanes = 3;
+  ObservedVehicle follower;
+  follower.id = 1;
+  follower.target_lane = 1;
+  follower.state = {80.0, 4.0, 25.0, 0.0};
+  follower.desired_speed = 25.0;
+  follower.observation_error = {0.5, 0.1, 0.3, 0.01};
+  snap.vehicles.push_back(follower);
+  snap.ego = plan_of(ego, 30, 1.0 / 15.0, 4.0);
+  return snap;
+}
+
+TEST(HighwayVehiclePredictor, SaturationKeepsACloseFollowerWithinTheAPrioriBoundsAndContainsTheTruth) {
+  const EgoPath ego{100.0, 20.0, 0.0, 1, -1, 0};
+  const TrafficSnapshot snap = close_follower(ego);
+  const HighwayPredictionOptions o;  // max_acceleration = 6
+  HighwayPredictionOptions unsaturated = o;
+  unsaturated.max_acceleration = INFINITY;
+  const TrafficPrediction p = predict_traffic(snap, o);
+  const TrafficPrediction wide = predict_traffic(snap, unsaturated);
+  for (std::size_t k = 0; k <= 30; ++k) {
+    const double t = static_cast<double>(k) * o.dt;
+    const HandBounds hand = saturated_bounds(snap.vehicles[0], t, o);
+    const StateBox& b = p.boxes[0][k];
+    EXPECT_GE(b.x[0], hand.x[0] - 1e-9) << "k " << k;
+    EXPECT_LE(b.x[1], hand.x[1] + 1e-9) << "k " << k;
+    EXPECT_GE(b.v[0], hand.v[0] - 1e-9) << "k " << k;
+    EXPECT_LE(b.v[1], snap.vehicles[0].state.v + snap.vehicles[0].observation_error.v + 1e-9) << "k " << k;
+  }
+  // Without the clip the same model admits decelerations of more than 50 m/s^2.
+  EXPECT_LT(wide.boxes[0][15].v[0], snap.vehicles[0].state.v - 25.0);
+  std::printf("[saturation] close follower v at 1 s: [%.3f, %.3f] (hand lower %.3f); without the clip [%.3f, %.3f]\n",
+              p.boxes[0][15].v[0], p.boxes[0][15].v[1], saturated_bounds(snap.vehicles[0], 1.0, o).v[0],
+              wide.boxes[0][15].v[0], wide.boxes[0][15].v[1]);
+  // The saturated LPV truth stays inside, over many parameter and disturbance draws.
+  Violation violation;
+  double lowest_true_speed = INFINITY;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    std::mt19937_64 rng(seed);
+    const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+    const ObservedVehicle& f = snap.vehicles[0];
+    const VehicleState& e = f.observation_error;
+    const std::vector<std::array<double, 4>> initial{{f.state.x + u(-e.x, e.x), f.state.y + u(-e.y, e.y),
+                                                      f.state.v + u(-e.v, e.v), u(-e.heading, e.heading)}};
+    TruthConfig cfg;
+    cfg.switch_period = seed % 2 == 0 ? 0.2 : 0.0;
+    cfg.bang_bang = seed % 3 != 0;
+    const testing::TruthRun truth = testing::simulate_truth(snap, initial, {1}, &ego, o, 30, cfg, rng);
+    ASSERT_FALSE(truth.order_changed) << "seed " << seed;
+    for (const auto& z : truth.states[0]) lowest_true_speed = std::min(lowest_true_speed, z[2]);
+    check_containment(p, truth, violation);
+  }
+  EXPECT_EQ(violation.count, 0);
+  // The truth does brake hard (the clip acts): the test is not free driving.
+  EXPECT_LT(lowest_true_speed, 20.0);
+}
+
+// A dense platoon as in scenario D (gaps of 12-25 m, far below d0 + v T, lane changes on): the
+// follower-to-leader chains made boxes of 10^6 m at 1 s without the saturation; with it every
+// vehicle stays within the hand a-priori bounds.
+TEST(HighwayVehiclePredictor, DenseTrafficBoxesStayWithinTheSaturationBounds) {
+  std::mt19937_64 rng(4);
+  const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  TrafficSnapshot snap;
+  snap.lanes = 3;
+  double x = 0.0;
+  for (int i = 0; i < 10; ++i) {
+    ObservedVehicle v;
+    v.id = i + 1;
+    v.target_lane = i % 3;
+    v.state = {x, 4.0 * v.target_lane, u(20.0, 28.0), 0.0};
+    v.desired_speed = u(20.0, 28.0);
+    v.lane_changes = true;
+    snap.vehicles.push_back(v);
+    x += u(4.0, 8.0);  // about 12-25 m between vehicles of one lane
+  }
+  const EgoPath ego{x + 10.0, 20.0, 0.0, 1, -1, 0};
+  snap.ego = plan_of(ego, 30, 1.0 / 15.0, 4.0);
+  const HighwayPredictionOptions o;
+  const TrafficPrediction p = predict_traffic(snap, o);
+  double widest_x = 0.0;
+  for (std::size_t i = 0; i < snap.vehicles.size(); ++i) {
+    const HandBounds hand = saturated_bounds(snap.vehicles[i], 2.0, o);
+    const StateBox& b = p.boxes[i][30];
+    EXPECT_GE(b.x[0], hand.x[0] - 1e-9) << "vehicle " << i;
+    EXPECT_LE(b.x[1], hand.x[1] + 1e-9) << "vehicle " << i;
+    EXPECT_GE(b.v[0], hand.v[0] - 1e-9) << "vehicle " << i;
+    EXPECT_LE(b.v[1], hand.v[1] + 1e-9) << "vehicle " << i;
+    widest_x = std::max(widest_x, width(b.x));
+  }
+  // 2 omega_x t + a_max t^2 = 28 m at 2 s.
+  EXPECT_LE(widest_x, 28.0 + 1e-6);
+  std::printf("[saturation] dense traffic: widest x box at 2 s %.3f m\n", widest_x);
+}
+
+// The ego, 10 m behind a slower vehicle in the next lane, overtakes it and cuts into its lane at
+// step 20 (about 2.4 m ahead): the vehicle brakes for it. The ego is behind at t0, so it is a
+// candidate front only by the fixed point of predict_traffic (docs/highway.md).
+TEST(HighwayVehiclePredictor, AnEgoThatOvertakesAndCutsInIsContained) {
+  const EgoPath ego{100.0, 28.0, 2.0, 1, 20, 2};
+  TrafficSnapshot snap;
+  snap.lanes = 3;
+  ObservedVehicle slow;
+  slow.id = 1;
+  slow.target_lane = 2;
+  slow.state = {110.0, 8.0, 20.0, 0.0};
+  slow.desired_speed = 20.0;
+  slow.observation_error = {0.3, 0.1, 0.2, 0.01};
+  snap.vehicles.push_back(slow);
+  snap.ego = plan_of(ego, 30, 1.0 / 15.0, 4.0);
+  for (const Method method : {Method::novel, Method::naive}) {
+    HighwayPredictionOptions o;
+    o.method = method;
+    const TrafficPrediction p = predict_traffic(snap, o);
+    Violation violation;
+    int braked = 0;
+    for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+      std::mt19937_64 rng(seed * 31);
+      const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+      const VehicleState& e = slow.observation_error;
+      const std::vector<std::array<double, 4>> initial{{slow.state.x + u(-e.x, e.x), slow.state.y + u(-e.y, e.y),
+                                                        slow.state.v + u(-e.v, e.v), u(-e.heading, e.heading)}};
+      TruthConfig cfg;
+      cfg.switch_period = seed % 2 == 0 ? 0.25 : 0.0;
+      const testing::TruthRun truth = testing::simulate_truth(snap, initial, {2}, &ego, o, 30, cfg, rng);
+      if (truth.states[0].back()[2] < slow.state.v - e.v - 1.0) ++braked;
+      check_containment(p, truth, violation);
+    }
+    EXPECT_EQ(violation.count, 0) << (method == Method::novel ? "novel" : "naive");
+    // The cut-in does act on the truth (the ego becomes its front vehicle).
+    EXPECT_GE(braked, 30);
+  }
+}
+
 TEST(HighwayVehiclePredictor, LaneHelpers) {
   EXPECT_EQ(followed_lanes(0, LaneModel::all, 3), (std::vector<int>{0, 1}));
   EXPECT_EQ(followed_lanes(2, LaneModel::right, 3), (std::vector<int>{2}));

@@ -53,20 +53,34 @@ struct LongitudinalSystem {
   double p_rate = 0.0; ///< \f$\hat v\f$
   double v0 = 0.0;     ///< the vehicle's desired speed (centre of the speed state)
   InteractionTerms terms;
+  /// The acceleration clip may act (\f$\gamma(t) < 1\f$): \f$\theta_1\f$'s lower bound is 0.
+  bool saturation = false;
 };
 
 /// Builds the system of `vehicle` with the candidate front vehicles `fronts` (any of them may be
-/// its front vehicle at any time; empty: no front vehicle).
+/// its front vehicle at any time; empty: no front vehicle). `present` (empty, or one mask per
+/// front; an empty mask: every step): present[f][k] != 0 where fronts[f] may be the front
+/// vehicle on step k, so that its terms are dropped on the other steps (the ego overtaking the
+/// vehicle, docs/highway.md).
+/// With a finite `options.max_acceleration` the model contains the saturated controller:
+/// the lower bound of \f$\theta_1 + \eta_2\f$ is 0 where the saturation may act.
 LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
                                        const std::vector<const LongitudinalTrack*>& fronts,
-                                       Eigen::Index steps, const HighwayPredictionOptions& options);
+                                       Eigen::Index steps, const HighwayPredictionOptions& options,
+                                       const std::vector<std::vector<char>>& present = {});
 
 /// Predicts the vehicle's longitudinal track (road frame) with the library's predictor chosen
-/// by options.method. `cache` (internal; made for these options) shares the set-up of the
+/// by options.method, intersected with the a-priori bounds of the truth: \f$v \le v_{max}\f$,
+/// \f$x \le x(0) + (v_{max} + \omega_x)t\f$ and, with a finite `max_acceleration` a,
+/// \f$v \in [\underline v(0) - a t, \overline v(0) + a t]\f$,
+/// \f$x \in [\underline x(0) + (\underline v(0) - \omega_x) t - a t^2/2,
+/// \overline x(0) + (\overline v(0) + \omega_x) t + a t^2/2]\f$. `present` as in
+/// longitudinal_system(). `cache` (internal; made for these options) shares the set-up of the
 /// models across calls; the result is the same without it.
 LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
                                        const std::vector<const LongitudinalTrack*>& fronts,
                                        Eigen::Index steps, const HighwayPredictionOptions& options,
-                                       detail::HighwayCache* cache = nullptr);
+                                       detail::HighwayCache* cache = nullptr,
+                                       const std::vector<std::vector<char>>& present = {});
 
 }  // namespace lpvbox::highway

@@ -47,6 +47,14 @@ struct HighwayPredictionOptions {
   int lateral_refresh_steps = 5;
   /// Bound on the ego's |acceleration| between two plan samples [m/s^2] (spec: 6).
   double ego_max_acceleration = 6.0;
+  /// Saturation of the other vehicles' controller [m/s^2] (spec "Vehicles": the true
+  /// controller clips \f$|a| \le a_{max} = 6\f$): the truth is
+  /// \f$\dot v = \mathrm{clip}(u, -a_{max}, a_{max})\f$ with u the linear controller.
+  /// The predictor then lowers the bound of \f$\theta_1\f$ to 0 where the saturation may act
+  /// (\f$\mathrm{clip}(u) = \gamma u\f$, \f$\gamma \in (0, 1]\f$) and intersects the boxes
+  /// with \f$|\dot v| \le a_{max}\f$ (docs/highway.md). Must be > 0; +infinity: no saturation
+  /// (the unsaturated LPV truth).
+  double max_acceleration = 6.0;
   /// Below this predicted speed [m/s] the lateral LPV model (which divides by v) is replaced by
   /// the kinematic bound \f$|\dot y| \le \overline{v} + \omega_y\f$, heading in \f$[-\pi, \pi]\f$.
   double lateral_min_speed = 1.0;

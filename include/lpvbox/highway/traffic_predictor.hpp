@@ -14,8 +14,10 @@ namespace lpvbox::highway {
 /// predict_traffic() for one snapshot and many ego plans.
 ///
 /// A vehicle's prediction depends on the ego's plan only when the ego is one of its candidate
-/// front vehicles, directly or through a vehicle ahead of it: vehicles ahead of the ego's
-/// initial position never do, and are predicted once, at construction.
+/// front vehicles, directly or through a vehicle ahead of it: ahead of the ego at t0, that is
+/// when the plan may overtake it (its x tube reaches the vehicle's lower bound, in one of its
+/// lanes). Every vehicle is predicted once without the ego, at construction; per plan, only
+/// the vehicles that depend on it are predicted again.
 ///
 /// Contract: predict(plan) returns exactly (bit for bit) what
 /// predict_traffic(snapshot with ego = plan, options) returns.

@@ -24,10 +24,14 @@ namespace lpvbox::highway {
 /// followed lane, with the speed bounded by the longitudinal prediction; boxes are mapped back
 /// to the road frame by Lemma 1 (eq. Interval1).
 ///
-/// The bounds hold for every trajectory of the LPV model of docs/highway.md with admissible
-/// \f$\theta(t) \in \Pi\f$ (time-varying unless `theta_constant`), \f$|\omega_x| \le\f$
-/// `omega_x`, \f$|\omega_y| \le\f$ `omega_y`, provided the order of the vehicles along the road
-/// does not change within the horizon.
+/// An ego behind a vehicle at t0 that may pass it is its candidate front on the steps where
+/// its plan may be ahead of the vehicle's lower bound, found by a fixed point per vehicle.
+///
+/// The bounds hold for every trajectory of the LPV model of docs/highway.md, saturated
+/// (\f$|\dot v| \le\f$ `max_acceleration`), with admissible \f$\theta(t) \in \Pi\f$
+/// (time-varying unless `theta_constant`), \f$|\omega_x| \le\f$ `omega_x`,
+/// \f$|\omega_y| \le\f$ `omega_y`, provided the order of the other vehicles along the road does
+/// not change within the horizon and none of them gets ahead of the ego (the ego may overtake).
 /// @throws InputError for bad options or an inconsistent snapshot.
 TrafficPrediction predict_traffic(const TrafficSnapshot& snapshot,
                                   const HighwayPredictionOptions& options = {});
