@@ -18,6 +18,10 @@ ContainmentReport check_containment(const Episode& episode, double tolerance) {
   LPVBOX_DEMAND(episode.predictions.empty() ||
                 episode.predictions.size() == episode.decision_indices.size());
   const auto last = static_cast<long long>(episode.states.size()) - 1;
+  // With a planner a prediction assumes the planned sequence, which the ego follows only until
+  // the next decision: later boxes are conditional on actions it may not take.
+  const long long reach = episode.plans.empty() ? std::numeric_limits<long long>::max()
+                                                : episode.decision_steps;
   for (std::size_t p = 0; p < episode.predictions.size(); ++p) {
     const TrafficPrediction& prediction = episode.predictions[p];
     const long long s0 = episode.decision_indices[p];
@@ -28,7 +32,7 @@ ContainmentReport check_containment(const Episode& episode, double tolerance) {
       const auto& boxes = prediction.boxes[v];
       for (std::size_t k = 0; k < boxes.size(); ++k) {
         const long long s = s0 + static_cast<long long>(k);
-        if (s > last) break;
+        if (s > last || static_cast<long long>(k) > reach) break;
         const VehicleState& z = episode.states[static_cast<std::size_t>(s)][found->second];
         const StateBox& box = boxes[k];
         const std::array<std::pair<std::string_view, std::pair<double, const std::array<double, 2>*>>,

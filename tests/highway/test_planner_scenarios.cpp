@@ -142,13 +142,13 @@ TEST(PlannerScenarios, CThreeLanesOvertakesByTheLeft) {
   }
 }
 
-// Disabled: does not hold yet, blocked by the predictor (issue 6 report). In D the gaps
-// (40 m, below d0 + v T = 60-80 m) make the distance term act from t = 0; the LPV model has no
-// acceleration saturation, so decelerations up to theta3 * 40 = 120 m/s^2 are admissible, the
-// speed intervals reach 0 within a second, the lateral model falls back to its kinematic bound
-// and some box covers the road from k = 1 at every decision: every sequence is unsafe from its
-// first step, the planner keeps IDLE at 20 m/s and rear-ends a braking vehicle (seeds 0, 5, 9
-// of the first 10).
+// Disabled: does not hold yet, blocked by the predictor's lateral boxes (issue 6 stays open).
+// In D the gaps (40 m, below d0 + v T = 60-80 m) make the distance term act from t = 0. With the
+// true controller's acceleration bound (|a| <= 6 m/s^2) the longitudinal boxes are now bounded
+// (speed within v(0) -+ 6 t), but the lateral model, whose parameter v then spans e.g. [8, 20]
+// m/s, diverges (y boxes of 1e3-1e44 m within 2 s): from the first decisions on no sequence is
+// safe, the planner takes the one that may crash latest (ties to IDLE) and the ego hits a true
+// vehicle in 44 of 50 seeds (18 of 50 before the acceleration bound, when it stayed at 20 m/s).
 TEST(PlannerScenarios, DISABLED_DNeverCollidesOverFiftySeeds) {
   int safe_decisions = 0;
   int decisions = 0;

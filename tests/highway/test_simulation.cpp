@@ -6,6 +6,7 @@
 
 #include <lpvbox/errors.hpp>
 #include <lpvbox/highway/containment.hpp>
+#include <lpvbox/highway/prediction_callback.hpp>
 #include <lpvbox/highway/scenarios.hpp>
 #include <lpvbox/highway/simulation.hpp>
 #include <lpvbox/highway/trajectories_writer.hpp>
@@ -263,6 +264,18 @@ TEST(Containment, CountsAndLocatesMisses) {
   EXPECT_EQ(miss.worst->component, "x");
   EXPECT_EQ(miss.worst->id, 1);
   EXPECT_NEAR(miss.worst->excess, 0.5 - 1e-6, 1e-8);
+}
+
+TEST(Containment, WithAPlannerOnlyUpToTheNextDecision) {
+  // A with the robust planner and the novel predictor: each prediction assumes the sequence just
+  // planned, followed until the next decision (15 steps later): boxes k = 0..15 of 20
+  // decisions, the last (t0 = 19 s) reaching exactly to 20 s; and the truth inside all of them.
+  const Scenario scenario = scenario_lone_target();
+  const RobustPlanner planner(planner_options(scenario));
+  const Episode episode = simulate(scenario, make_prediction_callback(scenario), {}, &planner);
+  const ContainmentReport report = check_containment(episode);
+  EXPECT_EQ(report.checked, 20 * 16);
+  EXPECT_EQ(report.outside, 0) << (report.worst ? report.worst->component : "");
 }
 
 TEST(TrajectoriesWriter, ExactlyTheFieldsOfTheSpec) {

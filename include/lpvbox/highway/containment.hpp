@@ -29,9 +29,11 @@ struct ContainmentReport {
   std::optional<ContainmentMiss> worst;  ///< the largest excess, over all components
 };
 
-/// Compares every predicted box with the truth; a component counts as outside when it exceeds
-/// its bound by more than `tolerance` (default 1e-9: the truth's own Runge-Kutta error is far
-/// below it, and a sound box may be exact).
+/// Compares every predicted box with the truth; with a planner (episode.plans not empty) only the
+/// boxes up to the next decision, k <= decision_steps: a prediction assumes the ego follows the
+/// sequence just planned, which it does only until it decides again. A component counts as
+/// outside when it exceeds its bound by more than `tolerance` (default 1e-9: the truth's own
+/// Runge-Kutta error is far below it, and a sound box may be exact).
 [[nodiscard]] ContainmentReport check_containment(const Episode& episode,
                                                   double tolerance = 1e-9);
 
