@@ -37,23 +37,49 @@ LpvSystem lateral_system(const Bounds& speed, const Box& e0, const HighwayPredic
   return system;
 }
 
-LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalTrack& own, int lanes,
-                             double lane_width, const std::vector<double>& decisions,
-                             const HighwayPredictionOptions& options, detail::HighwayCache* cache) {
-  std::optional<detail::HighwayCache> local;
-  if (cache == nullptr) cache = &local.emplace();
+LpvSystem lateral_rate_system(const Bounds& speed, const Box& e0, const HighwayPredictionOptions& options) {
+  LPVBOX_DEMAND(speed[0] > 0.0 && speed[0] <= speed[1] && std::isfinite(options.max_acceleration));
+  const ThetaBox& th = options.theta;
+  // rho = v'/v: 0 when the speed is one value over the piece (then v' = 0), otherwise within
+  // +- a_max / v_lo.
+  const double rho = speed[0] == speed[1] ? 0.0 : rounding::up(options.max_acceleration / speed[0]);
+  Eigen::Matrix2d A, M_k, M_c;
+  A << 0.0, 1.0, 0.0, 0.0;
+  M_k << 0.0, 0.0, -1.0, 0.0;
+  M_c << 0.0, 0.0, 0.0, -1.0;
+  const std::vector<AffineTerm> terms{
+      {"theta4*theta5", th.theta4_theta5[0], th.theta4_theta5[1], M_k},
+      {"theta5-rho", rounding::down(th.theta5[0] - rho), rounding::up(th.theta5[1] + rho), M_c}};
+  LpvSystem system(UncertainDynamics::affine(A, terms), Eigen::Matrix2d::Identity(),
+                   InputBounds::constant(Eigen::Vector2d(-options.omega_y, 0.0),
+                                         Eigen::Vector2d(options.omega_y, 0.0)),
+                   e0);
+  system.name = "lateral-rate";
+  system.state_names = {"y - y_L", "v (psi - psi_L)"};
+  return system;
+}
+
+namespace {
+
+/// predict_lateral() in one of the two forms (the spec's, or the rate form).
+LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const LongitudinalTrack& own, int lanes,
+                                double lane_width, const std::vector<double>& decisions,
+                                const HighwayPredictionOptions& options, detail::HighwayCache* cache,
+                                bool rate_form) {
   const Eigen::Index steps = static_cast<Eigen::Index>(own.x_tube.size());
   const auto count = static_cast<std::size_t>(steps + 1);
   const auto n_lanes = static_cast<std::size_t>(lanes);
   // Per lane: the box of e = [y - y_L, psi - psi_L] of the trajectories that track lane L now.
   std::vector<std::optional<Box>> box(n_lanes);
   const VehicleState& err = vehicle.observation_error;
+  // In the rate form the second state is w = v (psi - psi_L) (lateral_rate_system).
+  const Bounds heading0{vehicle.state.heading - err.heading, vehicle.state.heading + err.heading};
+  const Bounds second0 = rate_form ? detail::multiply(own.v.front(), heading0) : heading0;
   for (const int lane : followed_lanes(vehicle.target_lane, options.lane_model, lanes)) {
     const double yl = lane_center(lane, lane_width);
     const Bounds ey = add(Bounds{vehicle.state.y - err.y, vehicle.state.y + err.y}, -yl);
     box[static_cast<std::size_t>(lane)] =
-        Box(Eigen::Vector2d(ey[0], vehicle.state.heading - err.heading),
-            Eigen::Vector2d(ey[1], vehicle.state.heading + err.heading));
+        Box(Eigen::Vector2d(ey[0], second0[0]), Eigen::Vector2d(ey[1], second0[1]));
   }
   // Sub-horizon breakpoints (in steps): every lateral_refresh_steps, and the decision instants.
   std::vector<double> breaks;
@@ -74,9 +100,20 @@ LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalT
   LateralTrack out;
   out.y.assign(count, Bounds{INFINITY, -INFINITY});
   out.heading.assign(count, Bounds{INFINITY, -INFINITY});
-  const auto record = [&](std::size_t k, std::size_t lane, const Bounds& ey, const Bounds& epsi) {
+  // The heading of the model's second state at grid step k: w / v in the rate form. The model
+  // runs only while the speed tube is >= lateral_min_speed (else the kinematic bound takes
+  // over), so v(t_k) >= lateral_min_speed > 0 there.
+  const auto heading_of = [&](std::size_t k, const Bounds& second) {
+    if (!rate_form) return second;
+    const Bounds v{std::max(own.v[k][0], options.lateral_min_speed),
+                   std::max(own.v[k][1], options.lateral_min_speed)};
+    const double lo = std::min(second[0] / v[0], second[0] / v[1]);
+    const double hi = std::max(second[1] / v[0], second[1] / v[1]);
+    return Bounds{rounding::down(lo), rounding::up(hi)};
+  };
+  const auto record = [&](std::size_t k, std::size_t lane, const Bounds& ey, const Bounds& heading) {
     out.y[k] = hull(out.y[k], add(ey, lane_center(static_cast<int>(lane), lane_width)));
-    out.heading[k] = hull(out.heading[k], epsi);  // straight road: psi_L = 0
+    out.heading[k] = hull(out.heading[k], heading);  // straight road: psi_L = 0
   };
   // Novel method: one fixed basis per lane for the whole horizon (no wrapping at refreshes), with
   // the centre A0 at the middle of the parameter box over the whole horizon.
@@ -91,7 +128,13 @@ LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalT
     const double q_mid = 0.5 * (options.theta.theta4_theta5[0] / all[1] + options.theta.theta4_theta5[1] / all[0]);
     const double t5_mid = 0.5 * (options.theta.theta5[0] + options.theta.theta5[1]);
     A0 << 0.0, v_mid, -q_mid, -t5_mid;
+    if (rate_form) {
+      A0 << 0.0, 1.0, -0.5 * (options.theta.theta4_theta5[0] + options.theta.theta4_theta5[1]), -t5_mid;
+    }
   }
+  const auto system_of = [&](const Bounds& speed, const Box& e) {
+    return rate_form ? lateral_rate_system(speed, e, options) : lateral_system(speed, e, options);
+  };
   const Box input(Eigen::Vector2d(-options.omega_y, 0.0), Eigen::Vector2d(options.omega_y, 0.0));
   const auto reanchor = [&]() {
     // A switch to a neighbouring lane: e in the new frame is e + (y_old - y_new, 0).
@@ -117,7 +160,7 @@ LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalT
   };
   if (is_decision(0.0)) reanchor();
   for (std::size_t lane = 0; lane < n_lanes; ++lane) {
-    if (box[lane]) record(0, lane, {box[lane]->lower(0), box[lane]->upper(0)}, {box[lane]->lower(1), box[lane]->upper(1)});
+    if (box[lane]) record(0, lane, {box[lane]->lower(0), box[lane]->upper(0)}, heading0);
   }
   bool kinematic = false;
   TimeSeries lo, hi;  // one piece's rows, reused
@@ -161,7 +204,7 @@ LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalT
         // The piece depends on the speed interval only (A0 and the options fixed): lanes and
         // vehicles with the same interval share it.
         const PolytopicPredictor& piece = cache->lateral.get(A0, speed, [&] {
-          const LpvSystem system = lateral_system(speed, e, options);
+          const LpvSystem system = system_of(speed, e);
           return detail::make_fixed_basis_piece(*transform, A0, system.dynamics(), input, options.aggregation,
                                                 options.integrator == IntegratorKind::guaranteed);
         });
@@ -171,7 +214,7 @@ LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalT
         runner[lane]->advance(piece, chunk_dt, chunk_steps, lo, hi);
       } else {
         runner[lane].reset();
-        const LpvSystem system = lateral_system(speed, e, options);
+        const LpvSystem system = system_of(speed, e);
         detail::ModelRun run = detail::run_model(system, options, invariant, chunk_dt, chunk_steps, &cache->prediction);
         lo = run.lower.bottomRows(chunk_steps);
         hi = run.upper.bottomRows(chunk_steps);
@@ -179,7 +222,8 @@ LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalT
       for (Eigen::Index j = 1; j <= chunk_steps; ++j) {
         const double at = integer_chunk ? a + static_cast<double>(j) : z;
         if (at == std::floor(at)) {
-          record(static_cast<std::size_t>(at), lane, {lo(j - 1, 0), hi(j - 1, 0)}, {lo(j - 1, 1), hi(j - 1, 1)});
+          const auto k = static_cast<std::size_t>(at);
+          record(k, lane, {lo(j - 1, 0), hi(j - 1, 0)}, heading_of(k, {lo(j - 1, 1), hi(j - 1, 1)}));
         }
       }
       e.lower = lo.row(chunk_steps - 1).transpose();
@@ -187,6 +231,31 @@ LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalT
     }
   }
   return out;
+}
+
+}  // namespace
+
+LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalTrack& own, int lanes,
+                             double lane_width, const std::vector<double>& decisions,
+                             const HighwayPredictionOptions& options, detail::HighwayCache* cache) {
+  std::optional<detail::HighwayCache> local;
+  if (cache == nullptr) cache = &local.emplace();
+  LateralTrack spec_form = predict_lateral_in(vehicle, own, lanes, lane_width, decisions, options, cache, false);
+  // The rate form needs the acceleration bound; it only helps when the speed is not known
+  // exactly (a single speed value makes the spec's form exact in v). Both forms bound the same
+  // trajectories, so their intersection does.
+  Bounds speed{INFINITY, -INFINITY};
+  for (const Bounds& v : own.v_tube) speed = hull(speed, v);
+  if (!std::isfinite(options.max_acceleration) || !(speed[0] < speed[1])) return spec_form;
+  const LateralTrack rate = predict_lateral_in(vehicle, own, lanes, lane_width, decisions, options, cache, true);
+  for (std::size_t k = 0; k < spec_form.y.size(); ++k) {
+    for (auto [out, other] : {std::pair{&spec_form.y[k], &rate.y[k]},
+                              std::pair{&spec_form.heading[k], &rate.heading[k]}}) {
+      (*out)[0] = std::max((*out)[0], (*other)[0]);
+      (*out)[1] = std::min((*out)[1], (*other)[1]);
+    }
+  }
+  return spec_form;
 }
 
 }  // namespace lpvbox::highway

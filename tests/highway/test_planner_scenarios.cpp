@@ -146,9 +146,11 @@ TEST(PlannerScenarios, CThreeLanesOvertakesByTheLeft) {
 // In D the gaps (40 m, below d0 + v T = 60-80 m) make the distance term act from t = 0. With the
 // true controller's acceleration bound (|a| <= 6 m/s^2) the longitudinal boxes are now bounded
 // (speed within v(0) -+ 6 t), but the lateral model, whose parameter v then spans e.g. [8, 20]
-// m/s, diverges (y boxes of 1e3-1e44 m within 2 s): from the first decisions on no sequence is
+// m/s, diverges (y boxes of 1e3-1e44 m within 2 s; with the rate form intersected, still
+// hundreds of metres for a vehicle braking to 3 m/s): from the second decision on no sequence is
 // safe, the planner takes the one that may crash latest (ties to IDLE) and the ego hits a true
-// vehicle in 44 of 50 seeds (18 of 50 before the acceleration bound, when it stayed at 20 m/s).
+// vehicle (44 of 50 seeds before the rate form, 6 of seeds 0-7 with it; 18 of 50 before the
+// acceleration bound, when it stayed at 20 m/s).
 TEST(PlannerScenarios, DISABLED_DNeverCollidesOverFiftySeeds) {
   int safe_decisions = 0;
   int decisions = 0;
@@ -163,6 +165,32 @@ TEST(PlannerScenarios, DISABLED_DNeverCollidesOverFiftySeeds) {
     decisions += static_cast<int>(episode.plans.size());
   }
   std::cout << "D: " << safe_decisions << " of " << decisions
+            << " decisions found a safe sequence\n";
+}
+
+TEST(PlannerScenarios, DAtTheDriversDesiredGapNeverCollidesOverFiftySeeds) {
+  // D's traffic drawn 80 m apart per lane (factor 0.8-1.2), about the drivers' own desired gap
+  // d0 + v0 T = 60-80 m for v0 in [20, 28] m/s, instead of 40 m: the traffic does not start
+  // with every driver braking at the clip, the speed boxes stay narrow and the lateral boxes
+  // bounded, and the planner has safe sequences to choose from. (At 40 m see the disabled test
+  // above.)
+  int safe_decisions = 0;
+  int decisions = 0;
+  for (int seed = 0; seed < seeds(50, 10); ++seed) {
+    Scenario d = scenario_dense_traffic();
+    ASSERT_TRUE(d.traffic.has_value());
+    d.traffic->spacing = 80.0;
+    d.seed = static_cast<std::uint64_t>(seed);
+    const RobustPlanner planner(planner_options(d));
+    const Episode episode = simulate(d, {}, {}, &planner);
+    const EpisodeMetrics m = episode_metrics(episode);
+    EXPECT_EQ(m.collisions, 0) << describe(d.seed, m);
+    for (const PlanDecision& plan : episode.plans) safe_decisions += plan.safe ? 1 : 0;
+    decisions += static_cast<int>(episode.plans.size());
+  }
+  // Most decisions find a sequence that is safe against every predicted box.
+  EXPECT_GT(safe_decisions, decisions * 9 / 10);
+  std::cout << "D at 80 m: " << safe_decisions << " of " << decisions
             << " decisions found a safe sequence\n";
 }
 

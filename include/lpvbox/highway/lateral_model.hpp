@@ -21,6 +21,18 @@ namespace lpvbox::highway {
 /// since q and v are taken independent). Requires \f$\underline v > 0\f$.
 LpvSystem lateral_system(const Bounds& speed, const Box& e0, const HighwayPredictionOptions& options);
 
+/// The same trajectories in \f$e = [y - y_L,\ w]\f$, \f$w = v\,(\psi - \psi_L)\f$, which the
+/// predictor uses when the acceleration is bounded (`max_acceleration` finite):
+/// \f$\dot w = \dot v\,\psi + v\dot\psi\f$ gives
+/// \f[ \dot e = \begin{bmatrix} 0 & 1 \\ -\theta_4\theta_5 & -(\theta_5 - \rho) \end{bmatrix} e
+///     + \begin{bmatrix} \omega_y \\ 0 \end{bmatrix}, \qquad \rho = \dot v / v, \f]
+/// affine in \f$\theta_4\theta_5\f$ and \f$c = \theta_5 - \rho\f$ with
+/// \f$|\rho| \le a_{max} / \underline v\f$ (\f$\rho = 0\f$ when the speed box is one value: v is
+/// then constant). The speed enters only through \f$\rho\f$, small against \f$\theta_5\f$, where
+/// the spec's form has v and \f$\theta_4\theta_5/v\f$ as parameters and diverges for a wide speed
+/// box. Requires \f$\underline v > 0\f$.
+LpvSystem lateral_rate_system(const Bounds& speed, const Box& e0, const HighwayPredictionOptions& options);
+
 /// Predicted lateral bounds (road frame) at the grid times.
 struct LateralTrack {
   std::vector<Bounds> y, heading;  ///< K + 1 rows
