@@ -26,7 +26,10 @@ bool footprints_overlap(const VehicleState& a, const VehicleState& b) {
     const double c = std::cos(axis_heading);
     const double s = std::sin(axis_heading);
     // The rectangle's two edge normals: along (c, s) and along (-s, c).
-    for (const auto& [nx, ny] : {std::array<double, 2>{c, s}, std::array<double, 2>{-s, c}}) {
+    for (const auto& normal : {std::array<double, 2>{c, s}, std::array<double, 2>{-s, c}}) {
+      // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+      const double nx = normal[0];
+      const double ny = normal[1];
       const auto radius = [&](const VehicleState& z) {
         const double cz = std::cos(z.heading);
         const double sz = std::sin(z.heading);
