@@ -47,6 +47,7 @@ add_library(lpvbox
   highway/lane_frames.cpp
   highway/run_model.cpp
   highway/longitudinal_model.cpp
+  highway/lateral_lyapunov.cpp
   highway/lateral_model.cpp
   highway/vehicle_predictor.cpp
   highway/traffic_predictor.cpp

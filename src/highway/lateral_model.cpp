@@ -1,5 +1,6 @@
 #include <lpvbox/errors.hpp>
 #include <lpvbox/highway/lane_frames.hpp>
+#include <lpvbox/highway/lateral_lyapunov.hpp>
 #include <lpvbox/highway/lateral_model.hpp>
 #include <lpvbox/interval/rounding.hpp>
 
@@ -37,19 +38,33 @@ LpvSystem lateral_system(const Bounds& speed, const Box& e0, const HighwayPredic
   return system;
 }
 
+namespace {
+
+/// The bound of |rho| = |v'/v| over a piece with this speed interval: 0 when the speed is one
+/// value (then v' = 0), otherwise a_max / v_lo.
+double rate_bound(const Bounds& speed, const HighwayPredictionOptions& options) {
+  return speed[0] == speed[1] ? 0.0 : rounding::up(options.max_acceleration / speed[0]);
+}
+
+/// The interval of c = theta5 - rho in the rate form.
+Bounds damping_interval(const Bounds& speed, const HighwayPredictionOptions& options) {
+  const double rho = rate_bound(speed, options);
+  return {rounding::down(options.theta.theta5[0] - rho), rounding::up(options.theta.theta5[1] + rho)};
+}
+
+}  // namespace
+
 LpvSystem lateral_rate_system(const Bounds& speed, const Box& e0, const HighwayPredictionOptions& options) {
   LPVBOX_DEMAND(speed[0] > 0.0 && speed[0] <= speed[1] && std::isfinite(options.max_acceleration));
   const ThetaBox& th = options.theta;
-  // rho = v'/v: 0 when the speed is one value over the piece (then v' = 0), otherwise within
-  // +- a_max / v_lo.
-  const double rho = speed[0] == speed[1] ? 0.0 : rounding::up(options.max_acceleration / speed[0]);
+  const Bounds c = damping_interval(speed, options);
   Eigen::Matrix2d A, M_k, M_c;
   A << 0.0, 1.0, 0.0, 0.0;
   M_k << 0.0, 0.0, -1.0, 0.0;
   M_c << 0.0, 0.0, 0.0, -1.0;
   const std::vector<AffineTerm> terms{
       {"theta4*theta5", th.theta4_theta5[0], th.theta4_theta5[1], M_k},
-      {"theta5-rho", rounding::down(th.theta5[0] - rho), rounding::up(th.theta5[1] + rho), M_c}};
+      {"theta5-rho", c[0], c[1], M_c}};
   LpvSystem system(UncertainDynamics::affine(A, terms), Eigen::Matrix2d::Identity(),
                    InputBounds::constant(Eigen::Vector2d(-options.omega_y, 0.0),
                                          Eigen::Vector2d(options.omega_y, 0.0)),
@@ -136,6 +151,23 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
     return rate_form ? lateral_rate_system(speed, e, options) : lateral_system(speed, e, options);
   };
   const Box input(Eigen::Vector2d(-options.omega_y, 0.0), Eigen::Vector2d(options.omega_y, 0.0));
+  // The Lyapunov bound of the rate form (lateral_lyapunov.hpp; not for the naive baseline), in
+  // either form (the spec's second state psi is w / v): per lane, level[lane] bounds
+  // W = sqrt(e^T P e), e = [y - y_L, w], at the start of the current piece. P is chosen for the
+  // largest |rho| of the horizon (rounded up to a multiple of 0.5, at most 4, beyond which no
+  // common P decays); each piece certifies its own rate for its own rho.
+  const LateralLyapunov* form = nullptr;
+  std::vector<double> level(n_lanes, INFINITY);
+  if (options.method != Method::naive && std::isfinite(options.max_acceleration)) {
+    double v_lo = INFINITY;
+    for (const Bounds& v : own.v_tube) v_lo = std::min(v_lo, v[0]);
+    double v_hi = -INFINITY;
+    for (const Bounds& v : own.v_tube) v_hi = std::max(v_hi, v[1]);
+    // rate_bound() of the whole horizon: 0 when the speed is one value throughout.
+    const double rho = v_lo == v_hi ? 0.0 : options.max_acceleration / std::max(v_lo, options.lateral_min_speed);
+    form = &lateral_lyapunov(options.theta, std::min(4.0, std::ceil(2.0 * rho) / 2.0));
+  }
+  const double gain = form != nullptr ? rounding::up(form->input_gain * options.omega_y) : 0.0;
   const auto reanchor = [&]() {
     // A switch to a neighbouring lane: e in the new frame is e + (y_old - y_new, 0).
     std::vector<std::optional<Box>> next = box;
@@ -157,6 +189,7 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
     }
     box = std::move(next);
     for (auto& r : runner) r.reset();  // the boxes changed: new runs from them
+    std::fill(level.begin(), level.end(), INFINITY);  // and new levels, from the boxes
   };
   if (is_decision(0.0)) reanchor();
   for (std::size_t lane = 0; lane < n_lanes; ++lane) {
@@ -175,11 +208,15 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
     const Eigen::Index chunk_steps = integer_chunk ? static_cast<Eigen::Index>(z - a) : 1;
     const double chunk_dt = integer_chunk ? options.dt : (z - a) * options.dt;
     kinematic = kinematic || !(speed[0] >= options.lateral_min_speed);
+    const double decay = form != nullptr && !kinematic
+                             ? certified_decay(*form, options.theta.theta4_theta5, damping_interval(speed, options))
+                             : -INFINITY;
     for (std::size_t lane = 0; lane < n_lanes; ++lane) {
       if (!box[lane]) continue;
       Box& e = *box[lane];
       if (kinematic) {
         runner[lane].reset();
+        level[lane] = INFINITY;
         // |dy/dt| <= |v| + omega_y whatever the heading; the heading is only known to be an angle.
         const double rate = std::max(std::abs(speed[0]), std::abs(speed[1])) + options.omega_y;
         for (Eigen::Index j = 1; j <= chunk_steps; ++j) {
@@ -218,6 +255,29 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
         detail::ModelRun run = detail::run_model(system, options, invariant, chunk_dt, chunk_steps, &cache->prediction);
         lo = run.lower.bottomRows(chunk_steps);
         hi = run.upper.bottomRows(chunk_steps);
+      }
+      if (form != nullptr) {
+        // W moves monotonically from its start towards its limit on the piece: the larger of
+        // its two end bounds holds at every step of the piece.
+        // In the spec's form, w = v psi with v in the piece's speed interval (at its start too).
+        Box rate_box = e;
+        if (!rate_form) {
+          const Bounds w = detail::multiply(speed, {e.lower(1), e.upper(1)});
+          rate_box.lower(1) = w[0];
+          rate_box.upper(1) = w[1];
+        }
+        const double start = std::min(level[lane], level_of(*form, rate_box));
+        const double elapsed = static_cast<double>(chunk_steps) * chunk_dt;
+        level[lane] = level_after(start, decay, gain, {rounding::down(elapsed), rounding::up(elapsed)});
+        const double w = std::max(start, level[lane]);
+        // |e_j| <= W sqrt((P^-1)_jj); in the spec's form |psi| = |w| / v <= that / v_lo.
+        const double r0 = rounding::up(w * form->radius(0));
+        const double r1 = rate_form ? rounding::up(w * form->radius(1))
+                                    : rounding::up(rounding::up(w * form->radius(1)) / speed[0]);
+        lo.col(0) = lo.col(0).cwiseMax(-r0);
+        hi.col(0) = hi.col(0).cwiseMin(r0);
+        lo.col(1) = lo.col(1).cwiseMax(-r1);
+        hi.col(1) = hi.col(1).cwiseMin(r1);
       }
       for (Eigen::Index j = 1; j <= chunk_steps; ++j) {
         const double at = integer_chunk ? a + static_cast<double>(j) : z;

@@ -76,14 +76,15 @@ struct Candidate {
   double safe_value = 0.0;      ///< V when no step is unsafe
   bool evaluated = false;
   int crash_level = 0;  ///< j_c in 1..depth, depth + 1 when safe
+  long long crash_step = 0;  ///< k_c in 1..K, the first step that may overlap; K + 1 when safe
   double value = 0.0;
   std::optional<ConstrainingBox> constraint;
   TrafficPrediction prediction;
 };
 
-/// (j_c, V) lexicographically; a tie is no improvement (the earlier candidate stays).
+/// (k_c, V) lexicographically; a tie is no improvement (the earlier candidate stays).
 bool better(const Candidate& a, const Candidate& b) {
-  if (a.crash_level != b.crash_level) return a.crash_level > b.crash_level;
+  if (a.crash_step != b.crash_step) return a.crash_step > b.crash_step;
   return a.value > b.value;
 }
 
@@ -238,6 +239,7 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
     ++predicted;
     c.prediction = predictor.predict(c.plan);
     c.crash_level = o.depth + 1;
+    c.crash_step = steps + 1;
     for (long long k = 1; k <= steps && !c.constraint; ++k) {
       const auto ku = static_cast<std::size_t>(k);
       for (std::size_t i = 0; i < c.prediction.boxes.size(); ++i) {
@@ -245,6 +247,7 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
         if (!may_overlap(c.plan.states[ku], box, o.margin)) continue;
         c.constraint = ConstrainingBox{c.sequence, c.prediction.ids[i], k, box};
         c.crash_level = static_cast<int>((k + per_decision - 1) / per_decision);
+        c.crash_step = k;
         break;
       }
     }

@@ -141,10 +141,12 @@ TEST(PlannerFootprint, OverlapAtKnownGaps) {
 TEST(RobustPlanner, NeverIdlesIntoASlowVehicle) {
   // The ego at 25 m/s in lane 1, a vehicle at 10 m/s 30 m ahead in its lane: the 25 m between
   // the footprints close at 15 m/s, in 1.67 s, before a lane change started at t = 1 s has moved
-  // the ego 2 m sideways. IDLE, FASTER and SLOWER (to 20 m/s, still faster) are unsafe whatever
-  // follows; a lane change now is safe. (A vehicle below lateral_min_speed = 1 m/s has a heading
-  // in [-pi, pi] and a lateral box growing at 1.5 m/s: it blocks every lane within 3 s; at
-  // 5 m/s its heading box reaches +-0.6 rad and its footprint's hull touches the next lanes.)
+  // the ego 2 m sideways. IDLE and FASTER are unsafe whatever follows; a lane change now is
+  // safe, and so is SLOWER (to 20 m/s) followed by a lane change at t = 1 s: the gap is then
+  // still about 12 m and closes at at most 15 m/s while the ego moves aside (the vehicle's
+  // lateral box is bounded: the Lyapunov bound of the lateral model), but it earns
+  // less. (A vehicle below lateral_min_speed = 1 m/s has a heading in [-pi, pi] and a lateral
+  // box growing at 1.5 m/s: it blocks every lane within 3 s.)
   TrafficSnapshot snap = empty_road(3);
   snap.vehicles.push_back(vehicle(1, 1, 30.0, 10.0));
   const RobustPlanner planner(default_options());
@@ -152,7 +154,9 @@ TEST(RobustPlanner, NeverIdlesIntoASlowVehicle) {
   EXPECT_TRUE(d.safe);
   EXPECT_TRUE(d.action == MetaAction::lane_left || d.action == MetaAction::lane_right)
       << to_string(d.action);
-  for (const MetaAction first : {MetaAction::idle, MetaAction::faster, MetaAction::slower}) {
+  EXPECT_LT(d.action_values[static_cast<std::size_t>(MetaAction::slower)], d.value);
+  EXPECT_GT(d.action_values[static_cast<std::size_t>(MetaAction::slower)], 0.0);  // safe
+  for (const MetaAction first : {MetaAction::idle, MetaAction::faster}) {
     EXPECT_LT(d.action_values[static_cast<std::size_t>(first)], d.value) << to_string(first);
     const auto it =
         std::find_if(d.constraints.begin(), d.constraints.end(),
@@ -161,7 +165,7 @@ TEST(RobustPlanner, NeverIdlesIntoASlowVehicle) {
     EXPECT_EQ(it->vehicle_id, 1);
     EXPECT_LE(it->box.x[0], 30.0 + 10.0 * 3.0 + 3.0);  // where it can be within 3 s
   }
-  EXPECT_EQ(d.constraints.size(), 3U);
+  EXPECT_EQ(d.constraints.size(), 2U);
   // IDLE: the crash comes in the second decision step (k in 16..30: t in (1, 2] s, before
   // 1.67 s + the box's spread), after a first step at exactly 25 m/s in lane 1, reward
   // (0.4 * 0.5 + 0.1 * 1/2) / 0.5 = 0.5: V = 0.5 + 0.8 (-1).
@@ -247,6 +251,7 @@ struct DenseCase {
 
 DenseCase dense_case(std::size_t k) {
   Scenario d = scenario_dense_traffic();
+  d.traffic->spacing = 40.0;  // the braking start: many unsafe sequences, the hardest pruning
   d.duration = static_cast<double>(k + 1);
   d.ego.actions = {MetaAction::faster, MetaAction::faster};
   const Episode episode = simulate(d, {});
@@ -356,6 +361,32 @@ TEST(RobustPlanner, CrashValueAndLatestCrashWhenEverythingIsUnsafe) {
   EXPECT_EQ(d.constraints.size(), 5U);
   EXPECT_EQ(d.constraints.front().step, 1);
   EXPECT_EQ(d.action, MetaAction::idle);
+}
+
+TEST(RobustPlanner, UnsafeEverywhereBrakesToDelayTheContact) {
+  // One lane, the ego at 30 m/s, a vehicle at 10 m/s 21 m ahead (16 m between the footprints,
+  // its box growing at |omega_x| = 1 m/s): holding 30 m/s closes 16 m at 21 m/s, contact at
+  // t = 0.76 s; SLOWER brakes at 6 m/s^2 towards 25 m/s, 21 t - 3 t^2 = 16 at t = 0.87 s.
+  // Both crash within the first decision period (same level, value -1): the crash step decides,
+  // and the ego brakes.
+  TrafficSnapshot snap = empty_road(1);
+  snap.vehicles.push_back(vehicle(1, 0, 21.0, 10.0));
+  const RobustPlanner planner(default_options());
+  const PlanDecision d = planner.decide(snap, EgoController(0, 30.0), {0.0, 0.0, 30.0, 0.0});
+  EXPECT_FALSE(d.safe);
+  for (const double v : d.action_values) EXPECT_EQ(v, -1.0);
+  EXPECT_EQ(d.action, MetaAction::slower);
+  const auto step_of = [&](MetaAction first) {
+    for (const ConstrainingBox& c : d.constraints) {
+      if (c.sequence.front() == first) return c.step;
+    }
+    return -1LL;
+  };
+  const long long idle = step_of(MetaAction::idle), slower = step_of(MetaAction::slower);
+  EXPECT_GE(idle, 10);  // 0.76 s is step 11.4
+  EXPECT_LE(idle, 12);
+  EXPECT_GT(slower, idle);
+  EXPECT_LE(slower, 15);  // within the first second
 }
 
 TEST(RobustPlanner, RejectsBadOptions) {

@@ -217,9 +217,10 @@ TEST(HighwayVehiclePredictor, ScenarioALateralWidths) {
   }
   ASSERT_GE(first_wide, 0);
   EXPECT_LE(first_wide * (1.0 / 15.0), 1.2);
-  // The novel one stays bounded over the whole horizon (below 1.5 m, with a growth that slows
-  // down: it converges to about 2.1 m, docs/highway.md) and is >= 5x narrower at 1 s.
-  for (const StateBox& b : nb) EXPECT_LT(width(b.y), 1.5);
+  // The novel one stays bounded over the whole horizon, below 1 m as the spec's Fig. 3b (the
+  // Lyapunov bound: below 2 x 0.46 m at any time, from a grid search over P done outside this
+  // code; docs/highway.md), with a growth that slows down, and is >= 5x narrower at 1 s.
+  for (const StateBox& b : nb) EXPECT_LT(width(b.y), 1.0);
   EXPECT_LT(width(nb[30].y) - width(nb[23].y), width(nb[15].y) - width(nb[8].y));
   EXPECT_LE(5.0 * width(nb[15].y), width(vb[15].y));
   // Free driving at v = v0 with no front vehicle: the speed is exact, x spreads by omega_x only.

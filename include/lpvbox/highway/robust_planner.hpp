@@ -12,8 +12,9 @@
 ///
 /// **Worst case.** For a plan, the others' boxes are TrafficPredictor::predict(plan). The plan
 /// is unsafe from the first step k in 1..K at which the ego's footprint may overlap the
-/// footprint of another vehicle anywhere in its box (may_overlap()); its crash level is
-/// \f$j_c = \lceil k / D \rceil\f$ (depth + 1 when safe).
+/// footprint of another vehicle anywhere in its box (may_overlap()): its crash step is
+/// \f$k_c = k\f$ (K + 1 when safe) and its crash level \f$j_c = \lceil k_c / D \rceil\f$
+/// (depth + 1 when safe).
 ///
 /// **Rewards** (highway-env's, normalised to [0, 1] as its `normalize_reward`): decision step
 /// j = 1..depth earns, on the ego's state at its end (t0 + j D dt),
@@ -22,9 +23,12 @@
 /// (lane(y) = Road::lane_of(y)); the crash step earns `collision_reward` and ends the sequence:
 /// \f$ V = \sum_{j < j_c} \gamma^{j-1} r_j + [j_c \le \mathrm{depth}]\,\gamma^{j_c - 1} r_c\f$.
 /// Unlike highway-env's normalisation we keep the crash at `collision_reward` (< 0) rather than
-/// mapping it to 0, and we **order sequences by (j_c, V)**, lexicographically: a sequence that may
+/// mapping it to 0, and we **order sequences by (k_c, V)**, lexicographically: a sequence that may
 /// crash later is always preferred, whatever the rewards before the crash (with rewards alone a
 /// crash at step 3 after two fast steps would beat a slow safe sequence, 1 + 0.8 - 0.64 > 0).
+/// The crash *step*, not its level, ranks them: when no sequence is safe, the decision delays
+/// the first possible contact as long as it can (braking rather than holding a high speed
+/// towards a box within the same decision period).
 ///
 /// **Choice.** A first action's value is its best continuation's (in that order); the decision
 /// takes the best first action. Ties: the earliest in the preference order IDLE, LANE_LEFT,
