@@ -89,6 +89,7 @@ Case free_traffic() {
 
 Case dense_start() {
   Scenario d = scenario_dense_traffic();
+  d.traffic->spacing = 40.0;  // the braking start: the planner's hardest dense case
   d.duration = 1.0;
   const Episode episode = simulate(d, {});
   Case c;

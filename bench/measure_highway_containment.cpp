@@ -11,7 +11,7 @@
 /// the window [t0, t] of that box (see `Condition`): a box that misses must break one, and the
 /// ones it breaks name the assumption behind the miss.
 ///
-///   measure_highway_containment [--seeds N] [--first-seed S] [--scenario A|B|C|D|all]
+///   measure_highway_containment [--seeds N] [--first-seed S] [--scenario A|B|C|D|D40|all]
 ///                               [--predictor novel|naive|both] [--lane-changes on|off|both]
 ///                               [--omega-x X] [--omega-y Y] [--list-misses N]
 ///                               [--combinations on|off]
@@ -336,7 +336,7 @@ std::string conditions_text(unsigned broken) {
 struct Arguments {
   int seeds = 100;
   std::uint64_t first_seed = 0;
-  std::vector<std::string> scenarios{"A", "B", "C", "D"};
+  std::vector<std::string> scenarios{"A", "B", "C", "D", "D40"};
   std::vector<PredictorKind> predictors{PredictorKind::novel, PredictorKind::naive};
   std::vector<bool> lane_changes{true};
   std::optional<double> omega_x, omega_y;  ///< overrides of the predictor's disturbance bounds
@@ -347,7 +347,7 @@ struct Arguments {
 [[noreturn]] void usage(const std::string& message) {
   std::fprintf(stderr,
                "measure_highway_containment: %s\nusage: measure_highway_containment [--seeds N] "
-               "[--first-seed S] [--scenario A|B|C|D|all] [--predictor novel|naive|both] "
+               "[--first-seed S] [--scenario A|B|C|D|D40|all] [--predictor novel|naive|both] "
                "[--lane-changes on|off|both] [--omega-x X] [--omega-y Y] [--list-misses N] "
                "[--combinations on|off]\n",
                message.c_str());
@@ -379,7 +379,8 @@ Arguments parse(int argc, char** argv) {
       args.first_seed = static_cast<std::uint64_t>(n);
     } else if (key == "--scenario") {
       if (value == "all") continue;
-      if (!builtin_scenario(value)) usage("--scenario: expected A, B, C, D or all, got " + value);
+      if (value != "D40" && !builtin_scenario(value))
+        usage("--scenario: expected A, B, C, D, D40 or all, got " + value);
       args.scenarios = {value};
     } else if (key == "--predictor") {
       if (value == "both") continue;
@@ -580,7 +581,9 @@ int main(int argc, char** argv) {
           Tally tally;
           for (int n = 0; n < args.seeds; ++n) {
             const std::uint64_t seed = args.first_seed + static_cast<std::uint64_t>(n);
-            Scenario scenario = *builtin_scenario(name);
+            // D40: D with 40 m gaps, every driver braking at the clip from the start.
+            Scenario scenario = *builtin_scenario(name == "D40" ? "D" : name);
+            if (name == "D40") scenario.traffic->spacing = 40.0, scenario.name = "D40";
             scenario.seed = seed;
             scenario.predictor = predictor;
             if (!lane_changes) scenario = without_lane_changes(scenario);

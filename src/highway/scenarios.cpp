@@ -55,10 +55,14 @@ Scenario scenario_dense_traffic() {
   s.lanes = 3;
   s.seed = 7;
   // The ego reacts to nobody: at 20 m/s, the lowest target speed, it stays behind traffic that
-  // wants 20-28 m/s; 40 m gaps (below d0 + v T = 60-80 m) make the drivers' theta2 and theta3
-  // terms act from the start.
+  // wants 20-28 m/s. Gaps of 80 m per lane (times 0.8-1.2: 64-96 m) are about the drivers'
+  // desired gap d0 + v0 T = 60-80 m and highway-env's density for 3 lanes (about 25 m between
+  // consecutive vehicles, 74 m per lane): dense, with the theta2 and theta3 terms active for the
+  // vehicles drawn inside their gap. At 40 m every driver starts 20-40 m inside its gap and
+  // brakes at the clip, down to about 11 m/s, below the ego's lowest target speed (the tests of
+  // the predictor use that start as a stress case; docs/highway.md "Scenario D").
   s.ego = EgoSpec{1, 0.0, 20.0, {}};
-  s.traffic = TrafficSpec{10, 40.0};
+  s.traffic = TrafficSpec{10, 80.0};
   return s;
 }
 

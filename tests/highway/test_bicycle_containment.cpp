@@ -35,8 +35,11 @@ constexpr double kTolerance = 1e-9;  // check_containment's default
 
 /// D with its seed, predictor and, if asked, MOBIL off: every vehicle listed with the theta,
 /// lane and speeds build_traffic draws from the seed, so the same traffic without lane changes.
+/// At 40 m gaps (D's default is 80 m): every driver starts inside its desired gap and brakes at
+/// the clip, the hardest case for the predictor (the measured bounds below are from it).
 Scenario dense_traffic(std::uint64_t seed, PredictorKind predictor, bool lane_changes) {
   Scenario scenario = scenario_dense_traffic();
+  scenario.traffic->spacing = 40.0;
   scenario.seed = seed;
   scenario.predictor = predictor;
   if (lane_changes) return scenario;

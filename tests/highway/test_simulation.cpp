@@ -227,10 +227,10 @@ TEST(Simulation, RandomTrafficAsDocumented) {
     EXPECT_EQ(v.initial.v, v.desired_speed);
     ASSERT_TRUE(v.lane >= 0 && v.lane < 3);
     EXPECT_EQ(v.initial.y, 4.0 * v.lane);
-    // Gap to the previous vehicle of the lane: 40 m times [0.8, 1.2].
+    // Gap to the previous vehicle of the lane: D's 80 m times [0.8, 1.2].
     const double gap = v.initial.x - last[static_cast<std::size_t>(v.lane)];
-    EXPECT_GE(gap, 32.0 - 1e-9);
-    EXPECT_LE(gap, 48.0 + 1e-9);
+    EXPECT_GE(gap, 64.0 - 1e-9);
+    EXPECT_LE(gap, 96.0 + 1e-9);
     last[static_cast<std::size_t>(v.lane)] = v.initial.x;
   }
   EXPECT_EQ(vehicles[1].role, VehicleRole::target);
