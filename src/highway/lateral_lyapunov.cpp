@@ -44,7 +44,8 @@ Eigen::Matrix2d dissipation(const Eigen::Matrix2d& P, double k, double c) {
 double estimated_decay(const Eigen::Matrix2d& P, const Bounds& k, const Bounds& c) {
   double alpha = infinity;
   for (const double kv : k) {
-    for (const double cv : c) alpha = std::min(alpha, smallest_generalised_eigenvalue(dissipation(P, kv, cv), P));
+    for (const double cv : c)
+      alpha = std::min(alpha, smallest_generalised_eigenvalue(dissipation(P, kv, cv), P));
   }
   return alpha;
 }
@@ -58,9 +59,11 @@ bool certified_at(const Eigen::Matrix2d& P, double k, double c, double alpha) {
   // M11 = -2 k p12 + alpha p11
   const Bounds m11 = add(negate(multiply(point(2.0 * k), p12)), multiply(a, p11));
   // M12 = p11 - c p12 - k p22 + alpha p12
-  const Bounds m12 = add(add(add(p11, negate(multiply(C, p12))), negate(multiply(K, p22))), multiply(a, p12));
+  const Bounds m12 =
+      add(add(add(p11, negate(multiply(C, p12))), negate(multiply(K, p22))), multiply(a, p12));
   // M22 = 2 p12 - 2 c p22 + alpha p22
-  const Bounds m22 = add(add(point(2.0 * P(0, 1)), negate(multiply(point(2.0 * c), p22))), multiply(a, p22));
+  const Bounds m22 =
+      add(add(point(2.0 * P(0, 1)), negate(multiply(point(2.0 * c), p22))), multiply(a, p22));
   if (!(m11[1] <= 0.0 && m22[1] <= 0.0)) return false;
   return multiply(m11, m22)[0] >= multiply(m12, m12)[1];
 }
@@ -109,7 +112,8 @@ const LateralLyapunov& lateral_lyapunov(const ThetaBox& theta, double rho_design
   using Key = std::array<double, 5>;
   static std::mutex mutex;
   static std::map<Key, std::unique_ptr<const LateralLyapunov>> forms;
-  const Key key{theta.theta4_theta5[0], theta.theta4_theta5[1], theta.theta5[0], theta.theta5[1], rho_design};
+  const Key key{theta.theta4_theta5[0], theta.theta4_theta5[1], theta.theta5[0], theta.theta5[1],
+                rho_design};
   const std::lock_guard lock(mutex);
   if (const auto found = forms.find(key); found != forms.end()) return *found->second;
   auto form = std::make_unique<LateralLyapunov>();
@@ -118,7 +122,8 @@ const LateralLyapunov& lateral_lyapunov(const ThetaBox& theta, double rho_design
   const double det = rounding::down(q - rounding::up(p * p));  // > 0 by the search
   LPVBOX_DEMAND(det > 0.0);
   form->input_gain = 1.0;  // sqrt(P11), P11 = 1
-  form->radius << rounding::up(std::sqrt(rounding::up(q / det))), rounding::up(std::sqrt(rounding::up(1.0 / det)));
+  form->radius << rounding::up(std::sqrt(rounding::up(q / det))),
+      rounding::up(std::sqrt(rounding::up(1.0 / det)));
   return *forms.emplace(key, std::move(form)).first->second;
 }
 

@@ -5,8 +5,8 @@
 #include <lpvbox/highway/lateral_lyapunov.hpp>
 #include <lpvbox/highway/lateral_model.hpp>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include <cmath>
@@ -53,7 +53,8 @@ TEST(LateralLyapunov, CertifiedDecayHoldsInsideTheParameterBox) {
     std::mt19937_64 rng(17);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     for (int draw = 0; draw < 200; ++draw) {
-      const double k = theta.theta4_theta5[0] + unit(rng) * (theta.theta4_theta5[1] - theta.theta4_theta5[0]);
+      const double k =
+          theta.theta4_theta5[0] + unit(rng) * (theta.theta4_theta5[1] - theta.theta4_theta5[0]);
       const double cv = c[0] + unit(rng) * (c[1] - c[0]);
       const Eigen::Matrix2d A = rate_matrix(k, cv);
       const Eigen::Matrix2d M = A.transpose() * form.P + form.P * A + alpha * form.P;
@@ -63,7 +64,8 @@ TEST(LateralLyapunov, CertifiedDecayHoldsInsideTheParameterBox) {
 }
 
 TEST(LateralLyapunov, LevelAfterIsTheComparisonSolution) {
-  // W' = -(alpha / 2) W + g from W(0) = w0: w0 e^{-alpha t / 2} + (2 g / alpha)(1 - e^{-alpha t / 2}).
+  // W' = -(alpha / 2) W + g from W(0) = w0: w0 e^{-alpha t / 2} + (2 g / alpha)(1 - e^{-alpha t /
+  // 2}).
   const double w = level_after(3.0, 2.0, 1.0, {1.0, 1.0});
   const double exact = 3.0 * std::exp(-1.0) + (1.0 - std::exp(-1.0));
   EXPECT_GE(w, exact);

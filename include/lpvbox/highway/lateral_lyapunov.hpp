@@ -21,9 +21,9 @@ namespace lpvbox::highway {
 /// With \f$W = \sqrt{V}\f$ the state lies in the ellipse \f$\{e^\top P e \le W^2\}\f$, so
 /// \f$|e_j| \le W \sqrt{(P^{-1})_{jj}}\f$.
 struct LateralLyapunov {
-  Eigen::Matrix2d P;          ///< exactly the matrix the certificates check
-  double input_gain = 0.0;    ///< upper bound of \f$\sqrt{b^\top P b} = \sqrt{P_{11}}\f$
-  Eigen::Vector2d radius;     ///< upper bounds of \f$\sqrt{(P^{-1})_{jj}}\f$
+  Eigen::Matrix2d P;        ///< exactly the matrix the certificates check
+  double input_gain = 0.0;  ///< upper bound of \f$\sqrt{b^\top P b} = \sqrt{P_{11}}\f$
+  Eigen::Vector2d radius;   ///< upper bounds of \f$\sqrt{(P^{-1})_{jj}}\f$
 };
 
 /// The form chosen for \f$|\rho| \le\f$ `rho_design` and the box \f$\Pi\f$ of `theta`: P
@@ -34,8 +34,8 @@ struct LateralLyapunov {
 const LateralLyapunov& lateral_lyapunov(const ThetaBox& theta, double rho_design);
 
 /// A decay rate \f$\alpha\f$, certified in outward-rounded interval arithmetic, such that
-/// \f[ A(k, c)^\top P + P A(k, c) + \alpha P \preceq 0 \quad \text{for every } k \in [k],\ c \in [c] \f]
-/// (checked at the four vertices: the left side is affine in (k, c)). Then along every
+/// \f[ A(k, c)^\top P + P A(k, c) + \alpha P \preceq 0 \quad \text{for every } k \in [k],\ c \in
+/// [c] \f] (checked at the four vertices: the left side is affine in (k, c)). Then along every
 /// trajectory with parameters in the box, whatever their variation in time,
 /// \f$\dot V \le -\alpha V + 2 W \sqrt{b^\top P b}\,|\omega_y|\f$ (Cauchy-Schwarz in P's inner
 /// product). \f$\alpha\f$ may be negative (growth, still a bound); -infinity when nothing can be
