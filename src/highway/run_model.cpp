@@ -34,23 +34,6 @@ ModelRun run_model(const LpvSystem& system, const HighwayPredictionOptions& opti
   return run;
 }
 
-Bounds add(const Bounds& a, const Bounds& b) {
-  return {rounding::down(a[0] + b[0]), rounding::up(a[1] + b[1])};
-}
-
-Bounds add(const Bounds& a, double c) { return {rounding::down(a[0] + c), rounding::up(a[1] + c)}; }
-
-Bounds multiply(const Bounds& a, const Bounds& b) {
-  const double p[4] = {a[0] * b[0], a[0] * b[1], a[1] * b[0], a[1] * b[1]};
-  return {rounding::down(*std::min_element(p, p + 4)), rounding::up(*std::max_element(p, p + 4))};
-}
-
-Bounds grid_time(Eigen::Index k, double dt) {
-  const double t = static_cast<double>(k) * dt;
-  if (k == 0) return {0.0, 0.0};
-  return {rounding::down(t), rounding::up(t)};
-}
-
 }  // namespace lpvbox::highway::detail
 
 #include <lpvbox/interval/interval_arithmetic.hpp>
@@ -66,7 +49,9 @@ struct CoordinateError {
   Eigen::VectorXd state_rows, input_pad, forward_rows, back_rows;
 };
 
-CoordinateError coordinate_error(const MetzlerTransform& transform, const Eigen::MatrixXd& A_abs, double d_max) {
+/// delta of coordinate_error: |Q - S| <= delta entrywise. @throws NumericalError when the
+/// coordinates are too ill-conditioned.
+double inverse_error(const MetzlerTransform& transform) {
   const Eigen::MatrixXd& P = transform.S_inverse;
   const Eigen::MatrixXd& S = transform.S;
   const Eigen::Index n = S.rows();
@@ -75,14 +60,69 @@ CoordinateError coordinate_error(const MetzlerTransform& transform, const Eigen:
   const Eigen::MatrixXd R = Eigen::MatrixXd::Identity(n, n) - P * S;
   const double r = (R.cwiseAbs() + rounding::gamma(m + 1) * Pa * Sa).rowwise().sum().maxCoeff();
   if (!(r < 0.5)) throw NumericalError("the lateral change of coordinates is too ill-conditioned");
-  const double delta = Sa.rowwise().sum().maxCoeff() * r / (1.0 - r) * (1.0 + 1e-10);
+  return Sa.rowwise().sum().maxCoeff() * r / (1.0 - r) * (1.0 + 1e-10);
+}
+
+Eigen::VectorXd back_rows_of(const MetzlerTransform& transform, double delta) {
+  const Eigen::MatrixXd& S = transform.S;
+  const Eigen::Index n = S.rows();
+  const int m = static_cast<int>(n);
+  const Eigen::MatrixXd Sa = S.cwiseAbs();
+  return (rounding::gamma(2 * m + 2) * Sa.rowwise().sum()).array() + delta * static_cast<double>(n);
+}
+
+/// What coordinate_error needs of the transform alone (delta, back_rows), remembered per thread
+/// for the last few transforms (the lanes, decisions and pieces of a vehicle use the same one),
+/// keyed by the exact bits of S and S^-1: the same values as computing them afresh.
+struct TransformRows {
+  double delta = 0.0;
+  Eigen::VectorXd back_rows;
+};
+
+const TransformRows& remembered_rows(const MetzlerTransform& transform) {
+  struct Entry {
+    Eigen::MatrixXd S, S_inverse;
+    TransformRows rows;
+    bool filled = false;
+  };
+  constexpr std::size_t slots = 4;
+  thread_local std::array<Entry, slots> entries;
+  thread_local std::size_t next = 0;
+  const auto same_bits = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+    return a.rows() == b.rows() && a.cols() == b.cols() &&
+           std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(double)) == 0;
+  };
+  for (const Entry& entry : entries) {
+    if (entry.filled && same_bits(entry.S, transform.S) && same_bits(entry.S_inverse, transform.S_inverse)) {
+      return entry.rows;
+    }
+  }
+  Entry& entry = entries[next];
+  next = (next + 1) % slots;
+  entry.filled = false;  // until filled (inverse_error may throw)
+  entry.S = transform.S;
+  entry.S_inverse = transform.S_inverse;
+  entry.rows.delta = inverse_error(transform);
+  entry.rows.back_rows = back_rows_of(transform, entry.rows.delta);
+  entry.filled = true;
+  return entry.rows;
+}
+
+CoordinateError coordinate_error(const MetzlerTransform& transform, const Eigen::MatrixXd& A_abs, double d_max) {
+  const Eigen::MatrixXd& P = transform.S_inverse;
+  const Eigen::MatrixXd& S = transform.S;
+  const Eigen::Index n = S.rows();
+  const int m = static_cast<int>(n);
+  const Eigen::MatrixXd Pa = P.cwiseAbs(), Sa = S.cwiseAbs();
+  const TransformRows& rows = remembered_rows(transform);
+  const double delta = rows.delta;
   const Eigen::MatrixXd PA = Pa * A_abs;
   CoordinateError e;
   e.state_rows = (rounding::gamma(2 * m + 2) * (PA * Sa) + delta * PA * Eigen::MatrixXd::Ones(n, n))
                      .rowwise().sum() * (1.0 + 1e-10);
   e.input_pad = rounding::gamma(m + 2) * Pa.rowwise().sum() * d_max;  // B = I
   e.forward_rows = rounding::gamma(2 * m + 2) * Pa.rowwise().sum();
-  e.back_rows = (rounding::gamma(2 * m + 2) * Sa.rowwise().sum()).array() + delta * static_cast<double>(n);
+  e.back_rows = rows.back_rows;
   return e;
 }
 
@@ -112,8 +152,9 @@ FixedBasisRunner::FixedBasisRunner(std::shared_ptr<const MetzlerTransform> trans
       z_lower_(i) = rounding::down(z_lower_(i) - pad);
       z_upper_(i) = rounding::up(z_upper_(i) + pad);
     }
-    // back_rows depends on S and S^-1 only (coordinate_error's other rows are the piece's).
-    back_rows_ = coordinate_error(*transform_, A0.cwiseAbs(), 0.0).back_rows;
+    // back_rows depends on S and S^-1 only (coordinate_error's other rows are the piece's):
+    // remembered for the last few transforms, by the exact bits of S and S^-1.
+    back_rows_ = remembered_rows(*transform_).back_rows;
   }
 }
 
@@ -126,27 +167,75 @@ std::unique_ptr<PolytopicPredictor> make_fixed_basis_piece(const MetzlerTransfor
   LPVBOX_DEMAND(!dynamics.vertices().empty() && dynamics.dimension() == n);
   // The same set around the runner's centre: V_i = A0' + Delta A_i', Delta A_i = V_i - A0.
   std::vector<Eigen::MatrixXd> vertices;
+  vertices.reserve(dynamics.vertices().size());
   Eigen::MatrixXd A_abs = A0.cwiseAbs();
-  for (const auto& d : dynamics.vertices()) {
-    const Eigen::MatrixXd V = dynamics.A0() + d;
-    vertices.push_back(V - A0);
-    A_abs = A_abs.cwiseMax(V.cwiseAbs());
+  if (n == 2) {
+    // Entrywise operations: the same values in fixed size, without a heap temporary per vertex.
+    const Eigen::Matrix2d centre = dynamics.A0(), runner_centre = A0;
+    Eigen::Matrix2d abs_max = A_abs;
+    for (const auto& d : dynamics.vertices()) {
+      const Eigen::Matrix2d V = centre + Eigen::Matrix2d(d);
+      vertices.emplace_back(V - runner_centre);
+      abs_max = abs_max.cwiseMax(V.cwiseAbs());
+    }
+    A_abs = abs_max;
+  } else {
+    for (const auto& d : dynamics.vertices()) {
+      const Eigen::MatrixXd V = dynamics.A0() + d;
+      vertices.push_back(V - A0);
+      A_abs = A_abs.cwiseMax(V.cwiseAbs());
+    }
   }
   // Rounding of V_i and V_i - A0 (each one operation per entry): widen every vertex outward is
   // not possible for a polytope, so it goes to the model error below with |A| doubled.
-  const UncertainDynamics around = UncertainDynamics::polytope(A0, vertices);
-  const UncertainDynamics z_dynamics = transform.changes_coordinates() ? transform.apply(around) : around;
   const Eigen::MatrixXd B = transform.changes_coordinates() ? transform.S_inverse : Eigen::MatrixXd::Identity(n, n);
-  auto predictor = std::make_unique<PolytopicPredictor>(z_dynamics, B, InputBounds::constant(input.lower, input.upper),
-                                                        aggregation);
+  std::unique_ptr<PolytopicPredictor> predictor;
+  const bool finite = A0.allFinite() && std::all_of(vertices.begin(), vertices.end(),
+                                                    [](const Eigen::MatrixXd& v) { return v.allFinite(); });
+  if (!finite) {
+    // UncertainDynamics::polytope rejects it (InputError): the same error as always.
+    const UncertainDynamics around = UncertainDynamics::polytope(A0, vertices);
+    const UncertainDynamics z_dynamics = transform.changes_coordinates() ? transform.apply(around) : around;
+    predictor = std::make_unique<PolytopicPredictor>(z_dynamics, B, InputBounds::constant(input.lower, input.upper),
+                                                     aggregation);
+  } else if (transform.changes_coordinates()) {
+    // transform.apply(UncertainDynamics::polytope(A0, vertices)) computes S^-1 A0 S and
+    // S^-1 Delta A_i S with these same expressions; from_vertices then gives the predictor of
+    // those dynamics without building them (their hull, copies).
+    const Eigen::MatrixXd& S = transform.S;
+    const Eigen::MatrixXd& S_inverse = transform.S_inverse;
+    const Eigen::MatrixXd z_A0 = S_inverse * A0 * S;
+    std::vector<Eigen::MatrixXd> z_vertices;
+    z_vertices.reserve(vertices.size());
+    for (const auto& vertex : vertices) z_vertices.push_back(S_inverse * vertex * S);
+    predictor = PolytopicPredictor::from_vertices(z_A0, z_vertices, B, InputBounds::constant(input.lower, input.upper),
+                                                  aggregation);
+  } else {
+    predictor = PolytopicPredictor::from_vertices(A0, vertices, B, InputBounds::constant(input.lower, input.upper),
+                                                  aggregation);
+  }
   if (guaranteed) {
     const double d_max = std::max(input.lower.cwiseAbs().maxCoeff(), input.upper.cwiseAbs().maxCoeff());
     const CoordinateError error = coordinate_error(transform, 2.0 * A_abs, d_max);
     // The vertices V_i - A0 were rounded: |fl(V - A0) - (V - A0)| <= u |V - A0|, per ||x||.
     Eigen::VectorXd vertex_rows = Eigen::VectorXd::Zero(n);
-    for (const auto& v : vertices) {
-      vertex_rows = vertex_rows.cwiseMax(
-          (transform.S_inverse.cwiseAbs() * v.cwiseAbs() * transform.S.cwiseAbs()).rowwise().sum());
+    if (n == 2) {
+      // The same products in fixed size (no temporaries on the heap): every factor is >= 0, so
+      // each entry is a00 b00 + a01 b10 etc. rounded the same way in both.
+      const Eigen::Matrix2d P_abs = transform.S_inverse.cwiseAbs(), S_abs = transform.S.cwiseAbs();
+      Eigen::Vector2d rows = Eigen::Vector2d::Zero();
+      for (const auto& v : vertices) {
+        const Eigen::Matrix2d v_abs = v.cwiseAbs();
+        const Eigen::Matrix2d left = P_abs * v_abs;
+        const Eigen::Matrix2d product = left * S_abs;
+        rows = rows.cwiseMax(product.rowwise().sum());
+      }
+      vertex_rows = rows;
+    } else {
+      for (const auto& v : vertices) {
+        vertex_rows = vertex_rows.cwiseMax(
+            (transform.S_inverse.cwiseAbs() * v.cwiseAbs() * transform.S.cwiseAbs()).rowwise().sum());
+      }
     }
     predictor->widen_for_model_error(error.state_rows + 4.0 * rounding::unit * vertex_rows, error.input_pad);
   }
@@ -169,8 +258,28 @@ void FixedBasisRunner::advance(const PolytopicPredictor& piece, double dt, Eigen
       integrator_->step(piece, t_, dt, z_lower_, z_upper_);
     }
     t_ += dt;
-    lo.noalias() = S_plus_ * z_lower_ - S_minus_ * z_upper_;
-    hi.noalias() = S_plus_ * z_upper_ - S_minus_ * z_lower_;
+    // x = S z by Lemma 1: lo = S+ z_lo - S- z_hi, hi = S+ z_hi - S- z_lo, with the operations
+    // of Eigen's matrix-vector product (each sum from 0 in column order, the first product
+    // added to a zeroed result, the second subtracted), without its call per product.
+    {
+      const double* __restrict sp = S_plus_.data();
+      const double* __restrict sm = S_minus_.data();
+      const double* __restrict zl = z_lower_.data();
+      const double* __restrict zu = z_upper_.data();
+      for (Eigen::Index i = 0; i < n; ++i) {
+        double pl = 0.0, ph = 0.0, ml = 0.0, mh = 0.0;
+        for (Eigen::Index j = 0; j < n; ++j) {
+          pl += sp[i + j * n] * zl[j];
+          ph += sp[i + j * n] * zu[j];
+        }
+        for (Eigen::Index j = 0; j < n; ++j) {
+          ml += sm[i + j * n] * zu[j];
+          mh += sm[i + j * n] * zl[j];
+        }
+        lo(i) = (pl + 0.0) - ml;
+        hi(i) = (ph + 0.0) - mh;
+      }
+    }
     if (guaranteed_) {
       const double norm = std::max(z_lower_.cwiseAbs().maxCoeff(), z_upper_.cwiseAbs().maxCoeff());
       for (Eigen::Index i = 0; i < n; ++i) {

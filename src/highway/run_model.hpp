@@ -5,10 +5,13 @@
 #include <lpvbox/highway/longitudinal_model.hpp>
 #include <lpvbox/highway/prediction_options.hpp>
 #include <lpvbox/highway/traffic_snapshot.hpp>
+#include <lpvbox/interval/rounding.hpp>
 #include <lpvbox/model/lpv_system.hpp>
 #include <lpvbox/prediction.hpp>
 
 #include <Eigen/Core>
+
+#include <algorithm>
 
 namespace lpvbox::highway::detail {
 
@@ -28,18 +31,27 @@ ModelRun run_model(const LpvSystem& system, const HighwayPredictionOptions& opti
                    bool time_invariant_parameters, double dt, Eigen::Index steps,
                    PredictionCache* cache = nullptr);
 
-/// [a + b] rounded outward.
-Bounds add(const Bounds& a, const Bounds& b);
+/// [a + b] rounded outward. (Inline: the models call these thousands of times per prediction.)
+inline Bounds add(const Bounds& a, const Bounds& b) {
+  return {rounding::down(a[0] + b[0]), rounding::up(a[1] + b[1])};
+}
 /// [a] + c rounded outward.
-Bounds add(const Bounds& a, double c);
+inline Bounds add(const Bounds& a, double c) { return {rounding::down(a[0] + c), rounding::up(a[1] + c)}; }
 /// The interval product [a][b] rounded outward.
-Bounds multiply(const Bounds& a, const Bounds& b);
+inline Bounds multiply(const Bounds& a, const Bounds& b) {
+  const double p[4] = {a[0] * b[0], a[0] * b[1], a[1] * b[0], a[1] * b[1]};
+  return {rounding::down(*std::min_element(p, p + 4)), rounding::up(*std::max_element(p, p + 4))};
+}
 /// The hull of two intervals.
 inline Bounds hull(const Bounds& a, const Bounds& b) {
   return {a[0] < b[0] ? a[0] : b[0], a[1] > b[1] ? a[1] : b[1]};
 }
 /// \f$[k\,dt]\f$: the real time of grid point k, enclosed.
-Bounds grid_time(Eigen::Index k, double dt);
+inline Bounds grid_time(Eigen::Index k, double dt) {
+  const double t = static_cast<double>(k) * dt;
+  if (k == 0) return {0.0, 0.0};
+  return {rounding::down(t), rounding::up(t)};
+}
 
 }  // namespace lpvbox::highway::detail
 

@@ -9,8 +9,15 @@
 namespace lpvbox {
 namespace {
 
+/// `where` names the sample in messages (built only for one).
+template <typename Where>
 void check_sample(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Eigen::Index m,
-                  const std::string& where) {
+                  const Where& where_of) {
+  if (lower.size() == m && upper.size() == m && lower.allFinite() && upper.allFinite() &&
+      (lower.array() <= upper.array()).all()) {
+    return;
+  }
+  const std::string where = where_of();
   if (lower.size() != m || upper.size() != m) {
     throw InputError(where + ": expected " + std::to_string(m) + " bounds, got " +
                      std::to_string(lower.size()) + " lower and " + std::to_string(upper.size()) +
@@ -55,66 +62,88 @@ InputBounds InputBounds::piecewise_linear(std::vector<double> times,
                        "]: expected finite times strictly increasing, got " +
                        std::to_string(times[k]));
     }
-    check_sample(lower[k], upper[k], lower.front().size(), "input[" + std::to_string(k) + "]");
+    check_sample(lower[k], upper[k], lower.front().size(), [k] { return "input[" + std::to_string(k) + "]"; });
   }
   InputBounds b;
-  b.times_ = std::move(times);
-  b.lower_ = std::move(lower);
-  b.upper_ = std::move(upper);
+  b.samples_ = std::make_shared<const Samples>(Samples{std::move(times), std::move(lower), std::move(upper)});
   return b;
 }
 
 void InputBounds::evaluate(double t, Eigen::Ref<Eigen::VectorXd> lower,
                            Eigen::Ref<Eigen::VectorXd> upper) const {
-  if (times_.size() == 1 || t <= times_.front()) {
-    lower = lower_.front();
-    upper = upper_.front();
+  const std::vector<double>& times = samples_->times;
+  const std::vector<Eigen::VectorXd>& lower_samples = samples_->lower;
+  const std::vector<Eigen::VectorXd>& upper_samples = samples_->upper;
+  if (times.size() == 1 || t <= times.front()) {
+    lower = lower_samples.front();
+    upper = upper_samples.front();
     return;
   }
-  if (t >= times_.back()) {
-    lower = lower_.back();
-    upper = upper_.back();
+  if (t >= times.back()) {
+    lower = lower_samples.back();
+    upper = upper_samples.back();
     return;
   }
-  // First sample strictly after t; t lies in [times_[k-1], times_[k]).
-  const auto it = std::upper_bound(times_.begin(), times_.end(), t);
-  const auto k = static_cast<std::size_t>(it - times_.begin());
-  const double w = (t - times_[k - 1]) / (times_[k] - times_[k - 1]);
-  lower = (1.0 - w) * lower_[k - 1] + w * lower_[k];
-  upper = (1.0 - w) * upper_[k - 1] + w * upper_[k];
+  // First sample strictly after t; t lies in [times[k-1], times[k]).
+  const auto it = std::upper_bound(times.begin(), times.end(), t);
+  const auto k = static_cast<std::size_t>(it - times.begin());
+  const double w = (t - times[k - 1]) / (times[k] - times[k - 1]);
+  lower = (1.0 - w) * lower_samples[k - 1] + w * lower_samples[k];
+  upper = (1.0 - w) * upper_samples[k - 1] + w * upper_samples[k];
 }
 
 void InputBounds::enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
                           Eigen::Ref<Eigen::VectorXd> upper) const {
   LPVBOX_DEMAND(t0 <= t1);
-  if (times_.size() == 1) {
-    lower = lower_.front();
-    upper = upper_.front();
+  const std::vector<double>& times = samples_->times;
+  const std::vector<Eigen::VectorXd>& lower_samples = samples_->lower;
+  const std::vector<Eigen::VectorXd>& upper_samples = samples_->upper;
+  if (times.size() == 1) {
+    lower = lower_samples.front();
+    upper = upper_samples.front();
     return;
   }
   // The bounds are linear between samples: the extremes over [t0, t1] are at t0, t1 or at a
   // sample inside. An interpolated value is within 8u (|a| + |b|) of the exact one (a, b the
   // samples around it) and never outside [min(a, b), max(a, b)].
-  const auto value_at = [this](double t, Eigen::Index i, bool lower_side) {
-    const auto& samples = lower_side ? lower_ : upper_;
-    if (t <= times_.front()) return samples.front()(i);
-    if (t >= times_.back()) return samples.back()(i);
-    const auto it = std::upper_bound(times_.begin(), times_.end(), t);
-    const auto k = static_cast<std::size_t>(it - times_.begin());
-    const double a = samples[k - 1](i), b = samples[k](i);
-    const double w = (t - times_[k - 1]) / (times_[k] - times_[k - 1]);
-    const double v = (1.0 - w) * a + w * b;
+  // Where t falls (before the first sample, after the last, or in [t_{k-1}, t_k) with weight w),
+  // found once per end for every component.
+  struct Where {
+    int side = 0;  // -1 before the first sample, 1 after the last, 0 inside
+    std::size_t k = 0;
+    double w = 0.0;
+  };
+  const auto where = [&times](double t) {
+    Where at;
+    if (t <= times.front()) {
+      at.side = -1;
+    } else if (t >= times.back()) {
+      at.side = 1;
+    } else {
+      const auto it = std::upper_bound(times.begin(), times.end(), t);
+      at.k = static_cast<std::size_t>(it - times.begin());
+      at.w = (t - times[at.k - 1]) / (times[at.k] - times[at.k - 1]);
+    }
+    return at;
+  };
+  const auto value_at = [](const Where& at, const std::vector<Eigen::VectorXd>& samples, Eigen::Index i,
+                           bool lower_side) {
+    if (at.side < 0) return samples.front()(i);
+    if (at.side > 0) return samples.back()(i);
+    const double a = samples[at.k - 1](i), b = samples[at.k](i);
+    const double v = (1.0 - at.w) * a + at.w * b;
     const double pad = 8.0 * rounding::unit * (std::abs(a) + std::abs(b)) + rounding::underflow(4);
     return lower_side ? std::max(v - pad, std::min(a, b)) : std::min(v + pad, std::max(a, b));
   };
-  const auto first_inside = std::upper_bound(times_.begin(), times_.end(), t0);
+  const Where at0 = where(t0), at1 = where(t1);
+  const auto first_inside = std::upper_bound(times.begin(), times.end(), t0);
   for (Eigen::Index i = 0; i < lower.size(); ++i) {
-    double lo = std::min(value_at(t0, i, true), value_at(t1, i, true));
-    double hi = std::max(value_at(t0, i, false), value_at(t1, i, false));
-    for (auto it = first_inside; it != times_.end() && *it < t1; ++it) {
-      const auto k = static_cast<std::size_t>(it - times_.begin());
-      lo = std::min(lo, lower_[k](i));
-      hi = std::max(hi, upper_[k](i));
+    double lo = std::min(value_at(at0, lower_samples, i, true), value_at(at1, lower_samples, i, true));
+    double hi = std::max(value_at(at0, upper_samples, i, false), value_at(at1, upper_samples, i, false));
+    for (auto it = first_inside; it != times.end() && *it < t1; ++it) {
+      const auto k = static_cast<std::size_t>(it - times.begin());
+      lo = std::min(lo, lower_samples[k](i));
+      hi = std::max(hi, upper_samples[k](i));
     }
     lower(i) = lo;
     upper(i) = hi;

@@ -19,22 +19,56 @@ PolytopicPredictor::PolytopicPredictor(const UncertainDynamics& dynamics,
       scratch_lower_(dynamics.dimension()),
       scratch_upper_(dynamics.dimension()) {
   LPVBOX_DEMAND(B.rows() == dynamics.dimension());
+  finish(B, dynamics.vertices());
+}
+
+PolytopicPredictor::PolytopicPredictor(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& B, InputBounds input,
+                                       Aggregation aggregation)
+    : split_(A0),
+      aggregation_(aggregation),
+      input_term_(B, std::move(input)),
+      scratch_lower_(A0.rows()),
+      scratch_upper_(A0.rows()) {}
+
+std::unique_ptr<PolytopicPredictor> PolytopicPredictor::from_vertices(const Eigen::MatrixXd& A0,
+                                                                      const std::vector<Eigen::MatrixXd>& vertices,
+                                                                      const Eigen::MatrixXd& B, InputBounds input,
+                                                                      Aggregation aggregation) {
+  LPVBOX_DEMAND(A0.rows() == A0.cols() && B.rows() == A0.rows() && !vertices.empty());
+  // (make_unique cannot reach the private constructor.)
+  std::unique_ptr<PolytopicPredictor> made(new PolytopicPredictor(A0, B, std::move(input), aggregation));
+  PolytopicPredictor& p = *made;
+  const Eigen::Index n = A0.rows();
+  // As UncertainDynamics::finish_polytope: Delta A_+ = sum_i Delta A_i^+, in the vertices' order.
+  p.delta_plus_ = Eigen::MatrixXd::Zero(n, n);
+  p.delta_minus_ = Eigen::MatrixXd::Zero(n, n);
+  for (const auto& vertex : vertices) {
+    LPVBOX_DEMAND(vertex.rows() == n && vertex.cols() == n);
+    p.delta_plus_ += positive_part(vertex);
+    p.delta_minus_ += negative_part(vertex);
+  }
+  p.finish(B, vertices);
+  return made;
+}
+
+void PolytopicPredictor::finish(const Eigen::MatrixXd& B, const std::vector<Eigen::MatrixXd>& vertices) {
+  LPVBOX_DEMAND(B.rows() == split_.metzler_part.rows());
   LPVBOX_DEMAND((delta_plus_.array() >= 0.0).all() && (delta_minus_.array() >= 0.0).all());
   // A0 = M - N (MetzlerSplit); N = 0 for a Metzler A0 and then its product is skipped.
   has_remainder_ = !split_.is_exact();
   if (aggregation_ == Aggregation::sum || per_entry_) {
     vertex_row_sums_ = (delta_plus_ + delta_minus_).rowwise().sum();
   } else {
-    LPVBOX_DEMAND(!dynamics.vertices().empty());
-    const Eigen::Index n = dynamics.dimension();
-    vertex_count_ = static_cast<Eigen::Index>(dynamics.vertices().size());
+    LPVBOX_DEMAND(!vertices.empty());
+    const Eigen::Index n = split_.metzler_part.rows();
+    vertex_count_ = static_cast<Eigen::Index>(vertices.size());
     // The vertices stacked into one (count n) x n matrix: one pass over its columns computes
     // every vertex's bound at once, in a loop long enough to vectorise.
     stacked_plus_.resize(vertex_count_ * n, n);
     stacked_minus_.resize(vertex_count_ * n, n);
     vertex_row_sums_ = Eigen::VectorXd::Zero(n);
     for (Eigen::Index v = 0; v < vertex_count_; ++v) {
-      const Eigen::MatrixXd& vertex = dynamics.vertices()[static_cast<std::size_t>(v)];
+      const Eigen::MatrixXd& vertex = vertices[static_cast<std::size_t>(v)];
       stacked_plus_.middleRows(v * n, n) = positive_part(vertex);
       stacked_minus_.middleRows(v * n, n) = negative_part(vertex);
       vertex_row_sums_ = vertex_row_sums_.cwiseMax(vertex.cwiseAbs().rowwise().sum());
@@ -91,6 +125,48 @@ void PolytopicPredictor::vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lo
   // Lemma 1 per vertex: DA_i x in [DA_i^+ x_lo - DA_i^- x_hi, DA_i^+ x_hi - DA_i^- x_lo]; the
   // paper's per-vertex form replaces x_lo by -x_lo^- and x_hi by x_hi^+.
   const bool lemma1 = aggregation_ == Aggregation::max_lemma1;
+  if (n == 2) {
+    // The same sums in the same order as the general loop below, one vertex at a time in
+    // registers (the highway models are 2-state: most of their steps come here).
+    const Eigen::Index rows = vertex_count_ * 2;
+    const double* __restrict p0 = stacked_plus_.data();
+    const double* __restrict m0 = stacked_minus_.data();
+    const double* __restrict p1 = p0 + rows;
+    const double* __restrict m1 = m0 + rows;
+    const double a0 = lemma1 ? lower(0) : -std::max(-lower(0), 0.0);
+    const double b0 = lemma1 ? upper(0) : std::max(upper(0), 0.0);
+    const double a1 = lemma1 ? lower(1) : -std::max(-lower(1), 0.0);
+    const double b1 = lemma1 ? upper(1) : std::max(upper(1), 0.0);
+    double lo0 = 0.0, lo1 = 0.0, hi0 = 0.0, hi1 = 0.0;
+    for (Eigen::Index v = 0; v < vertex_count_; ++v) {
+      const Eigen::Index r = 2 * v;
+      double s = 0.0, u = 0.0, s1 = 0.0, u1 = 0.0;
+      s += a0 * p0[r] - b0 * m0[r];
+      u += b0 * p0[r] - a0 * m0[r];
+      s1 += a0 * p0[r + 1] - b0 * m0[r + 1];
+      u1 += b0 * p0[r + 1] - a0 * m0[r + 1];
+      s += a1 * p1[r] - b1 * m1[r];
+      u += b1 * p1[r] - a1 * m1[r];
+      s1 += a1 * p1[r + 1] - b1 * m1[r + 1];
+      u1 += b1 * p1[r + 1] - a1 * m1[r + 1];
+      if (v == 0) {
+        lo0 = s;
+        hi0 = u;
+        lo1 = s1;
+        hi1 = u1;
+      } else {
+        lo0 = std::min(lo0, s);
+        hi0 = std::max(hi0, u);
+        lo1 = std::min(lo1, s1);
+        hi1 = std::max(hi1, u1);
+      }
+    }
+    wl[0] = lo0;
+    wl[1] = lo1;
+    wu[0] = hi0;
+    wu[1] = hi1;
+    return;
+  }
   const Eigen::Index rows = vertex_count_ * n;
   double* __restrict sl = vertex_lower_.data();
   double* __restrict su = vertex_upper_.data();

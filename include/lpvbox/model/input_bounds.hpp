@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <vector>
 
 namespace lpvbox {
@@ -23,11 +24,11 @@ class InputBounds {
   static InputBounds piecewise_linear(std::vector<double> times, std::vector<Eigen::VectorXd> lower,
                                       std::vector<Eigen::VectorXd> upper);
 
-  Eigen::Index dimension() const { return lower_.front().size(); }
-  bool is_constant() const { return times_.size() == 1; }
-  const std::vector<double>& times() const { return times_; }
-  const std::vector<Eigen::VectorXd>& lower_samples() const { return lower_; }
-  const std::vector<Eigen::VectorXd>& upper_samples() const { return upper_; }
+  Eigen::Index dimension() const { return samples_->lower.front().size(); }
+  bool is_constant() const { return samples_->times.size() == 1; }
+  const std::vector<double>& times() const { return samples_->times; }
+  const std::vector<Eigen::VectorXd>& lower_samples() const { return samples_->lower; }
+  const std::vector<Eigen::VectorXd>& upper_samples() const { return samples_->upper; }
 
   /// Writes the bounds at time t into `lower`, `upper` (sized m; no allocation).
   void evaluate(double t, Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const;
@@ -40,10 +41,14 @@ class InputBounds {
                Eigen::Ref<Eigen::VectorXd> upper) const;
 
  private:
+  struct Samples {
+    std::vector<double> times;
+    std::vector<Eigen::VectorXd> lower;
+    std::vector<Eigen::VectorXd> upper;
+  };
   InputBounds() = default;
-  std::vector<double> times_;
-  std::vector<Eigen::VectorXd> lower_;
-  std::vector<Eigen::VectorXd> upper_;
+  // Immutable once built, so copies share it (systems and predictors copy their input bounds).
+  std::shared_ptr<const Samples> samples_;
 };
 
 }  // namespace lpvbox

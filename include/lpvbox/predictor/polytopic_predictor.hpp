@@ -8,6 +8,8 @@
 #include <lpvbox/predictor/interval_predictor.hpp>
 #include <lpvbox/transform/metzler_split.hpp>
 
+#include <memory>
+#include <vector>
 
 namespace lpvbox {
 
@@ -34,6 +36,16 @@ class PolytopicPredictor final : public IntervalPredictor {
   PolytopicPredictor(const UncertainDynamics& dynamics, const Eigen::MatrixXd& B,
                      InputBounds input, Aggregation aggregation = Aggregation::sum);
 
+  /// The predictor of `PolytopicPredictor(UncertainDynamics::polytope(A0, vertices), B, input,
+  /// aggregation)` (the same values: \f$\Delta A_\pm = \sum_i \Delta A_i^\pm\f$ summed in the
+  /// same order), without building the dynamics object (its hull and copies), for callers that
+  /// build many such predictors. The vertices \f$\Delta A_i\f$ must be finite (as
+  /// UncertainDynamics::polytope requires) and non-empty.
+  static std::unique_ptr<PolytopicPredictor> from_vertices(const Eigen::MatrixXd& A0,
+                                                           const std::vector<Eigen::MatrixXd>& vertices,
+                                                           const Eigen::MatrixXd& B, InputBounds input,
+                                                           Aggregation aggregation = Aggregation::sum);
+
   Eigen::Index dimension() const override { return split_.metzler_part.rows(); }
   std::string_view equation() const override { return "IP_main"; }
   void derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& lower,
@@ -58,6 +70,12 @@ class PolytopicPredictor final : public IntervalPredictor {
   Aggregation aggregation() const { return aggregation_; }
 
  private:
+  /// from_vertices(): the centre split and the input; finish() does the rest.
+  PolytopicPredictor(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& B, InputBounds input, Aggregation aggregation);
+  /// Checks the parts and fills the vertex data (vertex_row_sums_, stacked_*) from
+  /// delta_plus_, delta_minus_ and the vertices (used only by the max aggregations).
+  void finish(const Eigen::MatrixXd& B, const std::vector<Eigen::MatrixXd>& vertices);
+
   /// Writes (overwrites) the bounds \f$\underline{w}, \overline{w}\f$ of the vertex term.
   void vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lower,
                    const Eigen::Ref<const Eigen::VectorXd>& upper, Eigen::Ref<Eigen::VectorXd> w_lower,
