@@ -5,11 +5,12 @@
 ///   interaction terms stay off and the predictions tight (the planner's common case).
 /// - Mid: the ego in lane 1 amid 10 vehicles on 3 lanes (5 ahead, 5 behind, 50 m apart per
 ///   lane, each at its desired speed): every vehicle behind the ego depends on its plan.
-/// - DenseStart: scenario D at t = 0 (the ego behind its 10 vehicles: none depends on the ego's
-///   plan; in D every sequence is unsafe, so every plan is predicted).
+/// - DenseStart: D40 (scenario D's traffic at 40 m, braking from the start) at t = 0 (the ego
+///   behind its 10 vehicles: none depends on the ego's plan).
 /// - EmptyRoad: no vehicle: the search itself (ego motion of the distinct plans, rewards).
-/// Each also exhaustive (every distinct plan predicted). Counters: `plans` (distinct plans),
-/// `predicted` (plans whose prediction was computed).
+/// Each also exhaustive (every distinct plan predicted), and some with the plans integrated on
+/// one thread (`_OneThread`; the default is PlannerOptions::threads = 2). Times are wall-clock.
+/// Counters: `plans` (distinct plans), `predicted` (plans whose prediction was computed).
 
 #include <lpvbox/highway/robust_planner.hpp>
 #include <lpvbox/highway/scenarios.hpp>
@@ -106,9 +107,11 @@ Case empty_road() {
   return c;
 }
 
-void run(benchmark::State& state, const Case& c, bool exhaustive) {
+/// Wall-clock time (UseRealTime below): the plans are integrated on `threads` threads.
+void run(benchmark::State& state, const Case& c, bool exhaustive, int threads = PlannerOptions{}.threads) {
   PlannerOptions options;
   options.exhaustive = exhaustive;
+  options.threads = threads;
   const RobustPlanner planner(options);
   PlanDecision decision;
   for (auto _ : state) {
@@ -119,6 +122,7 @@ void run(benchmark::State& state, const Case& c, bool exhaustive) {
   state.counters["plans"] = static_cast<double>(decision.distinct_plans);
   state.counters["predicted"] = static_cast<double>(decision.sequences);
   state.counters["safe"] = decision.safe ? 1.0 : 0.0;
+  state.counters["threads"] = threads;
 }
 
 void BM_Planner_Free(benchmark::State& s) { run(s, free_traffic(), false); }
@@ -126,16 +130,22 @@ void BM_Planner_Free_Exhaustive(benchmark::State& s) { run(s, free_traffic(), tr
 void BM_Planner_Mid(benchmark::State& s) { run(s, mid_traffic(), false); }
 void BM_Planner_Mid_Exhaustive(benchmark::State& s) { run(s, mid_traffic(), true); }
 void BM_Planner_DenseStart(benchmark::State& s) { run(s, dense_start(), false); }
+void BM_Planner_Free_OneThread(benchmark::State& s) { run(s, free_traffic(), false, 1); }
+void BM_Planner_Mid_OneThread(benchmark::State& s) { run(s, mid_traffic(), false, 1); }
+void BM_Planner_DenseStart_OneThread(benchmark::State& s) { run(s, dense_start(), false, 1); }
 void BM_Planner_EmptyRoad(benchmark::State& s) { run(s, empty_road(), false); }
 void BM_Planner_EmptyRoad_Exhaustive(benchmark::State& s) { run(s, empty_road(), true); }
 
 }  // namespace
 
-BENCHMARK(BM_Planner_Free)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Planner_Free_Exhaustive)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Planner_Mid)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Planner_Mid_Exhaustive)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Planner_DenseStart)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Planner_EmptyRoad)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Planner_EmptyRoad_Exhaustive)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Planner_Free)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Planner_Free_Exhaustive)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Planner_Mid)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Planner_Mid_Exhaustive)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Planner_DenseStart)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Planner_Free_OneThread)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Planner_Mid_OneThread)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Planner_DenseStart_OneThread)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Planner_EmptyRoad)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Planner_EmptyRoad_Exhaustive)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

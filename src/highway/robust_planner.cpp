@@ -9,11 +9,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <exception>
+#include <iterator>
 #include <numbers>
 #include <numeric>
 #include <optional>
 #include <span>
 #include <string>
+#include <system_error>
+#include <thread>
 #include <utility>
 
 namespace lpvbox::highway {
@@ -56,6 +60,7 @@ void validate(const PlannerOptions& o) {
   if (o.depth < 1 || o.depth > 6) fail("depth", "an integer in [1, 6]", o.depth);
   if (!(o.discount >= 0.0 && o.discount <= 1.0)) fail("discount", "a number in [0, 1]", o.discount);
   if (o.substeps < 1) fail("substeps", "an integer >= 1", o.substeps);
+  if (o.threads < 1 || o.threads > 64) fail("threads", "an integer in [1, 64]", o.threads);
   if (!(o.margin >= 0.0) || !std::isfinite(o.margin)) fail("margin", "a number >= 0", o.margin);
   if (!(o.high_speed_reward >= 0.0 && o.right_lane_reward >= 0.0 &&
         o.high_speed_reward + o.right_lane_reward > 0.0))
@@ -212,23 +217,56 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
   std::vector<Candidate> candidates;
   std::array<std::pair<std::size_t, std::size_t>, 5> range{};
   {
-    TreeBuilder tree(o, road, snapshot.ego.id, per_decision);
+    // The distinct first actions, then their subtrees, which are independent: integrated on up
+    // to o.threads threads (each with its own builder), concatenated in preference order, so the
+    // candidates are the same whatever the number of threads.
     std::vector<EgoController> firsts;
-    std::vector<std::pair<std::size_t, std::size_t>> first_ranges;
+    std::vector<MetaAction> first_actions;
+    std::array<std::size_t, 5> subtree_of{};
     for (const MetaAction action : kPreference) {
       EgoController first = ego;
       first.apply(action, road);
       const auto same = std::find(firsts.begin(), firsts.end(), first);
-      if (same != firsts.end()) {
-        range[index_of(action)] = first_ranges[static_cast<std::size_t>(same - firsts.begin())];
-        continue;
-      }
-      const std::size_t begin = candidates.size();
-      tree.expand_first(action, ego, ego_state, candidates);
+      subtree_of[index_of(action)] = static_cast<std::size_t>(same - firsts.begin());
+      if (same != firsts.end()) continue;
       firsts.push_back(first);
-      first_ranges.emplace_back(begin, candidates.size());
-      range[index_of(action)] = first_ranges.back();
+      first_actions.push_back(action);
     }
+    std::vector<std::vector<Candidate>> subtrees(first_actions.size());
+    std::vector<std::exception_ptr> errors(first_actions.size());
+    const auto build = [&](std::size_t worker, std::size_t workers) {
+      TreeBuilder tree(o, road, snapshot.ego.id, per_decision);
+      for (std::size_t f = worker; f < first_actions.size(); f += workers) {
+        try {
+          tree.expand_first(first_actions[f], ego, ego_state, subtrees[f]);
+        } catch (...) {
+          errors[f] = std::current_exception();
+        }
+      }
+    };
+    const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(o.threads), first_actions.size());
+    std::vector<std::thread> helpers;
+    std::vector<std::size_t> here;  // workers whose thread could not start: run on this one
+    for (std::size_t w = 1; w < workers; ++w) {
+      try {
+        helpers.emplace_back(build, w, workers);
+      } catch (const std::system_error&) {
+        here.push_back(w);
+      }
+    }
+    build(0, workers);  // build() catches everything: the joins are always reached
+    for (const std::size_t w : here) build(w, workers);
+    for (std::thread& helper : helpers) helper.join();
+    for (const std::exception_ptr& error : errors) {
+      if (error) std::rethrow_exception(error);
+    }
+    std::vector<std::pair<std::size_t, std::size_t>> first_ranges;
+    for (std::vector<Candidate>& subtree : subtrees) {
+      const std::size_t begin = candidates.size();
+      std::move(subtree.begin(), subtree.end(), std::back_inserter(candidates));
+      first_ranges.emplace_back(begin, candidates.size());
+    }
+    for (const MetaAction action : kPreference) range[index_of(action)] = first_ranges[subtree_of[index_of(action)]];
   }
 
   // The worst case of one plan: its prediction, the first step at which it may overlap.

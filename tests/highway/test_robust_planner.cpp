@@ -301,6 +301,16 @@ TEST(RobustPlanner, DeterministicAndPruningIsExact) {
     all.exhaustive = true;
     const PlanDecision exhaustive = RobustPlanner(all).decide(c.snapshot, c.ego, c.state);
     expect_same_decision(first, exhaustive);
+    // The plans' integration spread over threads: the same decision, the same plan bit for bit.
+    for (const int threads : {1, 3}) {
+      PlannerOptions threaded = default_options();
+      threaded.threads = threads;
+      const PlanDecision other = RobustPlanner(threaded).decide(c.snapshot, c.ego, c.state);
+      expect_same_decision(first, other);
+      EXPECT_EQ(first.sequences, other.sequences);
+      ASSERT_EQ(first.plan.states.size(), other.plan.states.size());
+      for (std::size_t s = 0; s < first.plan.states.size(); ++s) EXPECT_EQ(first.plan.states[s].y, other.plan.states[s].y);
+    }
     EXPECT_EQ(exhaustive.sequences, exhaustive.distinct_plans);
     EXPECT_LE(first.sequences, exhaustive.sequences);
     EXPECT_GE(first.latency, 0.0);
@@ -398,6 +408,9 @@ TEST(RobustPlanner, RejectsBadOptions) {
   EXPECT_THROW(RobustPlanner{options}, InputError);
   options = default_options();
   options.prediction.decision_period = 0.55;
+  EXPECT_THROW(RobustPlanner{options}, InputError);
+  options = default_options();
+  options.threads = 0;
   EXPECT_THROW(RobustPlanner{options}, InputError);
 }
 

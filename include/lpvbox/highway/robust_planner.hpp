@@ -60,6 +60,9 @@ struct PlannerOptions {
   std::array<double, 2> reward_speed_range{20.0, 30.0};  ///< [m/s]
   double margin = 0.0;  ///< extra clearance added to the footprints [m]
   int substeps = 10;    ///< Runge-Kutta steps per dt of the ego's motion (as the simulation)
+  /// Threads that integrate the ego's plans (one subtree per first action each; the main thread
+  /// is one of them). The decision is the same for any count; 1 runs none.
+  int threads = 2;
   /// Predict every distinct plan (same decision as the default pruned search, more work).
   bool exhaustive = false;
   /// The predictor of the other vehicles (method, dt, lane model...); its horizon is replaced
