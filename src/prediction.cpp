@@ -54,16 +54,30 @@ void add_centre(TimeSeries& lower, TimeSeries& upper, const Eigen::VectorXd& c, 
   }
 }
 
-/// The floating-point error of running in coordinates z = P x with P = S_inverse and mapping back
-/// with S (docs/soundness.md): Q = P^{-1} differs from S, and P A S, P B are rounded.
-struct CoordinateError {
-  Eigen::VectorXd state_rows;   ///< |P A Q - fl(P A S)| 1, per ||z||_inf, over admissible A
-  Eigen::VectorXd input_pad;    ///< |P B - fl(P B)| 1 max |d|
-  Eigen::VectorXd forward_rows; ///< z0 = P x0 is rounded: per ||x0 - x_c||_inf
-  Eigen::VectorXd back_rows;    ///< x = Q z, computed with S: per ||z||_inf
-};
+/// coordinate_error() for one system: |A(theta)| <= |A0| + max_i |Delta A_i| elementwise (or the
+/// hull's for the interval form), and the largest |d| of its input samples.
+detail::CoordinateError coordinate_error(const MetzlerTransform& transform, const LpvSystem& system) {
+  const Eigen::Index n = transform.S.rows();
+  const detail::TransformError own =
+      detail::transform_error(transform, "; use --integrator euler or another model");
+  const UncertainDynamics& d = system.dynamics();
+  Eigen::MatrixXd A_abs = d.hull().lower.cwiseAbs().cwiseMax(d.hull().upper.cwiseAbs());
+  if (!d.vertices().empty()) {
+    Eigen::MatrixXd vertex_abs = Eigen::MatrixXd::Zero(n, n);
+    for (const auto& v : d.vertices()) vertex_abs = vertex_abs.cwiseMax(v.cwiseAbs());
+    A_abs = A_abs.cwiseMax(d.A0().cwiseAbs() + vertex_abs);
+  }
+  double d_max = 0.0;
+  for (const auto& sample : system.input().lower_samples()) d_max = std::max(d_max, sample.cwiseAbs().maxCoeff());
+  for (const auto& sample : system.input().upper_samples()) d_max = std::max(d_max, sample.cwiseAbs().maxCoeff());
+  return detail::coordinate_error(transform, own, A_abs, system.B().cwiseAbs(), d_max);
+}
 
-CoordinateError coordinate_error(const MetzlerTransform& transform, const LpvSystem& system) {
+}  // namespace
+
+namespace detail {
+
+TransformError transform_error(const MetzlerTransform& transform, const std::string& hint) {
   const Eigen::MatrixXd& P = transform.S_inverse;
   const Eigen::MatrixXd& S = transform.S;
   const Eigen::Index n = S.rows();
@@ -74,35 +88,30 @@ CoordinateError coordinate_error(const MetzlerTransform& transform, const LpvSys
   const double r = (R.cwiseAbs() + rounding::gamma(m + 1) * Pa * Sa).rowwise().sum().maxCoeff();
   if (!(r < 0.5)) {
     throw NumericalError("the change of coordinates is too ill-conditioned for guaranteed "
-                         "bounds (||I - S^-1 S|| = " + std::to_string(r) +
-                         "); use --integrator euler or another model");
+                         "bounds (||I - S^-1 S|| = " + std::to_string(r) + ")" + hint);
   }
-  const double delta = Sa.rowwise().sum().maxCoeff() * r / (1.0 - r) * (1.0 + 1e-10);
-  // |A(theta)| <= |A0| + max_i |Delta A_i| elementwise (or the hull's for the interval form).
-  const UncertainDynamics& d = system.dynamics();
-  Eigen::MatrixXd A_abs = d.hull().lower.cwiseAbs().cwiseMax(d.hull().upper.cwiseAbs());
-  if (!d.vertices().empty()) {
-    Eigen::MatrixXd vertex_abs = Eigen::MatrixXd::Zero(n, n);
-    for (const auto& v : d.vertices()) vertex_abs = vertex_abs.cwiseMax(v.cwiseAbs());
-    A_abs = A_abs.cwiseMax(d.A0().cwiseAbs() + vertex_abs);
-  }
-  const Eigen::MatrixXd PA = Pa * A_abs;
-  CoordinateError e;
-  e.state_rows = (rounding::gamma(2 * m + 2) * (PA * Sa) +
-                  delta * PA * Eigen::MatrixXd::Ones(n, n)).rowwise().sum() * (1.0 + 1e-10);
-  double d_max = 0.0;
-  for (const auto& sample : system.input().lower_samples()) d_max = std::max(d_max, sample.cwiseAbs().maxCoeff());
-  for (const auto& sample : system.input().upper_samples()) d_max = std::max(d_max, sample.cwiseAbs().maxCoeff());
-  const int inputs = static_cast<int>(system.B().cols());
-  e.input_pad = rounding::gamma(inputs + 2) * (Pa * system.B().cwiseAbs()).rowwise().sum() * d_max;
-  e.forward_rows = rounding::gamma(2 * m + 2) * Pa.rowwise().sum();
-  e.back_rows = (rounding::gamma(2 * m + 2) * Sa.rowwise().sum()).array() + delta * static_cast<double>(n);
+  TransformError e;
+  e.delta = Sa.rowwise().sum().maxCoeff() * r / (1.0 - r) * (1.0 + 1e-10);
+  e.back_rows = (rounding::gamma(2 * m + 2) * Sa.rowwise().sum()).array() + e.delta * static_cast<double>(n);
   return e;
 }
 
-}  // namespace
-
-namespace detail {
+CoordinateError coordinate_error(const MetzlerTransform& transform, const TransformError& own,
+                                 const Eigen::MatrixXd& A_abs, const Eigen::MatrixXd& B_abs,
+                                 double d_max) {
+  const Eigen::Index n = transform.S.rows();
+  const int m = static_cast<int>(n);
+  const Eigen::MatrixXd Pa = transform.S_inverse.cwiseAbs(), Sa = transform.S.cwiseAbs();
+  const Eigen::MatrixXd PA = Pa * A_abs;
+  CoordinateError e;
+  e.state_rows = (rounding::gamma(2 * m + 2) * (PA * Sa) +
+                  own.delta * PA * Eigen::MatrixXd::Ones(n, n)).rowwise().sum() * (1.0 + 1e-10);
+  const int inputs = static_cast<int>(B_abs.cols());
+  e.input_pad = rounding::gamma(inputs + 2) * (Pa * B_abs).rowwise().sum() * d_max;
+  e.forward_rows = rounding::gamma(2 * m + 2) * Pa.rowwise().sum();
+  e.back_rows = own.back_rows;
+  return e;
+}
 
 std::unique_ptr<Integrator> make_integrator(IntegratorKind kind, Eigen::Index n) {
   switch (kind) {
@@ -307,7 +316,7 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
       const Eigen::MatrixXd B = transform.S_inverse * system.B();
       PolytopicPredictor predictor(dynamics, B, system.input(), options.aggregation);
       Box z0 = multiply(transform.S_inverse, shifted_x0);
-      std::optional<CoordinateError> error;
+      std::optional<detail::CoordinateError> error;
       if (outward) {
         error = coordinate_error(transform, system);
         predictor.widen_for_model_error(error->state_rows, error->input_pad);

@@ -7,8 +7,11 @@
 #include <lpvbox/prediction.hpp>
 #include <lpvbox/predictor/interval_predictor.hpp>
 
+#include <lpvbox/transform/metzler_transform.hpp>
+
 #include <memory>
 #include <optional>
+#include <string>
 
 namespace lpvbox::detail {
 
@@ -19,6 +22,32 @@ struct Trajectory {
 };
 
 std::unique_ptr<Integrator> make_integrator(IntegratorKind kind, Eigen::Index n);
+
+/// The floating-point error of running in coordinates z = P x with P = S_inverse and mapping back
+/// with S (docs/soundness.md section 5): Q = P^{-1} differs from S, and P A S, P B are rounded.
+struct CoordinateError {
+  Eigen::VectorXd state_rows;    ///< |P A Q - fl(P A S)| 1, per ||z||_inf, over admissible A
+  Eigen::VectorXd input_pad;     ///< |P B - fl(P B)| 1 max |d|
+  Eigen::VectorXd forward_rows;  ///< z0 = P x0 is rounded: per ||x0 - x_c||_inf
+  Eigen::VectorXd back_rows;     ///< x = Q z, computed with S: per ||z||_inf
+};
+
+/// The parts of CoordinateError that depend on the transform alone (the highway predictor
+/// remembers them per transform).
+struct TransformError {
+  double delta = 0.0;         ///< |Q - S| <= delta entrywise
+  Eigen::VectorXd back_rows;  ///< CoordinateError::back_rows
+};
+
+/// @throws NumericalError (its message ends with `hint`) when ||I - P S|| >= 1/2: the
+/// coordinates are too ill-conditioned for guaranteed bounds.
+TransformError transform_error(const MetzlerTransform& transform, const std::string& hint);
+
+/// The error for admissible matrices with |A(theta)| <= A_abs entrywise, |B| = B_abs and
+/// inputs |d| <= d_max, given the transform's own part.
+CoordinateError coordinate_error(const MetzlerTransform& transform, const TransformError& own,
+                                 const Eigen::MatrixXd& A_abs, const Eigen::MatrixXd& B_abs,
+                                 double d_max);
 
 /// Runs `predictor` from z0 over `steps` steps of `dt` and stores every row.
 Trajectory integrate(const IntervalPredictor& predictor, Integrator& integrator, const Box& z0,

@@ -1,5 +1,7 @@
 #include "run_model.hpp"
 
+#include "../prediction_detail.hpp"
+
 #include <lpvbox/errors.hpp>
 #include <lpvbox/interval/rounding.hpp>
 
@@ -43,46 +45,14 @@ ModelRun run_model(const LpvSystem& system, const HighwayPredictionOptions& opti
 namespace lpvbox::highway::detail {
 namespace {
 
-/// The same bounds as coordinate_error in src/prediction.cpp (docs/soundness.md section 5):
-/// Q = P^{-1} differs from S by at most delta entrywise, P A Q and P B are rounded.
-struct CoordinateError {
-  Eigen::VectorXd state_rows, input_pad, forward_rows, back_rows;
-};
-
-/// delta of coordinate_error: |Q - S| <= delta entrywise. @throws NumericalError when the
-/// coordinates are too ill-conditioned.
-double inverse_error(const MetzlerTransform& transform) {
-  const Eigen::MatrixXd& P = transform.S_inverse;
-  const Eigen::MatrixXd& S = transform.S;
-  const Eigen::Index n = S.rows();
-  const int m = static_cast<int>(n);
-  const Eigen::MatrixXd Pa = P.cwiseAbs(), Sa = S.cwiseAbs();
-  const Eigen::MatrixXd R = Eigen::MatrixXd::Identity(n, n) - P * S;
-  const double r = (R.cwiseAbs() + rounding::gamma(m + 1) * Pa * Sa).rowwise().sum().maxCoeff();
-  if (!(r < 0.5)) throw NumericalError("the lateral change of coordinates is too ill-conditioned");
-  return Sa.rowwise().sum().maxCoeff() * r / (1.0 - r) * (1.0 + 1e-10);
-}
-
-Eigen::VectorXd back_rows_of(const MetzlerTransform& transform, double delta) {
-  const Eigen::MatrixXd& S = transform.S;
-  const Eigen::Index n = S.rows();
-  const int m = static_cast<int>(n);
-  const Eigen::MatrixXd Sa = S.cwiseAbs();
-  return (rounding::gamma(2 * m + 2) * Sa.rowwise().sum()).array() + delta * static_cast<double>(n);
-}
-
-/// What coordinate_error needs of the transform alone (delta, back_rows), remembered per thread
-/// for the last few transforms (the lanes, decisions and pieces of a vehicle use the same one),
-/// keyed by the exact bits of S and S^-1: the same values as computing them afresh.
-struct TransformRows {
-  double delta = 0.0;
-  Eigen::VectorXd back_rows;
-};
-
-const TransformRows& remembered_rows(const MetzlerTransform& transform) {
+/// lpvbox::detail::transform_error (src/prediction.cpp, docs/soundness.md section 5), which
+/// depends on S and S^-1 only, remembered per thread for the last few transforms (the lanes,
+/// decisions and pieces of a vehicle use the same one), keyed by the exact bits of S and S^-1:
+/// the same values as computing them afresh.
+const lpvbox::detail::TransformError& remembered_rows(const MetzlerTransform& transform) {
   struct Entry {
     Eigen::MatrixXd S, S_inverse;
-    TransformRows rows;
+    lpvbox::detail::TransformError rows;
     bool filled = false;
   };
   constexpr std::size_t slots = 4;
@@ -99,32 +69,14 @@ const TransformRows& remembered_rows(const MetzlerTransform& transform) {
   }
   Entry& entry = entries[next];
   next = (next + 1) % slots;
-  entry.filled = false;  // until filled (inverse_error may throw)
+  entry.filled = false;  // until filled (transform_error may throw)
   entry.S = transform.S;
   entry.S_inverse = transform.S_inverse;
-  entry.rows.delta = inverse_error(transform);
-  entry.rows.back_rows = back_rows_of(transform, entry.rows.delta);
+  entry.rows = lpvbox::detail::transform_error(transform, " (highway lateral model)");
   entry.filled = true;
   return entry.rows;
 }
 
-CoordinateError coordinate_error(const MetzlerTransform& transform, const Eigen::MatrixXd& A_abs, double d_max) {
-  const Eigen::MatrixXd& P = transform.S_inverse;
-  const Eigen::MatrixXd& S = transform.S;
-  const Eigen::Index n = S.rows();
-  const int m = static_cast<int>(n);
-  const Eigen::MatrixXd Pa = P.cwiseAbs(), Sa = S.cwiseAbs();
-  const TransformRows& rows = remembered_rows(transform);
-  const double delta = rows.delta;
-  const Eigen::MatrixXd PA = Pa * A_abs;
-  CoordinateError e;
-  e.state_rows = (rounding::gamma(2 * m + 2) * (PA * Sa) + delta * PA * Eigen::MatrixXd::Ones(n, n))
-                     .rowwise().sum() * (1.0 + 1e-10);
-  e.input_pad = rounding::gamma(m + 2) * Pa.rowwise().sum() * d_max;  // B = I
-  e.forward_rows = rounding::gamma(2 * m + 2) * Pa.rowwise().sum();
-  e.back_rows = rows.back_rows;
-  return e;
-}
 
 }  // namespace
 
@@ -216,7 +168,9 @@ std::unique_ptr<PolytopicPredictor> make_fixed_basis_piece(const MetzlerTransfor
   }
   if (guaranteed) {
     const double d_max = std::max(input.lower.cwiseAbs().maxCoeff(), input.upper.cwiseAbs().maxCoeff());
-    const CoordinateError error = coordinate_error(transform, 2.0 * A_abs, d_max);
+    // B = I (its |B| product is exact).
+    const lpvbox::detail::CoordinateError error = lpvbox::detail::coordinate_error(
+        transform, remembered_rows(transform), 2.0 * A_abs, Eigen::MatrixXd::Identity(n, n), d_max);
     // The vertices V_i - A0 were rounded: |fl(V - A0) - (V - A0)| <= u |V - A0|, per ||x||.
     Eigen::VectorXd vertex_rows = Eigen::VectorXd::Zero(n);
     if (n == 2) {
