@@ -40,19 +40,6 @@ Enum parse_enum(std::string_view text, std::string_view field, const Enum (&valu
                    std::string(text) + "'");
 }
 
-/// Adds the centre x_c to every row, rounded outward when guaranteed.
-void add_centre(TimeSeries& lower, TimeSeries& upper, const Eigen::VectorXd& c, bool outward) {
-  lower.rowwise() += c.transpose();
-  upper.rowwise() += c.transpose();
-  if (!outward) return;
-  for (Eigen::Index i = 0; i < c.size(); ++i) {
-    if (c(i) == 0.0) continue;  // exact
-    for (Eigen::Index k = 0; k < lower.rows(); ++k) {
-      lower(k, i) = rounding::down(lower(k, i));
-      upper(k, i) = rounding::up(upper(k, i));
-    }
-  }
-}
 
 /// coordinate_error() for one system: |A(theta)| <= |A0| + max_i |Delta A_i| elementwise (or the
 /// hull's for the interval form), and the largest |d| of its input samples.
@@ -76,6 +63,32 @@ detail::CoordinateError coordinate_error(const MetzlerTransform& transform, cons
 }  // namespace
 
 namespace detail {
+
+void add_centre(TimeSeries& lower, TimeSeries& upper, const Eigen::VectorXd& c, bool outward) {
+  lower.rowwise() += c.transpose();
+  upper.rowwise() += c.transpose();
+  if (!outward) return;
+  for (Eigen::Index i = 0; i < c.size(); ++i) {
+    if (c(i) == 0.0) continue;  // exact
+    for (Eigen::Index k = 0; k < lower.rows(); ++k) {
+      lower(k, i) = rounding::down(lower(k, i));
+      upper(k, i) = rounding::up(upper(k, i));
+    }
+  }
+}
+
+Box shifted_initial_box(const LpvSystem& system, bool outward) {
+  const Eigen::VectorXd& c = system.center();
+  Box shifted{system.x0().lower - c, system.x0().upper - c};  // x - x_c
+  if (outward) {
+    for (Eigen::Index i = 0; i < c.size(); ++i) {
+      if (c(i) == 0.0) continue;  // exact
+      shifted.lower(i) = rounding::down(shifted.lower(i));
+      shifted.upper(i) = rounding::up(shifted.upper(i));
+    }
+  }
+  return shifted;
+}
 
 TransformError transform_error(const MetzlerTransform& transform, const std::string& hint) {
   const Eigen::MatrixXd& P = transform.S_inverse;
@@ -287,14 +300,7 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
   const Eigen::Index n = system.state_dimension();
   const Eigen::VectorXd& c = system.center();
   const bool outward = options.integrator == IntegratorKind::guaranteed;  // rounding counts
-  Box shifted_x0{system.x0().lower - c, system.x0().upper - c};  // x - x_c
-  if (outward) {
-    for (Eigen::Index i = 0; i < n; ++i) {
-      if (c(i) == 0.0) continue;
-      shifted_x0.lower(i) = rounding::down(shifted_x0.lower(i));
-      shifted_x0.upper(i) = rounding::up(shifted_x0.upper(i));
-    }
-  }
+  const Box shifted_x0 = detail::shifted_initial_box(system, outward);
   std::unique_ptr<Integrator> fresh;
   if (cache == nullptr) fresh = detail::make_integrator(options.integrator, n);
   Integrator* integrator = cache != nullptr ? &cache->integrator(options.integrator, n) : fresh.get();
@@ -358,9 +364,9 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
   }
   p.lower = std::move(run.lower);
   p.upper = std::move(run.upper);
-  add_centre(p.lower, p.upper, c, outward);
+  detail::add_centre(p.lower, p.upper, c, outward);
   if (run.tube_lower) {
-    add_centre(*run.tube_lower, *run.tube_upper, c, outward);
+    detail::add_centre(*run.tube_lower, *run.tube_upper, c, outward);
     p.tube_lower = std::move(run.tube_lower);
     p.tube_upper = std::move(run.tube_upper);
   }

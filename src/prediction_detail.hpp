@@ -23,6 +23,13 @@ struct Trajectory {
 
 std::unique_ptr<Integrator> make_integrator(IntegratorKind kind, Eigen::Index n);
 
+/// The initial box of x - x_c (the predictors run around the system's centre); with `outward`
+/// (guaranteed) each rounded subtraction is pushed outward (docs/soundness.md section 5).
+Box shifted_initial_box(const LpvSystem& system, bool outward);
+
+/// Adds the centre x_c back to every row, rounded outward with `outward`.
+void add_centre(TimeSeries& lower, TimeSeries& upper, const Eigen::VectorXd& c, bool outward);
+
 /// The floating-point error of running in coordinates z = P x with P = S_inverse and mapping back
 /// with S (docs/soundness.md section 5): Q = P^{-1} differs from S, and P A S, P B are rounded.
 struct CoordinateError {

@@ -239,15 +239,11 @@ void predict_subdivision(const LpvSystem& system, const PredictionOptions& optio
   require_split(split);
   const Eigen::Index n = system.state_dimension();
   const Eigen::VectorXd& centre = system.center();
-  // As predict() does for naive: the predictor runs on x - x_c.
-  Eigen::VectorXd lo = system.x0().lower - centre, hi = system.x0().upper - centre;
-  // Guaranteed: a rounded subtraction is pushed outward (docs/soundness.md, section 5).
+  // As predict() does for naive: the predictor runs on x - x_c (rounded outward, guaranteed).
   const bool outward = options.integrator == IntegratorKind::guaranteed;
-  for (Eigen::Index i = 0; outward && i < n; ++i) {
-    if (centre(i) == 0.0) continue;
-    lo(i) = rounding::down(lo(i));
-    hi(i) = rounding::up(hi(i));
-  }
+  const Box shifted = detail::shifted_initial_box(system, outward);
+  const Eigen::VectorXd& lo = shifted.lower;
+  const Eigen::VectorXd& hi = shifted.upper;
 
   // Guard the cost before building anything: runs = cells x split^(uncertain states).
   const double cells = ParameterSubdivision::cell_count(system.dynamics(), split);
@@ -323,17 +319,8 @@ void predict_subdivision(const LpvSystem& system, const PredictionOptions& optio
   }
   LPVBOX_DEMAND(!first_run);
 
-  const auto add_centre = [&](TimeSeries& lower, TimeSeries& upper) {
-    lower.rowwise() += centre.transpose();
-    upper.rowwise() += centre.transpose();
-    for (Eigen::Index i = 0; outward && i < n; ++i) {
-      if (centre(i) == 0.0) continue;
-      lower.col(i) = lower.col(i).unaryExpr([](double v) { return rounding::down(v); });
-      upper.col(i) = upper.col(i).unaryExpr([](double v) { return rounding::up(v); });
-    }
-  };
-  add_centre(p.lower, p.upper);
-  if (p.tube_lower) add_centre(*p.tube_lower, *p.tube_upper);
+  detail::add_centre(p.lower, p.upper, centre, outward);
+  if (p.tube_lower) detail::add_centre(*p.tube_lower, *p.tube_upper, centre, outward);
   if (!p.lower.allFinite() || !p.upper.allFinite()) {
     throw NumericalError(
         "the bounds overflowed to infinity (the subdivision method runs the naive predictor, "
