@@ -5,6 +5,8 @@
 #include <lpvbox/highway/lateral_lyapunov.hpp>
 #include <lpvbox/highway/lateral_model.hpp>
 
+#include "snapshot_builders.hpp"
+
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -131,12 +133,7 @@ TEST(LateralLyapunov, BrakingVehicleKeepsABoundedLateralBox) {
   // rho = 6 / v <= 2 the common P certifies a positive rate, and the steady-state bound of
   // |y - y_L| is below 0.7 m (an independent grid search over P gives 0.63 m at rho = 2), as
   // the lane's half width minus the vehicle's is 1 m.
-  ObservedVehicle vehicle;
-  vehicle.id = 1;
-  vehicle.state = {0.0, 4.0, 20.0, 0.0};
-  vehicle.target_lane = 1;
-  vehicle.desired_speed = 20.0;
-  vehicle.lane_changes = false;
+  const ObservedVehicle vehicle = testing::on_lane(1, 1, 0.0, 20.0);
   HighwayPredictionOptions options;
   options.horizon = 3.0;
   const Eigen::Index steps = 45;

@@ -12,6 +12,8 @@
 #include <lpvbox/highway/simulation.hpp>
 #include <lpvbox/highway/vehicle_predictor.hpp>
 
+#include "snapshot_builders.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -37,14 +39,7 @@ TrafficSnapshot empty_road(int lanes) {
   return snap;
 }
 
-ObservedVehicle vehicle(int id, int lane, double x, double v) {
-  ObservedVehicle o;
-  o.id = id;
-  o.state = {x, 4.0 * lane, v, 0.0};
-  o.target_lane = lane;
-  o.desired_speed = v;
-  return o;
-}
+ObservedVehicle vehicle(int id, int lane, double x, double v) { return testing::on_lane(id, lane, x, v); }
 
 TEST(PlannerFootprint, HalfExtentsByHand) {
   // Heading 0: the rectangle itself, 2.5 m x 1 m.

@@ -6,6 +6,8 @@
 #include <lpvbox/highway/traffic_predictor.hpp>
 #include <lpvbox/highway/vehicle_predictor.hpp>
 
+#include "snapshot_builders.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -149,16 +151,7 @@ TEST(TrafficPredictor, VehiclesAheadOfTheEgoKeepTheirBoxesAndFollowersReact) {
   // vehicle ahead cannot see the ego.
   TrafficSnapshot snap;
   snap.lanes = 3;
-  ObservedVehicle ahead, behind;
-  ahead.id = 1;
-  ahead.target_lane = 1;
-  ahead.state = {140.0, 4.0, 24.0, 0.0};
-  ahead.desired_speed = 24.0;
-  behind.id = 2;
-  behind.target_lane = 2;
-  behind.state = {90.0, 8.0, 24.0, 0.0};
-  behind.desired_speed = 24.0;
-  snap.vehicles = {ahead, behind};
+  snap.vehicles = {testing::on_lane(1, 1, 140.0, 24.0), testing::on_lane(2, 2, 90.0, 24.0)};
   snap.ego = make_plan(100.0, 24.0, 1, 0.0, -1, 1, 0, 1.0 / 15.0);
   const HighwayPredictionOptions o;
   const TrafficPredictor predictor(snap, o);
@@ -179,12 +172,7 @@ TEST(TrafficPredictor, AnEgoBehindThatOvertakesAndCutsInIsTheVehiclesFront) {
   // never its front: free driving at v0, v exact.
   TrafficSnapshot snap;
   snap.lanes = 3;
-  ObservedVehicle slow;
-  slow.id = 1;
-  slow.target_lane = 2;
-  slow.state = {110.0, 8.0, 20.0, 0.0};
-  slow.desired_speed = 20.0;
-  snap.vehicles = {slow};
+  snap.vehicles = {testing::on_lane(1, 2, 110.0, 20.0)};
   snap.ego = make_plan(100.0, 28.0, 1, 0.0, -1, 1, 0, 1.0 / 15.0);
   const HighwayPredictionOptions o;
   const TrafficPredictor predictor(snap, o);

@@ -5,6 +5,7 @@
 #include <lpvbox/highway/vehicle_predictor.hpp>
 
 #include "lpv_truth.hpp"
+#include "snapshot_builders.hpp"
 
 #include <gtest/gtest.h>
 
@@ -161,12 +162,7 @@ TEST(HighwayVehiclePredictor, SubdivisionContainsTheTruthWithConstantTheta) {
 TrafficSnapshot scenario_a() {
   TrafficSnapshot snap;
   snap.lanes = 3;
-  ObservedVehicle target;
-  target.id = 1;
-  target.target_lane = 2;
-  target.state = {100.0, 8.0, 23.0, 0.0};
-  target.desired_speed = 23.0;
-  snap.vehicles.push_back(target);
+  snap.vehicles.push_back(testing::on_lane(1, 2, 100.0, 23.0));
   EgoPath ego{75.0, 25.0, 0.0, 1, -1, 0};
   snap.ego = plan_of(ego, 30, 1.0 / 15.0, 4.0);
   return snap;
@@ -278,11 +274,7 @@ HandBounds saturated_bounds(const ObservedVehicle& v, double t, const HighwayPre
 TrafficSnapshot close_follower(const EgoPath& ego) {
   TrafficSnapshot snap;
   snap.lanes = 3;
-  ObservedVehicle follower;
-  follower.id = 1;
-  follower.target_lane = 1;
-  follower.state = {80.0, 4.0, 25.0, 0.0};
-  follower.desired_speed = 25.0;
+  ObservedVehicle follower = testing::on_lane(1, 1, 80.0, 25.0);
   follower.observation_error = {0.5, 0.1, 0.3, 0.01};
   snap.vehicles.push_back(follower);
   snap.ego = plan_of(ego, 30, 1.0 / 15.0, 4.0);
