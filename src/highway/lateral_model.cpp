@@ -16,6 +16,22 @@ namespace lpvbox::highway {
 using detail::add;
 using detail::hull;
 
+namespace {
+
+/// Either lateral form: e' = A(terms) e + [omega_y, 0], B = I, from e0.
+LpvSystem lateral_lpv(const Eigen::Matrix2d& A, const std::vector<AffineTerm>& terms, const Box& e0,
+                      const HighwayPredictionOptions& options, const char* name, const char* second_state) {
+  LpvSystem system(UncertainDynamics::affine(A, terms), Eigen::Matrix2d::Identity(),
+                   InputBounds::constant(Eigen::Vector2d(-options.omega_y, 0.0),
+                                         Eigen::Vector2d(options.omega_y, 0.0)),
+                   e0);
+  system.name = name;
+  system.state_names = {"y - y_L", second_state};
+  return system;
+}
+
+}  // namespace
+
 LpvSystem lateral_system(const Bounds& speed, const Box& e0, const HighwayPredictionOptions& options) {
   LPVBOX_DEMAND(speed[0] > 0.0 && speed[0] <= speed[1]);
   const ThetaBox& th = options.theta;
@@ -29,13 +45,7 @@ LpvSystem lateral_system(const Bounds& speed, const Box& e0, const HighwayPredic
   const std::vector<AffineTerm> terms{{"v", speed[0], speed[1], M_v},
                                       {"theta4*theta5/v", q_lo, q_hi, M_q},
                                       {"theta5", th.theta5[0], th.theta5[1], M_5}};
-  LpvSystem system(UncertainDynamics::affine(Eigen::Matrix2d::Zero(), terms), Eigen::Matrix2d::Identity(),
-                   InputBounds::constant(Eigen::Vector2d(-options.omega_y, 0.0),
-                                         Eigen::Vector2d(options.omega_y, 0.0)),
-                   e0);
-  system.name = "lateral";
-  system.state_names = {"y - y_L", "psi - psi_L"};
-  return system;
+  return lateral_lpv(Eigen::Matrix2d::Zero(), terms, e0, options, "lateral", "psi - psi_L");
 }
 
 namespace {
@@ -65,13 +75,7 @@ LpvSystem lateral_rate_system(const Bounds& speed, const Box& e0, const HighwayP
   const std::vector<AffineTerm> terms{
       {"theta4*theta5", th.theta4_theta5[0], th.theta4_theta5[1], M_k},
       {"theta5-rho", c[0], c[1], M_c}};
-  LpvSystem system(UncertainDynamics::affine(A, terms), Eigen::Matrix2d::Identity(),
-                   InputBounds::constant(Eigen::Vector2d(-options.omega_y, 0.0),
-                                         Eigen::Vector2d(options.omega_y, 0.0)),
-                   e0);
-  system.name = "lateral-rate";
-  system.state_names = {"y - y_L", "v (psi - psi_L)"};
-  return system;
+  return lateral_lpv(A, terms, e0, options, "lateral-rate", "v (psi - psi_L)");
 }
 
 namespace {

@@ -212,28 +212,8 @@ void FixedBasisRunner::advance(const PolytopicPredictor& piece, double dt, Eigen
       integrator_->step(piece, t_, dt, z_lower_, z_upper_);
     }
     t_ += dt;
-    // x = S z by Lemma 1: lo = S+ z_lo - S- z_hi, hi = S+ z_hi - S- z_lo, with the operations
-    // of Eigen's matrix-vector product (each sum from 0 in column order, the first product
-    // added to a zeroed result, the second subtracted), without its call per product.
-    {
-      const double* __restrict sp = S_plus_.data();
-      const double* __restrict sm = S_minus_.data();
-      const double* __restrict zl = z_lower_.data();
-      const double* __restrict zu = z_upper_.data();
-      for (Eigen::Index i = 0; i < n; ++i) {
-        double pl = 0.0, ph = 0.0, ml = 0.0, mh = 0.0;
-        for (Eigen::Index j = 0; j < n; ++j) {
-          pl += sp[i + j * n] * zl[j];
-          ph += sp[i + j * n] * zu[j];
-        }
-        for (Eigen::Index j = 0; j < n; ++j) {
-          ml += sm[i + j * n] * zu[j];
-          mh += sm[i + j * n] * zl[j];
-        }
-        lo(i) = (pl + 0.0) - ml;
-        hi(i) = (ph + 0.0) - mh;
-      }
-    }
+    // x = S z by Lemma 1, with the operations of Eigen's matrix-vector product.
+    lpvbox::detail::lemma1_product(S_plus_.data(), S_minus_.data(), n, n, z_lower_.data(), z_upper_.data(), lo, hi);
     if (guaranteed_) {
       const double norm = std::max(z_lower_.cwiseAbs().maxCoeff(), z_upper_.cwiseAbs().maxCoeff());
       for (Eigen::Index i = 0; i < n; ++i) {

@@ -42,26 +42,9 @@ void InputTerm::enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
   // eq. (Interval1), each row a sum of 2m products, within gamma(2m) sum_j |B_ij| max|d|.
   const Eigen::Index n = B_plus_.rows(), m_cols = B_plus_.cols();
   if (n >= 2 && m_cols < 128) {
-    // The operations of Eigen's column-major matrix-vector product (below) for these sizes:
-    // each row summed from 0 over the columns in order, the first product added to a zeroed
-    // result and the second subtracted; written out to skip its four calls per enclosure.
-    const double* __restrict bp = B_plus_.data();
-    const double* __restrict bm = B_minus_.data();
-    const double* __restrict dl = d_lower_.data();
-    const double* __restrict du = d_upper_.data();
-    for (Eigen::Index i = 0; i < n; ++i) {
-      double pl = 0.0, pu = 0.0, ml = 0.0, mu = 0.0;
-      for (Eigen::Index j = 0; j < m_cols; ++j) {
-        pl += bp[i + j * n] * dl[j];
-        pu += bp[i + j * n] * du[j];
-      }
-      for (Eigen::Index j = 0; j < m_cols; ++j) {
-        ml += bm[i + j * n] * du[j];
-        mu += bm[i + j * n] * dl[j];
-      }
-      lower(i) = (pl + 0.0) - ml;
-      upper(i) = (pu + 0.0) - mu;
-    }
+    // Eigen's column-major matrix-vector product (below), written out for these sizes.
+    detail::lemma1_product(B_plus_.data(), B_minus_.data(), n, m_cols, d_lower_.data(), d_upper_.data(),
+                           lower, upper);
   } else {
     lower.noalias() = B_plus_ * d_lower_;
     lower.noalias() -= B_minus_ * d_upper_;

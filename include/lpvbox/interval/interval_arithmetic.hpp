@@ -44,4 +44,33 @@ Box multiply(const IntervalMatrix& A, const Box& x);
 IntervalMatrix similarity_enclosure(const Eigen::MatrixXd& S_inverse, const IntervalMatrix& D,
                                     const Eigen::MatrixXd& S);
 
+namespace detail {
+
+/// Lemma 1's product for a point matrix \f$M = M^+ - M^-\f$ (column-major, rows x cols) and
+/// \f$v \in [\underline v, \overline v]\f$: \f$\underline x = M^+\underline v - M^-\overline v\f$,
+/// \f$\overline x = M^+\overline v - M^-\underline v\f$, computed with exactly the operations
+/// of Eigen's matrix-vector product for these sizes (each row summed from 0 over the columns in
+/// order, the first product added to a zeroed result, the second subtracted): the same bits,
+/// without its four calls. Not rounded outward (the callers account for the rounding).
+template <typename Out>
+inline void lemma1_product(const double* __restrict plus, const double* __restrict minus,
+                           Eigen::Index rows, Eigen::Index cols, const double* __restrict v_lower,
+                           const double* __restrict v_upper, Out& lower, Out& upper) {
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    double pl = 0.0, pu = 0.0, ml = 0.0, mu = 0.0;
+    for (Eigen::Index j = 0; j < cols; ++j) {
+      pl += plus[i + j * rows] * v_lower[j];
+      pu += plus[i + j * rows] * v_upper[j];
+    }
+    for (Eigen::Index j = 0; j < cols; ++j) {
+      ml += minus[i + j * rows] * v_upper[j];
+      mu += minus[i + j * rows] * v_lower[j];
+    }
+    lower(i) = (pl + 0.0) - ml;
+    upper(i) = (pu + 0.0) - mu;
+  }
+}
+
+}  // namespace detail
+
 }  // namespace lpvbox
