@@ -7,6 +7,7 @@
 #include "run_model.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -18,37 +19,21 @@ using detail::hull;
 
 namespace {
 
-/// Either lateral form: e' = A(terms) e + [omega_y, 0], B = I, from e0.
-LpvSystem lateral_lpv(const Eigen::Matrix2d& A, const std::vector<AffineTerm>& terms, const Box& e0,
-                      const HighwayPredictionOptions& options, const char* name, const char* second_state) {
-  LpvSystem system(UncertainDynamics::affine(A, terms), Eigen::Matrix2d::Identity(),
-                   InputBounds::constant(Eigen::Vector2d(-options.omega_y, 0.0),
-                                         Eigen::Vector2d(options.omega_y, 0.0)),
-                   e0);
-  system.name = name;
-  system.state_names = {"y - y_L", second_state};
-  return system;
-}
+/// One parameter of a lateral form: p in [lower, upper] multiplies `matrix`.
+struct LateralTerm {
+  const char* name;
+  double lower, upper;
+  Eigen::Matrix2d matrix;
+};
 
-}  // namespace
-
-LpvSystem lateral_system(const Bounds& speed, const Box& e0, const HighwayPredictionOptions& options) {
-  LPVBOX_DEMAND(speed[0] > 0.0 && speed[0] <= speed[1]);
-  const ThetaBox& th = options.theta;
-  Eigen::Matrix2d M_v, M_q, M_5;
-  M_v << 0.0, 1.0, 0.0, 0.0;
-  M_q << 0.0, 0.0, -1.0, 0.0;
-  M_5 << 0.0, 0.0, 0.0, -1.0;
-  // q = theta4 theta5 / v over the box, rounded outward.
-  const double q_lo = rounding::down(th.theta4_theta5[0] / speed[1]);
-  const double q_hi = rounding::up(th.theta4_theta5[1] / speed[0]);
-  const std::vector<AffineTerm> terms{{"v", speed[0], speed[1], M_v},
-                                      {"theta4*theta5/v", q_lo, q_hi, M_q},
-                                      {"theta5", th.theta5[0], th.theta5[1], M_5}};
-  return lateral_lpv(Eigen::Matrix2d::Zero(), terms, e0, options, "lateral", "psi - psi_L");
-}
-
-namespace {
+/// A lateral form: e' = (A + sum_j p_j M_j) e + [omega_y, 0], B = I.
+struct LateralForm {
+  Eigen::Matrix2d A;
+  std::array<LateralTerm, 3> terms;
+  int count;
+  const char* name;
+  const char* second_state;
+};
 
 /// The bound of |rho| = |v'/v| over a piece with this speed interval: 0 when the speed is one
 /// value (then v' = 0), otherwise a_max / v_lo.
@@ -62,20 +47,92 @@ Bounds damping_interval(const Bounds& speed, const HighwayPredictionOptions& opt
   return {rounding::down(options.theta.theta5[0] - rho), rounding::up(options.theta.theta5[1] + rho)};
 }
 
+/// The spec's form (lateral_system) or the rate form (lateral_rate_system) over `speed`.
+LateralForm lateral_form(const Bounds& speed, const HighwayPredictionOptions& options, bool rate_form) {
+  LPVBOX_DEMAND(speed[0] > 0.0 && speed[0] <= speed[1]);
+  const ThetaBox& th = options.theta;
+  Eigen::Matrix2d lower_left, lower_right;
+  lower_left << 0.0, 0.0, -1.0, 0.0;
+  lower_right << 0.0, 0.0, 0.0, -1.0;
+  LateralForm form;
+  if (rate_form) {
+    const Bounds c = damping_interval(speed, options);
+    form.A << 0.0, 1.0, 0.0, 0.0;
+    form.terms[0] = {"theta4*theta5", th.theta4_theta5[0], th.theta4_theta5[1], lower_left};
+    form.terms[1] = {"theta5-rho", c[0], c[1], lower_right};
+    form.count = 2;
+    form.name = "lateral-rate";
+    form.second_state = "v (psi - psi_L)";
+    return form;
+  }
+  Eigen::Matrix2d upper_right;
+  upper_right << 0.0, 1.0, 0.0, 0.0;
+  // q = theta4 theta5 / v over the box, rounded outward.
+  const double q_lo = rounding::down(th.theta4_theta5[0] / speed[1]);
+  const double q_hi = rounding::up(th.theta4_theta5[1] / speed[0]);
+  form.A = Eigen::Matrix2d::Zero();
+  form.terms[0] = {"v", speed[0], speed[1], upper_right};
+  form.terms[1] = {"theta4*theta5/v", q_lo, q_hi, lower_left};
+  form.terms[2] = {"theta5", th.theta5[0], th.theta5[1], lower_right};
+  form.count = 3;
+  form.name = "lateral";
+  form.second_state = "psi - psi_L";
+  return form;
+}
+
+/// The LpvSystem of a form, from e0.
+LpvSystem lateral_lpv(const LateralForm& form, const Box& e0, const HighwayPredictionOptions& options) {
+  std::vector<AffineTerm> terms;
+  for (int j = 0; j < form.count; ++j) {
+    const LateralTerm& t = form.terms[static_cast<std::size_t>(j)];
+    terms.push_back({t.name, t.lower, t.upper, t.matrix});
+  }
+  LpvSystem system(UncertainDynamics::affine(form.A, terms), Eigen::Matrix2d::Identity(),
+                   InputBounds::constant(Eigen::Vector2d(-options.omega_y, 0.0),
+                                         Eigen::Vector2d(options.omega_y, 0.0)),
+                   e0);
+  system.name = form.name;
+  system.state_names = {"y - y_L", form.second_state};
+  return system;
+}
+
+/// The polytope of UncertainDynamics::affine(form.A, terms) in fixed size, with the same
+/// operations in the same order (so the same values): the centre (the mean over the box) and
+/// the vertices minus the centre, sorted and without duplicates. The terms are finite.
+detail::FixedSizePolytope lateral_polytope(const LateralForm& form) {
+  detail::FixedSizePolytope out;
+  Eigen::Matrix2d mean = form.A;
+  for (int j = 0; j < form.count; ++j) {
+    const LateralTerm& t = form.terms[static_cast<std::size_t>(j)];
+    mean += 0.5 * (t.lower + t.upper) * t.matrix;
+  }
+  out.centre = mean;
+  const std::size_t corners = std::size_t{1} << form.count;
+  out.vertices.assign(corners, form.A - mean);
+  for (std::size_t corner = 0; corner < corners; ++corner) {
+    for (int j = 0; j < form.count; ++j) {
+      const LateralTerm& t = form.terms[static_cast<std::size_t>(j)];
+      const double theta = (corner >> j) & 1U ? t.upper : t.lower;
+      out.vertices[corner] += theta * t.matrix;
+    }
+  }
+  const auto less = [](const Eigen::Matrix2d& a, const Eigen::Matrix2d& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 4, b.data(), b.data() + 4);
+  };
+  std::sort(out.vertices.begin(), out.vertices.end(), less);
+  out.vertices.erase(std::unique(out.vertices.begin(), out.vertices.end()), out.vertices.end());
+  return out;
+}
+
 }  // namespace
 
+LpvSystem lateral_system(const Bounds& speed, const Box& e0, const HighwayPredictionOptions& options) {
+  return lateral_lpv(lateral_form(speed, options, false), e0, options);
+}
+
 LpvSystem lateral_rate_system(const Bounds& speed, const Box& e0, const HighwayPredictionOptions& options) {
-  LPVBOX_DEMAND(speed[0] > 0.0 && speed[0] <= speed[1] && std::isfinite(options.max_acceleration));
-  const ThetaBox& th = options.theta;
-  const Bounds c = damping_interval(speed, options);
-  Eigen::Matrix2d A, M_k, M_c;
-  A << 0.0, 1.0, 0.0, 0.0;
-  M_k << 0.0, 0.0, -1.0, 0.0;
-  M_c << 0.0, 0.0, 0.0, -1.0;
-  const std::vector<AffineTerm> terms{
-      {"theta4*theta5", th.theta4_theta5[0], th.theta4_theta5[1], M_k},
-      {"theta5-rho", c[0], c[1], M_c}};
-  return lateral_lpv(A, terms, e0, options, "lateral-rate", "v (psi - psi_L)");
+  LPVBOX_DEMAND(std::isfinite(options.max_acceleration));
+  return lateral_lpv(lateral_form(speed, options, true), e0, options);
 }
 
 namespace {
@@ -84,7 +141,7 @@ namespace {
 LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const LongitudinalTrack& own, int lanes,
                                 double lane_width, const std::vector<double>& decisions,
                                 const HighwayPredictionOptions& options, detail::HighwayCache* cache,
-                                bool rate_form) {
+                                bool rate_form, std::vector<double>& decays) {
   const Eigen::Index steps = static_cast<Eigen::Index>(own.x_tube.size());
   const auto count = static_cast<std::size_t>(steps + 1);
   const auto n_lanes = static_cast<std::size_t>(lanes);
@@ -212,9 +269,14 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
     const Eigen::Index chunk_steps = integer_chunk ? static_cast<Eigen::Index>(z - a) : 1;
     const double chunk_dt = integer_chunk ? options.dt : (z - a) * options.dt;
     kinematic = kinematic || !(speed[0] >= options.lateral_min_speed);
-    const double decay = form != nullptr && !kinematic
-                             ? certified_decay(*form, options.theta.theta4_theta5, damping_interval(speed, options))
-                             : -INFINITY;
+    // The piece's certified rate depends on its speed interval only: both forms share it
+    // (`decays`, filled by the first form that runs, one entry per piece).
+    if (decays.size() == b) {
+      decays.push_back(form != nullptr && !kinematic ? certified_decay(*form, options.theta.theta4_theta5,
+                                                                       damping_interval(speed, options))
+                                                     : -INFINITY);
+    }
+    const double decay = decays[b];
     for (std::size_t lane = 0; lane < n_lanes; ++lane) {
       if (!box[lane]) continue;
       Box& e = *box[lane];
@@ -245,8 +307,8 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
         // The piece depends on the speed interval only (A0 and the options fixed): lanes and
         // vehicles with the same interval share it.
         const PolytopicPredictor& piece = cache->lateral.get(A0, speed, [&] {
-          const LpvSystem system = system_of(speed, e);
-          return detail::make_fixed_basis_piece(*transform, A0, system.dynamics(), input, options.aggregation,
+          return detail::make_fixed_basis_piece(*transform, A0, lateral_polytope(lateral_form(speed, options, rate_form)),
+                                                input, options.aggregation,
                                                 options.integrator == IntegratorKind::guaranteed);
         });
         // Rows 0..chunk_steps-1 of lo / hi: the ends of the steps (the start is e).
@@ -304,14 +366,17 @@ LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalT
                              const HighwayPredictionOptions& options, detail::HighwayCache* cache) {
   std::optional<detail::HighwayCache> local;
   if (cache == nullptr) cache = &local.emplace();
-  LateralTrack spec_form = predict_lateral_in(vehicle, own, lanes, lane_width, decisions, options, cache, false);
+  std::vector<double> decays;
+  LateralTrack spec_form =
+      predict_lateral_in(vehicle, own, lanes, lane_width, decisions, options, cache, false, decays);
   // The rate form needs the acceleration bound; it only helps when the speed is not known
   // exactly (a single speed value makes the spec's form exact in v). Both forms bound the same
   // trajectories, so their intersection does.
   Bounds speed{INFINITY, -INFINITY};
   for (const Bounds& v : own.v_tube) speed = hull(speed, v);
   if (!std::isfinite(options.max_acceleration) || !(speed[0] < speed[1])) return spec_form;
-  const LateralTrack rate = predict_lateral_in(vehicle, own, lanes, lane_width, decisions, options, cache, true);
+  const LateralTrack rate =
+      predict_lateral_in(vehicle, own, lanes, lane_width, decisions, options, cache, true, decays);
   for (std::size_t k = 0; k < spec_form.y.size(); ++k) {
     for (auto [out, other] : {std::pair{&spec_form.y[k], &rate.y[k]},
                               std::pair{&spec_form.heading[k], &rate.heading[k]}}) {

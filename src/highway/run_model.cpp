@@ -112,32 +112,22 @@ FixedBasisRunner::FixedBasisRunner(std::shared_ptr<const MetzlerTransform> trans
 
 std::unique_ptr<PolytopicPredictor> make_fixed_basis_piece(const MetzlerTransform& transform,
                                                            const Eigen::MatrixXd& A0,
-                                                           const UncertainDynamics& dynamics,
+                                                           const FixedSizePolytope& set,
                                                            const Box& input, Aggregation aggregation,
                                                            bool guaranteed) {
-  const Eigen::Index n = A0.rows();
-  LPVBOX_DEMAND(!dynamics.vertices().empty() && dynamics.dimension() == n);
+  constexpr Eigen::Index n = 2;
+  LPVBOX_DEMAND(!set.vertices.empty() && A0.rows() == n && A0.cols() == n);
   // The same set around the runner's centre: V_i = A0' + Delta A_i', Delta A_i = V_i - A0.
   std::vector<Eigen::MatrixXd> vertices;
-  vertices.reserve(dynamics.vertices().size());
-  Eigen::MatrixXd A_abs = A0.cwiseAbs();
-  if (n == 2) {
-    // Entrywise operations: the same values in fixed size, without a heap temporary per vertex.
-    const Eigen::Matrix2d centre = dynamics.A0(), runner_centre = A0;
-    Eigen::Matrix2d abs_max = A_abs;
-    for (const auto& d : dynamics.vertices()) {
-      const Eigen::Matrix2d V = centre + Eigen::Matrix2d(d);
-      vertices.emplace_back(V - runner_centre);
-      abs_max = abs_max.cwiseMax(V.cwiseAbs());
-    }
-    A_abs = abs_max;
-  } else {
-    for (const auto& d : dynamics.vertices()) {
-      const Eigen::MatrixXd V = dynamics.A0() + d;
-      vertices.push_back(V - A0);
-      A_abs = A_abs.cwiseMax(V.cwiseAbs());
-    }
+  vertices.reserve(set.vertices.size());
+  const Eigen::Matrix2d runner_centre = A0;
+  Eigen::Matrix2d abs_max = runner_centre.cwiseAbs();
+  for (const Eigen::Matrix2d& d : set.vertices) {
+    const Eigen::Matrix2d V = set.centre + d;
+    vertices.emplace_back(V - runner_centre);
+    abs_max = abs_max.cwiseMax(V.cwiseAbs());
   }
+  const Eigen::MatrixXd A_abs = abs_max;
   // Rounding of V_i and V_i - A0 (each one operation per entry): widen every vertex outward is
   // not possible for a polytope, so it goes to the model error below with |A| doubled.
   const Eigen::MatrixXd B = transform.changes_coordinates() ? transform.S_inverse : Eigen::MatrixXd::Identity(n, n);
@@ -172,25 +162,16 @@ std::unique_ptr<PolytopicPredictor> make_fixed_basis_piece(const MetzlerTransfor
     const lpvbox::detail::CoordinateError error = lpvbox::detail::coordinate_error(
         transform, remembered_rows(transform), 2.0 * A_abs, Eigen::MatrixXd::Identity(n, n), d_max);
     // The vertices V_i - A0 were rounded: |fl(V - A0) - (V - A0)| <= u |V - A0|, per ||x||.
-    Eigen::VectorXd vertex_rows = Eigen::VectorXd::Zero(n);
-    if (n == 2) {
-      // The same products in fixed size (no temporaries on the heap): every factor is >= 0, so
-      // each entry is a00 b00 + a01 b10 etc. rounded the same way in both.
-      const Eigen::Matrix2d P_abs = transform.S_inverse.cwiseAbs(), S_abs = transform.S.cwiseAbs();
-      Eigen::Vector2d rows = Eigen::Vector2d::Zero();
-      for (const auto& v : vertices) {
-        const Eigen::Matrix2d v_abs = v.cwiseAbs();
-        const Eigen::Matrix2d left = P_abs * v_abs;
-        const Eigen::Matrix2d product = left * S_abs;
-        rows = rows.cwiseMax(product.rowwise().sum());
-      }
-      vertex_rows = rows;
-    } else {
-      for (const auto& v : vertices) {
-        vertex_rows = vertex_rows.cwiseMax(
-            (transform.S_inverse.cwiseAbs() * v.cwiseAbs() * transform.S.cwiseAbs()).rowwise().sum());
-      }
+    // Every factor is >= 0: fixed-size products, no temporaries on the heap.
+    const Eigen::Matrix2d P_abs = transform.S_inverse.cwiseAbs(), S_abs = transform.S.cwiseAbs();
+    Eigen::Vector2d rows = Eigen::Vector2d::Zero();
+    for (const auto& v : vertices) {
+      const Eigen::Matrix2d v_abs = v.cwiseAbs();
+      const Eigen::Matrix2d left = P_abs * v_abs;
+      const Eigen::Matrix2d product = left * S_abs;
+      rows = rows.cwiseMax(product.rowwise().sum());
     }
+    const Eigen::VectorXd vertex_rows = rows;
     predictor->widen_for_model_error(error.state_rows + 4.0 * rounding::unit * vertex_rows, error.input_pad);
   }
   return predictor;

@@ -69,6 +69,13 @@ inline Bounds grid_time(Eigen::Index k, double dt) {
 
 namespace lpvbox::highway::detail {
 
+/// A 2-state polytopic admissible set as UncertainDynamics::polytope holds it: the centre and
+/// the vertices \f$V_i\f$ minus the centre.
+struct FixedSizePolytope {
+  Eigen::Matrix2d centre;
+  std::vector<Eigen::Matrix2d> vertices;
+};
+
 /// One piece of the fixed-basis lateral run: eq. (IP_main) in the runner's coordinates z for
 /// one admissible set (its vertices re-expressed around the runner's centre A0), B = I and a
 /// constant input box, widened for the rounding of the coordinates and of the vertices
@@ -76,7 +83,7 @@ namespace lpvbox::highway::detail {
 /// integrator kind) only, so it is built once per such tuple (LateralPieceCache).
 std::unique_ptr<PolytopicPredictor> make_fixed_basis_piece(const MetzlerTransform& transform,
                                                            const Eigen::MatrixXd& A0,
-                                                           const UncertainDynamics& dynamics,
+                                                           const FixedSizePolytope& set,
                                                            const Box& input, Aggregation aggregation,
                                                            bool guaranteed);
 

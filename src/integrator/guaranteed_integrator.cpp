@@ -161,7 +161,19 @@ bool GuaranteedIntegrator::try_step(const IntervalPredictor& predictor, const Le
                                     Eigen::Ref<Eigen::VectorXd> upper,
                                     Eigen::Ref<Eigen::VectorXd> tube_lower,
                                     Eigen::Ref<Eigen::VectorXd> tube_upper) {
-  const Eigen::Index n = n_;
+  // The highway models are 2-state: with the size known the loops unroll (the same operations
+  // in the same order, so the same values).
+  if (n_ == 2) return try_step_sized<2>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+  return try_step_sized<Eigen::Dynamic>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+}
+
+template <int Size>
+bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, const Level& level,
+                                          double t0, Eigen::Ref<Eigen::VectorXd> lower,
+                                          Eigen::Ref<Eigen::VectorXd> upper,
+                                          Eigen::Ref<Eigen::VectorXd> tube_lower,
+                                          Eigen::Ref<Eigen::VectorXd> tube_upper) {
+  const Eigen::Index n = Size == Eigen::Dynamic ? n_ : Size;
   const int terms = 2 * static_cast<int>(n) + 2;
   const double g = rounding::gamma(terms), eta = rounding::underflow(terms);
   // The real step is [t0, t0 + h] with t0 = k dt exactly; the computed times are widened.

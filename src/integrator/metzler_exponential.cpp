@@ -10,16 +10,16 @@
 namespace lpvbox {
 namespace {
 
-using Matrix = Eigen::MatrixXd;
-
 /// Lower and upper bounds of a nonnegative matrix.
+template <typename Matrix>
 struct Nonnegative {
   Matrix lower, upper;
 };
 
 /// Rounding of a computed nonnegative value v that approximates a nonnegative exact value with
 /// relative error at most g: the exact value lies in [v (1 - g), v (1 + g)] up to underflow.
-void widen(Nonnegative& a, double g, double absolute) {
+template <typename Matrix>
+void widen(Nonnegative<Matrix>& a, double g, double absolute) {
   a.lower = (a.lower * (1.0 - g)).array() - absolute;
   a.lower = a.lower.cwiseMax(0.0);
   a.upper = (a.upper * (1.0 + g)).array() + absolute;
@@ -27,9 +27,11 @@ void widen(Nonnegative& a, double g, double absolute) {
 
 /// Product of nonnegative enclosures: every term is nonnegative, so lower * lower and
 /// upper * upper bound the product, each within gamma(m) of its computed value.
-Nonnegative multiply(const Nonnegative& a, const Nonnegative& b) {
+template <typename Matrix>
+Nonnegative<Matrix> multiply(const Nonnegative<Matrix>& a, const Nonnegative<Matrix>& b) {
   const int m = static_cast<int>(a.lower.cols());
-  Nonnegative c{a.lower * b.lower, a.upper * b.upper};
+  // lazyProduct: coefficient-based (no GEMM blocking set-up for these small matrices).
+  Nonnegative<Matrix> c{a.lower.lazyProduct(b.lower), a.upper.lazyProduct(b.upper)};
   widen(c, rounding::gamma(m + 2), rounding::underflow(m + 2));
   return c;
 }
@@ -50,12 +52,10 @@ void enclose_scalar_exp(double x_lower, double x_upper, double& lower, double& u
   upper = rounding::up(sum_upper + rounding::up(2.0 * tail));
 }
 
-}  // namespace
-
-MetzlerExponential enclose_metzler_exponential(const Matrix& J, double h_lower, double h_upper) {
-  LPVBOX_DEMAND(J.rows() == J.cols() && is_metzler(J) && J.allFinite());
-  LPVBOX_DEMAND(std::isfinite(h_lower) && std::isfinite(h_upper) && 0.0 <= h_lower &&
-                h_lower <= h_upper);
+/// enclose_metzler_exponential() with K' stored in `Matrix` (a stack matrix for small J).
+template <typename Matrix>
+MetzlerExponential enclose(const Eigen::MatrixXd& J, double h_lower, double h_upper) {
+  using Nonnegative = Nonnegative<Matrix>;
   const Eigen::Index m = J.rows();
   const double c = std::max(0.0, -J.diagonal().minCoeff());
 
@@ -135,6 +135,19 @@ MetzlerExponential enclose_metzler_exponential(const Matrix& J, double h_lower, 
   out.phi_lower = E.lower.topRightCorner(m, m);
   out.phi_upper = E.upper.topRightCorner(m, m);
   return out;
+}
+
+}  // namespace
+
+MetzlerExponential enclose_metzler_exponential(const Eigen::MatrixXd& J, double h_lower, double h_upper) {
+  LPVBOX_DEMAND(J.rows() == J.cols() && is_metzler(J) && J.allFinite());
+  LPVBOX_DEMAND(std::isfinite(h_lower) && std::isfinite(h_upper) && 0.0 <= h_lower &&
+                h_lower <= h_upper);
+  // K' is 2m x 2m: for m = 2 and m = 4 (the integrator's J of a 2-state model, without and
+  // with its cross part) a fixed-size matrix, without a heap temporary per product.
+  if (J.rows() == 2) return enclose<Eigen::Matrix4d>(J, h_lower, h_upper);
+  if (J.rows() == 4) return enclose<Eigen::Matrix<double, 8, 8>>(J, h_lower, h_upper);
+  return enclose<Eigen::MatrixXd>(J, h_lower, h_upper);
 }
 
 }  // namespace lpvbox

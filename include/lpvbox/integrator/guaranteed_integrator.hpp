@@ -72,6 +72,10 @@ class GuaranteedIntegrator final : public Integrator {
   bool try_step(const IntervalPredictor& predictor, const Level& level, double t0,
                 Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper,
                 Eigen::Ref<Eigen::VectorXd> tube_lower, Eigen::Ref<Eigen::VectorXd> tube_upper);
+  template <int Size>  // Eigen::Dynamic: n_
+  bool try_step_sized(const IntervalPredictor& predictor, const Level& level, double t0,
+                      Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper,
+                      Eigen::Ref<Eigen::VectorXd> tube_lower, Eigen::Ref<Eigen::VectorXd> tube_upper);
   void advance(const IntervalPredictor& predictor, double t0, int depth,
                Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper,
                Eigen::Ref<Eigen::VectorXd> tube_lower, Eigen::Ref<Eigen::VectorXd> tube_upper);
