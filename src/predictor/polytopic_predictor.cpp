@@ -126,45 +126,7 @@ void PolytopicPredictor::vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lo
   // paper's per-vertex form replaces x_lo by -x_lo^- and x_hi by x_hi^+.
   const bool lemma1 = aggregation_ == Aggregation::max_lemma1;
   if (n == 2) {
-    // The same sums in the same order as the general loop below, one vertex at a time in
-    // registers (the highway models are 2-state: most of their steps come here).
-    const Eigen::Index rows = vertex_count_ * 2;
-    const double* __restrict p0 = stacked_plus_.data();
-    const double* __restrict m0 = stacked_minus_.data();
-    const double* __restrict p1 = p0 + rows;
-    const double* __restrict m1 = m0 + rows;
-    const double a0 = lemma1 ? lower(0) : -std::max(-lower(0), 0.0);
-    const double b0 = lemma1 ? upper(0) : std::max(upper(0), 0.0);
-    const double a1 = lemma1 ? lower(1) : -std::max(-lower(1), 0.0);
-    const double b1 = lemma1 ? upper(1) : std::max(upper(1), 0.0);
-    double lo0 = 0.0, lo1 = 0.0, hi0 = 0.0, hi1 = 0.0;
-    for (Eigen::Index v = 0; v < vertex_count_; ++v) {
-      const Eigen::Index r = 2 * v;
-      double s = 0.0, u = 0.0, s1 = 0.0, u1 = 0.0;
-      s += a0 * p0[r] - b0 * m0[r];
-      u += b0 * p0[r] - a0 * m0[r];
-      s1 += a0 * p0[r + 1] - b0 * m0[r + 1];
-      u1 += b0 * p0[r + 1] - a0 * m0[r + 1];
-      s += a1 * p1[r] - b1 * m1[r];
-      u += b1 * p1[r] - a1 * m1[r];
-      s1 += a1 * p1[r + 1] - b1 * m1[r + 1];
-      u1 += b1 * p1[r + 1] - a1 * m1[r + 1];
-      if (v == 0) {
-        lo0 = s;
-        hi0 = u;
-        lo1 = s1;
-        hi1 = u1;
-      } else {
-        lo0 = std::min(lo0, s);
-        hi0 = std::max(hi0, u);
-        lo1 = std::min(lo1, s1);
-        hi1 = std::max(hi1, u1);
-      }
-    }
-    wl[0] = lo0;
-    wl[1] = lo1;
-    wu[0] = hi0;
-    wu[1] = hi1;
+    vertex_term_2(lower.data(), upper.data(), wl, wu);
     return;
   }
   const Eigen::Index rows = vertex_count_ * n;
@@ -194,6 +156,50 @@ void PolytopicPredictor::vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lo
       wu[i] = std::max(wu[i], vu[i]);
     }
   }
+}
+
+void PolytopicPredictor::vertex_term_2(const double* lower, const double* upper, double* w_lower,
+                                       double* w_upper) const {
+  // The same sums in the same order as vertex_term's general loop, one vertex at a time in
+  // registers (the highway models are 2-state: most of their steps come here).
+  const bool lemma1 = aggregation_ == Aggregation::max_lemma1;
+  const Eigen::Index rows = vertex_count_ * 2;
+  const double* __restrict p0 = stacked_plus_.data();
+  const double* __restrict m0 = stacked_minus_.data();
+  const double* __restrict p1 = p0 + rows;
+  const double* __restrict m1 = m0 + rows;
+  const double a0 = lemma1 ? lower[0] : -std::max(-lower[0], 0.0);
+  const double b0 = lemma1 ? upper[0] : std::max(upper[0], 0.0);
+  const double a1 = lemma1 ? lower[1] : -std::max(-lower[1], 0.0);
+  const double b1 = lemma1 ? upper[1] : std::max(upper[1], 0.0);
+  double lo0 = 0.0, lo1 = 0.0, hi0 = 0.0, hi1 = 0.0;
+  for (Eigen::Index v = 0; v < vertex_count_; ++v) {
+    const Eigen::Index r = 2 * v;
+    double s = 0.0, u = 0.0, s1 = 0.0, u1 = 0.0;
+    s += a0 * p0[r] - b0 * m0[r];
+    u += b0 * p0[r] - a0 * m0[r];
+    s1 += a0 * p0[r + 1] - b0 * m0[r + 1];
+    u1 += b0 * p0[r + 1] - a0 * m0[r + 1];
+    s += a1 * p1[r] - b1 * m1[r];
+    u += b1 * p1[r] - a1 * m1[r];
+    s1 += a1 * p1[r + 1] - b1 * m1[r + 1];
+    u1 += b1 * p1[r + 1] - a1 * m1[r + 1];
+    if (v == 0) {
+      lo0 = s;
+      hi0 = u;
+      lo1 = s1;
+      hi1 = u1;
+    } else {
+      lo0 = std::min(lo0, s);
+      hi0 = std::max(hi0, u);
+      lo1 = std::min(lo1, s1);
+      hi1 = std::max(hi1, u1);
+    }
+  }
+  w_lower[0] = lo0;
+  w_lower[1] = lo1;
+  w_upper[0] = hi0;
+  w_upper[1] = hi1;
 }
 
 void PolytopicPredictor::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& lower,
@@ -253,8 +259,29 @@ void PolytopicPredictor::remainder_bounds(double t0, double t1,
   // The vertex term is monotone (nondecreasing in upper, nonincreasing in lower), so its value at
   // the ends of the region bounds it over the region; the input over [t0, t1] by InputTerm.
   input_term_.enclose(t0, t1, remainder_lower, remainder_upper);
-  vertex_term(lower, upper, scratch_lower_, scratch_upper_);
   const Eigen::Index n = lower.size();
+  if (n == 2 && !per_entry_ && aggregation_ != Aggregation::sum) {
+    // The general code below for 2 states (a polytope, a max aggregation) on local values:
+    // the same operations in the same order.
+    double w_lower[2], w_upper[2];
+    vertex_term_2(lower.data(), upper.data(), w_lower, w_upper);
+    const double x_norm = std::max(std::max(std::abs(lower(0)), std::abs(lower(1))),
+                                   std::max(std::abs(upper(0)), std::abs(upper(1))));
+    constexpr double g = rounding::gamma(6), eta = rounding::underflow(6);
+    double* rl = remainder_lower.data();
+    double* ru = remainder_upper.data();
+    const bool widened = model_error_rows_.size() != 0;
+    for (int i = 0; i < 2; ++i) {
+      const double lo = rl[i] + w_lower[i];
+      const double hi = ru[i] + w_upper[i];
+      double pad = g * (vertex_row_sums_(i) * x_norm + std::abs(rl[i]) + std::abs(ru[i])) + eta;
+      if (widened) pad += model_error_rows_(i) * x_norm + model_error_input_(i);
+      rl[i] = lo - pad;
+      ru[i] = hi + pad;
+    }
+    return;
+  }
+  vertex_term(lower, upper, scratch_lower_, scratch_upper_);
   // Each row of the vertex term is a sum of at most 2n products of entries bounded in absolute
   // value by vertex_row_sums_ times ||x||_inf; one more rounding for the addition.
   const double x_norm = std::max(lower.cwiseAbs().maxCoeff(), upper.cwiseAbs().maxCoeff());

@@ -81,6 +81,9 @@ class PolytopicPredictor final : public IntervalPredictor {
                    const Eigen::Ref<const Eigen::VectorXd>& upper, Eigen::Ref<Eigen::VectorXd> w_lower,
                    Eigen::Ref<Eigen::VectorXd> w_upper) const;
 
+  /// vertex_term() for 2 states and a polytope (the max aggregations), on raw arrays.
+  void vertex_term_2(const double* lower, const double* upper, double* w_lower, double* w_upper) const;
+
   MetzlerSplit split_;
   Eigen::MatrixXd delta_plus_, delta_minus_;  // sum aggregation, and the interval form's ranges
   // Delta A_i^+ and Delta A_i^- (polytope, max aggregations), stacked: rows v n .. v n + n - 1.
