@@ -87,19 +87,15 @@ FixedBasisRunner::FixedBasisRunner(std::shared_ptr<const MetzlerTransform> trans
       guaranteed_(kind == IntegratorKind::guaranteed),
       S_plus_(positive_part(transform_->S)),
       S_minus_(negative_part(transform_->S)) {
+  LPVBOX_DEMAND(A0.rows() == 2 && A0.cols() == 2 && x0.size() == 2 && transform_->S.rows() == 2);
   const Box z0 = lpvbox::multiply(transform_->S_inverse, x0);
   z_lower_ = z0.lower;
   z_upper_ = z0.upper;
-  const Eigen::Index n = z_lower_.size();
-  tube_lower_.resize(n);
-  tube_upper_.resize(n);
-  row_lower_.resize(n);
-  row_upper_.resize(n);
   if (guaranteed_) {
-    const Eigen::VectorXd forward = rounding::gamma(2 * static_cast<int>(A0.rows()) + 2) *
+    const Eigen::Vector2d forward = rounding::gamma(2 * static_cast<int>(A0.rows()) + 2) *
                                     transform_->S_inverse.cwiseAbs().rowwise().sum();
     const double norm = std::max(x0.lower.cwiseAbs().maxCoeff(), x0.upper.cwiseAbs().maxCoeff());
-    for (Eigen::Index i = 0; i < z_lower_.size(); ++i) {
+    for (Eigen::Index i = 0; i < 2; ++i) {
       const double pad = forward(i) * norm + rounding::underflow(8);
       z_lower_(i) = rounding::down(z_lower_(i) - pad);
       z_upper_(i) = rounding::up(z_upper_(i) + pad);
@@ -179,36 +175,37 @@ std::unique_ptr<PolytopicPredictor> make_fixed_basis_piece(const MetzlerTransfor
 
 void FixedBasisRunner::advance(const PolytopicPredictor& piece, double dt, Eigen::Index steps, TimeSeries& lower,
                                TimeSeries& upper) {
-  const Eigen::Index n = z_lower_.size();
-  LPVBOX_DEMAND(piece.dimension() == n);
+  LPVBOX_DEMAND(piece.dimension() == 2 && lower.cols() == 2 && upper.cols() == 2 && lower.rows() >= steps &&
+                upper.rows() >= steps);
   integrator_->reset();  // another piece (possibly the same object as another run's)
-  Eigen::VectorXd& tube_lo = tube_lower_;
-  Eigen::VectorXd& tube_hi = tube_upper_;
-  Eigen::VectorXd& lo = row_lower_;
-  Eigen::VectorXd& hi = row_upper_;
+  const bool enclosed = integrator_->encloses_steps();
+  bool finite = true;
   for (Eigen::Index k = 0; k < steps; ++k) {
-    if (integrator_->encloses_steps()) {
-      integrator_->step_enclosed(piece, t_, dt, z_lower_, z_upper_, tube_lo, tube_hi);
+    if (enclosed) {
+      integrator_->step_enclosed(piece, t_, dt, z_lower_, z_upper_, tube_lower_, tube_upper_);
     } else {
       integrator_->step(piece, t_, dt, z_lower_, z_upper_);
     }
     t_ += dt;
     // x = S z by Lemma 1, with the operations of Eigen's matrix-vector product.
-    lpvbox::detail::lemma1_product(S_plus_.data(), S_minus_.data(), n, n, z_lower_.data(), z_upper_.data(), lo, hi);
+    Eigen::Vector2d lo, hi;
+    lpvbox::detail::lemma1_product(S_plus_.data(), S_minus_.data(), 2, 2, z_lower_.data(), z_upper_.data(), lo, hi);
     if (guaranteed_) {
-      const double norm = std::max(z_lower_.cwiseAbs().maxCoeff(), z_upper_.cwiseAbs().maxCoeff());
-      for (Eigen::Index i = 0; i < n; ++i) {
+      const double norm = std::max(std::max(std::abs(z_lower_(0)), std::abs(z_lower_(1))),
+                                   std::max(std::abs(z_upper_(0)), std::abs(z_upper_(1))));
+      for (Eigen::Index i = 0; i < 2; ++i) {
         const double pad = back_rows_(i) * norm + rounding::underflow(8);
         lo(i) = rounding::down(lo(i) - pad);
         hi(i) = rounding::up(hi(i) + pad);
       }
     }
-    lower.row(k) = lo.transpose();
-    upper.row(k) = hi.transpose();
+    lower(k, 0) = lo(0);
+    lower(k, 1) = lo(1);
+    upper(k, 0) = hi(0);
+    upper(k, 1) = hi(1);
+    finite = finite && std::isfinite(lo(0)) && std::isfinite(lo(1)) && std::isfinite(hi(0)) && std::isfinite(hi(1));
   }
-  if (!lower.topRows(steps).allFinite() || !upper.topRows(steps).allFinite()) {
-    throw NumericalError("the lateral bounds overflowed to infinity");
-  }
+  if (!finite) throw NumericalError("the lateral bounds overflowed to infinity");
 }
 
 LateralPieceCache::Key LateralPieceCache::make_key(const Eigen::Matrix2d& A0, const Bounds& speed) {

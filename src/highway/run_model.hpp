@@ -95,10 +95,11 @@ std::unique_ptr<PolytopicPredictor> make_fixed_basis_piece(const MetzlerTransfor
 /// coordinates are the same on every piece. Rounding is accounted for as in lpvbox::predict()
 /// (docs/soundness.md section 5): the model error of the coordinates, the mapping of the
 /// initial box and of every output row.
+/// The lateral models are 2-state: the runner's vectors and matrices are fixed-size.
 class FixedBasisRunner {
  public:
-  /// `transform` is choose_metzler_transform(A0); `integrator` (of `kind`, dimension of A0) is
-  /// borrowed and reset at every piece.
+  /// `transform` is choose_metzler_transform(A0) of a 2x2 A0; `integrator` (of `kind`,
+  /// dimension 2) is borrowed and reset at every piece.
   FixedBasisRunner(std::shared_ptr<const MetzlerTransform> transform, const Eigen::MatrixXd& A0,
                    const Box& x0, Integrator& integrator, IntegratorKind kind);
   /// Advances `steps` steps of `dt` with `piece` (make_fixed_basis_piece with this runner's
@@ -111,10 +112,10 @@ class FixedBasisRunner {
   std::shared_ptr<const MetzlerTransform> transform_;
   Integrator* integrator_;
   bool guaranteed_;
-  Eigen::MatrixXd S_plus_, S_minus_;
-  Eigen::VectorXd back_rows_;  // coordinate error of x = S z per ||z|| (guaranteed only)
-  Eigen::VectorXd z_lower_, z_upper_;
-  Eigen::VectorXd tube_lower_, tube_upper_, row_lower_, row_upper_;  // scratch of advance()
+  Eigen::Matrix2d S_plus_, S_minus_;
+  Eigen::Vector2d back_rows_ = Eigen::Vector2d::Zero();  // coordinate error of x = S z per ||z|| (guaranteed only)
+  Eigen::Vector2d z_lower_, z_upper_;
+  Eigen::Vector2d tube_lower_, tube_upper_;  // scratch of advance()
   double t_ = 0.0;
 };
 

@@ -4,7 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <sstream>
 
 namespace lpvbox {
@@ -73,13 +77,70 @@ void GuaranteedIntegrator::bind(const IntervalPredictor& predictor, double dt) {
   current_ = &level_sets_.back();
 }
 
+namespace {
+
+/// Phi's enclosure for one (M, N, h), as a Level holds it.
+struct PhiEnclosure {
+  Eigen::MatrixXd phi_diagonal, phi_cross;
+  Eigen::VectorXd phi_rows, radius_rows;
+};
+
+/// The enclosures already computed in this process, keyed by the exact bits of M, N and h:
+/// Phi is a function of these alone, so every integrator (every thread, every prediction)
+/// shares them; the values are those computed afresh. Bounded: started afresh past a few
+/// thousand entries.
+class PhiMemo {
+ public:
+  using Key = std::vector<std::uint64_t>;
+  static Key key(const Eigen::MatrixXd& M, const Eigen::MatrixXd& N, bool has_cross, double h) {
+    Key k(static_cast<std::size_t>(M.size() + (has_cross ? N.size() : 0)) + 2);
+    k[0] = static_cast<std::uint64_t>(M.rows()) * 2 + (has_cross ? 1 : 0);
+    std::memcpy(&k[1], &h, sizeof h);
+    std::memcpy(&k[2], M.data(), static_cast<std::size_t>(M.size()) * sizeof(double));
+    if (has_cross) {
+      std::memcpy(&k[2 + static_cast<std::size_t>(M.size())], N.data(),
+                  static_cast<std::size_t>(N.size()) * sizeof(double));
+    }
+    return k;
+  }
+  std::shared_ptr<const PhiEnclosure> find(const Key& k) {
+    const std::lock_guard lock(mutex_);
+    const auto found = entries_.find(k);
+    return found == entries_.end() ? nullptr : found->second;
+  }
+  void insert(Key k, std::shared_ptr<const PhiEnclosure> value) {
+    const std::lock_guard lock(mutex_);
+    if (entries_.size() >= max_entries) entries_.clear();
+    entries_.emplace(std::move(k), std::move(value));
+  }
+
+ private:
+  static constexpr std::size_t max_entries = 4096;
+  std::mutex mutex_;
+  std::map<Key, std::shared_ptr<const PhiEnclosure>> entries_;
+};
+
+PhiMemo& phi_memo() {
+  static PhiMemo memo;
+  return memo;
+}
+
+}  // namespace
+
 const GuaranteedIntegrator::Level& GuaranteedIntegrator::level(int depth) {
   std::vector<Level>& levels = current_->levels;
   while (static_cast<int>(levels.size()) <= depth) {
     Level l;
     l.h = std::ldexp(dt_, -static_cast<int>(levels.size()));  // exact
     const Eigen::MatrixXd& M = current_->M;
-    if (!has_cross_) {
+    PhiMemo::Key key = PhiMemo::key(M, current_->N, has_cross_, l.h);
+    const std::shared_ptr<const PhiEnclosure> known = phi_memo().find(key);
+    if (known) {
+      l.phi_diagonal = known->phi_diagonal;
+      l.phi_cross = known->phi_cross;
+      l.phi_rows = known->phi_rows;
+      l.radius_rows = known->radius_rows;
+    } else if (!has_cross_) {
       // J = diag(M, M): Phi = diag(Phi_M, Phi_M).
       const MetzlerExponential e = enclose_metzler_exponential(M, l.h, l.h);
       l.phi_diagonal = e.phi_upper;
@@ -103,6 +164,10 @@ const GuaranteedIntegrator::Level& GuaranteedIntegrator::level(int depth) {
       l.phi_cross = c_hi;
       l.phi_rows = (d_hi + c_hi).rowwise().sum();
       l.radius_rows = (d_hi - d_lo + c_hi - c_lo).rowwise().sum();
+    }
+    if (!known) {
+      phi_memo().insert(std::move(key), std::make_shared<const PhiEnclosure>(
+                                            PhiEnclosure{l.phi_diagonal, l.phi_cross, l.phi_rows, l.radius_rows}));
     }
     l.tube_lower.resize(n_);
     l.tube_upper.resize(n_);
