@@ -11,8 +11,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -199,7 +202,27 @@ std::shared_ptr<const MetzlerTransform> PredictionCache::metzler_transform(const
   for (const Impl::Transform& t : impl_->transforms) {
     if (same(t)) return t.transform;
   }
-  auto transform = std::make_shared<const MetzlerTransform>(choose_metzler_transform(A0, options));
+  // Then the process's: choose_metzler_transform is a function of A0 and the options alone,
+  // so every cache (every thread, every call of predict_traffic) shares what was chosen, by
+  // the exact bits. Bounded: started afresh past a few thousand entries.
+  static std::mutex shared_mutex;
+  static std::map<std::vector<std::uint64_t>, std::shared_ptr<const MetzlerTransform>> shared;
+  std::vector<std::uint64_t> key(static_cast<std::size_t>(A0.size()) + 3);
+  key[0] = static_cast<std::uint64_t>(A0.rows());
+  std::memcpy(&key[1], &options.max_condition_number, sizeof(double));
+  std::memcpy(&key[2], &options.tolerance, sizeof(double));
+  std::memcpy(&key[3], A0.data(), static_cast<std::size_t>(A0.size()) * sizeof(double));
+  std::shared_ptr<const MetzlerTransform> transform;
+  {
+    const std::lock_guard lock(shared_mutex);
+    if (const auto found = shared.find(key); found != shared.end()) transform = found->second;
+  }
+  if (!transform) {
+    transform = std::make_shared<const MetzlerTransform>(choose_metzler_transform(A0, options));
+    const std::lock_guard lock(shared_mutex);
+    if (shared.size() >= 4096) shared.clear();
+    shared.emplace(std::move(key), transform);
+  }
   if (impl_->transforms.size() == Impl::max_transforms) impl_->transforms.clear();
   impl_->transforms.push_back({A0, options, transform});
   return transform;
