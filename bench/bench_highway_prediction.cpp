@@ -3,7 +3,8 @@
 /// docs/highway.md): predict_traffic for 10 vehicles over 2 s at dt = 1/15 s (target < 0.2 ms),
 /// for the novel and naive methods, in free traffic (three lanes, 40 m spacing, every vehicle at
 /// its desired speed) and in dense traffic (20 m spacing, the distance term active, lane changes
-/// possible and lane_model all). Counter `vehicles`.
+/// possible and lane_model all). Counter `vehicles`. The *Fresh variants change the speeds
+/// slightly at every iteration, as successive decisions do (see run()).
 ///
 /// TrafficPredictor (the robust planner's use, issue 6): 10 vehicles with the ego in the middle
 /// of traffic, horizon 3 s; `predict` for one plan (keep the lane, or move to the next lane in
@@ -41,12 +42,25 @@ TrafficSnapshot traffic(bool dense) {
   return snap;
 }
 
-void run(benchmark::State& state, bool dense, lpvbox::Method method) {
-  const TrafficSnapshot snap = traffic(dense);
+// `fresh`: every iteration's speeds differ from the last ones (by up to 1 cm/s), as the
+// snapshots of successive decisions of an episode do: what depends on the speeds (the spec
+// form's lateral centre, its change of coordinates and Phi, the lateral pieces) is computed
+// afresh, while what depends on the options alone (the longitudinal and rate-form models'
+// Phi and coordinates, shared in the process) is not. Without it the same snapshot repeats.
+void run(benchmark::State& state, bool dense, lpvbox::Method method, bool fresh = false) {
+  TrafficSnapshot snap = traffic(dense);
+  const TrafficSnapshot start = snap;
   HighwayPredictionOptions options;
   options.method = method;
   if (dense) options.lane_model = LaneModel::all;
+  long iteration = 0;
   for (auto _ : state) {
+    if (fresh) {
+      ++iteration;
+      for (std::size_t i = 0; i < snap.vehicles.size(); ++i) {
+        snap.vehicles[i].state.v = start.vehicles[i].state.v + 1e-5 * static_cast<double>(iteration % 1000 + 1);
+      }
+    }
     TrafficPrediction p = predict_traffic(snap, options);
     benchmark::DoNotOptimize(p.boxes.data());
   }
@@ -158,6 +172,8 @@ void BM_HighwayFree_Novel(benchmark::State& s) { run(s, false, lpvbox::Method::n
 void BM_HighwayFree_Naive(benchmark::State& s) { run(s, false, lpvbox::Method::naive); }
 void BM_HighwayDense_Novel(benchmark::State& s) { run(s, true, lpvbox::Method::novel); }
 void BM_HighwayDense_Naive(benchmark::State& s) { run(s, true, lpvbox::Method::naive); }
+void BM_HighwayFreeFresh_Novel(benchmark::State& s) { run(s, false, lpvbox::Method::novel, true); }
+void BM_HighwayDenseFresh_Novel(benchmark::State& s) { run(s, true, lpvbox::Method::novel, true); }
 
 }  // namespace
 
@@ -165,6 +181,8 @@ BENCHMARK(BM_HighwayFree_Novel)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HighwayFree_Naive)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HighwayDense_Novel)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HighwayDense_Naive)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_HighwayFreeFresh_Novel)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_HighwayDenseFresh_Novel)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_TrafficPredictor_Predict, keep_lane, false)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_TrafficPredictor_Predict, cut_in, true)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_TrafficPredictor_PredictTraffic, keep_lane, false)->Unit(benchmark::kMicrosecond);
