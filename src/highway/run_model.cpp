@@ -114,7 +114,7 @@ std::unique_ptr<PolytopicPredictor> make_fixed_basis_piece(const MetzlerTransfor
   constexpr Eigen::Index n = 2;
   LPVBOX_DEMAND(!set.vertices.empty() && A0.rows() == n && A0.cols() == n);
   // The same set around the runner's centre: V_i = A0' + Delta A_i', Delta A_i = V_i - A0.
-  std::vector<Eigen::MatrixXd> vertices;
+  std::vector<Eigen::Matrix2d> vertices;
   vertices.reserve(set.vertices.size());
   const Eigen::Matrix2d runner_centre = A0;
   Eigen::Matrix2d abs_max = runner_centre.cwiseAbs();
@@ -128,22 +128,23 @@ std::unique_ptr<PolytopicPredictor> make_fixed_basis_piece(const MetzlerTransfor
   // not possible for a polytope, so it goes to the model error below with |A| doubled.
   const Eigen::MatrixXd B = transform.changes_coordinates() ? transform.S_inverse : Eigen::MatrixXd::Identity(n, n);
   std::unique_ptr<PolytopicPredictor> predictor;
-  const bool finite = A0.allFinite() && std::all_of(vertices.begin(), vertices.end(),
-                                                    [](const Eigen::MatrixXd& v) { return v.allFinite(); });
+  const bool finite = runner_centre.allFinite() && std::all_of(vertices.begin(), vertices.end(),
+                                                               [](const Eigen::Matrix2d& v) { return v.allFinite(); });
   if (!finite) {
     // UncertainDynamics::polytope rejects it (InputError): the same error as always.
-    const UncertainDynamics around = UncertainDynamics::polytope(A0, vertices);
+    const UncertainDynamics around =
+        UncertainDynamics::polytope(A0, std::vector<Eigen::MatrixXd>(vertices.begin(), vertices.end()));
     const UncertainDynamics z_dynamics = transform.changes_coordinates() ? transform.apply(around) : around;
     predictor = std::make_unique<PolytopicPredictor>(z_dynamics, B, InputBounds::constant(input.lower, input.upper),
                                                      aggregation);
   } else if (transform.changes_coordinates()) {
     // transform.apply(UncertainDynamics::polytope(A0, vertices)) computes S^-1 A0 S and
-    // S^-1 Delta A_i S with these same expressions; from_vertices then gives the predictor of
-    // those dynamics without building them (their hull, copies).
-    const Eigen::MatrixXd& S = transform.S;
-    const Eigen::MatrixXd& S_inverse = transform.S_inverse;
-    const Eigen::MatrixXd z_A0 = S_inverse * A0 * S;
-    std::vector<Eigen::MatrixXd> z_vertices;
+    // S^-1 Delta A_i S with these same products (coefficient-based for 2 x 2); from_vertices
+    // then gives the predictor of those dynamics without building them (their hull, copies).
+    const Eigen::Matrix2d S = transform.S;
+    const Eigen::Matrix2d S_inverse = transform.S_inverse;
+    const Eigen::MatrixXd z_A0 = Eigen::Matrix2d(S_inverse * runner_centre * S);
+    std::vector<Eigen::Matrix2d> z_vertices;
     z_vertices.reserve(vertices.size());
     for (const auto& vertex : vertices) z_vertices.push_back(S_inverse * vertex * S);
     predictor = PolytopicPredictor::from_vertices(z_A0, z_vertices, B, InputBounds::constant(input.lower, input.upper),

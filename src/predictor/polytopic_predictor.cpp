@@ -30,8 +30,9 @@ PolytopicPredictor::PolytopicPredictor(const Eigen::MatrixXd& A0, const Eigen::M
       scratch_lower_(A0.rows()),
       scratch_upper_(A0.rows()) {}
 
+template <typename Vertex>
 std::unique_ptr<PolytopicPredictor> PolytopicPredictor::from_vertices(const Eigen::MatrixXd& A0,
-                                                                      const std::vector<Eigen::MatrixXd>& vertices,
+                                                                      const std::vector<Vertex>& vertices,
                                                                       const Eigen::MatrixXd& B, InputBounds input,
                                                                       Aggregation aggregation) {
   LPVBOX_DEMAND(A0.rows() == A0.cols() && B.rows() == A0.rows() && !vertices.empty());
@@ -51,7 +52,8 @@ std::unique_ptr<PolytopicPredictor> PolytopicPredictor::from_vertices(const Eige
   return made;
 }
 
-void PolytopicPredictor::finish(const Eigen::MatrixXd& B, const std::vector<Eigen::MatrixXd>& vertices) {
+template <typename Vertex>
+void PolytopicPredictor::finish(const Eigen::MatrixXd& B, const std::vector<Vertex>& vertices) {
   LPVBOX_DEMAND(B.rows() == split_.metzler_part.rows());
   LPVBOX_DEMAND((delta_plus_.array() >= 0.0).all() && (delta_minus_.array() >= 0.0).all());
   // A0 = M - N (MetzlerSplit); N = 0 for a Metzler A0 and then its product is skipped.
@@ -68,7 +70,7 @@ void PolytopicPredictor::finish(const Eigen::MatrixXd& B, const std::vector<Eige
     stacked_minus_.resize(vertex_count_ * n, n);
     vertex_row_sums_ = Eigen::VectorXd::Zero(n);
     for (Eigen::Index v = 0; v < vertex_count_; ++v) {
-      const Eigen::MatrixXd& vertex = vertices[static_cast<std::size_t>(v)];
+      const Vertex& vertex = vertices[static_cast<std::size_t>(v)];
       stacked_plus_.middleRows(v * n, n) = positive_part(vertex);
       stacked_minus_.middleRows(v * n, n) = negative_part(vertex);
       vertex_row_sums_ = vertex_row_sums_.cwiseMax(vertex.cwiseAbs().rowwise().sum());
@@ -77,6 +79,11 @@ void PolytopicPredictor::finish(const Eigen::MatrixXd& B, const std::vector<Eige
     vertex_upper_.resize(vertex_count_ * n);
   }
 }
+
+template std::unique_ptr<PolytopicPredictor> PolytopicPredictor::from_vertices(
+    const Eigen::MatrixXd&, const std::vector<Eigen::MatrixXd>&, const Eigen::MatrixXd&, InputBounds, Aggregation);
+template std::unique_ptr<PolytopicPredictor> PolytopicPredictor::from_vertices(
+    const Eigen::MatrixXd&, const std::vector<Eigen::Matrix2d>&, const Eigen::MatrixXd&, InputBounds, Aggregation);
 
 void PolytopicPredictor::vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lower,
                                      const Eigen::Ref<const Eigen::VectorXd>& upper,

@@ -41,8 +41,10 @@ class PolytopicPredictor final : public IntervalPredictor {
   /// same order), without building the dynamics object (its hull and copies), for callers that
   /// build many such predictors. The vertices \f$\Delta A_i\f$ must be finite (as
   /// UncertainDynamics::polytope requires) and non-empty.
+  /// `Vertex` is Eigen::MatrixXd or, for 2 states, Eigen::Matrix2d (no heap matrix per vertex).
+  template <typename Vertex>
   static std::unique_ptr<PolytopicPredictor> from_vertices(const Eigen::MatrixXd& A0,
-                                                           const std::vector<Eigen::MatrixXd>& vertices,
+                                                           const std::vector<Vertex>& vertices,
                                                            const Eigen::MatrixXd& B, InputBounds input,
                                                            Aggregation aggregation = Aggregation::sum);
 
@@ -74,7 +76,8 @@ class PolytopicPredictor final : public IntervalPredictor {
   PolytopicPredictor(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& B, InputBounds input, Aggregation aggregation);
   /// Checks the parts and fills the vertex data (vertex_row_sums_, stacked_*) from
   /// delta_plus_, delta_minus_ and the vertices (used only by the max aggregations).
-  void finish(const Eigen::MatrixXd& B, const std::vector<Eigen::MatrixXd>& vertices);
+  template <typename Vertex>
+  void finish(const Eigen::MatrixXd& B, const std::vector<Vertex>& vertices);
 
   /// Writes (overwrites) the bounds \f$\underline{w}, \overline{w}\f$ of the vertex term.
   void vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lower,
