@@ -192,13 +192,17 @@ EgoFront ego_front(const TrafficSnapshot& snapshot, const EgoPlan& plan, Eigen::
 std::vector<std::size_t> candidate_fronts(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
                                           std::size_t rank, const EgoFront* ego);
 
-/// One vehicle's boxes (k = 0..K) from its candidate fronts' tracks; its longitudinal track
-/// goes to `track` (it feeds the vehicles behind). `present`: empty, or one mask per front
-/// (longitudinal_system()).
-std::vector<StateBox> predict_vehicle(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
-                                      std::size_t vehicle_index, std::vector<const LongitudinalTrack*> fronts,
-                                      const HighwayPredictionOptions& options, HighwayCache& cache,
-                                      LongitudinalTrack& track, std::vector<std::vector<char>> present = {});
+/// One vehicle's longitudinal track from its candidate fronts' tracks (it feeds the vehicles
+/// behind). `present`: empty, or one mask per front (longitudinal_system()).
+LongitudinalTrack predict_track(const TrafficSnapshot& snapshot, const TrafficSetup& setup, std::size_t vehicle_index,
+                                std::vector<const LongitudinalTrack*> fronts, const HighwayPredictionOptions& options,
+                                HighwayCache& cache, std::vector<std::vector<char>> present = {});
+
+/// One vehicle's boxes (k = 0..K) from its final longitudinal track: its lateral prediction
+/// (bounded by the track's speeds) with the track's x and v.
+std::vector<StateBox> vehicle_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                                    std::size_t vehicle_index, const LongitudinalTrack& track,
+                                    const HighwayPredictionOptions& options, HighwayCache& cache);
 
 /// Whether the ego, behind the vehicle at t0 (so not among candidate_fronts()), may become its
 /// front vehicle by overtaking it: it may target one of the vehicle's lanes within the horizon.
@@ -211,15 +215,15 @@ bool ego_may_overtake(const TrafficSnapshot& snapshot, const TrafficSetup& setup
 bool grow_ego_presence(const EgoFront& ego, const std::vector<int>& lanes, const LongitudinalTrack& track,
                        std::vector<char>& present);
 
-/// The fixed point for an ego that may overtake the vehicle (ego_may_overtake()): `boxes` and
-/// `track` hold the vehicle's prediction from `fronts` without the ego; they are replaced by
-/// the prediction with the ego as a candidate front on the steps where it may be ahead, until
-/// those steps stop growing (docs/highway.md, "What is guaranteed"). Unchanged when the ego
-/// cannot get ahead of the first prediction's lower bound.
-void add_overtaking_ego(const TrafficSnapshot& snapshot, const TrafficSetup& setup, std::size_t vehicle_index,
-                        const std::vector<const LongitudinalTrack*>& fronts, const EgoFront& ego,
-                        const HighwayPredictionOptions& options, HighwayCache& cache,
-                        std::vector<StateBox>& boxes, LongitudinalTrack& track);
+/// The fixed point for an ego that may overtake the vehicle (ego_may_overtake()): `track` holds
+/// the vehicle's track from `fronts` without the ego; it is replaced by the track predicted with
+/// the ego as a candidate front on the steps where it may be ahead, until those steps stop
+/// growing (docs/highway.md, "What is guaranteed"). Returns whether it was replaced (not when
+/// the ego cannot get ahead of the first track's lower bound); the caller then computes the
+/// vehicle's boxes from the final track (vehicle_boxes()).
+bool overtaking_fixed_point(const TrafficSnapshot& snapshot, const TrafficSetup& setup, std::size_t vehicle_index,
+                            const std::vector<const LongitudinalTrack*>& fronts, const EgoFront& ego,
+                            const HighwayPredictionOptions& options, HighwayCache& cache, LongitudinalTrack& track);
 /// @}
 
 }  // namespace lpvbox::highway::detail

@@ -17,7 +17,7 @@ namespace lpvbox::highway {
 // exactly the candidates, and so the inputs, of the base run, so its base boxes are what
 // predict_traffic returns for it; only the others are predicted again. A vehicle the ego may
 // overtake (behind it at t0, in one of its lanes) runs predict_traffic's fixed point
-// (detail::add_overtaking_ego) from those base boxes: it depends on the plan only when the
+// (detail::overtaking_fixed_point) from the base track: it depends on the plan only when the
 // plan's x tube reaches the base lower bound at some step, and is then predicted again too.
 struct TrafficPredictor::State {
   TrafficSnapshot snapshot;
@@ -49,8 +49,8 @@ TrafficPredictor::TrafficPredictor(TrafficSnapshot snapshot, HighwayPredictionOp
     for (const std::size_t j : detail::candidate_fronts(s.snapshot, s.setup, rank, nullptr)) {
       fronts.push_back(&s.base_tracks[j]);
     }
-    s.base_boxes[i] = detail::predict_vehicle(s.snapshot, s.setup, i, std::move(fronts), s.options, s.cache,
-                                              s.base_tracks[i]);
+    s.base_tracks[i] = detail::predict_track(s.snapshot, s.setup, i, std::move(fronts), s.options, s.cache);
+    s.base_boxes[i] = detail::vehicle_boxes(s.snapshot, s.setup, i, s.base_tracks[i], s.options, s.cache);
   }
 }
 
@@ -100,17 +100,18 @@ TrafficPrediction TrafficPredictor::predict(const EgoPlan& plan) const {
     const bool may_overtake = detail::ego_may_overtake(s.snapshot, s.setup, i, ego);
     if (!depends) {
       std::vector<char> probe(static_cast<std::size_t>(s.setup.steps), 0);
-      out.boxes[i] = s.base_boxes[i];
       if (may_overtake && detail::grow_ego_presence(ego, s.setup.lanes[i], s.base_tracks[i], probe)) {
-        detail::add_overtaking_ego(s.snapshot, s.setup, i, fronts, ego, s.options, cache, out.boxes[i],
-                                   replanned[i].emplace(s.base_tracks[i]));
+        LongitudinalTrack& track = replanned[i].emplace(s.base_tracks[i]);
+        detail::overtaking_fixed_point(s.snapshot, s.setup, i, fronts, ego, s.options, cache, track);
+        out.boxes[i] = detail::vehicle_boxes(s.snapshot, s.setup, i, track, s.options, cache);
+      } else {
+        out.boxes[i] = s.base_boxes[i];
       }
       continue;
     }
-    out.boxes[i] = detail::predict_vehicle(s.snapshot, s.setup, i, fronts, s.options, cache, replanned[i].emplace());
-    if (may_overtake) {
-      detail::add_overtaking_ego(s.snapshot, s.setup, i, fronts, ego, s.options, cache, out.boxes[i], *replanned[i]);
-    }
+    LongitudinalTrack& track = replanned[i].emplace(detail::predict_track(s.snapshot, s.setup, i, fronts, s.options, cache));
+    if (may_overtake) detail::overtaking_fixed_point(s.snapshot, s.setup, i, fronts, ego, s.options, cache, track);
+    out.boxes[i] = detail::vehicle_boxes(s.snapshot, s.setup, i, track, s.options, cache);
   }
   return out;
 }

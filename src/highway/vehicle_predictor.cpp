@@ -146,10 +146,9 @@ std::vector<std::size_t> candidate_fronts(const TrafficSnapshot& snapshot, const
   return fronts;
 }
 
-std::vector<StateBox> predict_vehicle(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
-                                      std::size_t vehicle_index, std::vector<const LongitudinalTrack*> fronts,
-                                      const HighwayPredictionOptions& options, HighwayCache& cache,
-                                      LongitudinalTrack& track, std::vector<std::vector<char>> present) {
+LongitudinalTrack predict_track(const TrafficSnapshot& snapshot, const TrafficSetup& setup, std::size_t vehicle_index,
+                                std::vector<const LongitudinalTrack*> fronts, const HighwayPredictionOptions& options,
+                                HighwayCache& cache, std::vector<std::vector<char>> present) {
   const ObservedVehicle& vehicle = snapshot.vehicles[vehicle_index];
   LPVBOX_DEMAND(present.empty() || present.size() == fronts.size());
   // Nearest first (by the lower bound at t0), each front with its presence mask.
@@ -164,9 +163,14 @@ std::vector<StateBox> predict_vehicle(const TrafficSnapshot& snapshot, const Tra
     sorted[r] = fronts[by_x[r]];
     if (!present.empty()) sorted_present[r] = std::move(present[by_x[r]]);
   }
-  track = predict_longitudinal(vehicle, sorted, setup.steps, options, &cache, sorted_present);
-  const LateralTrack lateral =
-      predict_lateral(vehicle, track, snapshot.lanes, snapshot.lane_width, setup.decisions, options, &cache);
+  return predict_longitudinal(vehicle, sorted, setup.steps, options, &cache, sorted_present);
+}
+
+std::vector<StateBox> vehicle_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                                    std::size_t vehicle_index, const LongitudinalTrack& track,
+                                    const HighwayPredictionOptions& options, HighwayCache& cache) {
+  const LateralTrack lateral = predict_lateral(snapshot.vehicles[vehicle_index], track, snapshot.lanes,
+                                               snapshot.lane_width, setup.decisions, options, &cache);
   std::vector<StateBox> boxes(static_cast<std::size_t>(setup.steps + 1));
   for (std::size_t k = 0; k < boxes.size(); ++k) {
     boxes[k].x = track.x[k];
@@ -198,10 +202,9 @@ bool grow_ego_presence(const EgoFront& ego, const std::vector<int>& lanes, const
   return grew;
 }
 
-void add_overtaking_ego(const TrafficSnapshot& snapshot, const TrafficSetup& setup, std::size_t vehicle_index,
-                        const std::vector<const LongitudinalTrack*>& fronts, const EgoFront& ego,
-                        const HighwayPredictionOptions& options, HighwayCache& cache,
-                        std::vector<StateBox>& boxes, LongitudinalTrack& track) {
+bool overtaking_fixed_point(const TrafficSnapshot& snapshot, const TrafficSetup& setup, std::size_t vehicle_index,
+                            const std::vector<const LongitudinalTrack*>& fronts, const EgoFront& ego,
+                            const HighwayPredictionOptions& options, HighwayCache& cache, LongitudinalTrack& track) {
   // Fixed point (docs/highway.md, "What is guaranteed"): M = the steps where the ego's x tube
   // reaches the vehicle's lower bound; predict with the ego as a candidate on M only; repeat
   // until M stops growing (at most K times: M only grows). At the end every step outside M has
@@ -214,14 +217,15 @@ void add_overtaking_ego(const TrafficSnapshot& snapshot, const TrafficSetup& set
   // while after tau, so tau = t_k+1: the ego is not the front on step k, whose bounds then hold.
   // On the steps of M the ego is a candidate and its terms are in the bounds.
   std::vector<char> present(static_cast<std::size_t>(setup.steps), 0);
-  if (!grow_ego_presence(ego, setup.lanes[vehicle_index], track, present)) return;
+  if (!grow_ego_presence(ego, setup.lanes[vehicle_index], track, present)) return false;
   std::vector<const LongitudinalTrack*> with_ego = fronts;
   with_ego.push_back(&ego.track);
   do {
     std::vector<std::vector<char>> masks(with_ego.size());
     masks.back() = present;
-    boxes = predict_vehicle(snapshot, setup, vehicle_index, with_ego, options, cache, track, std::move(masks));
+    track = predict_track(snapshot, setup, vehicle_index, with_ego, options, cache, std::move(masks));
   } while (grow_ego_presence(ego, setup.lanes[vehicle_index], track, present));
+  return true;
 }
 
 }  // namespace detail
@@ -245,10 +249,11 @@ TrafficPrediction predict_traffic(const TrafficSnapshot& snapshot, const Highway
       fronts.push_back(j == n ? &ego->track : &tracks[j]);
     }
     out.ids[i] = snapshot.vehicles[i].id;
-    out.boxes[i] = detail::predict_vehicle(snapshot, setup, i, fronts, options, cache, tracks[i]);
+    tracks[i] = detail::predict_track(snapshot, setup, i, fronts, options, cache);
     if (ego && detail::ego_may_overtake(snapshot, setup, i, *ego)) {
-      detail::add_overtaking_ego(snapshot, setup, i, fronts, *ego, options, cache, out.boxes[i], tracks[i]);
+      detail::overtaking_fixed_point(snapshot, setup, i, fronts, *ego, options, cache, tracks[i]);
     }
+    out.boxes[i] = detail::vehicle_boxes(snapshot, setup, i, tracks[i], options, cache);
   }
   return out;
 }
