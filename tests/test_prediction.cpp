@@ -282,5 +282,24 @@ TEST(Prediction, TransformedInitialBoxContainsTheModelsInitialBox) {
   EXPECT_GT((p.upper.row(0) - p.lower.row(0)).sum(), (s.x0().upper - s.x0().lower).sum());
 }
 
+
+TEST(PredictionCache, CachesShareTheTransformsChosenInTheProcess) {
+  // choose_metzler_transform is a function of A0 and the options: a second cache (as another
+  // call or thread owns) gets the object the first one chose, and other options another one.
+  MatrixXd A0(2, 2);
+  A0 << -1.0, 2.0, -3.0, -1.5;  // complex eigenvalues, not Metzler
+  PredictionCache first, second;
+  const auto a = first.metzler_transform(A0);
+  const auto b = second.metzler_transform(A0);
+  EXPECT_EQ(a.get(), b.get());
+  EXPECT_TRUE(a->changes_coordinates());
+  TransformOptions other;
+  other.tolerance = 1e-7;
+  EXPECT_NE(second.metzler_transform(A0, other).get(), a.get());
+  // The shared transform is the one chosen afresh, entry by entry.
+  const MetzlerTransform fresh = choose_metzler_transform(A0);
+  EXPECT_EQ(fresh.S, a->S);
+  EXPECT_EQ(fresh.S_inverse, a->S_inverse);
+}
 }  // namespace
 }  // namespace lpvbox

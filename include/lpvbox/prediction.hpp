@@ -95,7 +95,9 @@ class PredictionCache {
   PredictionCache(PredictionCache&&) noexcept;
   PredictionCache& operator=(PredictionCache&&) noexcept;
 
-  /// choose_metzler_transform(A0, options), computed once per A0 (exact bits) and options.
+  /// choose_metzler_transform(A0, options), computed once per A0 (exact bits) and options in
+  /// the process: the transforms chosen are shared by every cache (thread-safe; bounded at a few
+  /// thousand entries), and this cache keeps its own.
   /// @throws as choose_metzler_transform (nothing is kept then).
   std::shared_ptr<const MetzlerTransform> metzler_transform(const Eigen::MatrixXd& A0,
                                                             const TransformOptions& options = {});

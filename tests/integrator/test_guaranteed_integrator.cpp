@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <thread>
 
 namespace lpvbox {
 namespace {
@@ -166,5 +168,46 @@ TEST(GuaranteedIntegrator, EveryAggregationIsAsTightOnAOneVertexExample) {
   }
 }
 
+
+TEST(GuaranteedIntegrator, IntegratorsOnTwoThreadsShareTheirPhiAndGiveTheBoundsOfOneAlone) {
+  // Phi's enclosures are shared by every integrator of the process: integrators created on two
+  // threads at once, over linear parts none has seen (a fresh step length per run), give the
+  // bounds of one integrator run alone, bit for bit, and contain the exact flow of
+  // NonMetzlerCentreContainsTheExactFlow (same A0, x0 = [1, -1]: a = 0, b = e^{-t}).
+  MatrixXd A0(2, 2);
+  A0 << -2, -1, -1, -2;
+  const auto dynamics = UncertainDynamics::polytope(A0, {MatrixXd::Zero(2, 2)});
+  const PolytopicPredictor predictor(dynamics, MatrixXd::Identity(2, 2), InputBounds::zero(2));
+  const auto run = [&](double dt) {
+    GuaranteedIntegrator integrator(2);
+    VectorXd lo(2), hi(2);
+    lo << 1.0, -1.0;
+    hi << 1.0, -1.0;
+    MatrixXd rows(20, 4);
+    for (int k = 0; k < 20; ++k) {
+      integrator.step(predictor, k * dt, dt, lo, hi);
+      rows.row(k) << lo(0), lo(1), hi(0), hi(1);
+    }
+    return rows;
+  };
+  for (int trial = 0; trial < 8; ++trial) {
+    const double dt = 0.01 + 0.001 * trial + 1e-9 * std::rand() / RAND_MAX;  // unseen bits
+    MatrixXd on_first, on_second;
+    std::thread first([&] { on_first = run(dt); });
+    std::thread second([&] { on_second = run(dt); });
+    first.join();
+    second.join();
+    const MatrixXd alone = run(dt);
+    EXPECT_EQ(on_first, alone);
+    EXPECT_EQ(on_second, alone);
+    for (int k = 0; k < 20; ++k) {
+      const double x = std::exp(-(k + 1) * dt);
+      EXPECT_LE(alone(k, 0), x);
+      EXPECT_GE(alone(k, 2), x);
+      EXPECT_LE(alone(k, 1), -x);
+      EXPECT_GE(alone(k, 3), -x);
+    }
+  }
+}
 }  // namespace
 }  // namespace lpvbox

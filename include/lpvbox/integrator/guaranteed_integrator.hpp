@@ -28,9 +28,10 @@ namespace lpvbox {
 /// (first order).
 ///
 /// \f$\Phi\f$ depends only on the linear part (M, N) and the step length, so the enclosures
-/// are kept, keyed by the exact bits of M, N and dt, across predictors and reset(): an
-/// integrator reused for many predictors with the same linear part (the highway predictor's
-/// models) encloses each \f$\Phi\f$ once. The results are those of a fresh integrator.
+/// are kept, keyed by the exact bits of M, N and h, across predictors and reset(), and shared by
+/// every integrator of the process (thread-safe; bounded at a few thousand entries): a linear
+/// part seen before (the highway predictor's models, whose linear parts mostly depend on the
+/// options alone) is enclosed once. The results are those of a fresh integrator.
 class GuaranteedIntegrator final : public Integrator {
  public:
   explicit GuaranteedIntegrator(Eigen::Index dimension);
