@@ -8,14 +8,12 @@
 #include <lpvbox/predictor/polytopic_predictor.hpp>
 
 #include "prediction_detail.hpp"
+#include "shared_memo.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <cstring>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
@@ -204,24 +202,14 @@ std::shared_ptr<const MetzlerTransform> PredictionCache::metzler_transform(const
   }
   // Then the process's: choose_metzler_transform is a function of A0 and the options alone,
   // so every cache (every thread, every call of predict_traffic) shares what was chosen, by
-  // the exact bits. Bounded: started afresh past a few thousand entries.
-  static std::mutex shared_mutex;
-  static std::map<std::vector<std::uint64_t>, std::shared_ptr<const MetzlerTransform>> shared;
-  std::vector<std::uint64_t> key(static_cast<std::size_t>(A0.size()) + 3);
-  key[0] = static_cast<std::uint64_t>(A0.rows());
-  std::memcpy(&key[1], &options.max_condition_number, sizeof(double));
-  std::memcpy(&key[2], &options.tolerance, sizeof(double));
-  std::memcpy(&key[3], A0.data(), static_cast<std::size_t>(A0.size()) * sizeof(double));
-  std::shared_ptr<const MetzlerTransform> transform;
-  {
-    const std::lock_guard lock(shared_mutex);
-    if (const auto found = shared.find(key); found != shared.end()) transform = found->second;
-  }
+  // the exact bits.
+  static detail::SharedMemo<MetzlerTransform> shared(4096);
+  detail::BitsKey key;
+  key.add(options.max_condition_number).add(options.tolerance).add(A0);
+  std::shared_ptr<const MetzlerTransform> transform = shared.find(key);
   if (!transform) {
     transform = std::make_shared<const MetzlerTransform>(choose_metzler_transform(A0, options));
-    const std::lock_guard lock(shared_mutex);
-    if (shared.size() >= 4096) shared.clear();
-    shared.emplace(std::move(key), transform);
+    shared.insert(std::move(key), transform);
   }
   if (impl_->transforms.size() == Impl::max_transforms) impl_->transforms.clear();
   impl_->transforms.push_back({A0, options, transform});

@@ -2,14 +2,14 @@
 #include <lpvbox/integrator/guaranteed_integrator.hpp>
 #include <lpvbox/interval/rounding.hpp>
 
+#include "../shared_memo.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <cstring>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <sstream>
+#include <type_traits>
 
 namespace lpvbox {
 namespace {
@@ -72,7 +72,12 @@ void GuaranteedIntegrator::bind(const IntervalPredictor& predictor, double dt) {
   set.M = M;
   set.N = N;
   set.dt = dt;
-  set.levels.reserve(max_depth + 1);
+  // Most steps need level 0 only. A deeper level may move the others (advance() keeps no
+  // reference to a Level across a call of level(), only Refs to their vectors' heap data,
+  // which a move keeps): no reservation for all max_depth + 1 levels, a 1.5 kB block whose
+  // allocation made malloc consolidate its free lists at every new linear part.
+  static_assert(std::is_nothrow_move_constructible_v<Level>, "a reallocation must move the vectors' heap data");
+  set.levels.reserve(2);
   level_sets_.push_back(std::move(set));
   current_ = &level_sets_.back();
 }
@@ -85,43 +90,11 @@ struct PhiEnclosure {
   Eigen::VectorXd phi_rows, radius_rows;
 };
 
-/// The enclosures already computed in this process, keyed by the exact bits of M, N and h:
-/// Phi is a function of these alone, so every integrator (every thread, every prediction)
-/// shares them; the values are those computed afresh. Bounded: started afresh past a few
-/// thousand entries.
-class PhiMemo {
- public:
-  using Key = std::vector<std::uint64_t>;
-  static Key key(const Eigen::MatrixXd& M, const Eigen::MatrixXd& N, bool has_cross, double h) {
-    Key k(static_cast<std::size_t>(M.size() + (has_cross ? N.size() : 0)) + 2);
-    k[0] = static_cast<std::uint64_t>(M.rows()) * 2 + (has_cross ? 1 : 0);
-    std::memcpy(&k[1], &h, sizeof h);
-    std::memcpy(&k[2], M.data(), static_cast<std::size_t>(M.size()) * sizeof(double));
-    if (has_cross) {
-      std::memcpy(&k[2 + static_cast<std::size_t>(M.size())], N.data(),
-                  static_cast<std::size_t>(N.size()) * sizeof(double));
-    }
-    return k;
-  }
-  std::shared_ptr<const PhiEnclosure> find(const Key& k) {
-    const std::lock_guard lock(mutex_);
-    const auto found = entries_.find(k);
-    return found == entries_.end() ? nullptr : found->second;
-  }
-  void insert(Key k, std::shared_ptr<const PhiEnclosure> value) {
-    const std::lock_guard lock(mutex_);
-    if (entries_.size() >= max_entries) entries_.clear();
-    entries_.emplace(std::move(k), std::move(value));
-  }
-
- private:
-  static constexpr std::size_t max_entries = 4096;
-  std::mutex mutex_;
-  std::map<Key, std::shared_ptr<const PhiEnclosure>> entries_;
-};
-
-PhiMemo& phi_memo() {
-  static PhiMemo memo;
+/// The enclosures computed in this process, by the exact bits of M, N and h: Phi is a function
+/// of these alone, so every integrator (every thread, every prediction) shares them; the values
+/// are those computed afresh.
+detail::SharedMemo<PhiEnclosure>& phi_memo() {
+  static detail::SharedMemo<PhiEnclosure> memo(4096);
   return memo;
 }
 
@@ -133,7 +106,9 @@ const GuaranteedIntegrator::Level& GuaranteedIntegrator::level(int depth) {
     Level l;
     l.h = std::ldexp(dt_, -static_cast<int>(levels.size()));  // exact
     const Eigen::MatrixXd& M = current_->M;
-    PhiMemo::Key key = PhiMemo::key(M, current_->N, has_cross_, l.h);
+    detail::BitsKey key;
+    key.add(l.h).add(M);
+    if (has_cross_) key.add(current_->N);  // without it, Phi depends on M alone
     const std::shared_ptr<const PhiEnclosure> known = phi_memo().find(key);
     if (known) {
       l.phi_diagonal = known->phi_diagonal;

@@ -30,8 +30,13 @@ void widen(Nonnegative<Matrix>& a, double g, double absolute) {
 template <typename Matrix>
 Nonnegative<Matrix> multiply(const Nonnegative<Matrix>& a, const Nonnegative<Matrix>& b) {
   const int m = static_cast<int>(a.lower.cols());
-  // lazyProduct: coefficient-based (no GEMM blocking set-up for these small matrices).
-  Nonnegative<Matrix> c{a.lower.lazyProduct(b.lower), a.upper.lazyProduct(b.upper)};
+  Nonnegative<Matrix> c;
+  if constexpr (Matrix::RowsAtCompileTime != Eigen::Dynamic) {
+    // Fixed size: coefficient-based, without the GEMM kernel's blocking set-up.
+    c = {a.lower.lazyProduct(b.lower), a.upper.lazyProduct(b.upper)};
+  } else {
+    c = {a.lower * b.lower, a.upper * b.upper};
+  }
   widen(c, rounding::gamma(m + 2), rounding::underflow(m + 2));
   return c;
 }
