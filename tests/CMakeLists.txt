@@ -17,6 +17,7 @@ add_executable(lpvbox_tests
   integrator/test_guaranteed_integrator.cpp
   test_prediction.cpp
   test_subdivision.cpp
+  test_shared_memo.cpp  # src/shared_memo.hpp (internal)
   io/test_model_reader.cpp
   io/test_prediction_writer.cpp
   io/test_svg_plot.cpp
@@ -47,6 +48,7 @@ add_executable(lpvbox_tests
 target_link_libraries(lpvbox_tests PRIVATE lpvbox::lpvbox GTest::gtest_main GTest::gmock
                                            rapidcheck rapidcheck_gtest nlohmann_json::nlohmann_json)
 target_compile_definitions(lpvbox_tests PRIVATE LPVBOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(lpvbox_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # internal headers under test
 lpvbox_set_warnings(lpvbox_tests)
 gtest_discover_tests(lpvbox_tests DISCOVERY_TIMEOUT 60)
 target_link_libraries(lpvbox_tests PRIVATE PNG::PNG)  # decodes scene.png (test_scene_picture)
