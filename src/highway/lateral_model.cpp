@@ -4,6 +4,7 @@
 #include <lpvbox/highway/lateral_model.hpp>
 #include <lpvbox/interval/rounding.hpp>
 
+#include "../model/affine_vertices.hpp"
 #include "run_model.hpp"
 
 #include <algorithm>
@@ -96,31 +97,16 @@ LpvSystem lateral_lpv(const LateralForm& form, const Box& e0, const HighwayPredi
   return system;
 }
 
-/// The polytope of UncertainDynamics::affine(form.A, terms) in fixed size, with the same
-/// operations in the same order (so the same values): the centre (the mean over the box) and
-/// the vertices minus the centre, sorted and without duplicates. The terms are finite.
+/// The polytope of UncertainDynamics::affine(form.A, terms) (its centre, the mean, and its
+/// vertices minus the centre) in fixed size: the same values.
 detail::FixedSizePolytope lateral_polytope(const LateralForm& form) {
+  const auto count = static_cast<std::size_t>(form.count);
+  const auto lower = [&](std::size_t j) { return form.terms[j].lower; };
+  const auto upper = [&](std::size_t j) { return form.terms[j].upper; };
+  const auto matrix = [&](std::size_t j) -> const Eigen::Matrix2d& { return form.terms[j].matrix; };
   detail::FixedSizePolytope out;
-  Eigen::Matrix2d mean = form.A;
-  for (int j = 0; j < form.count; ++j) {
-    const LateralTerm& t = form.terms[static_cast<std::size_t>(j)];
-    mean += 0.5 * (t.lower + t.upper) * t.matrix;
-  }
-  out.centre = mean;
-  const std::size_t corners = std::size_t{1} << form.count;
-  out.vertices.assign(corners, form.A - mean);
-  for (std::size_t corner = 0; corner < corners; ++corner) {
-    for (int j = 0; j < form.count; ++j) {
-      const LateralTerm& t = form.terms[static_cast<std::size_t>(j)];
-      const double theta = (corner >> j) & 1U ? t.upper : t.lower;
-      out.vertices[corner] += theta * t.matrix;
-    }
-  }
-  const auto less = [](const Eigen::Matrix2d& a, const Eigen::Matrix2d& b) {
-    return std::lexicographical_compare(a.data(), a.data() + 4, b.data(), b.data() + 4);
-  };
-  std::sort(out.vertices.begin(), out.vertices.end(), less);
-  out.vertices.erase(std::unique(out.vertices.begin(), out.vertices.end()), out.vertices.end());
+  out.centre = lpvbox::detail::affine_mean(form.A, count, lower, upper, matrix);
+  out.vertices = lpvbox::detail::affine_vertices(form.A, out.centre, count, lower, upper, matrix);
   return out;
 }
 

@@ -2,6 +2,8 @@
 #include <lpvbox/interval/interval_arithmetic.hpp>
 #include <lpvbox/model/uncertain_dynamics.hpp>
 
+#include "affine_vertices.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -70,7 +72,6 @@ UncertainDynamics UncertainDynamics::affine(const Eigen::MatrixXd& A,
                      " parameters (the polytope has 2^p vertices), got " +
                      std::to_string(terms.size()));
   }
-  Eigen::MatrixXd mean = A;
   for (std::size_t j = 0; j < terms.size(); ++j) {
     const auto& term = terms[j];
     const std::string where = "affine.terms[" + std::to_string(j) + "]";
@@ -81,9 +82,11 @@ UncertainDynamics UncertainDynamics::affine(const Eigen::MatrixXd& A,
                        std::to_string(term.range_lower) + ", " + std::to_string(term.range_upper) +
                        "]");
     }
-    mean += 0.5 * (term.range_lower + term.range_upper) * term.matrix;
   }
-  Eigen::MatrixXd centre = A0.size() == 0 ? mean : A0;
+  const auto lower = [&](std::size_t j) { return terms[j].range_lower; };
+  const auto upper = [&](std::size_t j) { return terms[j].range_upper; };
+  const auto matrix = [&](std::size_t j) -> const Eigen::MatrixXd& { return terms[j].matrix; };
+  Eigen::MatrixXd centre = A0.size() == 0 ? detail::affine_mean(A, terms.size(), lower, upper, matrix) : A0;
   require_square_finite(centre, n, "A0");
 
   const std::size_t corners = std::size_t{1} << terms.size();
@@ -93,19 +96,7 @@ UncertainDynamics UncertainDynamics::affine(const Eigen::MatrixXd& A,
                      " vertex entries (2^p corners of n x n matrices), got 2^" +
                      std::to_string(terms.size()) + " x " + std::to_string(n * n));
   }
-  std::vector<Eigen::MatrixXd> vertices(corners, A - centre);
-  for (std::size_t corner = 0; corner < corners; ++corner) {
-    for (std::size_t j = 0; j < terms.size(); ++j) {
-      const double theta = (corner >> j) & 1U ? terms[j].range_upper : terms[j].range_lower;
-      vertices[corner] += theta * terms[j].matrix;
-    }
-  }
-  // Duplicates (a zero term, equal corners) removed by sorting: O(N log N), not O(N^2).
-  const auto less = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-    return std::lexicographical_compare(a.data(), a.data() + a.size(), b.data(), b.data() + b.size());
-  };
-  std::sort(vertices.begin(), vertices.end(), less);
-  vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+  std::vector<Eigen::MatrixXd> vertices = detail::affine_vertices(A, centre, terms.size(), lower, upper, matrix);
   UncertainDynamics d = polytope(std::move(centre), std::move(vertices));
   d.form_ = DynamicsForm::affine;
   return d;
