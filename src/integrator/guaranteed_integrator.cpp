@@ -84,17 +84,13 @@ void GuaranteedIntegrator::bind(const IntervalPredictor& predictor, double dt) {
 
 namespace {
 
-/// Phi's enclosure for one (M, N, h), as a Level holds it.
-struct PhiEnclosure {
-  Eigen::MatrixXd phi_diagonal, phi_cross;
-  Eigen::VectorXd phi_rows, radius_rows;
-};
-
 /// The enclosures computed in this process, by the exact bits of M, N and h: Phi is a function
 /// of these alone, so every integrator (every thread, every prediction) shares them; the values
-/// are those computed afresh.
-detail::SharedMemo<PhiEnclosure>& phi_memo() {
-  static detail::SharedMemo<PhiEnclosure> memo(4096);
+/// are those computed afresh. (A template so that only the integrator's members name its
+/// private Phi.)
+template <typename Phi>
+detail::SharedMemo<Phi>& phi_memo() {
+  static detail::SharedMemo<Phi> memo(4096);
   return memo;
 }
 
@@ -109,40 +105,36 @@ const GuaranteedIntegrator::Level& GuaranteedIntegrator::level(int depth) {
     detail::BitsKey key;
     key.add(l.h).add(M);
     if (has_cross_) key.add(current_->N);  // without it, Phi depends on M alone
-    const std::shared_ptr<const PhiEnclosure> known = phi_memo().find(key);
-    if (known) {
-      l.phi_diagonal = known->phi_diagonal;
-      l.phi_cross = known->phi_cross;
-      l.phi_rows = known->phi_rows;
-      l.radius_rows = known->radius_rows;
-    } else if (!has_cross_) {
-      // J = diag(M, M): Phi = diag(Phi_M, Phi_M).
-      const MetzlerExponential e = enclose_metzler_exponential(M, l.h, l.h);
-      l.phi_diagonal = e.phi_upper;
-      l.phi_rows = e.phi_upper.rowwise().sum();
-      l.radius_rows = (e.phi_upper - e.phi_lower).rowwise().sum();
-    } else {
-      // J = [[M, N], [N, M]] is symmetric under swapping the halves, so the two diagonal blocks
-      // of Phi are equal (and so are the off-diagonal ones): intersect their enclosures.
-      const Eigen::MatrixXd& N = current_->N;
-      Eigen::MatrixXd J(2 * n_, 2 * n_);
-      J << M, N, N, M;
-      const MetzlerExponential e = enclose_metzler_exponential(J, l.h, l.h);
-      const auto block = [&](const Eigen::MatrixXd& m, Eigen::Index r, Eigen::Index c) {
-        return Eigen::MatrixXd(m.block(r * n_, c * n_, n_, n_));
-      };
-      const Eigen::MatrixXd d_lo = block(e.phi_lower, 0, 0).cwiseMax(block(e.phi_lower, 1, 1));
-      const Eigen::MatrixXd d_hi = block(e.phi_upper, 0, 0).cwiseMin(block(e.phi_upper, 1, 1));
-      const Eigen::MatrixXd c_lo = block(e.phi_lower, 0, 1).cwiseMax(block(e.phi_lower, 1, 0));
-      const Eigen::MatrixXd c_hi = block(e.phi_upper, 0, 1).cwiseMin(block(e.phi_upper, 1, 0));
-      l.phi_diagonal = d_hi;
-      l.phi_cross = c_hi;
-      l.phi_rows = (d_hi + c_hi).rowwise().sum();
-      l.radius_rows = (d_hi - d_lo + c_hi - c_lo).rowwise().sum();
-    }
-    if (!known) {
-      phi_memo().insert(std::move(key), std::make_shared<const PhiEnclosure>(
-                                            PhiEnclosure{l.phi_diagonal, l.phi_cross, l.phi_rows, l.radius_rows}));
+    l.phi = phi_memo<Phi>().find(key);
+    if (!l.phi) {
+      Phi phi;
+      if (!has_cross_) {
+        // J = diag(M, M): Phi = diag(Phi_M, Phi_M).
+        const MetzlerExponential e = enclose_metzler_exponential(M, l.h, l.h);
+        phi.diagonal = e.phi_upper;
+        phi.rows = e.phi_upper.rowwise().sum();
+        phi.radius_rows = (e.phi_upper - e.phi_lower).rowwise().sum();
+      } else {
+        // J = [[M, N], [N, M]] is symmetric under swapping the halves, so the two diagonal
+        // blocks of Phi are equal (and so are the off-diagonal ones): intersect their enclosures.
+        const Eigen::MatrixXd& N = current_->N;
+        Eigen::MatrixXd J(2 * n_, 2 * n_);
+        J << M, N, N, M;
+        const MetzlerExponential e = enclose_metzler_exponential(J, l.h, l.h);
+        const auto block = [&](const Eigen::MatrixXd& m, Eigen::Index r, Eigen::Index c) {
+          return Eigen::MatrixXd(m.block(r * n_, c * n_, n_, n_));
+        };
+        const Eigen::MatrixXd d_lo = block(e.phi_lower, 0, 0).cwiseMax(block(e.phi_lower, 1, 1));
+        const Eigen::MatrixXd d_hi = block(e.phi_upper, 0, 0).cwiseMin(block(e.phi_upper, 1, 1));
+        const Eigen::MatrixXd c_lo = block(e.phi_lower, 0, 1).cwiseMax(block(e.phi_lower, 1, 0));
+        const Eigen::MatrixXd c_hi = block(e.phi_upper, 0, 1).cwiseMin(block(e.phi_upper, 1, 0));
+        phi.diagonal = d_hi;
+        phi.cross = c_hi;
+        phi.rows = (d_hi + c_hi).rowwise().sum();
+        phi.radius_rows = (d_hi - d_lo + c_hi - c_lo).rowwise().sum();
+      }
+      l.phi = std::make_shared<const Phi>(std::move(phi));
+      phi_memo<Phi>().insert(std::move(key), l.phi);
     }
     l.tube_lower.resize(n_);
     l.tube_upper.resize(n_);
@@ -296,7 +288,7 @@ bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, co
       el[i] = nl[i] = xl[i];
       eu[i] = nu[i] = xu[i];
     }
-    const double* __restrict pd = level.phi_diagonal.data();
+    const double* __restrict pd = level.phi->diagonal.data();
     for (Eigen::Index j = 0; j < n; ++j, pd += n) {
       const double f = fa[j], r = ri[j], a = rl[j], b = ru[j];
       for (Eigen::Index i = 0; i < n; ++i) {
@@ -307,7 +299,7 @@ bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, co
       }
     }
     if (has_cross_) {
-      const double* __restrict pc = level.phi_cross.data();
+      const double* __restrict pc = level.phi->cross.data();
       for (Eigen::Index j = 0; j < n; ++j, pc += n) {
         const double f = fa[j], r = ri[j], a = rl[j], b = ru[j];
         for (Eigen::Index i = 0; i < n; ++i) {
@@ -321,8 +313,8 @@ bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, co
     // Outward by the rounding of these sums, the error of the rates and the width of Phi's
     // enclosure (Phi v >= Phi_upper v - (Phi_upper - Phi_lower) |v|).
     bool enclosed = true;
-    const double* __restrict phi_rows = level.phi_rows.data();
-    const double* __restrict radius_rows = level.radius_rows.data();
+    const double* __restrict phi_rows = level.phi->rows.data();
+    const double* __restrict radius_rows = level.phi->radius_rows.data();
     for (Eigen::Index i = 0; i < n; ++i) {
       const double start = std::max(std::abs(xl[i]), std::abs(xu[i]));
       const double tube_slack = g * (start + phi_rows[i] * fall_norm) + eta;

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <vector>
 
 namespace lpvbox {
@@ -51,13 +52,18 @@ class GuaranteedIntegrator final : public Integrator {
                      Eigen::Ref<Eigen::VectorXd> tube_upper) override;
 
  private:
-  /// \f$\Phi(h)\f$ for one step length h, as the integrator uses it.
+  /// \f$\Phi(h)\f$'s enclosure for one (M, N, h), as the integrator uses it (immutable: shared
+  /// by the integrators of the process).
+  struct Phi {
+    Eigen::MatrixXd diagonal;     ///< upper bound of the diagonal blocks of Phi (n x n)
+    Eigen::MatrixXd cross;        ///< upper bound of the off-diagonal blocks (empty when N = 0)
+    Eigen::VectorXd rows;         ///< row sums of diagonal + cross
+    Eigen::VectorXd radius_rows;  ///< row sums of the enclosure's width (upper - lower)
+  };
+  /// One step length h = dt / 2^j.
   struct Level {
     double h = 0.0;
-    Eigen::MatrixXd phi_diagonal;  ///< upper bound of the diagonal blocks of Phi (n x n)
-    Eigen::MatrixXd phi_cross;     ///< upper bound of the off-diagonal blocks (empty when N = 0)
-    Eigen::VectorXd phi_rows;      ///< row sums of phi_diagonal + phi_cross
-    Eigen::VectorXd radius_rows;   ///< row sums of the enclosure's width (upper - lower)
+    std::shared_ptr<const Phi> phi;
     Eigen::VectorXd tube_lower, tube_upper;  // scratch for the halves of a split step
   };
 
