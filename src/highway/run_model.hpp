@@ -218,10 +218,10 @@ bool grow_ego_presence(const EgoFront& ego, const std::vector<int>& lanes, const
 /// The fixed point for an ego that may overtake the vehicle (ego_may_overtake()): `track` holds
 /// the vehicle's track from `fronts` without the ego; it is replaced by the track predicted with
 /// the ego as a candidate front on the steps where it may be ahead, until those steps stop
-/// growing (docs/highway.md, "What is guaranteed"). Returns whether it was replaced (not when
-/// the ego cannot get ahead of the first track's lower bound); the caller then computes the
-/// vehicle's boxes from the final track (vehicle_boxes()).
-bool overtaking_fixed_point(const TrafficSnapshot& snapshot, const TrafficSetup& setup, std::size_t vehicle_index,
+/// growing (docs/highway.md, "What is guaranteed"); unchanged when the ego cannot get ahead of
+/// the first track's lower bound. The caller then computes the vehicle's boxes from the final
+/// track (vehicle_boxes()).
+void overtaking_fixed_point(const TrafficSnapshot& snapshot, const TrafficSetup& setup, std::size_t vehicle_index,
                             const std::vector<const LongitudinalTrack*>& fronts, const EgoFront& ego,
                             const HighwayPredictionOptions& options, HighwayCache& cache, LongitudinalTrack& track);
 /// @}

@@ -202,7 +202,7 @@ bool grow_ego_presence(const EgoFront& ego, const std::vector<int>& lanes, const
   return grew;
 }
 
-bool overtaking_fixed_point(const TrafficSnapshot& snapshot, const TrafficSetup& setup, std::size_t vehicle_index,
+void overtaking_fixed_point(const TrafficSnapshot& snapshot, const TrafficSetup& setup, std::size_t vehicle_index,
                             const std::vector<const LongitudinalTrack*>& fronts, const EgoFront& ego,
                             const HighwayPredictionOptions& options, HighwayCache& cache, LongitudinalTrack& track) {
   // Fixed point (docs/highway.md, "What is guaranteed"): M = the steps where the ego's x tube
@@ -217,7 +217,7 @@ bool overtaking_fixed_point(const TrafficSnapshot& snapshot, const TrafficSetup&
   // while after tau, so tau = t_k+1: the ego is not the front on step k, whose bounds then hold.
   // On the steps of M the ego is a candidate and its terms are in the bounds.
   std::vector<char> present(static_cast<std::size_t>(setup.steps), 0);
-  if (!grow_ego_presence(ego, setup.lanes[vehicle_index], track, present)) return false;
+  if (!grow_ego_presence(ego, setup.lanes[vehicle_index], track, present)) return;
   std::vector<const LongitudinalTrack*> with_ego = fronts;
   with_ego.push_back(&ego.track);
   do {
@@ -225,7 +225,6 @@ bool overtaking_fixed_point(const TrafficSnapshot& snapshot, const TrafficSetup&
     masks.back() = present;
     track = predict_track(snapshot, setup, vehicle_index, with_ego, options, cache, std::move(masks));
   } while (grow_ego_presence(ego, setup.lanes[vehicle_index], track, present));
-  return true;
 }
 
 }  // namespace detail
