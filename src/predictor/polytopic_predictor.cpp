@@ -267,36 +267,25 @@ void PolytopicPredictor::remainder_bounds(double t0, double t1,
   // the ends of the region bounds it over the region; the input over [t0, t1] by InputTerm.
   input_term_.enclose(t0, t1, remainder_lower, remainder_upper);
   const Eigen::Index n = lower.size();
+  // A 2-state polytope (the highway models: most steps) straight into locals, else the scratch.
+  double local_lower[2], local_upper[2];
+  const double* w_lower = scratch_lower_.data();
+  const double* w_upper = scratch_upper_.data();
   if (n == 2 && !per_entry_ && aggregation_ != Aggregation::sum) {
-    // The general code below for 2 states (a polytope, a max aggregation) on local values:
-    // the same operations in the same order.
-    double w_lower[2], w_upper[2];
-    vertex_term_2(lower.data(), upper.data(), w_lower, w_upper);
-    const double x_norm = std::max(std::max(std::abs(lower(0)), std::abs(lower(1))),
-                                   std::max(std::abs(upper(0)), std::abs(upper(1))));
-    constexpr double g = rounding::gamma(6), eta = rounding::underflow(6);
-    double* rl = remainder_lower.data();
-    double* ru = remainder_upper.data();
-    const bool widened = model_error_rows_.size() != 0;
-    for (int i = 0; i < 2; ++i) {
-      const double lo = rl[i] + w_lower[i];
-      const double hi = ru[i] + w_upper[i];
-      double pad = g * (vertex_row_sums_(i) * x_norm + std::abs(rl[i]) + std::abs(ru[i])) + eta;
-      if (widened) pad += model_error_rows_(i) * x_norm + model_error_input_(i);
-      rl[i] = lo - pad;
-      ru[i] = hi + pad;
-    }
-    return;
+    vertex_term_2(lower.data(), upper.data(), local_lower, local_upper);
+    w_lower = local_lower;
+    w_upper = local_upper;
+  } else {
+    vertex_term(lower, upper, scratch_lower_, scratch_upper_);
   }
-  vertex_term(lower, upper, scratch_lower_, scratch_upper_);
   // Each row of the vertex term is a sum of at most 2n products of entries bounded in absolute
   // value by vertex_row_sums_ times ||x||_inf; one more rounding for the addition.
   const double x_norm = std::max(lower.cwiseAbs().maxCoeff(), upper.cwiseAbs().maxCoeff());
   const double g = rounding::gamma(2 * static_cast<int>(n) + 2);
   const double eta = rounding::underflow(2 * static_cast<int>(n) + 2);
   for (Eigen::Index i = 0; i < n; ++i) {
-    const double lo = remainder_lower(i) + scratch_lower_(i);
-    const double hi = remainder_upper(i) + scratch_upper_(i);
+    const double lo = remainder_lower(i) + w_lower[i];
+    const double hi = remainder_upper(i) + w_upper[i];
     double pad = g * (vertex_row_sums_(i) * x_norm + std::abs(remainder_lower(i)) +
                       std::abs(remainder_upper(i))) + eta;
     if (model_error_rows_.size() != 0) {
