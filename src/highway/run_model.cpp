@@ -131,12 +131,10 @@ std::unique_ptr<PolytopicPredictor> make_fixed_basis_piece(const MetzlerTransfor
   const bool finite = runner_centre.allFinite() && std::all_of(vertices.begin(), vertices.end(),
                                                                [](const Eigen::Matrix2d& v) { return v.allFinite(); });
   if (!finite) {
-    // UncertainDynamics::polytope rejects it (InputError): the same error as always.
-    const UncertainDynamics around =
-        UncertainDynamics::polytope(A0, std::vector<Eigen::MatrixXd>(vertices.begin(), vertices.end()));
-    const UncertainDynamics z_dynamics = transform.changes_coordinates() ? transform.apply(around) : around;
-    predictor = std::make_unique<PolytopicPredictor>(z_dynamics, B, InputBounds::constant(input.lower, input.upper),
-                                                     aggregation);
+    // UncertainDynamics::polytope rejects a non-finite set (InputError naming the entry): the
+    // same error as a model built from it.
+    (void)UncertainDynamics::polytope(A0, std::vector<Eigen::MatrixXd>(vertices.begin(), vertices.end()));
+    LPVBOX_DEMAND(finite);  // unreachable: polytope threw
   } else if (transform.changes_coordinates()) {
     // transform.apply(UncertainDynamics::polytope(A0, vertices)) computes S^-1 A0 S and
     // S^-1 Delta A_i S with these same products (coefficient-based for 2 x 2); from_vertices
