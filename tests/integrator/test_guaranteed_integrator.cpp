@@ -191,13 +191,17 @@ TEST(GuaranteedIntegrator, IntegratorsOnTwoThreadsShareTheirPhiAndGiveTheBoundsO
     return rows;
   };
   for (int trial = 0; trial < 8; ++trial) {
-    const double dt = 0.01 + 0.001 * trial + 1e-9 * std::rand() / RAND_MAX;  // unseen bits
-    MatrixXd on_first, on_second;
+    // Step lengths no run has used (so their Phi is not kept yet). Odd trials: one run alone
+    // first (it computes Phi), then two threads that find it kept. Even trials: two threads race
+    // to compute and keep it, then one run alone finds it.
+    const double dt = 0.01 + 0.001 * trial + 1e-9 * std::rand() / RAND_MAX;
+    MatrixXd alone, on_first, on_second;
+    if (trial % 2 == 1) alone = run(dt);
     std::thread first([&] { on_first = run(dt); });
     std::thread second([&] { on_second = run(dt); });
     first.join();
     second.join();
-    const MatrixXd alone = run(dt);
+    if (trial % 2 == 0) alone = run(dt);
     EXPECT_EQ(on_first, alone);
     EXPECT_EQ(on_second, alone);
     for (int k = 0; k < 20; ++k) {
