@@ -89,5 +89,27 @@ TEST(NoAllocation, PredictorStepsDoNotAllocate) {
   }
 }
 
+TEST(NoAllocation, AssigningVerticesOfTheSameSizesDoesNotAllocate) {
+  // The highway's lateral pieces: 2 states, 2x2 vertices, B and a constant input.
+  const auto input = InputBounds::constant(-VectorXd::Ones(2), VectorXd::Ones(2));
+  const MatrixXd A0 = MatrixXd::Random(2, 2), B = MatrixXd::Random(2, 2);
+  std::vector<Eigen::Matrix2d> vertices(8);
+  for (auto& v : vertices) v = Eigen::Matrix2d::Random();
+  for (const Aggregation a : {Aggregation::sum, Aggregation::max, Aggregation::max_lemma1}) {
+    const auto piece = PolytopicPredictor::from_vertices(A0, vertices, B, input, a);
+    piece->widen_for_model_error(VectorXd::Ones(2), VectorXd::Ones(2));
+    const MatrixXd other_A0 = MatrixXd::Random(2, 2), other_B = MatrixXd::Random(2, 2);
+    const VectorXd rows = VectorXd::Constant(2, 0.5), pad = VectorXd::Constant(2, 0.25);
+    allocations = 0;
+    counting = true;
+    for (auto& v : vertices) v = -v;
+    piece->assign_vertices(other_A0, vertices, other_B, input, a);
+    piece->widen_for_model_error(rows, pad);
+    piece->assign_vertices(A0, vertices);
+    counting = false;
+    EXPECT_EQ(allocations.load(), 0) << static_cast<int>(a);
+  }
+}
+
 }  // namespace
 }  // namespace lpvbox

@@ -7,32 +7,51 @@
 
 namespace lpvbox {
 
-InputTerm::InputTerm(const Eigen::MatrixXd& B, InputBounds input)
-    : B_plus_(positive_part(B)),
-      B_minus_(negative_part(B)),
-      input_(std::move(input)),
-      d_lower_(B.cols()),
-      d_upper_(B.cols()) {
+InputTerm::InputTerm(const Eigen::MatrixXd& B, InputBounds input) : input_(std::move(input)) { fill(B); }
+
+void InputTerm::assign(const Eigen::MatrixXd& B, const InputBounds& input) {
+  input_ = input;
+  fill(B);
+}
+
+void InputTerm::fill(const Eigen::MatrixXd& B) {
   LPVBOX_DEMAND(input_.dimension() == B.cols());
+  B_plus_ = positive_part(B);
+  B_minus_ = negative_part(B);
+  d_lower_.resize(B.cols());
+  d_upper_.resize(B.cols());
   B_row_sums_ = B.cwiseAbs().rowwise().sum();
-  if (input_.is_constant()) {
-    input_.evaluate(0.0, d_lower_, d_upper_);
+  if (!input_.is_constant()) return;
+  input_.evaluate(0.0, d_lower_, d_upper_);
+  const Eigen::Index n = B.rows(), m = B.cols();
+  if (n >= 2 && m < 128) {
+    // B+ d_lo - B- d_hi with the operations of Eigen's matrix-vector products (and no
+    // temporaries: a refilled term allocates nothing).
+    constant_lower_.resize(n);
+    constant_upper_.resize(n);
+    detail::lemma1_product(B_plus_.data(), B_minus_.data(), n, m, d_lower_.data(), d_upper_.data(), constant_lower_,
+                           constant_upper_);
+  } else {
     constant_lower_ = B_plus_ * d_lower_ - B_minus_ * d_upper_;
     constant_upper_ = B_plus_ * d_upper_ - B_minus_ * d_lower_;
-    Eigen::VectorXd lower(B.rows()), upper(B.rows());
-    enclose(0.0, 0.0, lower, upper);  // computed while enclosed_lower_ is still empty
-    enclosed_lower_ = std::move(lower);
-    enclosed_upper_ = std::move(upper);
   }
+  enclosed_lower_.resize(n);
+  enclosed_upper_.resize(n);
+  compute_enclosure(0.0, 0.0, enclosed_lower_, enclosed_upper_);
 }
 
 void InputTerm::enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
                         Eigen::Ref<Eigen::VectorXd> upper) const {
-  if (input_.is_constant() && enclosed_lower_.size() == lower.size()) {
+  if (input_.is_constant()) {
     lower = enclosed_lower_;
     upper = enclosed_upper_;
     return;
   }
+  compute_enclosure(t0, t1, lower, upper);
+}
+
+void InputTerm::compute_enclosure(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
+                                  Eigen::Ref<Eigen::VectorXd> upper) const {
   if (d_lower_.size() == 0) {
     lower.setZero();
     upper.setZero();

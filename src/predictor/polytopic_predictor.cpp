@@ -4,6 +4,7 @@
 #include <lpvbox/predictor/polytopic_predictor.hpp>
 
 #include <algorithm>
+#include <type_traits>
 
 namespace lpvbox {
 
@@ -19,7 +20,7 @@ PolytopicPredictor::PolytopicPredictor(const UncertainDynamics& dynamics,
       scratch_lower_(dynamics.dimension()),
       scratch_upper_(dynamics.dimension()) {
   LPVBOX_DEMAND(B.rows() == dynamics.dimension());
-  finish(B, dynamics.vertices());
+  finish(dynamics.vertices());
 }
 
 PolytopicPredictor::PolytopicPredictor(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& B, InputBounds input,
@@ -38,23 +39,81 @@ std::unique_ptr<PolytopicPredictor> PolytopicPredictor::from_vertices(const Eige
   LPVBOX_DEMAND(A0.rows() == A0.cols() && B.rows() == A0.rows() && !vertices.empty());
   // (make_unique cannot reach the private constructor.)
   std::unique_ptr<PolytopicPredictor> made(new PolytopicPredictor(A0, B, std::move(input), aggregation));
-  PolytopicPredictor& p = *made;
-  const Eigen::Index n = A0.rows();
-  // As UncertainDynamics::finish_polytope: Delta A_+ = sum_i Delta A_i^+, in the vertices' order.
-  p.delta_plus_ = Eigen::MatrixXd::Zero(n, n);
-  p.delta_minus_ = Eigen::MatrixXd::Zero(n, n);
-  for (const auto& vertex : vertices) {
-    LPVBOX_DEMAND(vertex.rows() == n && vertex.cols() == n);
-    p.delta_plus_ += positive_part(vertex);
-    p.delta_minus_ += negative_part(vertex);
-  }
-  p.finish(B, vertices);
+  made->set_vertices(vertices);
   return made;
 }
 
 template <typename Vertex>
-void PolytopicPredictor::finish(const Eigen::MatrixXd& B, const std::vector<Vertex>& vertices) {
-  LPVBOX_DEMAND(B.rows() == split_.metzler_part.rows());
+void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd& A0, const std::vector<Vertex>& vertices,
+                                         const Eigen::MatrixXd& B, const InputBounds& input,
+                                         Aggregation aggregation) {
+  LPVBOX_DEMAND(A0.rows() == A0.cols() && B.rows() == A0.rows() && !vertices.empty());
+  // What the private constructor initialises, in place.
+  split_.assign(A0);
+  input_term_.assign(B, input);
+  per_entry_ = false;
+  aggregation_ = aggregation;
+  has_model_error_ = false;
+  scratch_lower_.resize(A0.rows());
+  scratch_upper_.resize(A0.rows());
+  set_vertices(vertices);
+}
+
+template <typename Vertex>
+void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd& A0, const std::vector<Vertex>& vertices) {
+  LPVBOX_DEMAND(A0.rows() == dimension() && A0.cols() == dimension() && !vertices.empty());
+  split_.assign(A0);
+  per_entry_ = false;
+  has_model_error_ = false;
+  set_vertices(vertices);
+}
+
+template <typename Vertex>
+void PolytopicPredictor::set_vertices(const std::vector<Vertex>& vertices) {
+  const Eigen::Index n = split_.metzler_part.rows();
+  if constexpr (std::is_same_v<Vertex, Eigen::Matrix2d>) {
+    if (n == 2 && !per_entry_ && aggregation_ != Aggregation::sum) {
+      // The sums, maxima and copies below and in finish(), in the same order, on fixed-size
+      // values (the highway's lateral pieces: thousands per prediction).
+      const auto count = static_cast<Eigen::Index>(vertices.size());
+      Eigen::Matrix2d plus = Eigen::Matrix2d::Zero(), minus = Eigen::Matrix2d::Zero();
+      Eigen::Vector2d row_sums = Eigen::Vector2d::Zero();
+      stacked_plus_.resize(2 * count, 2);
+      stacked_minus_.resize(2 * count, 2);
+      for (Eigen::Index v = 0; v < count; ++v) {
+        const Eigen::Matrix2d& vertex = vertices[static_cast<std::size_t>(v)];
+        const Eigen::Matrix2d p = positive_part(vertex), m = negative_part(vertex);
+        plus += p;
+        minus += m;
+        stacked_plus_.middleRows<2>(2 * v) = p;
+        stacked_minus_.middleRows<2>(2 * v) = m;
+        row_sums = row_sums.cwiseMax(vertex.cwiseAbs().rowwise().sum());
+      }
+      LPVBOX_DEMAND(count > 0 && (plus.array() >= 0.0).all() && (minus.array() >= 0.0).all());
+      delta_plus_ = plus;
+      delta_minus_ = minus;
+      has_remainder_ = !split_.is_exact();
+      vertex_count_ = count;
+      vertex_row_sums_ = row_sums;
+      vertex_lower_.resize(2 * count);
+      vertex_upper_.resize(2 * count);
+      return;
+    }
+  }
+  // As UncertainDynamics::finish_polytope: Delta A_+ = sum_i Delta A_i^+, in the vertices' order.
+  delta_plus_.setZero(n, n);
+  delta_minus_.setZero(n, n);
+  for (const auto& vertex : vertices) {
+    LPVBOX_DEMAND(vertex.rows() == n && vertex.cols() == n);
+    delta_plus_ += positive_part(vertex);
+    delta_minus_ += negative_part(vertex);
+  }
+  finish(vertices);
+}
+
+template <typename Vertex>
+void PolytopicPredictor::finish(const std::vector<Vertex>& vertices) {
+  LPVBOX_DEMAND(input_term_.B_plus().rows() == split_.metzler_part.rows());
   LPVBOX_DEMAND((delta_plus_.array() >= 0.0).all() && (delta_minus_.array() >= 0.0).all());
   // A0 = M - N (MetzlerSplit); N = 0 for a Metzler A0 and then its product is skipped.
   has_remainder_ = !split_.is_exact();
@@ -84,6 +143,12 @@ template std::unique_ptr<PolytopicPredictor> PolytopicPredictor::from_vertices(
     const Eigen::MatrixXd&, const std::vector<Eigen::MatrixXd>&, const Eigen::MatrixXd&, InputBounds, Aggregation);
 template std::unique_ptr<PolytopicPredictor> PolytopicPredictor::from_vertices(
     const Eigen::MatrixXd&, const std::vector<Eigen::Matrix2d>&, const Eigen::MatrixXd&, InputBounds, Aggregation);
+template void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd&, const std::vector<Eigen::MatrixXd>&,
+                                                  const Eigen::MatrixXd&, const InputBounds&, Aggregation);
+template void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd&, const std::vector<Eigen::Matrix2d>&,
+                                                  const Eigen::MatrixXd&, const InputBounds&, Aggregation);
+template void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd&, const std::vector<Eigen::MatrixXd>&);
+template void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd&, const std::vector<Eigen::Matrix2d>&);
 
 void PolytopicPredictor::vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lower,
                                      const Eigen::Ref<const Eigen::VectorXd>& upper,
@@ -250,12 +315,13 @@ void PolytopicPredictor::derivative(double t, const Eigen::Ref<const Eigen::Vect
   }
 }
 
-void PolytopicPredictor::widen_for_model_error(Eigen::VectorXd state_rows,
-                                               Eigen::VectorXd input_pad) {
+void PolytopicPredictor::widen_for_model_error(const Eigen::Ref<const Eigen::VectorXd>& state_rows,
+                                               const Eigen::Ref<const Eigen::VectorXd>& input_pad) {
   LPVBOX_DEMAND(state_rows.size() == dimension() && input_pad.size() == dimension());
   LPVBOX_DEMAND((state_rows.array() >= 0.0).all() && (input_pad.array() >= 0.0).all());
-  model_error_rows_ = std::move(state_rows);
-  model_error_input_ = std::move(input_pad);
+  model_error_rows_ = state_rows;
+  model_error_input_ = input_pad;
+  has_model_error_ = true;
 }
 
 void PolytopicPredictor::remainder_bounds(double t0, double t1,
@@ -288,7 +354,7 @@ void PolytopicPredictor::remainder_bounds(double t0, double t1,
     const double hi = remainder_upper(i) + w_upper[i];
     double pad = g * (vertex_row_sums_(i) * x_norm + std::abs(remainder_lower(i)) +
                       std::abs(remainder_upper(i))) + eta;
-    if (model_error_rows_.size() != 0) {
+    if (has_model_error_) {
       pad += model_error_rows_(i) * x_norm + model_error_input_(i);
     }
     remainder_lower(i) = lo - pad;

@@ -2,8 +2,11 @@
 
 namespace lpvbox {
 
-MetzlerSplit::MetzlerSplit(const Eigen::MatrixXd& A)
-    : metzler_part(A), remainder(Eigen::MatrixXd::Zero(A.rows(), A.cols())) {
+MetzlerSplit::MetzlerSplit(const Eigen::MatrixXd& A) { assign(A); }
+
+void MetzlerSplit::assign(const Eigen::MatrixXd& A) {
+  metzler_part = A;
+  remainder.setZero(A.rows(), A.cols());
   for (Eigen::Index j = 0; j < A.cols(); ++j)
     for (Eigen::Index i = 0; i < A.rows(); ++i)
       if (i != j && A(i, j) < 0.0) {

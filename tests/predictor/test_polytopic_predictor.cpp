@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
 namespace lpvbox {
 namespace {
 
@@ -92,6 +94,76 @@ TEST(PolytopicPredictor, BoundaryRatesBoundEveryAdmissibleVectorField) {
       x(i) = x_hi(i);
       EXPECT_LE((A * x + B * d)(i), du(i) + 1e-12);
     }
+  }
+}
+
+/// The bounds of remainder_bounds and derivative at a few boxes, as exact bits.
+std::vector<double> outputs(const PolytopicPredictor& p, Eigen::Index n) {
+  std::vector<double> out;
+  std::srand(11);
+  for (int box = 0; box < 8; ++box) {
+    const VectorXd lo = VectorXd::Random(n), hi = lo + VectorXd::Random(n).cwiseAbs();
+    VectorXd l(n), u(n);
+    p.remainder_bounds(0.0, 0.1, lo, hi, l, u);
+    out.insert(out.end(), l.data(), l.data() + n);
+    out.insert(out.end(), u.data(), u.data() + n);
+    p.derivative(0.05, lo, hi, l, u);
+    out.insert(out.end(), l.data(), l.data() + n);
+    out.insert(out.end(), u.data(), u.data() + n);
+  }
+  return out;
+}
+
+TEST(PolytopicPredictor, AssignedVerticesGiveTheBoundsOfAFreshPredictor) {
+  // A predictor that held other dynamics (and a model error), assigned new ones, gives the bits
+  // of one built afresh from UncertainDynamics::polytope, for every aggregation; with fixed-size
+  // (2x2) and dynamic vertices, and for the overload that keeps B, the input and aggregation.
+  std::srand(3);
+  for (int trial = 0; trial < 60; ++trial) {
+    const Eigen::Index n = trial % 3 == 0 ? 3 : 2, count = 1 + trial % 8;
+    const auto aggregation = static_cast<Aggregation>(trial % 3);
+    const MatrixXd A0 = MatrixXd::Random(n, n), B = MatrixXd::Random(n, 2);
+    std::vector<MatrixXd> vertices;
+    for (Eigen::Index v = 0; v < count; ++v) vertices.push_back(MatrixXd::Random(n, n));
+    const VectorXd d_lo = -VectorXd::Random(2).cwiseAbs(), d_hi = VectorXd::Random(2).cwiseAbs();
+    const auto input = InputBounds::constant(d_lo, d_hi);
+    const PolytopicPredictor fresh(UncertainDynamics::polytope(A0, vertices), B, input, aggregation);
+
+    std::vector<MatrixXd> before{MatrixXd::Random(n, n), MatrixXd::Random(n, n)};
+    const auto other_input = InputBounds::constant(-VectorXd::Ones(2), VectorXd::Ones(2));
+    auto assigned = PolytopicPredictor::from_vertices(MatrixXd::Random(n, n), before, MatrixXd::Random(n, 2),
+                                                      other_input, Aggregation::sum);
+    assigned->widen_for_model_error(VectorXd::Ones(n), VectorXd::Ones(n));
+    assigned->assign_vertices(A0, vertices, B, input, aggregation);
+    EXPECT_EQ(outputs(*assigned, n), outputs(fresh, n)) << trial;
+
+    // Keeping B, the input and the aggregation: only A0 and the vertices change.
+    auto kept = PolytopicPredictor::from_vertices(MatrixXd::Random(n, n), before, B, input, aggregation);
+    kept->widen_for_model_error(VectorXd::Ones(n), VectorXd::Ones(n));
+    kept->assign_vertices(A0, vertices);
+    EXPECT_EQ(outputs(*kept, n), outputs(fresh, n)) << trial;
+
+    if (n == 2) {
+      std::vector<Eigen::Matrix2d> fixed(vertices.begin(), vertices.end());
+      auto from_fixed = PolytopicPredictor::from_vertices(A0, before, B, other_input, Aggregation::sum);
+      from_fixed->assign_vertices(A0, fixed, B, input, aggregation);
+      EXPECT_EQ(outputs(*from_fixed, n), outputs(fresh, n)) << trial;
+      EXPECT_EQ(outputs(*PolytopicPredictor::from_vertices(A0, fixed, B, input, aggregation), n), outputs(fresh, n))
+          << trial;
+    }
+    // The model error is the widening given after the assignment, not the one before.
+    const PolytopicPredictor reference(UncertainDynamics::polytope(A0, vertices), B, input, aggregation);
+    PolytopicPredictor widened = reference;
+    widened.widen_for_model_error(VectorXd::Constant(n, 0.5), VectorXd::Constant(n, 0.25));
+    assigned->widen_for_model_error(VectorXd::Constant(n, 0.5), VectorXd::Constant(n, 0.25));
+    VectorXd l(n), u(n), wl(n), wu(n);
+    const VectorXd lo = -VectorXd::Ones(n), hi = VectorXd::Ones(n);
+    assigned->remainder_bounds(0.0, 0.1, lo, hi, l, u);
+    widened.remainder_bounds(0.0, 0.1, lo, hi, wl, wu);
+    EXPECT_EQ(l, wl);
+    EXPECT_EQ(u, wu);
+    reference.remainder_bounds(0.0, 0.1, lo, hi, wl, wu);
+    EXPECT_TRUE((l.array() < wl.array()).all() && (u.array() > wu.array()).all());
   }
 }
 

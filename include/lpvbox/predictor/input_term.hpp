@@ -15,6 +15,9 @@ namespace lpvbox {
 class InputTerm {
  public:
   InputTerm(const Eigen::MatrixXd& B, InputBounds input);
+  /// Becomes InputTerm(B, input) in this object's storage: no allocation when B has the size of
+  /// the last one.
+  void assign(const Eigen::MatrixXd& B, const InputBounds& input);
 
   /// Writes the lower and upper bounds of B d(t) into `lower` and `upper` (size n).
   void evaluate(double t, Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const {
@@ -38,6 +41,11 @@ class InputTerm {
  private:
   void evaluate_varying(double t, Eigen::Ref<Eigen::VectorXd> lower,
                         Eigen::Ref<Eigen::VectorXd> upper) const;
+  /// The constructor's work for `B` and input_, in place.
+  void fill(const Eigen::MatrixXd& B);
+  /// enclose() computed from the input (what enclose() returns is these for a constant input).
+  void compute_enclosure(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
+                         Eigen::Ref<Eigen::VectorXd> upper) const;
 
   Eigen::MatrixXd B_plus_;
   Eigen::MatrixXd B_minus_;

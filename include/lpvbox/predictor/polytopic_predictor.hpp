@@ -48,6 +48,18 @@ class PolytopicPredictor final : public IntervalPredictor {
                                                            const Eigen::MatrixXd& B, InputBounds input,
                                                            Aggregation aggregation = Aggregation::sum);
 
+  /// Becomes `*from_vertices(A0, vertices, B, input, aggregation)` in this object's storage,
+  /// without its model error (widen_for_model_error): the same values, and no allocation when
+  /// the sizes (states, inputs, vertices) are those of the last ones, for callers that go through
+  /// many admissible sets of one size (the highway's lateral pieces).
+  template <typename Vertex>
+  void assign_vertices(const Eigen::MatrixXd& A0, const std::vector<Vertex>& vertices, const Eigen::MatrixXd& B,
+                       const InputBounds& input, Aggregation aggregation = Aggregation::sum);
+
+  /// assign_vertices() keeping this predictor's B, input and aggregation (they have not changed).
+  template <typename Vertex>
+  void assign_vertices(const Eigen::MatrixXd& A0, const std::vector<Vertex>& vertices);
+
   Eigen::Index dimension() const override { return split_.metzler_part.rows(); }
   std::string_view equation() const override { return "IP_main"; }
   void derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& lower,
@@ -65,7 +77,9 @@ class PolytopicPredictor final : public IntervalPredictor {
   /// Widens remainder_bounds by `state_rows`\f$_i \|x\|_\infty\f$ + `input_pad`\f$_i\f$: the
   /// error of the dynamics themselves when they were computed in floating point (a change of
   /// coordinates, docs/soundness.md). derivative() is not affected.
-  void widen_for_model_error(Eigen::VectorXd state_rows, Eigen::VectorXd input_pad);
+  /// Replaces any earlier widening; no allocation when one of the same size was set before.
+  void widen_for_model_error(const Eigen::Ref<const Eigen::VectorXd>& state_rows,
+                             const Eigen::Ref<const Eigen::VectorXd>& input_pad);
 
   const Eigen::MatrixXd& metzler_part() const { return split_.metzler_part; }
   const Eigen::MatrixXd& remainder() const { return split_.remainder; }
@@ -74,10 +88,13 @@ class PolytopicPredictor final : public IntervalPredictor {
  private:
   /// from_vertices(): the centre split and the input; finish() does the rest.
   PolytopicPredictor(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& B, InputBounds input, Aggregation aggregation);
+  /// from_vertices() and assign_vertices(): \f$\Delta A_\pm\f$ summed over the vertices, then finish().
+  template <typename Vertex>
+  void set_vertices(const std::vector<Vertex>& vertices);
   /// Checks the parts and fills the vertex data (vertex_row_sums_, stacked_*) from
   /// delta_plus_, delta_minus_ and the vertices (used only by the max aggregations).
   template <typename Vertex>
-  void finish(const Eigen::MatrixXd& B, const std::vector<Vertex>& vertices);
+  void finish(const std::vector<Vertex>& vertices);
 
   /// Writes (overwrites) the bounds \f$\underline{w}, \overline{w}\f$ of the vertex term.
   void vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lower,
@@ -95,8 +112,9 @@ class PolytopicPredictor final : public IntervalPredictor {
   bool per_entry_ = false;  // interval form: entries vary independently
   bool has_remainder_ = false;
   Aggregation aggregation_;
-  Eigen::VectorXd vertex_row_sums_;
-  Eigen::VectorXd model_error_rows_, model_error_input_;  // empty unless widen_for_model_error  // bounds sum_j |Delta A_ij| over admissible Delta A, per row
+  Eigen::VectorXd vertex_row_sums_;  // bounds sum_j |Delta A_ij| over admissible Delta A, per row
+  bool has_model_error_ = false;     // widen_for_model_error was called (since the last assign_vertices)
+  Eigen::VectorXd model_error_rows_, model_error_input_;
   InputTerm input_term_;
   mutable Eigen::VectorXd scratch_lower_, scratch_upper_;  // the vertex term's bounds
   mutable Eigen::VectorXd vertex_lower_, vertex_upper_;    // every vertex's, inside vertex_term

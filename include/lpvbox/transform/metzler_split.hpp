@@ -14,6 +14,8 @@ struct MetzlerSplit {
   Eigen::MatrixXd remainder;     ///< N
 
   explicit MetzlerSplit(const Eigen::MatrixXd& A);
+  /// Splits `A` into this object's storage (no allocation when A has the size of the last one).
+  void assign(const Eigen::MatrixXd& A);
   /// True when A is Metzler (N = 0 exactly).
   bool is_exact() const { return (remainder.array() == 0.0).all(); }
 };
