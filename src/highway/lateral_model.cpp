@@ -197,7 +197,9 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   const auto system_of = [&](const Bounds& speed, const Box& e) {
     return rate_form ? lateral_rate_system(speed, e, options) : lateral_system(speed, e, options);
   };
-  const Box input(Eigen::Vector2d(-options.omega_y, 0.0), Eigen::Vector2d(options.omega_y, 0.0));
+  const InputBounds input = InputBounds::constant(Eigen::Vector2d(-options.omega_y, 0.0),
+                                                  Eigen::Vector2d(options.omega_y, 0.0));
+  detail::FixedBasisPiece& piece_storage = cache->lateral_pieces[rate_form ? 1 : 0];
   // The Lyapunov bound of the rate form (lateral_lyapunov.hpp; not for the naive baseline), in
   // either form (the spec's second state psi is w / v): per lane, level[lane] bounds
   // W = sqrt(e^T P e), e = [y - y_L, w], at the start of the current piece. P is chosen for the
@@ -263,6 +265,9 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
                                                      : -INFINITY);
     }
     const double decay = decays[b];
+    // The piece depends on the speed interval only (A0 and the options fixed): the lanes share
+    // it, built at the first lane that needs it.
+    const PolytopicPredictor* piece = nullptr;
     for (std::size_t lane = 0; lane < n_lanes; ++lane) {
       if (!box[lane]) continue;
       Box& e = *box[lane];
@@ -290,17 +295,14 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
           runner[lane].emplace(transform, A0, e, cache->prediction.integrator(options.integrator, 2),
                                options.integrator);
         }
-        // The piece depends on the speed interval only (A0 and the options fixed): lanes and
-        // vehicles with the same interval share it.
-        const PolytopicPredictor& piece = cache->lateral.get(A0, speed, [&] {
-          return detail::make_fixed_basis_piece(*transform, A0, lateral_polytope(lateral_form(speed, options, rate_form)),
-                                                input, options.aggregation,
-                                                options.integrator == IntegratorKind::guaranteed);
-        });
+        if (piece == nullptr) {
+          piece = &piece_storage.build(*transform, A0, lateral_polytope(lateral_form(speed, options, rate_form)), input,
+                                       options.aggregation, options.integrator == IntegratorKind::guaranteed);
+        }
         // Rows 0..chunk_steps-1 of lo / hi: the ends of the steps (the start is e).
         lo.resize(chunk_steps, 2);
         hi.resize(chunk_steps, 2);
-        runner[lane]->advance(piece, chunk_dt, chunk_steps, lo, hi);
+        runner[lane]->advance(*piece, chunk_dt, chunk_steps, lo, hi);
       } else {
         runner[lane].reset();
         const LpvSystem system = system_of(speed, e);

@@ -78,6 +78,34 @@ const lpvbox::detail::TransformError& remembered_rows(const MetzlerTransform& tr
 }
 
 
+/// lpvbox::detail::coordinate_error's state_rows and input_pad for 2 states and B = I, its
+/// operations written out for 2 x 2 (Eigen's small dynamic products are coefficient-based, with
+/// a scalar factor applied to the sum): the same values, without heap temporaries.
+struct PieceError {
+  Eigen::Vector2d state_rows, input_pad;
+};
+PieceError coordinate_error_2(const MetzlerTransform& transform, const lpvbox::detail::TransformError& own,
+                              const Eigen::Matrix2d& A_abs, double d_max) {
+  const Eigen::Matrix2d Pa = transform.S_inverse.cwiseAbs(), Sa = transform.S.cwiseAbs();
+  Eigen::Matrix2d PA;
+  for (Eigen::Index i = 0; i < 2; ++i) {
+    for (Eigen::Index j = 0; j < 2; ++j) PA(i, j) = Pa(i, 0) * A_abs(0, j) + Pa(i, 1) * A_abs(1, j);
+  }
+  const double g = rounding::gamma(2 * 2 + 2), g_input = rounding::gamma(2 + 2);
+  PieceError e;
+  for (Eigen::Index i = 0; i < 2; ++i) {
+    // gamma (PA Sa) + delta PA 1 1^T, summed over the row.
+    double row[2];
+    for (Eigen::Index j = 0; j < 2; ++j) {
+      row[j] = g * (PA(i, 0) * Sa(0, j) + PA(i, 1) * Sa(1, j)) + own.delta * (PA(i, 0) * 1.0 + PA(i, 1) * 1.0);
+    }
+    e.state_rows(i) = (row[0] + row[1]) * (1.0 + 1e-10);
+    // gamma(m + 2) (|P| I) 1 d_max.
+    e.input_pad(i) = g_input * ((Pa(i, 0) * 1.0 + Pa(i, 1) * 0.0) + (Pa(i, 0) * 0.0 + Pa(i, 1) * 1.0)) * d_max;
+  }
+  return e;
+}
+
 }  // namespace
 
 FixedBasisRunner::FixedBasisRunner(std::shared_ptr<const MetzlerTransform> transform, const Eigen::MatrixXd& A0,
@@ -106,70 +134,83 @@ FixedBasisRunner::FixedBasisRunner(std::shared_ptr<const MetzlerTransform> trans
   }
 }
 
-std::unique_ptr<PolytopicPredictor> make_fixed_basis_piece(const MetzlerTransform& transform,
-                                                           const Eigen::MatrixXd& A0,
-                                                           const FixedSizePolytope& set,
-                                                           const Box& input, Aggregation aggregation,
-                                                           bool guaranteed) {
+const PolytopicPredictor& FixedBasisPiece::build(const MetzlerTransform& transform, const Eigen::Matrix2d& A0,
+                                                  const FixedSizePolytope& set, const InputBounds& input,
+                                                  Aggregation aggregation, bool guaranteed) {
   constexpr Eigen::Index n = 2;
-  LPVBOX_DEMAND(!set.vertices.empty() && A0.rows() == n && A0.cols() == n);
+  LPVBOX_DEMAND(!set.vertices.empty() && input.is_constant() && input.dimension() == n);
   // The same set around the runner's centre: V_i = A0' + Delta A_i', Delta A_i = V_i - A0.
-  std::vector<Eigen::Matrix2d> vertices;
-  vertices.reserve(set.vertices.size());
-  const Eigen::Matrix2d runner_centre = A0;
-  Eigen::Matrix2d abs_max = runner_centre.cwiseAbs();
+  vertices_.clear();
+  Eigen::Matrix2d abs_max = A0.cwiseAbs();
   for (const Eigen::Matrix2d& d : set.vertices) {
     const Eigen::Matrix2d V = set.centre + d;
-    vertices.emplace_back(V - runner_centre);
+    vertices_.emplace_back(V - A0);
     abs_max = abs_max.cwiseMax(V.cwiseAbs());
   }
-  const Eigen::MatrixXd A_abs = abs_max;
-  // Rounding of V_i and V_i - A0 (each one operation per entry): widen every vertex outward is
-  // not possible for a polytope, so it goes to the model error below with |A| doubled.
-  const Eigen::MatrixXd B = transform.changes_coordinates() ? transform.S_inverse : Eigen::MatrixXd::Identity(n, n);
-  std::unique_ptr<PolytopicPredictor> predictor;
-  const bool finite = runner_centre.allFinite() && std::all_of(vertices.begin(), vertices.end(),
-                                                               [](const Eigen::Matrix2d& v) { return v.allFinite(); });
+  const bool finite = A0.allFinite() && std::all_of(vertices_.begin(), vertices_.end(),
+                                                    [](const Eigen::Matrix2d& v) { return v.allFinite(); });
   if (!finite) {
     // UncertainDynamics::polytope rejects a non-finite set (InputError naming the entry): the
     // same error as a model built from it.
-    (void)UncertainDynamics::polytope(A0, std::vector<Eigen::MatrixXd>(vertices.begin(), vertices.end()));
+    (void)UncertainDynamics::polytope(A0, std::vector<Eigen::MatrixXd>(vertices_.begin(), vertices_.end()));
     LPVBOX_DEMAND(finite);  // unreachable: polytope threw
-  } else if (transform.changes_coordinates()) {
+  }
+  // Rounding of V_i and V_i - A0 (each one operation per entry): widen every vertex outward is
+  // not possible for a polytope, so it goes to the model error below with |A| doubled.
+  const bool changes = transform.changes_coordinates();
+  // B: S^-1, or the identity. The piece's input term is kept when B, the input and the
+  // aggregation are those of the last build (a vehicle's pieces share its transform).
+  const Eigen::Matrix2d B = changes ? Eigen::Matrix2d(transform.S_inverse) : Eigen::Matrix2d::Identity();
+  Eigen::Vector2d d_lower, d_upper;
+  input.evaluate(0.0, d_lower, d_upper);
+  const auto same_bits = [](const auto& a, const auto& b) {
+    return std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(double)) == 0;
+  };
+  const bool same_input_term = piece_ && aggregation == aggregation_ && same_bits(B, B_) &&
+                               same_bits(d_lower, d_lower_) && same_bits(d_upper, d_upper_);
+  B_ = B;
+  d_lower_ = d_lower;
+  d_upper_ = d_upper;
+  aggregation_ = aggregation;
+  const std::vector<Eigen::Matrix2d>* piece_vertices = &vertices_;
+  if (changes) {
     // transform.apply(UncertainDynamics::polytope(A0, vertices)) computes S^-1 A0 S and
-    // S^-1 Delta A_i S with these same products (coefficient-based for 2 x 2); from_vertices
-    // then gives the predictor of those dynamics without building them (their hull, copies).
+    // S^-1 Delta A_i S with these same products (coefficient-based for 2 x 2); the predictor of
+    // those dynamics is assigned without building them (their hull, copies).
     const Eigen::Matrix2d S = transform.S;
     const Eigen::Matrix2d S_inverse = transform.S_inverse;
-    const Eigen::MatrixXd z_A0 = Eigen::Matrix2d(S_inverse * runner_centre * S);
-    std::vector<Eigen::Matrix2d> z_vertices;
-    z_vertices.reserve(vertices.size());
-    for (const auto& vertex : vertices) z_vertices.push_back(S_inverse * vertex * S);
-    predictor = PolytopicPredictor::from_vertices(z_A0, z_vertices, B, InputBounds::constant(input.lower, input.upper),
-                                                  aggregation);
+    centre_ = Eigen::Matrix2d(S_inverse * A0 * S);
+    z_vertices_.clear();
+    for (const auto& vertex : vertices_) z_vertices_.push_back(S_inverse * vertex * S);
+    piece_vertices = &z_vertices_;
   } else {
-    predictor = PolytopicPredictor::from_vertices(A0, vertices, B, InputBounds::constant(input.lower, input.upper),
-                                                  aggregation);
+    centre_ = A0;
+  }
+  if (!piece_) {
+    piece_ = PolytopicPredictor::from_vertices(centre_, *piece_vertices, Eigen::MatrixXd(B), input, aggregation);
+  } else if (same_input_term) {
+    piece_->assign_vertices(centre_, *piece_vertices);
+  } else {
+    piece_->assign_vertices(centre_, *piece_vertices, B_dynamic_ = B, input, aggregation);
   }
   if (guaranteed) {
-    const double d_max = std::max(input.lower.cwiseAbs().maxCoeff(), input.upper.cwiseAbs().maxCoeff());
+    const double d_max = std::max(d_lower.cwiseAbs().maxCoeff(), d_upper.cwiseAbs().maxCoeff());
     // B = I (its |B| product is exact).
-    const lpvbox::detail::CoordinateError error = lpvbox::detail::coordinate_error(
-        transform, remembered_rows(transform), 2.0 * A_abs, Eigen::MatrixXd::Identity(n, n), d_max);
+    const PieceError error = coordinate_error_2(transform, remembered_rows(transform), 2.0 * abs_max, d_max);
     // The vertices V_i - A0 were rounded: |fl(V - A0) - (V - A0)| <= u |V - A0|, per ||x||.
     // Every factor is >= 0: fixed-size products, no temporaries on the heap.
     const Eigen::Matrix2d P_abs = transform.S_inverse.cwiseAbs(), S_abs = transform.S.cwiseAbs();
     Eigen::Vector2d rows = Eigen::Vector2d::Zero();
-    for (const auto& v : vertices) {
+    for (const auto& v : vertices_) {
       const Eigen::Matrix2d v_abs = v.cwiseAbs();
       const Eigen::Matrix2d left = P_abs * v_abs;
       const Eigen::Matrix2d product = left * S_abs;
       rows = rows.cwiseMax(product.rowwise().sum());
     }
-    const Eigen::VectorXd vertex_rows = rows;
-    predictor->widen_for_model_error(error.state_rows + 4.0 * rounding::unit * vertex_rows, error.input_pad);
+    const Eigen::Vector2d state_rows = error.state_rows + 4.0 * rounding::unit * rows;
+    piece_->widen_for_model_error(state_rows, error.input_pad);
   }
-  return predictor;
+  return *piece_;
 }
 
 void FixedBasisRunner::advance(const PolytopicPredictor& piece, double dt, Eigen::Index steps, TimeSeries& lower,
@@ -205,13 +246,6 @@ void FixedBasisRunner::advance(const PolytopicPredictor& piece, double dt, Eigen
     finite = finite && std::isfinite(lo(0)) && std::isfinite(lo(1)) && std::isfinite(hi(0)) && std::isfinite(hi(1));
   }
   if (!finite) throw NumericalError("the lateral bounds overflowed to infinity");
-}
-
-LateralPieceCache::Key LateralPieceCache::make_key(const Eigen::Matrix2d& A0, const Bounds& speed) {
-  Key key{};
-  std::memcpy(key.data(), A0.data(), 4 * sizeof(double));
-  std::memcpy(key.data() + 4, speed.data(), 2 * sizeof(double));
-  return key;
 }
 
 }  // namespace lpvbox::highway::detail

@@ -62,9 +62,7 @@ inline Bounds grid_time(Eigen::Index k, double dt) {
 #include <lpvbox/transform/metzler_transform.hpp>
 
 #include <array>
-#include <cstdint>
 #include <memory>
-#include <unordered_map>
 #include <vector>
 
 namespace lpvbox::highway::detail {
@@ -80,12 +78,26 @@ struct FixedSizePolytope {
 /// one admissible set (its vertices re-expressed around the runner's centre A0), B = I and a
 /// constant input box, widened for the rounding of the coordinates and of the vertices
 /// (docs/soundness.md section 5). A function of (transform, A0, set, input, aggregation,
-/// integrator kind) only, so it is built once per such tuple (LateralPieceCache).
-std::unique_ptr<PolytopicPredictor> make_fixed_basis_piece(const MetzlerTransform& transform,
-                                                           const Eigen::MatrixXd& A0,
-                                                           const FixedSizePolytope& set,
-                                                           const Box& input, Aggregation aggregation,
-                                                           bool guaranteed);
+/// integrator kind) only. The lateral run goes through one set per sub-horizon, all of one
+/// size: each is built in the storage of the one before (PolytopicPredictor::assign_vertices),
+/// with no allocation.
+class FixedBasisPiece {
+ public:
+  /// The piece for `set` (`input` constant, of dimension 2), valid until the next build.
+  const PolytopicPredictor& build(const MetzlerTransform& transform, const Eigen::Matrix2d& A0,
+                                  const FixedSizePolytope& set, const InputBounds& input, Aggregation aggregation,
+                                  bool guaranteed);
+
+ private:
+  std::unique_ptr<PolytopicPredictor> piece_;
+  std::vector<Eigen::Matrix2d> vertices_, z_vertices_;  // V_i - A0, and in z
+  Eigen::MatrixXd centre_;                              // A0 in z
+  // The input term of the last build: B (also as a dynamic matrix), the input and aggregation.
+  Eigen::Matrix2d B_ = Eigen::Matrix2d::Zero();
+  Eigen::MatrixXd B_dynamic_;
+  Eigen::Vector2d d_lower_ = Eigen::Vector2d::Zero(), d_upper_ = Eigen::Vector2d::Zero();
+  Aggregation aggregation_ = Aggregation::sum;
+};
 
 /// Eq. (IP_main) run piecewise in one fixed basis \f$z = S^{-1}x\f$ over successive sub-horizons
 /// whose admissible sets differ (the lateral model's speed bounds are refreshed): the z-box is
@@ -102,7 +114,7 @@ class FixedBasisRunner {
   /// dimension 2) is borrowed and reset at every piece.
   FixedBasisRunner(std::shared_ptr<const MetzlerTransform> transform, const Eigen::MatrixXd& A0,
                    const Box& x0, Integrator& integrator, IntegratorKind kind);
-  /// Advances `steps` steps of `dt` with `piece` (make_fixed_basis_piece with this runner's
+  /// Advances `steps` steps of `dt` with `piece` (FixedBasisPiece::build with this runner's
   /// transform and A0). Writes the x-boxes at the ends of the steps into rows 0..steps-1 of
   /// lower / upper.
   void advance(const PolytopicPredictor& piece, double dt, Eigen::Index steps, TimeSeries& lower,
@@ -119,43 +131,14 @@ class FixedBasisRunner {
   double t_ = 0.0;
 };
 
-/// The fixed-basis pieces already built, keyed by the exact bits of the runner's centre (2x2)
-/// and of the speed interval of the lateral model (the rest of a piece's inputs are the options,
-/// fixed for the cache's life). Hashed: a TrafficPredictor's cache sees thousands of speed
-/// intervals over a planner's decision. Bounded (starts afresh past a few thousand pieces).
-class LateralPieceCache {
- public:
-  /// The piece for (A0, speed), built by `build` on first use.
-  template <typename Build>
-  const PolytopicPredictor& get(const Eigen::Matrix2d& A0, const Bounds& speed, Build&& build) {
-    const Key key = make_key(A0, speed);
-    if (const auto found = entries_.find(key); found != entries_.end()) return *found->second;
-    std::unique_ptr<PolytopicPredictor> piece = build();
-    if (entries_.size() == max_entries) entries_.clear();
-    return *entries_.emplace(key, std::move(piece)).first->second;
-  }
-
- private:
-  using Key = std::array<std::uint64_t, 6>;
-  struct KeyHash {
-    std::size_t operator()(const Key& key) const {
-      std::uint64_t h = 0x9e3779b97f4a7c15ULL;
-      for (const std::uint64_t word : key) h = (h ^ word) * 0x100000001b3ULL;
-      return static_cast<std::size_t>(h ^ (h >> 29));
-    }
-  };
-  static Key make_key(const Eigen::Matrix2d& A0, const Bounds& speed);
-  static constexpr std::size_t max_entries = 4096;
-  std::unordered_map<Key, std::unique_ptr<PolytopicPredictor>, KeyHash> entries_;
-};
-
 /// Everything predict_traffic's models can share within one options set: changes of coordinates,
-/// integrators with their Phi(h), lateral pieces. Pure memoisation (the same results as without).
+/// integrators with their Phi(h) (pure memoisation: the same results as without), and the
+/// storage of the lateral pieces (one per lateral form), rebuilt for every sub-horizon.
 /// Not thread-safe: one per call or per object that serialises its calls.
 class HighwayCache {
  public:
   PredictionCache prediction;
-  LateralPieceCache lateral;
+  std::array<FixedBasisPiece, 2> lateral_pieces;  ///< the spec's lateral form, the rate form
 };
 
 /// \name Internal to predict_traffic and TrafficPredictor (src/highway/vehicle_predictor.cpp)
