@@ -199,7 +199,6 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   };
   const InputBounds input = InputBounds::constant(Eigen::Vector2d(-options.omega_y, 0.0),
                                                   Eigen::Vector2d(options.omega_y, 0.0));
-  detail::FixedBasisPiece& piece_storage = cache->lateral_pieces[rate_form ? 1 : 0];
   // The Lyapunov bound of the rate form (lateral_lyapunov.hpp; not for the naive baseline), in
   // either form (the spec's second state psi is w / v): per lane, level[lane] bounds
   // W = sqrt(e^T P e), e = [y - y_L, w], at the start of the current piece. P is chosen for the
@@ -266,7 +265,7 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
     }
     const double decay = decays[b];
     // The piece depends on the speed interval only (A0 and the options fixed): the lanes share
-    // it, built at the first lane that needs it.
+    // it, looked up at the first lane that needs it (and vehicles with the same interval).
     const PolytopicPredictor* piece = nullptr;
     for (std::size_t lane = 0; lane < n_lanes; ++lane) {
       if (!box[lane]) continue;
@@ -296,8 +295,10 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
                                options.integrator);
         }
         if (piece == nullptr) {
-          piece = &piece_storage.build(*transform, A0, lateral_polytope(lateral_form(speed, options, rate_form)), input,
-                                       options.aggregation, options.integrator == IntegratorKind::guaranteed);
+          piece = &cache->lateral.get(A0, speed, rate_form, [&](detail::FixedBasisPiece& storage) -> const PolytopicPredictor& {
+            return storage.build(*transform, A0, lateral_polytope(lateral_form(speed, options, rate_form)), input,
+                                 options.aggregation, options.integrator == IntegratorKind::guaranteed);
+          });
         }
         // Rows 0..chunk_steps-1 of lo / hi: the ends of the steps (the start is e).
         lo.resize(chunk_steps, 2);

@@ -62,7 +62,9 @@ inline Bounds grid_time(Eigen::Index k, double dt) {
 #include <lpvbox/transform/metzler_transform.hpp>
 
 #include <array>
+#include <cstdint>
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 namespace lpvbox::highway::detail {
@@ -87,6 +89,8 @@ class FixedBasisPiece {
   const PolytopicPredictor& build(const MetzlerTransform& transform, const Eigen::Matrix2d& A0,
                                   const FixedSizePolytope& set, const InputBounds& input, Aggregation aggregation,
                                   bool guaranteed);
+  /// The last build's piece.
+  const PolytopicPredictor& piece() const { return *piece_; }
 
  private:
   std::unique_ptr<PolytopicPredictor> piece_;
@@ -131,14 +135,53 @@ class FixedBasisRunner {
   double t_ = 0.0;
 };
 
+/// The lateral pieces of a cache's life. With `keep`, every piece is kept, keyed by the exact
+/// bits of the runner's centre (2x2), of the speed interval and the form (the rest of a piece's
+/// inputs are the options, fixed for the cache's life), so that later lookups with the same
+/// interval share it: a TrafficPredictor's cache sees the same pieces again for every plan.
+/// Bounded: starts afresh past a few thousand pieces. Without `keep` (one predict_traffic call,
+/// whose intervals are mostly seen once), each piece is built in its form's scratch storage,
+/// with no allocation.
+class LateralPieceCache {
+ public:
+  explicit LateralPieceCache(bool keep) : keep_(keep) {}
+  /// The piece for (A0, speed, form), from `build(FixedBasisPiece&)`; valid until the next get().
+  template <typename Build>
+  const PolytopicPredictor& get(const Eigen::Matrix2d& A0, const Bounds& speed, bool rate_form, Build&& build) {
+    if (!keep_) return build(scratch_[rate_form ? 1 : 0]);
+    const Key key = make_key(A0, speed, rate_form);
+    if (const auto found = kept_.find(key); found != kept_.end()) return found->second->piece();
+    if (kept_.size() == max_entries) kept_.clear();
+    auto piece = std::make_unique<FixedBasisPiece>();
+    build(*piece);
+    return kept_.emplace(key, std::move(piece)).first->second->piece();
+  }
+
+ private:
+  using Key = std::array<std::uint64_t, 7>;
+  struct KeyHash {
+    std::size_t operator()(const Key& key) const {
+      std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+      for (const std::uint64_t word : key) h = (h ^ word) * 0x100000001b3ULL;
+      return static_cast<std::size_t>(h ^ (h >> 29));
+    }
+  };
+  static Key make_key(const Eigen::Matrix2d& A0, const Bounds& speed, bool rate_form);
+  static constexpr std::size_t max_entries = 4096;
+  bool keep_;
+  std::unordered_map<Key, std::unique_ptr<FixedBasisPiece>, KeyHash> kept_;
+  std::array<FixedBasisPiece, 2> scratch_;  // the spec's form, the rate form
+};
+
 /// Everything predict_traffic's models can share within one options set: changes of coordinates,
-/// integrators with their Phi(h) (pure memoisation: the same results as without), and the
-/// storage of the lateral pieces (one per lateral form), rebuilt for every sub-horizon.
-/// Not thread-safe: one per call or per object that serialises its calls.
+/// integrators with their Phi(h), lateral pieces (kept with `keep_pieces`: for callers that
+/// predict the same traffic again, LateralPieceCache). Pure memoisation (the same results as
+/// without). Not thread-safe: one per call or per object that serialises its calls.
 class HighwayCache {
  public:
+  explicit HighwayCache(bool keep_pieces = false) : lateral(keep_pieces) {}
   PredictionCache prediction;
-  std::array<FixedBasisPiece, 2> lateral_pieces;  ///< the spec's lateral form, the rate form
+  LateralPieceCache lateral;
 };
 
 /// \name Internal to predict_traffic and TrafficPredictor (src/highway/vehicle_predictor.cpp)

@@ -25,11 +25,10 @@ struct TrafficPredictor::State {
   detail::TrafficSetup setup;
   std::vector<LongitudinalTrack> base_tracks;
   std::vector<std::vector<StateBox>> base_boxes;
-  // Set-ups shared by the calls (Phi, changes of coordinates) and the lateral pieces' storage:
-  // the same results as without, so a call that finds it busy (another thread) uses a cache of
-  // its own.
+  // Set-ups shared by the calls (Phi, changes of coordinates, lateral pieces): pure
+  // memoisation, so a call that finds it busy (another thread) uses a cache of its own.
   std::mutex cache_mutex;
-  detail::HighwayCache cache;
+  detail::HighwayCache cache{true};  // the plans of a decision see the same lateral pieces again
 };
 
 TrafficPredictor::TrafficPredictor(TrafficSnapshot snapshot, HighwayPredictionOptions options)

@@ -235,7 +235,7 @@ TrafficPrediction predict_traffic(const TrafficSnapshot& snapshot, const Highway
   std::optional<detail::EgoFront> ego;
   if (!snapshot.ego.states.empty()) ego = detail::ego_front(snapshot, snapshot.ego, setup.steps, options);
   std::vector<LongitudinalTrack> tracks(n);
-  detail::HighwayCache cache;  // this call's: shared by every vehicle's models
+  detail::HighwayCache cache;  // this call's: shared by every vehicle's models (pieces not kept)
   TrafficPrediction out;
   out.t0 = snapshot.t0;
   out.dt = options.dt;
