@@ -156,15 +156,13 @@ void GuaranteedIntegrator::step_enclosed(const IntervalPredictor& predictor, dou
   LPVBOX_DEMAND(lower.size() == n_ && upper.size() == n_ && tube_lower.size() == n_ &&
                 tube_upper.size() == n_);
   bind(predictor, dt);
-  advance(predictor, t, 0, lower, upper, tube_lower, tube_upper);
+  advance(predictor, t, 0, lower.data(), upper.data(), tube_lower.data(), tube_upper.data());
 }
 
-void GuaranteedIntegrator::advance(const IntervalPredictor& predictor, double t0, int depth,
-                                   Eigen::Ref<Eigen::VectorXd> lower,
-                                   Eigen::Ref<Eigen::VectorXd> upper,
-                                   Eigen::Ref<Eigen::VectorXd> tube_lower,
-                                   Eigen::Ref<Eigen::VectorXd> tube_upper) {
-  const Level& here = level(depth);
+void GuaranteedIntegrator::advance(const IntervalPredictor& predictor, double t0, int depth, double* lower,
+                                   double* upper, double* tube_lower, double* tube_upper) {
+  const std::vector<Level>& built = current_->levels;
+  const Level& here = static_cast<std::size_t>(depth) < built.size() ? built[static_cast<std::size_t>(depth)] : level(depth);
   if (try_step(predictor, here, t0, lower, upper, tube_lower, tube_upper)) return;
   if (depth == max_depth) {
     std::ostringstream message;
@@ -179,20 +177,20 @@ void GuaranteedIntegrator::advance(const IntervalPredictor& predictor, double t0
   const Level& half = level(depth + 1);
   const double h = half.h;
   std::vector<Level>& levels = current_->levels;
-  Eigen::Ref<Eigen::VectorXd> first_lower = levels[static_cast<std::size_t>(depth + 1)].tube_lower;
-  Eigen::Ref<Eigen::VectorXd> first_upper = levels[static_cast<std::size_t>(depth + 1)].tube_upper;
+  double* first_lower = levels[static_cast<std::size_t>(depth + 1)].tube_lower.data();
+  double* first_upper = levels[static_cast<std::size_t>(depth + 1)].tube_upper.data();
   advance(predictor, t0, depth + 1, lower, upper, first_lower, first_upper);
-  // The second half splits, if at all, into levels deeper than depth + 1: first_* survive it.
+  // The second half splits, if at all, into levels deeper than depth + 1: first_* survive it
+  // (a deeper level may move the levels, not their vectors' heap data).
   advance(predictor, t0 + h, depth + 1, lower, upper, tube_lower, tube_upper);
-  tube_lower = tube_lower.cwiseMin(first_lower);
-  tube_upper = tube_upper.cwiseMax(first_upper);
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    tube_lower[i] = std::min(tube_lower[i], first_lower[i]);
+    tube_upper[i] = std::max(tube_upper[i], first_upper[i]);
+  }
 }
 
-bool GuaranteedIntegrator::try_step(const IntervalPredictor& predictor, const Level& level,
-                                    double t0, Eigen::Ref<Eigen::VectorXd> lower,
-                                    Eigen::Ref<Eigen::VectorXd> upper,
-                                    Eigen::Ref<Eigen::VectorXd> tube_lower,
-                                    Eigen::Ref<Eigen::VectorXd> tube_upper) {
+bool GuaranteedIntegrator::try_step(const IntervalPredictor& predictor, const Level& level, double t0,
+                                    double* lower, double* upper, double* tube_lower, double* tube_upper) {
   // The highway models are 2-state: with the size known the loops unroll (the same operations
   // in the same order, so the same values).
   if (n_ == 2) return try_step_sized<2>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
@@ -200,11 +198,8 @@ bool GuaranteedIntegrator::try_step(const IntervalPredictor& predictor, const Le
 }
 
 template <int Size>
-bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, const Level& level,
-                                          double t0, Eigen::Ref<Eigen::VectorXd> lower,
-                                          Eigen::Ref<Eigen::VectorXd> upper,
-                                          Eigen::Ref<Eigen::VectorXd> tube_lower,
-                                          Eigen::Ref<Eigen::VectorXd> tube_upper) {
+bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, const Level& level, double t0,
+                                          double* lower, double* upper, double* tube_lower, double* tube_upper) {
   const Eigen::Index n = Size == Eigen::Dynamic ? n_ : Size;
   const int terms = 2 * static_cast<int>(n) + 2;
   const double g = rounding::gamma(terms), eta = rounding::underflow(terms);
@@ -212,8 +207,8 @@ bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, co
   const double t_begin = time_below(t0), t_end = time_above(t0 + level.h);
   double* __restrict ll = linear_lower_.data();
   double* __restrict lu = linear_upper_.data();
-  const double* xl = lower.data();  // not restrict: lower is written at the end
-  const double* xu = upper.data();
+  const double* xl = lower;  // not restrict: lower is written at the end
+  const double* xu = upper;
 
   // First guess of the tube: as far past the start as the last step's tube reached, doubled.
   double* __restrict gl = guess_lower_.data();
@@ -330,10 +325,10 @@ bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, co
     if (enclosed) {
       double* pfw = previous_fall_.data();
       double* prw = previous_rise_.data();
-      double* tl = tube_lower.data();
-      double* tu = tube_upper.data();
-      double* lo = lower.data();
-      double* hi = upper.data();
+      double* tl = tube_lower;
+      double* tu = tube_upper;
+      double* lo = lower;
+      double* hi = upper;
       for (Eigen::Index i = 0; i < n; ++i) {
         pfw[i] = lo[i] - el[i];
         prw[i] = eu[i] - hi[i];
