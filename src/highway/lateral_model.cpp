@@ -98,15 +98,14 @@ LpvSystem lateral_lpv(const LateralForm& form, const Box& e0, const HighwayPredi
 }
 
 /// The polytope of UncertainDynamics::affine(form.A, terms) (its centre, the mean, and its
-/// vertices minus the centre) in fixed size: the same values.
-detail::FixedSizePolytope lateral_polytope(const LateralForm& form) {
+/// vertices minus the centre) in fixed size: the same values. Written into `out`.
+const detail::FixedSizePolytope& lateral_polytope(const LateralForm& form, detail::FixedSizePolytope& out) {
   const auto count = static_cast<std::size_t>(form.count);
   const auto lower = [&](std::size_t j) { return form.terms[j].lower; };
   const auto upper = [&](std::size_t j) { return form.terms[j].upper; };
   const auto matrix = [&](std::size_t j) -> const Eigen::Matrix2d& { return form.terms[j].matrix; };
-  detail::FixedSizePolytope out;
   out.centre = lpvbox::detail::affine_mean(form.A, count, lower, upper, matrix);
-  out.vertices = lpvbox::detail::affine_vertices(form.A, out.centre, count, lower, upper, matrix);
+  lpvbox::detail::affine_vertices(form.A, out.centre, count, lower, upper, matrix, out.vertices);
   return out;
 }
 
@@ -245,6 +244,8 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   }
   bool kinematic = false;
   TimeSeries lo, hi;  // one piece's rows, reused
+  detail::FixedSizePolytope set;                                     // a piece's admissible set, reused
+  Box rate_box(Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());  // e with w = v psi, reused
   for (std::size_t b = 0; b + 1 < breaks.size(); ++b) {
     const double a = breaks[b], z = breaks[b + 1];
     if (b > 0 && is_decision(a)) reanchor();
@@ -296,7 +297,7 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
         }
         if (piece == nullptr) {
           piece = &cache->lateral.get(A0, speed, rate_form, [&](detail::FixedBasisPiece& storage) -> const PolytopicPredictor& {
-            return storage.build(*transform, A0, lateral_polytope(lateral_form(speed, options, rate_form)), input,
+            return storage.build(*transform, A0, lateral_polytope(lateral_form(speed, options, rate_form), set), input,
                                  options.aggregation, options.integrator == IntegratorKind::guaranteed);
           });
         }
@@ -315,7 +316,8 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
         // W moves monotonically from its start towards its limit on the piece: the larger of
         // its two end bounds holds at every step of the piece.
         // In the spec's form, w = v psi with v in the piece's speed interval (at its start too).
-        Box rate_box = e;
+        rate_box.lower = e.lower;
+        rate_box.upper = e.upper;
         if (!rate_form) {
           const Bounds w = detail::multiply(speed, {e.lower(1), e.upper(1)});
           rate_box.lower(1) = w[0];

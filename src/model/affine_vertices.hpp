@@ -22,11 +22,12 @@ Matrix affine_mean(const Matrix& A, std::size_t count, const Lower& lower, const
 
 /// A(corner) - centre for every corner of the box (corner bit j: upper_j), sorted by their
 /// entries in storage order, duplicates (a zero term, equal corners) removed: O(N log N).
+/// Written into `vertices` (its storage reused).
 template <typename Matrix, typename Lower, typename Upper, typename Term>
-std::vector<Matrix> affine_vertices(const Matrix& A, const Matrix& centre, std::size_t count, const Lower& lower,
-                                    const Upper& upper, const Term& matrix) {
+void affine_vertices(const Matrix& A, const Matrix& centre, std::size_t count, const Lower& lower, const Upper& upper,
+                     const Term& matrix, std::vector<Matrix>& vertices) {
   const std::size_t corners = std::size_t{1} << count;
-  std::vector<Matrix> vertices(corners, A - centre);
+  vertices.assign(corners, A - centre);
   for (std::size_t corner = 0; corner < corners; ++corner) {
     for (std::size_t j = 0; j < count; ++j) {
       const double theta = (corner >> j) & 1U ? upper(j) : lower(j);
@@ -38,7 +39,6 @@ std::vector<Matrix> affine_vertices(const Matrix& A, const Matrix& centre, std::
   };
   std::sort(vertices.begin(), vertices.end(), less);
   vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
-  return vertices;
 }
 
 }  // namespace lpvbox::detail

@@ -96,7 +96,8 @@ UncertainDynamics UncertainDynamics::affine(const Eigen::MatrixXd& A,
                      " vertex entries (2^p corners of n x n matrices), got 2^" +
                      std::to_string(terms.size()) + " x " + std::to_string(n * n));
   }
-  std::vector<Eigen::MatrixXd> vertices = detail::affine_vertices(A, centre, terms.size(), lower, upper, matrix);
+  std::vector<Eigen::MatrixXd> vertices;
+  detail::affine_vertices(A, centre, terms.size(), lower, upper, matrix, vertices);
   UncertainDynamics d = polytope(std::move(centre), std::move(vertices));
   d.form_ = DynamicsForm::affine;
   return d;
