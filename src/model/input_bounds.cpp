@@ -10,8 +10,8 @@ namespace lpvbox {
 namespace {
 
 /// `where` names the sample in messages (built only for one).
-template <typename Where>
-void check_sample(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Eigen::Index m,
+template <typename Lower, typename Upper, typename Where>
+void check_sample(const Eigen::MatrixBase<Lower>& lower, const Eigen::MatrixBase<Upper>& upper, Eigen::Index m,
                   const Where& where_of) {
   if (lower.size() == m && upper.size() == m && lower.allFinite() && upper.allFinite() &&
       (lower.array() <= upper.array()).all()) {
@@ -34,6 +34,26 @@ void check_sample(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Ei
   }
 }
 
+/// The checks on the times, in the order of the messages of both overloads.
+void check_times(const std::vector<double>& times, std::size_t lower_count, std::size_t upper_count) {
+  if (times.empty()) throw InputError("input.t: expected at least one sample, got none");
+  if (lower_count != times.size() || upper_count != times.size()) {
+    throw InputError("input: expected as many lower and upper samples as times (" +
+                     std::to_string(times.size()) + "), got " + std::to_string(lower_count) +
+                     " and " + std::to_string(upper_count));
+  }
+  if (times.front() != 0.0) {
+    throw InputError("input.t[0]: expected 0, got " + std::to_string(times.front()));
+  }
+}
+
+void check_time(const std::vector<double>& times, std::size_t k) {
+  if (!std::isfinite(times[k]) || (k > 0 && !(times[k] > times[k - 1]))) {
+    throw InputError("input.t[" + std::to_string(k) + "]: expected finite times strictly increasing, got " +
+                     std::to_string(times[k]));
+  }
+}
+
 }  // namespace
 
 InputBounds InputBounds::zero(Eigen::Index m) {
@@ -41,28 +61,37 @@ InputBounds InputBounds::zero(Eigen::Index m) {
 }
 
 InputBounds InputBounds::constant(Eigen::VectorXd lower, Eigen::VectorXd upper) {
-  return piecewise_linear({0.0}, {std::move(lower)}, {std::move(upper)});
+  return piecewise_linear_columns({0.0}, Eigen::MatrixXd(std::move(lower)), Eigen::MatrixXd(std::move(upper)));
 }
 
 InputBounds InputBounds::piecewise_linear(std::vector<double> times,
                                           std::vector<Eigen::VectorXd> lower,
                                           std::vector<Eigen::VectorXd> upper) {
-  if (times.empty()) throw InputError("input.t: expected at least one sample, got none");
-  if (lower.size() != times.size() || upper.size() != times.size()) {
-    throw InputError("input: expected as many lower and upper samples as times (" +
-                     std::to_string(times.size()) + "), got " + std::to_string(lower.size()) +
-                     " and " + std::to_string(upper.size()));
-  }
-  if (times.front() != 0.0) {
-    throw InputError("input.t[0]: expected 0, got " + std::to_string(times.front()));
-  }
+  check_times(times, lower.size(), upper.size());
+  const Eigen::Index m = lower.front().size();
   for (std::size_t k = 0; k < times.size(); ++k) {
-    if (!std::isfinite(times[k]) || (k > 0 && !(times[k] > times[k - 1]))) {
-      throw InputError("input.t[" + std::to_string(k) +
-                       "]: expected finite times strictly increasing, got " +
-                       std::to_string(times[k]));
-    }
-    check_sample(lower[k], upper[k], lower.front().size(), [k] { return "input[" + std::to_string(k) + "]"; });
+    check_time(times, k);
+    check_sample(lower[k], upper[k], m, [k] { return "input[" + std::to_string(k) + "]"; });
+  }
+  const auto count = static_cast<Eigen::Index>(times.size());
+  Eigen::MatrixXd lower_samples(m, count), upper_samples(m, count);
+  for (Eigen::Index k = 0; k < count; ++k) {
+    lower_samples.col(k) = lower[static_cast<std::size_t>(k)];
+    upper_samples.col(k) = upper[static_cast<std::size_t>(k)];
+  }
+  InputBounds b;
+  b.samples_ = std::make_shared<const Samples>(Samples{std::move(times), std::move(lower_samples), std::move(upper_samples)});
+  return b;
+}
+
+InputBounds InputBounds::piecewise_linear_columns(std::vector<double> times, Eigen::MatrixXd lower,
+                                                  Eigen::MatrixXd upper) {
+  check_times(times, static_cast<std::size_t>(lower.cols()), static_cast<std::size_t>(upper.cols()));
+  const Eigen::Index m = lower.rows();
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    check_time(times, k);
+    const auto c = static_cast<Eigen::Index>(k);
+    check_sample(lower.col(c), upper.col(c), m, [k] { return "input[" + std::to_string(k) + "]"; });
   }
   InputBounds b;
   b.samples_ = std::make_shared<const Samples>(Samples{std::move(times), std::move(lower), std::move(upper)});
@@ -72,35 +101,37 @@ InputBounds InputBounds::piecewise_linear(std::vector<double> times,
 void InputBounds::evaluate(double t, Eigen::Ref<Eigen::VectorXd> lower,
                            Eigen::Ref<Eigen::VectorXd> upper) const {
   const std::vector<double>& times = samples_->times;
-  const std::vector<Eigen::VectorXd>& lower_samples = samples_->lower;
-  const std::vector<Eigen::VectorXd>& upper_samples = samples_->upper;
+  const Eigen::MatrixXd& lower_samples = samples_->lower;
+  const Eigen::MatrixXd& upper_samples = samples_->upper;
+  const auto last = static_cast<Eigen::Index>(times.size()) - 1;
   if (times.size() == 1 || t <= times.front()) {
-    lower = lower_samples.front();
-    upper = upper_samples.front();
+    lower = lower_samples.col(0);
+    upper = upper_samples.col(0);
     return;
   }
   if (t >= times.back()) {
-    lower = lower_samples.back();
-    upper = upper_samples.back();
+    lower = lower_samples.col(last);
+    upper = upper_samples.col(last);
     return;
   }
   // First sample strictly after t; t lies in [times[k-1], times[k]).
   const auto it = std::upper_bound(times.begin(), times.end(), t);
   const auto k = static_cast<std::size_t>(it - times.begin());
   const double w = (t - times[k - 1]) / (times[k] - times[k - 1]);
-  lower = (1.0 - w) * lower_samples[k - 1] + w * lower_samples[k];
-  upper = (1.0 - w) * upper_samples[k - 1] + w * upper_samples[k];
+  const auto c = static_cast<Eigen::Index>(k);
+  lower = (1.0 - w) * lower_samples.col(c - 1) + w * lower_samples.col(c);
+  upper = (1.0 - w) * upper_samples.col(c - 1) + w * upper_samples.col(c);
 }
 
 void InputBounds::enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
                           Eigen::Ref<Eigen::VectorXd> upper) const {
   LPVBOX_DEMAND(t0 <= t1);
   const std::vector<double>& times = samples_->times;
-  const std::vector<Eigen::VectorXd>& lower_samples = samples_->lower;
-  const std::vector<Eigen::VectorXd>& upper_samples = samples_->upper;
+  const Eigen::MatrixXd& lower_samples = samples_->lower;
+  const Eigen::MatrixXd& upper_samples = samples_->upper;
   if (times.size() == 1) {
-    lower = lower_samples.front();
-    upper = upper_samples.front();
+    lower = lower_samples.col(0);
+    upper = upper_samples.col(0);
     return;
   }
   // The bounds are linear between samples: the extremes over [t0, t1] are at t0, t1 or at a
@@ -108,9 +139,10 @@ void InputBounds::enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lowe
   // samples around it) and never outside [min(a, b), max(a, b)].
   // Where t falls (before the first sample, after the last, or in [t_{k-1}, t_k) with weight w),
   // found once per end for every component.
+  const auto count = static_cast<Eigen::Index>(times.size());
   struct Where {
-    int side = 0;  // -1 before the first sample, 1 after the last, 0 inside
-    std::size_t k = 0;
+    int side = 0;        // -1 before the first sample, 1 after the last, 0 inside
+    Eigen::Index k = 0;  // inside: the first sample after t
     double w = 0.0;
   };
   const auto where = [&times](double t) {
@@ -121,29 +153,29 @@ void InputBounds::enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lowe
       at.side = 1;
     } else {
       const auto it = std::upper_bound(times.begin(), times.end(), t);
-      at.k = static_cast<std::size_t>(it - times.begin());
-      at.w = (t - times[at.k - 1]) / (times[at.k] - times[at.k - 1]);
+      const auto k = static_cast<std::size_t>(it - times.begin());
+      at.k = static_cast<Eigen::Index>(k);
+      at.w = (t - times[k - 1]) / (times[k] - times[k - 1]);
     }
     return at;
   };
-  const auto value_at = [](const Where& at, const std::vector<Eigen::VectorXd>& samples, Eigen::Index i,
-                           bool lower_side) {
-    if (at.side < 0) return samples.front()(i);
-    if (at.side > 0) return samples.back()(i);
-    const double a = samples[at.k - 1](i), b = samples[at.k](i);
+  const auto value_at = [count](const Where& at, const Eigen::MatrixXd& samples, Eigen::Index i, bool lower_side) {
+    if (at.side < 0) return samples(i, 0);
+    if (at.side > 0) return samples(i, count - 1);
+    const double a = samples(i, at.k - 1), b = samples(i, at.k);
     const double v = (1.0 - at.w) * a + at.w * b;
     const double pad = 8.0 * rounding::unit * (std::abs(a) + std::abs(b)) + rounding::underflow(4);
     return lower_side ? std::max(v - pad, std::min(a, b)) : std::min(v + pad, std::max(a, b));
   };
   const Where at0 = where(t0), at1 = where(t1);
-  const auto first_inside = std::upper_bound(times.begin(), times.end(), t0);
+  // The first sample after t0 (std::upper_bound), from where t0 falls.
+  const Eigen::Index first_inside = at0.side < 0 ? (t0 < times.front() ? 0 : 1) : at0.side > 0 ? count : at0.k;
   for (Eigen::Index i = 0; i < lower.size(); ++i) {
     double lo = std::min(value_at(at0, lower_samples, i, true), value_at(at1, lower_samples, i, true));
     double hi = std::max(value_at(at0, upper_samples, i, false), value_at(at1, upper_samples, i, false));
-    for (auto it = first_inside; it != times.end() && *it < t1; ++it) {
-      const auto k = static_cast<std::size_t>(it - times.begin());
-      lo = std::min(lo, lower_samples[k](i));
-      hi = std::max(hi, upper_samples[k](i));
+    for (Eigen::Index k = first_inside; k < count && times[static_cast<std::size_t>(k)] < t1; ++k) {
+      lo = std::min(lo, lower_samples(i, k));
+      hi = std::max(hi, upper_samples(i, k));
     }
     lower(i) = lo;
     upper(i) = hi;

@@ -19,16 +19,17 @@ void input_on_segment(const InputBounds& bounds, std::size_t segment, double t,
   const auto& upper = bounds.upper_samples();
   const Eigen::ArrayXd w = weight.array();
   if (segment + 1 >= times.size()) {  // held constant after the last sample
-    value = ((1.0 - w) * lower.back().array() + w * upper.back().array()).matrix();
+    value = ((1.0 - w) * lower.col(lower.cols() - 1).array() + w * upper.col(upper.cols() - 1).array()).matrix();
     slope.setZero(value.size());
     return;
   }
   const double length = times[segment + 1] - times[segment];
-  const Eigen::ArrayXd lower_slope = (lower[segment + 1] - lower[segment]).array() / length;
-  const Eigen::ArrayXd upper_slope = (upper[segment + 1] - upper[segment]).array() / length;
+  const auto s = static_cast<Eigen::Index>(segment);
+  const Eigen::ArrayXd lower_slope = (lower.col(s + 1) - lower.col(s)).array() / length;
+  const Eigen::ArrayXd upper_slope = (upper.col(s + 1) - upper.col(s)).array() / length;
   const double offset = t - times[segment];
-  value = ((1.0 - w) * (lower[segment].array() + lower_slope * offset) +
-           w * (upper[segment].array() + upper_slope * offset))
+  value = ((1.0 - w) * (lower.col(s).array() + lower_slope * offset) +
+           w * (upper.col(s).array() + upper_slope * offset))
               .matrix();
   slope = ((1.0 - w) * lower_slope + w * upper_slope).matrix();
 }

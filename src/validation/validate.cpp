@@ -124,7 +124,8 @@ class RunSampler {
     // An input component is known when its bounds coincide at every sample.
     Eigen::VectorXd spread = Eigen::VectorXd::Zero(system.input_dimension());
     for (std::size_t k = 0; k < input.times().size(); ++k) {
-      spread = spread.cwiseMax(input.upper_samples()[k] - input.lower_samples()[k]);
+      const auto c = static_cast<Eigen::Index>(k);
+      spread = spread.cwiseMax(input.upper_samples().col(c) - input.lower_samples().col(c));
     }
     uncertain_inputs_ = uncertain_coordinates(Eigen::VectorXd::Zero(spread.size()), spread);
     uncertain_states_ = uncertain_coordinates(system.x0().lower, system.x0().upper);

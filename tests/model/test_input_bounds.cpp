@@ -52,5 +52,40 @@ TEST(InputBounds, RejectsBadSamples) {
               ThrowsMessage<InputError>(ContainsRegex("expected 2 bounds")));
 }
 
+TEST(InputBounds, ColumnSamplesAreTheSamplesOfEachColumn) {
+  // Column k holds the bounds at t_k: the same bounds as the samples given one by one, hand
+  // values at a sample, between samples and over an interval that contains one.
+  Eigen::MatrixXd lower(2, 3), upper(2, 3);
+  lower << 0, 2, -1,  //
+      5, 5, 5;
+  upper << 1, 3, 0,  //
+      6, 7, 8;
+  const auto columns = InputBounds::piecewise_linear_columns({0.0, 1.0, 3.0}, lower, upper);
+  const auto samples = InputBounds::piecewise_linear({0.0, 1.0, 3.0}, {vec({0, 5}), vec({2, 5}), vec({-1, 5})},
+                                                     {vec({1, 6}), vec({3, 7}), vec({0, 8})});
+  EXPECT_EQ(columns.dimension(), 2);
+  EXPECT_EQ(columns.lower_samples(), lower);
+  EXPECT_EQ(samples.upper_samples(), upper);
+  EXPECT_DOUBLE_EQ(columns.at(2.0).upper(1), 7.5);  // halfway between 7 and 8
+  for (const double t : {0.0, 0.25, 1.0, 2.0, 10.0}) {
+    EXPECT_EQ(columns.at(t).lower, samples.at(t).lower) << t;
+    EXPECT_EQ(columns.at(t).upper, samples.at(t).upper) << t;
+  }
+  Eigen::VectorXd lo(2), hi(2);
+  columns.enclose(0.5, 2.0, lo, hi);
+  // The smallest lower bound is at t = 2 (0.5; the sample at t = 1 is 2), the largest upper
+  // bound of the first component is the sample at t = 1; interpolated values are pushed out by
+  // their rounding.
+  EXPECT_LE(lo(0), 0.5);
+  EXPECT_NEAR(lo(0), 0.5, 1e-14);
+  EXPECT_EQ(hi(0), 3.0);
+  EXPECT_GE(hi(1), 7.5);
+  EXPECT_NEAR(hi(1), 7.5, 8.0 * 0x1p-53 * (7.0 + 8.0) * 1.01);  // its pad: 8u (|a| + |b|)
+  EXPECT_THAT([&] { InputBounds::piecewise_linear_columns({0.0, 1.0}, lower, upper); },
+              ThrowsMessage<InputError>(ContainsRegex("as many lower and upper samples as times \\(2\\), got 3 and 3")));
+  EXPECT_THAT([&] { InputBounds::piecewise_linear_columns({0.0, 1.0, 3.0}, upper, lower); },
+              ThrowsMessage<InputError>(ContainsRegex("input\\[0\\]\\[0\\]: expected lower <= upper")));
+}
+
 }  // namespace
 }  // namespace lpvbox

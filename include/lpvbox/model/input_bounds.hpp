@@ -23,12 +23,18 @@ class InputBounds {
   /// @throws InputError on inconsistent sizes, lower > upper, non-finite values, bad times.
   static InputBounds piecewise_linear(std::vector<double> times, std::vector<Eigen::VectorXd> lower,
                                       std::vector<Eigen::VectorXd> upper);
+  /// piecewise_linear() with the samples as the columns of m x K matrices (column k at t_k): no
+  /// vector per sample.
+  /// @throws InputError as piecewise_linear().
+  static InputBounds piecewise_linear_columns(std::vector<double> times, Eigen::MatrixXd lower,
+                                              Eigen::MatrixXd upper);
 
-  Eigen::Index dimension() const { return samples_->lower.front().size(); }
+  Eigen::Index dimension() const { return samples_->lower.rows(); }
   bool is_constant() const { return samples_->times.size() == 1; }
   const std::vector<double>& times() const { return samples_->times; }
-  const std::vector<Eigen::VectorXd>& lower_samples() const { return samples_->lower; }
-  const std::vector<Eigen::VectorXd>& upper_samples() const { return samples_->upper; }
+  /// The samples, m x K: column k holds the bounds at times()[k].
+  const Eigen::MatrixXd& lower_samples() const { return samples_->lower; }
+  const Eigen::MatrixXd& upper_samples() const { return samples_->upper; }
 
   /// Writes the bounds at time t into `lower`, `upper` (sized m; no allocation).
   void evaluate(double t, Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const;
@@ -43,8 +49,7 @@ class InputBounds {
  private:
   struct Samples {
     std::vector<double> times;
-    std::vector<Eigen::VectorXd> lower;
-    std::vector<Eigen::VectorXd> upper;
+    Eigen::MatrixXd lower, upper;  // m x K, a sample per column
   };
   InputBounds() = default;
   // Immutable once built, so copies share it (systems and predictors copy their input bounds).
