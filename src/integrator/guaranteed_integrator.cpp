@@ -59,9 +59,14 @@ void GuaranteedIntegrator::bind(const IntervalPredictor& predictor, double dt) {
   has_cross_ = (N.array() != 0.0).any();
   linear_rows_ = (M.cwiseAbs() + N).rowwise().sum();
   have_previous_ = false;
+  const auto matches = [&](const LevelSet& set) {
+    return std::memcmp(&set.dt, &dt, sizeof dt) == 0 && same_bits(set.M, M) && same_bits(set.N, N);
+  };
+  // Most rebinds come back to the last set (the pieces of one run share M, N and dt).
+  if (current_ != nullptr && matches(*current_)) return;
   current_ = nullptr;
   for (LevelSet& set : level_sets_) {
-    if (std::memcmp(&set.dt, &dt, sizeof dt) == 0 && same_bits(set.M, M) && same_bits(set.N, N)) {
+    if (matches(set)) {
       current_ = &set;
       return;
     }

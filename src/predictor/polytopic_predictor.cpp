@@ -232,8 +232,11 @@ void PolytopicPredictor::vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lo
 
 void PolytopicPredictor::vertex_term_2(const double* lower, const double* upper, double* w_lower,
                                        double* w_upper) const {
-  // The same sums in the same order as vertex_term's general loop, one vertex at a time in
-  // registers (the highway models are 2-state: most of their steps come here).
+  // The same sums in the same order as vertex_term's general loop, a vertex's two rows at once
+  // (Array2d: one SSE2 lane per row, each lane the scalar operations), in registers (the highway
+  // models are 2-state: most of their steps come here).
+  using Pair = Eigen::Array2d;
+  using Rows = Eigen::Map<const Pair>;
   const bool lemma1 = aggregation_ == Aggregation::max_lemma1;
   const Eigen::Index rows = vertex_count_ * 2;
   const double* __restrict p0 = stacked_plus_.data();
@@ -244,34 +247,27 @@ void PolytopicPredictor::vertex_term_2(const double* lower, const double* upper,
   const double b0 = lemma1 ? upper[0] : std::max(upper[0], 0.0);
   const double a1 = lemma1 ? lower[1] : -std::max(-lower[1], 0.0);
   const double b1 = lemma1 ? upper[1] : std::max(upper[1], 0.0);
-  double lo0 = 0.0, lo1 = 0.0, hi0 = 0.0, hi1 = 0.0;
+  Pair lo = Pair::Zero(), hi = Pair::Zero();
   for (Eigen::Index v = 0; v < vertex_count_; ++v) {
     const Eigen::Index r = 2 * v;
-    double s = 0.0, u = 0.0, s1 = 0.0, u1 = 0.0;
-    s += a0 * p0[r] - b0 * m0[r];
-    u += b0 * p0[r] - a0 * m0[r];
-    s1 += a0 * p0[r + 1] - b0 * m0[r + 1];
-    u1 += b0 * p0[r + 1] - a0 * m0[r + 1];
-    s += a1 * p1[r] - b1 * m1[r];
-    u += b1 * p1[r] - a1 * m1[r];
-    s1 += a1 * p1[r + 1] - b1 * m1[r + 1];
-    u1 += b1 * p1[r + 1] - a1 * m1[r + 1];
+    const Rows plus0(p0 + r), minus0(m0 + r), plus1(p1 + r), minus1(m1 + r);
+    Pair s = Pair::Zero(), u = Pair::Zero();
+    s += a0 * plus0 - b0 * minus0;
+    u += b0 * plus0 - a0 * minus0;
+    s += a1 * plus1 - b1 * minus1;
+    u += b1 * plus1 - a1 * minus1;
     if (v == 0) {
-      lo0 = s;
-      hi0 = u;
-      lo1 = s1;
-      hi1 = u1;
+      lo = s;
+      hi = u;
     } else {
-      lo0 = std::min(lo0, s);
-      hi0 = std::max(hi0, u);
-      lo1 = std::min(lo1, s1);
-      hi1 = std::max(hi1, u1);
+      lo = lo.min(s);  // std::min(lo, s) per lane
+      hi = hi.max(u);
     }
   }
-  w_lower[0] = lo0;
-  w_lower[1] = lo1;
-  w_upper[0] = hi0;
-  w_upper[1] = hi1;
+  w_lower[0] = lo(0);
+  w_lower[1] = lo(1);
+  w_upper[0] = hi(0);
+  w_upper[1] = hi(1);
 }
 
 void PolytopicPredictor::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& lower,
