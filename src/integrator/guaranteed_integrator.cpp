@@ -210,14 +210,20 @@ bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, co
   const double g = rounding::gamma(terms), eta = rounding::underflow(terms);
   // The real step is [t0, t0 + h] with t0 = k dt exactly; the computed times are widened.
   const double t_begin = time_below(t0), t_end = time_above(t0 + level.h);
-  double* __restrict ll = linear_lower_.data();
-  double* __restrict lu = linear_upper_.data();
+  // The scratch of the step: on the stack when the size is known (kept in registers), else the
+  // members (sized n).
+  constexpr bool on_stack = Size != Eigen::Dynamic;
+  using Local = Eigen::Matrix<double, on_stack ? Size : 1, 1>;
+  Local local[14];
+  const auto scratch = [&](Eigen::VectorXd& member, int slot) { return on_stack ? local[slot].data() : member.data(); };
+  double* __restrict ll = scratch(linear_lower_, 0);
+  double* __restrict lu = scratch(linear_upper_, 1);
   const double* xl = lower;  // not restrict: lower is written at the end
   const double* xu = upper;
 
   // First guess of the tube: as far past the start as the last step's tube reached, doubled.
-  double* __restrict gl = guess_lower_.data();
-  double* __restrict gu = guess_upper_.data();
+  double* __restrict gl = scratch(guess_lower_, 2);
+  double* __restrict gu = scratch(guess_upper_, 3);
   const double* __restrict pf = previous_fall_.data();
   const double* __restrict pr = previous_rise_.data();
   const bool reach = have_previous_;  // else the values are stale (another run) or unset
@@ -253,18 +259,24 @@ bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, co
   }
 
 
+  double* __restrict wl = scratch(remainder_lower_, 4);
+  double* __restrict wu = scratch(remainder_upper_, 5);
+  const Eigen::Map<const Eigen::VectorXd> guess_lower(gl, n), guess_upper(gu, n);
+  Eigen::Map<Eigen::VectorXd> remainder_lower(wl, n), remainder_upper(wu, n);
+  double* __restrict rl = scratch(rate_lower_, 6);
+  double* __restrict ru = scratch(rate_upper_, 7);
+  double* __restrict fa = scratch(fall_, 8);
+  double* __restrict ri = scratch(rise_, 9);
+  double* __restrict el = scratch(enclosure_lower_, 10);
+  double* __restrict eu = scratch(enclosure_upper_, 11);
+  double* __restrict nl = scratch(next_lower_, 12);
+  double* __restrict nu = scratch(next_upper_, 13);
+
   constexpr int attempts = 4;
   for (int attempt = 0; attempt < attempts; ++attempt) {
-    predictor.remainder_bounds(t_begin, t_end, guess_lower_, guess_upper_, remainder_lower_,
-                               remainder_upper_);
+    predictor.remainder_bounds(t_begin, t_end, guess_lower, guess_upper, remainder_lower, remainder_upper);
     // Rates J y_k + phi(guess): a lower bound of the lower rate and an upper bound of the upper
     // rate once widened by rate_error (the matrix products' and this addition's rounding).
-    double* __restrict rl = rate_lower_.data();
-    double* __restrict ru = rate_upper_.data();
-    double* __restrict fa = fall_.data();
-    double* __restrict ri = rise_.data();
-    const double* __restrict wl = remainder_lower_.data();
-    const double* __restrict wu = remainder_upper_.data();
     // e bounds the error of component i; rate_error, their maximum, enters the slack below.
     const double* __restrict linear_rows = linear_rows_.data();
     double rate_error = 0.0, rate_norm = 0.0, fall_norm = 0.0;
@@ -280,10 +292,6 @@ bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, co
       fall_norm = std::max(fall_norm, std::max(fa[i], ri[i]));
     }
     // One pass over Phi's blocks: the tube y_k - Phi (rate)^- and the step y_k + Phi rate.
-    double* __restrict el = enclosure_lower_.data();
-    double* __restrict eu = enclosure_upper_.data();
-    double* __restrict nl = next_lower_.data();
-    double* __restrict nu = next_upper_.data();
     for (Eigen::Index i = 0; i < n; ++i) {
       el[i] = nl[i] = xl[i];
       eu[i] = nu[i] = xu[i];
