@@ -58,8 +58,10 @@ detail::CoordinateError coordinate_error(const MetzlerTransform& transform, cons
   double d_max = 0.0;
   const Eigen::MatrixXd& lower = system.input().lower_samples();
   const Eigen::MatrixXd& upper = system.input().upper_samples();
-  for (Eigen::Index k = 0; k < lower.cols(); ++k) d_max = std::max(d_max, lower.col(k).cwiseAbs().maxCoeff());
-  for (Eigen::Index k = 0; k < upper.cols(); ++k) d_max = std::max(d_max, upper.col(k).cwiseAbs().maxCoeff());
+  for (Eigen::Index k = 0; k < lower.cols(); ++k)
+    d_max = std::max(d_max, lower.col(k).cwiseAbs().maxCoeff());
+  for (Eigen::Index k = 0; k < upper.cols(); ++k)
+    d_max = std::max(d_max, upper.col(k).cwiseAbs().maxCoeff());
   return detail::coordinate_error(transform, own, A_abs, system.B().cwiseAbs(), d_max);
 }
 

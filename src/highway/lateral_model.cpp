@@ -99,7 +99,8 @@ LpvSystem lateral_lpv(const LateralForm& form, const Box& e0, const HighwayPredi
 
 /// The polytope of UncertainDynamics::affine(form.A, terms) (its centre, the mean, and its
 /// vertices minus the centre) in fixed size: the same values. Written into `out`.
-const detail::FixedSizePolytope& lateral_polytope(const LateralForm& form, detail::FixedSizePolytope& out) {
+const detail::FixedSizePolytope& lateral_polytope(const LateralForm& form,
+                                                  detail::FixedSizePolytope& out) {
   const auto count = static_cast<std::size_t>(form.count);
   const auto lower = [&](std::size_t j) { return form.terms[j].lower; };
   const auto upper = [&](std::size_t j) { return form.terms[j].upper; };
@@ -244,7 +245,7 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   }
   bool kinematic = false;
   TimeSeries lo, hi;  // one piece's rows, reused
-  detail::FixedSizePolytope set;                                     // a piece's admissible set, reused
+  detail::FixedSizePolytope set;  // a piece's admissible set, reused
   Box rate_box(Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());  // e with w = v psi, reused
   for (std::size_t b = 0; b + 1 < breaks.size(); ++b) {
     const double a = breaks[b], z = breaks[b + 1];
@@ -296,10 +297,13 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
                                options.integrator);
         }
         if (piece == nullptr) {
-          piece = &cache->lateral.get(A0, speed, rate_form, [&](detail::FixedBasisPiece& storage) -> const PolytopicPredictor& {
-            return storage.build(*transform, A0, lateral_polytope(lateral_form(speed, options, rate_form), set), input,
-                                 options.aggregation, options.integrator == IntegratorKind::guaranteed);
-          });
+          piece = &cache->lateral.get(
+              A0, speed, rate_form,
+              [&](detail::FixedBasisPiece& storage) -> const PolytopicPredictor& {
+                return storage.build(
+                    *transform, A0, lateral_polytope(lateral_form(speed, options, rate_form), set),
+                    input, options.aggregation, options.integrator == IntegratorKind::guaranteed);
+              });
         }
         // Rows 0..chunk_steps-1 of lo / hi: the ends of the steps (the start is e).
         lo.resize(chunk_steps, 2);

@@ -138,7 +138,8 @@ LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
     input = InputBounds::constant(Eigen::Vector2d(d1_out[0], 0.0), Eigen::Vector2d(d1_out[1], 0.0));
   } else {
     std::vector<double> times(k_count + 1);
-    Eigen::MatrixXd lower(2, static_cast<Eigen::Index>(k_count + 1)), upper(2, static_cast<Eigen::Index>(k_count + 1));
+    Eigen::MatrixXd lower(2, static_cast<Eigen::Index>(k_count + 1)),
+        upper(2, static_cast<Eigen::Index>(k_count + 1));
     for (std::size_t k = 0; k <= k_count; ++k) {
       times[k] = static_cast<double>(k) * dt;
       // Linear interpolation between samples that both bound step k's tube bounds step k.
@@ -147,7 +148,8 @@ LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
       lower.col(c) << d1_out[0], ek[0];
       upper.col(c) << d1_out[1], ek[1];
     }
-    input = InputBounds::piecewise_linear_columns(std::move(times), std::move(lower), std::move(upper));
+    input =
+        InputBounds::piecewise_linear_columns(std::move(times), std::move(lower), std::move(upper));
   }
   // A(theta) = [[0, 1], [-eta3, -(theta1 + eta2 + eta3 T)]], affine in c = theta1 + eta2 and eta3.
   Eigen::Matrix2d A;

@@ -77,14 +77,14 @@ const lpvbox::detail::TransformError& remembered_rows(const MetzlerTransform& tr
   return entry.rows;
 }
 
-
 /// lpvbox::detail::coordinate_error's state_rows and input_pad for 2 states and B = I, its
 /// operations written out for 2 x 2 (Eigen's small dynamic products are coefficient-based, with
 /// a scalar factor applied to the sum): the same values, without heap temporaries.
 struct PieceError {
   Eigen::Vector2d state_rows, input_pad;
 };
-PieceError coordinate_error_2(const MetzlerTransform& transform, const lpvbox::detail::TransformError& own,
+PieceError coordinate_error_2(const MetzlerTransform& transform,
+                              const lpvbox::detail::TransformError& own,
                               const Eigen::Matrix2d& A_abs, double d_max) {
   const Eigen::Matrix2d Pa = transform.S_inverse.cwiseAbs(), Sa = transform.S.cwiseAbs();
   Eigen::Matrix2d PA;
@@ -97,11 +97,13 @@ PieceError coordinate_error_2(const MetzlerTransform& transform, const lpvbox::d
     // gamma (PA Sa) + delta PA 1 1^T, summed over the row.
     double row[2];
     for (Eigen::Index j = 0; j < 2; ++j) {
-      row[j] = g * (PA(i, 0) * Sa(0, j) + PA(i, 1) * Sa(1, j)) + own.delta * (PA(i, 0) * 1.0 + PA(i, 1) * 1.0);
+      row[j] = g * (PA(i, 0) * Sa(0, j) + PA(i, 1) * Sa(1, j)) +
+               own.delta * (PA(i, 0) * 1.0 + PA(i, 1) * 1.0);
     }
     e.state_rows(i) = (row[0] + row[1]) * (1.0 + 1e-10);
     // gamma(m + 2) (|P| I) 1 d_max.
-    e.input_pad(i) = g_input * ((Pa(i, 0) * 1.0 + Pa(i, 1) * 0.0) + (Pa(i, 0) * 0.0 + Pa(i, 1) * 1.0)) * d_max;
+    e.input_pad(i) =
+        g_input * ((Pa(i, 0) * 1.0 + Pa(i, 1) * 0.0) + (Pa(i, 0) * 0.0 + Pa(i, 1) * 1.0)) * d_max;
   }
   return e;
 }
@@ -134,9 +136,11 @@ FixedBasisRunner::FixedBasisRunner(std::shared_ptr<const MetzlerTransform> trans
   }
 }
 
-const PolytopicPredictor& FixedBasisPiece::build(const MetzlerTransform& transform, const Eigen::Matrix2d& A0,
-                                                  const FixedSizePolytope& set, const InputBounds& input,
-                                                  Aggregation aggregation, bool guaranteed) {
+const PolytopicPredictor& FixedBasisPiece::build(const MetzlerTransform& transform,
+                                                 const Eigen::Matrix2d& A0,
+                                                 const FixedSizePolytope& set,
+                                                 const InputBounds& input, Aggregation aggregation,
+                                                 bool guaranteed) {
   constexpr Eigen::Index n = 2;
   LPVBOX_DEMAND(!set.vertices.empty() && input.is_constant() && input.dimension() == n);
   // The same set around the runner's centre: V_i = A0' + Delta A_i', Delta A_i = V_i - A0.
@@ -147,12 +151,14 @@ const PolytopicPredictor& FixedBasisPiece::build(const MetzlerTransform& transfo
     vertices_.emplace_back(V - A0);
     abs_max = abs_max.cwiseMax(V.cwiseAbs());
   }
-  const bool finite = A0.allFinite() && std::all_of(vertices_.begin(), vertices_.end(),
-                                                    [](const Eigen::Matrix2d& v) { return v.allFinite(); });
+  const bool finite =
+      A0.allFinite() && std::all_of(vertices_.begin(), vertices_.end(),
+                                    [](const Eigen::Matrix2d& v) { return v.allFinite(); });
   if (!finite) {
     // UncertainDynamics::polytope rejects a non-finite set (InputError naming the entry): the
     // same error as a model built from it.
-    (void)UncertainDynamics::polytope(A0, std::vector<Eigen::MatrixXd>(vertices_.begin(), vertices_.end()));
+    (void)UncertainDynamics::polytope(
+        A0, std::vector<Eigen::MatrixXd>(vertices_.begin(), vertices_.end()));
     LPVBOX_DEMAND(finite);  // unreachable: polytope threw
   }
   // Rounding of V_i and V_i - A0 (each one operation per entry): widen every vertex outward is
@@ -160,11 +166,13 @@ const PolytopicPredictor& FixedBasisPiece::build(const MetzlerTransform& transfo
   const bool changes = transform.changes_coordinates();
   // B: S^-1, or the identity. The piece's input term is kept when B, the input and the
   // aggregation are those of the last build (a vehicle's pieces share its transform).
-  const Eigen::Matrix2d B = changes ? Eigen::Matrix2d(transform.S_inverse) : Eigen::Matrix2d::Identity();
+  const Eigen::Matrix2d B =
+      changes ? Eigen::Matrix2d(transform.S_inverse) : Eigen::Matrix2d::Identity();
   Eigen::Vector2d d_lower, d_upper;
   input.evaluate(0.0, d_lower, d_upper);
   const auto same_bits = [](const auto& a, const auto& b) {
-    return std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(double)) == 0;
+    const auto bytes = static_cast<std::size_t>(a.size()) * sizeof(double);
+    return std::memcmp(a.data(), b.data(), bytes) == 0;
   };
   const bool same_input_term = piece_ && aggregation == aggregation_ && same_bits(B, B_) &&
                                same_bits(d_lower, d_lower_) && same_bits(d_upper, d_upper_);
@@ -187,7 +195,8 @@ const PolytopicPredictor& FixedBasisPiece::build(const MetzlerTransform& transfo
     centre_ = A0;
   }
   if (!piece_) {
-    piece_ = PolytopicPredictor::from_vertices(centre_, *piece_vertices, Eigen::MatrixXd(B), input, aggregation);
+    piece_ = PolytopicPredictor::from_vertices(centre_, *piece_vertices, Eigen::MatrixXd(B), input,
+                                               aggregation);
   } else if (same_input_term) {
     piece_->assign_vertices(centre_, *piece_vertices);
   } else {
@@ -196,7 +205,8 @@ const PolytopicPredictor& FixedBasisPiece::build(const MetzlerTransform& transfo
   if (guaranteed) {
     const double d_max = std::max(d_lower.cwiseAbs().maxCoeff(), d_upper.cwiseAbs().maxCoeff());
     // B = I (its |B| product is exact).
-    const PieceError error = coordinate_error_2(transform, remembered_rows(transform), 2.0 * abs_max, d_max);
+    const PieceError error =
+        coordinate_error_2(transform, remembered_rows(transform), 2.0 * abs_max, d_max);
     // The vertices V_i - A0 were rounded: |fl(V - A0) - (V - A0)| <= u |V - A0|, per ||x||.
     // Every factor is >= 0: fixed-size products, no temporaries on the heap.
     const Eigen::Matrix2d P_abs = transform.S_inverse.cwiseAbs(), S_abs = transform.S.cwiseAbs();
@@ -248,7 +258,8 @@ void FixedBasisRunner::advance(const PolytopicPredictor& piece, double dt, Eigen
   if (!finite) throw NumericalError("the lateral bounds overflowed to infinity");
 }
 
-LateralPieceCache::Key LateralPieceCache::make_key(const Eigen::Matrix2d& A0, const Bounds& speed, bool rate_form) {
+LateralPieceCache::Key LateralPieceCache::make_key(const Eigen::Matrix2d& A0, const Bounds& speed,
+                                                   bool rate_form) {
   Key key{};
   std::memcpy(key.data(), A0.data(), 4 * sizeof(double));
   std::memcpy(key.data() + 4, speed.data(), 2 * sizeof(double));

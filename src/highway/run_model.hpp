@@ -87,8 +87,8 @@ class FixedBasisPiece {
  public:
   /// The piece for `set` (`input` constant, of dimension 2), valid until the next build.
   const PolytopicPredictor& build(const MetzlerTransform& transform, const Eigen::Matrix2d& A0,
-                                  const FixedSizePolytope& set, const InputBounds& input, Aggregation aggregation,
-                                  bool guaranteed);
+                                  const FixedSizePolytope& set, const InputBounds& input,
+                                  Aggregation aggregation, bool guaranteed);
   /// The last build's piece.
   const PolytopicPredictor& piece() const { return *piece_; }
 
@@ -147,7 +147,8 @@ class LateralPieceCache {
   explicit LateralPieceCache(bool keep) : keep_(keep) {}
   /// The piece for (A0, speed, form), from `build(FixedBasisPiece&)`; valid until the next get().
   template <typename Build>
-  const PolytopicPredictor& get(const Eigen::Matrix2d& A0, const Bounds& speed, bool rate_form, Build&& build) {
+  const PolytopicPredictor& get(const Eigen::Matrix2d& A0, const Bounds& speed, bool rate_form,
+                                Build&& build) {
     if (!keep_) return build(scratch_[rate_form ? 1 : 0]);
     const Key key = make_key(A0, speed, rate_form);
     if (const auto found = kept_.find(key); found != kept_.end()) return found->second->piece();

@@ -164,10 +164,13 @@ void GuaranteedIntegrator::step_enclosed(const IntervalPredictor& predictor, dou
   advance(predictor, t, 0, lower.data(), upper.data(), tube_lower.data(), tube_upper.data());
 }
 
-void GuaranteedIntegrator::advance(const IntervalPredictor& predictor, double t0, int depth, double* lower,
-                                   double* upper, double* tube_lower, double* tube_upper) {
+void GuaranteedIntegrator::advance(const IntervalPredictor& predictor, double t0, int depth,
+                                   double* lower, double* upper, double* tube_lower,
+                                   double* tube_upper) {
   const std::vector<Level>& built = current_->levels;
-  const Level& here = static_cast<std::size_t>(depth) < built.size() ? built[static_cast<std::size_t>(depth)] : level(depth);
+  const Level& here = static_cast<std::size_t>(depth) < built.size()
+                          ? built[static_cast<std::size_t>(depth)]
+                          : level(depth);
   if (try_step(predictor, here, t0, lower, upper, tube_lower, tube_upper)) return;
   if (depth == max_depth) {
     std::ostringstream message;
@@ -194,8 +197,9 @@ void GuaranteedIntegrator::advance(const IntervalPredictor& predictor, double t0
   }
 }
 
-bool GuaranteedIntegrator::try_step(const IntervalPredictor& predictor, const Level& level, double t0,
-                                    double* lower, double* upper, double* tube_lower, double* tube_upper) {
+bool GuaranteedIntegrator::try_step(const IntervalPredictor& predictor, const Level& level,
+                                    double t0, double* lower, double* upper, double* tube_lower,
+                                    double* tube_upper) {
   // The highway models are 2-state: with the size known the loops unroll (the same operations
   // in the same order, so the same values).
   if (n_ == 2) return try_step_sized<2>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
@@ -203,8 +207,9 @@ bool GuaranteedIntegrator::try_step(const IntervalPredictor& predictor, const Le
 }
 
 template <int Size>
-bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, const Level& level, double t0,
-                                          double* lower, double* upper, double* tube_lower, double* tube_upper) {
+bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, const Level& level,
+                                          double t0, double* lower, double* upper,
+                                          double* tube_lower, double* tube_upper) {
   const Eigen::Index n = Size == Eigen::Dynamic ? n_ : Size;
   const int terms = 2 * static_cast<int>(n) + 2;
   const double g = rounding::gamma(terms), eta = rounding::underflow(terms);
@@ -215,7 +220,9 @@ bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, co
   constexpr bool on_stack = Size != Eigen::Dynamic;
   using Local = Eigen::Matrix<double, on_stack ? Size : 1, 1>;
   Local local[14];
-  const auto scratch = [&](Eigen::VectorXd& member, int slot) { return on_stack ? local[slot].data() : member.data(); };
+  const auto scratch = [&](Eigen::VectorXd& member, int slot) {
+    return on_stack ? local[slot].data() : member.data();
+  };
   double* __restrict ll = scratch(linear_lower_, 0);
   double* __restrict lu = scratch(linear_upper_, 1);
   const double* xl = lower;  // not restrict: lower is written at the end
@@ -258,7 +265,6 @@ bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, co
     }
   }
 
-
   double* __restrict wl = scratch(remainder_lower_, 4);
   double* __restrict wu = scratch(remainder_upper_, 5);
   const Eigen::Map<const Eigen::VectorXd> guess_lower(gl, n), guess_upper(gu, n);
@@ -274,7 +280,8 @@ bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, co
 
   constexpr int attempts = 4;
   for (int attempt = 0; attempt < attempts; ++attempt) {
-    predictor.remainder_bounds(t_begin, t_end, guess_lower, guess_upper, remainder_lower, remainder_upper);
+    predictor.remainder_bounds(t_begin, t_end, guess_lower, guess_upper, remainder_lower,
+                               remainder_upper);
     // Rates J y_k + phi(guess): a lower bound of the lower rate and an upper bound of the upper
     // rate once widened by rate_error (the matrix products' and this addition's rounding).
     // e bounds the error of component i; rate_error, their maximum, enters the slack below.

@@ -24,8 +24,8 @@ Matrix affine_mean(const Matrix& A, std::size_t count, const Lower& lower, const
 /// entries in storage order, duplicates (a zero term, equal corners) removed: O(N log N).
 /// Written into `vertices` (its storage reused).
 template <typename Matrix, typename Lower, typename Upper, typename Term>
-void affine_vertices(const Matrix& A, const Matrix& centre, std::size_t count, const Lower& lower, const Upper& upper,
-                     const Term& matrix, std::vector<Matrix>& vertices) {
+void affine_vertices(const Matrix& A, const Matrix& centre, std::size_t count, const Lower& lower,
+                     const Upper& upper, const Term& matrix, std::vector<Matrix>& vertices) {
   const std::size_t corners = std::size_t{1} << count;
   vertices.assign(corners, A - centre);
   for (std::size_t corner = 0; corner < corners; ++corner) {

@@ -11,8 +11,8 @@ namespace {
 
 /// `where` names the sample in messages (built only for one).
 template <typename Lower, typename Upper, typename Where>
-void check_sample(const Eigen::MatrixBase<Lower>& lower, const Eigen::MatrixBase<Upper>& upper, Eigen::Index m,
-                  const Where& where_of) {
+void check_sample(const Eigen::MatrixBase<Lower>& lower, const Eigen::MatrixBase<Upper>& upper,
+                  Eigen::Index m, const Where& where_of) {
   if (lower.size() == m && upper.size() == m && lower.allFinite() && upper.allFinite() &&
       (lower.array() <= upper.array()).all()) {
     return;
@@ -35,7 +35,8 @@ void check_sample(const Eigen::MatrixBase<Lower>& lower, const Eigen::MatrixBase
 }
 
 /// The checks on the times, in the order of the messages of both overloads.
-void check_times(const std::vector<double>& times, std::size_t lower_count, std::size_t upper_count) {
+void check_times(const std::vector<double>& times, std::size_t lower_count,
+                 std::size_t upper_count) {
   if (times.empty()) throw InputError("input.t: expected at least one sample, got none");
   if (lower_count != times.size() || upper_count != times.size()) {
     throw InputError("input: expected as many lower and upper samples as times (" +
@@ -49,7 +50,8 @@ void check_times(const std::vector<double>& times, std::size_t lower_count, std:
 
 void check_time(const std::vector<double>& times, std::size_t k) {
   if (!std::isfinite(times[k]) || (k > 0 && !(times[k] > times[k - 1]))) {
-    throw InputError("input.t[" + std::to_string(k) + "]: expected finite times strictly increasing, got " +
+    throw InputError("input.t[" + std::to_string(k) +
+                     "]: expected finite times strictly increasing, got " +
                      std::to_string(times[k]));
   }
 }
@@ -61,7 +63,8 @@ InputBounds InputBounds::zero(Eigen::Index m) {
 }
 
 InputBounds InputBounds::constant(Eigen::VectorXd lower, Eigen::VectorXd upper) {
-  return piecewise_linear_columns({0.0}, Eigen::MatrixXd(std::move(lower)), Eigen::MatrixXd(std::move(upper)));
+  return piecewise_linear_columns({0.0}, Eigen::MatrixXd(std::move(lower)),
+                                  Eigen::MatrixXd(std::move(upper)));
 }
 
 InputBounds InputBounds::piecewise_linear(std::vector<double> times,
@@ -80,13 +83,15 @@ InputBounds InputBounds::piecewise_linear(std::vector<double> times,
     upper_samples.col(k) = upper[static_cast<std::size_t>(k)];
   }
   InputBounds b;
-  b.samples_ = std::make_shared<const Samples>(Samples{std::move(times), std::move(lower_samples), std::move(upper_samples)});
+  b.samples_ = std::make_shared<const Samples>(
+      Samples{std::move(times), std::move(lower_samples), std::move(upper_samples)});
   return b;
 }
 
 InputBounds InputBounds::piecewise_linear_columns(std::vector<double> times, Eigen::MatrixXd lower,
                                                   Eigen::MatrixXd upper) {
-  check_times(times, static_cast<std::size_t>(lower.cols()), static_cast<std::size_t>(upper.cols()));
+  check_times(times, static_cast<std::size_t>(lower.cols()),
+              static_cast<std::size_t>(upper.cols()));
   const Eigen::Index m = lower.rows();
   for (std::size_t k = 0; k < times.size(); ++k) {
     check_time(times, k);
@@ -159,7 +164,8 @@ void InputBounds::enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lowe
     }
     return at;
   };
-  const auto value_at = [count](const Where& at, const Eigen::MatrixXd& samples, Eigen::Index i, bool lower_side) {
+  const auto value_at = [count](const Where& at, const Eigen::MatrixXd& samples, Eigen::Index i,
+                                bool lower_side) {
     if (at.side < 0) return samples(i, 0);
     if (at.side > 0) return samples(i, count - 1);
     const double a = samples(i, at.k - 1), b = samples(i, at.k);
@@ -169,7 +175,9 @@ void InputBounds::enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lowe
   };
   const Where at0 = where(t0), at1 = where(t1);
   // The first sample after t0 (std::upper_bound), from where t0 falls.
-  const Eigen::Index first_inside = at0.side < 0 ? (t0 < times.front() ? 0 : 1) : at0.side > 0 ? count : at0.k;
+  const Eigen::Index first_inside = at0.side < 0   ? (t0 < times.front() ? 0 : 1)
+                                    : at0.side > 0 ? count
+                                                   : at0.k;
   for (Eigen::Index i = 0; i < lower.size(); ++i) {
     double lo = std::min(value_at(at0, lower_samples, i, true), value_at(at1, lower_samples, i, true));
     double hi = std::max(value_at(at0, upper_samples, i, false), value_at(at1, upper_samples, i, false));

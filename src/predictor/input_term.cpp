@@ -7,7 +7,9 @@
 
 namespace lpvbox {
 
-InputTerm::InputTerm(const Eigen::MatrixXd& B, InputBounds input) : input_(std::move(input)) { fill(B); }
+InputTerm::InputTerm(const Eigen::MatrixXd& B, InputBounds input) : input_(std::move(input)) {
+  fill(B);
+}
 
 void InputTerm::assign(const Eigen::MatrixXd& B, const InputBounds& input) {
   input_ = input;
@@ -29,8 +31,8 @@ void InputTerm::fill(const Eigen::MatrixXd& B) {
     // temporaries: a refilled term allocates nothing).
     constant_lower_.resize(n);
     constant_upper_.resize(n);
-    detail::lemma1_product(B_plus_.data(), B_minus_.data(), n, m, d_lower_.data(), d_upper_.data(), constant_lower_,
-                           constant_upper_);
+    detail::lemma1_product(B_plus_.data(), B_minus_.data(), n, m, d_lower_.data(), d_upper_.data(),
+                           constant_lower_, constant_upper_);
   } else {
     constant_lower_ = B_plus_ * d_lower_ - B_minus_ * d_upper_;
     constant_upper_ = B_plus_ * d_upper_ - B_minus_ * d_lower_;

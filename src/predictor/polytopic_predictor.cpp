@@ -44,7 +44,8 @@ std::unique_ptr<PolytopicPredictor> PolytopicPredictor::from_vertices(const Eige
 }
 
 template <typename Vertex>
-void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd& A0, const std::vector<Vertex>& vertices,
+void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd& A0,
+                                         const std::vector<Vertex>& vertices,
                                          const Eigen::MatrixXd& B, const InputBounds& input,
                                          Aggregation aggregation) {
   LPVBOX_DEMAND(A0.rows() == A0.cols() && B.rows() == A0.rows() && !vertices.empty());
@@ -60,7 +61,8 @@ void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd& A0, const std::v
 }
 
 template <typename Vertex>
-void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd& A0, const std::vector<Vertex>& vertices) {
+void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd& A0,
+                                         const std::vector<Vertex>& vertices) {
   LPVBOX_DEMAND(A0.rows() == dimension() && A0.cols() == dimension() && !vertices.empty());
   split_.assign(A0);
   per_entry_ = false;
@@ -143,12 +145,18 @@ template std::unique_ptr<PolytopicPredictor> PolytopicPredictor::from_vertices(
     const Eigen::MatrixXd&, const std::vector<Eigen::MatrixXd>&, const Eigen::MatrixXd&, InputBounds, Aggregation);
 template std::unique_ptr<PolytopicPredictor> PolytopicPredictor::from_vertices(
     const Eigen::MatrixXd&, const std::vector<Eigen::Matrix2d>&, const Eigen::MatrixXd&, InputBounds, Aggregation);
-template void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd&, const std::vector<Eigen::MatrixXd>&,
-                                                  const Eigen::MatrixXd&, const InputBounds&, Aggregation);
-template void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd&, const std::vector<Eigen::Matrix2d>&,
-                                                  const Eigen::MatrixXd&, const InputBounds&, Aggregation);
-template void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd&, const std::vector<Eigen::MatrixXd>&);
-template void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd&, const std::vector<Eigen::Matrix2d>&);
+template void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd&,
+                                                  const std::vector<Eigen::MatrixXd>&,
+                                                  const Eigen::MatrixXd&, const InputBounds&,
+                                                  Aggregation);
+template void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd&,
+                                                  const std::vector<Eigen::Matrix2d>&,
+                                                  const Eigen::MatrixXd&, const InputBounds&,
+                                                  Aggregation);
+template void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd&,
+                                                  const std::vector<Eigen::MatrixXd>&);
+template void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd&,
+                                                  const std::vector<Eigen::Matrix2d>&);
 
 void PolytopicPredictor::vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lower,
                                      const Eigen::Ref<const Eigen::VectorXd>& upper,

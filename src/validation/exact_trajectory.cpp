@@ -19,7 +19,9 @@ void input_on_segment(const InputBounds& bounds, std::size_t segment, double t,
   const auto& upper = bounds.upper_samples();
   const Eigen::ArrayXd w = weight.array();
   if (segment + 1 >= times.size()) {  // held constant after the last sample
-    value = ((1.0 - w) * lower.col(lower.cols() - 1).array() + w * upper.col(upper.cols() - 1).array()).matrix();
+    value =
+        ((1.0 - w) * lower.col(lower.cols() - 1).array() + w * upper.col(upper.cols() - 1).array())
+            .matrix();
     slope.setZero(value.size());
     return;
   }

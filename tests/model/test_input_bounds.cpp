@@ -61,8 +61,9 @@ TEST(InputBounds, ColumnSamplesAreTheSamplesOfEachColumn) {
   upper << 1, 3, 0,  //
       6, 7, 8;
   const auto columns = InputBounds::piecewise_linear_columns({0.0, 1.0, 3.0}, lower, upper);
-  const auto samples = InputBounds::piecewise_linear({0.0, 1.0, 3.0}, {vec({0, 5}), vec({2, 5}), vec({-1, 5})},
-                                                     {vec({1, 6}), vec({3, 7}), vec({0, 8})});
+  const auto samples =
+      InputBounds::piecewise_linear({0.0, 1.0, 3.0}, {vec({0, 5}), vec({2, 5}), vec({-1, 5})},
+                                    {vec({1, 6}), vec({3, 7}), vec({0, 8})});
   EXPECT_EQ(columns.dimension(), 2);
   EXPECT_EQ(columns.lower_samples(), lower);
   EXPECT_EQ(samples.upper_samples(), upper);
@@ -81,10 +82,17 @@ TEST(InputBounds, ColumnSamplesAreTheSamplesOfEachColumn) {
   EXPECT_EQ(hi(0), 3.0);
   EXPECT_GE(hi(1), 7.5);
   EXPECT_NEAR(hi(1), 7.5, 8.0 * 0x1p-53 * (7.0 + 8.0) * 1.01);  // its pad: 8u (|a| + |b|)
-  EXPECT_THAT([&] { InputBounds::piecewise_linear_columns({0.0, 1.0}, lower, upper); },
-              ThrowsMessage<InputError>(ContainsRegex("as many lower and upper samples as times \\(2\\), got 3 and 3")));
-  EXPECT_THAT([&] { InputBounds::piecewise_linear_columns({0.0, 1.0, 3.0}, upper, lower); },
-              ThrowsMessage<InputError>(ContainsRegex("input\\[0\\]\\[0\\]: expected lower <= upper")));
+  EXPECT_THAT(
+      [&] {
+        InputBounds::piecewise_linear_columns({0.0, 1.0}, lower, upper);
+      },
+      ThrowsMessage<InputError>(
+          ContainsRegex("as many lower and upper samples as times \\(2\\), got 3 and 3")));
+  EXPECT_THAT(
+      [&] {
+        InputBounds::piecewise_linear_columns({0.0, 1.0, 3.0}, upper, lower);
+      },
+      ThrowsMessage<InputError>(ContainsRegex("input\\[0\\]\\[0\\]: expected lower <= upper")));
 }
 
 }  // namespace

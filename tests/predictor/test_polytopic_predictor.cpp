@@ -127,32 +127,37 @@ TEST(PolytopicPredictor, AssignedVerticesGiveTheBoundsOfAFreshPredictor) {
     for (Eigen::Index v = 0; v < count; ++v) vertices.push_back(MatrixXd::Random(n, n));
     const VectorXd d_lo = -VectorXd::Random(2).cwiseAbs(), d_hi = VectorXd::Random(2).cwiseAbs();
     const auto input = InputBounds::constant(d_lo, d_hi);
-    const PolytopicPredictor fresh(UncertainDynamics::polytope(A0, vertices), B, input, aggregation);
+    const PolytopicPredictor fresh(UncertainDynamics::polytope(A0, vertices), B, input,
+                                   aggregation);
 
     std::vector<MatrixXd> before{MatrixXd::Random(n, n), MatrixXd::Random(n, n)};
     const auto other_input = InputBounds::constant(-VectorXd::Ones(2), VectorXd::Ones(2));
-    auto assigned = PolytopicPredictor::from_vertices(MatrixXd::Random(n, n), before, MatrixXd::Random(n, 2),
-                                                      other_input, Aggregation::sum);
+    auto assigned = PolytopicPredictor::from_vertices(
+        MatrixXd::Random(n, n), before, MatrixXd::Random(n, 2), other_input, Aggregation::sum);
     assigned->widen_for_model_error(VectorXd::Ones(n), VectorXd::Ones(n));
     assigned->assign_vertices(A0, vertices, B, input, aggregation);
     EXPECT_EQ(outputs(*assigned, n), outputs(fresh, n)) << trial;
 
     // Keeping B, the input and the aggregation: only A0 and the vertices change.
-    auto kept = PolytopicPredictor::from_vertices(MatrixXd::Random(n, n), before, B, input, aggregation);
+    auto kept =
+        PolytopicPredictor::from_vertices(MatrixXd::Random(n, n), before, B, input, aggregation);
     kept->widen_for_model_error(VectorXd::Ones(n), VectorXd::Ones(n));
     kept->assign_vertices(A0, vertices);
     EXPECT_EQ(outputs(*kept, n), outputs(fresh, n)) << trial;
 
     if (n == 2) {
       std::vector<Eigen::Matrix2d> fixed(vertices.begin(), vertices.end());
-      auto from_fixed = PolytopicPredictor::from_vertices(A0, before, B, other_input, Aggregation::sum);
+      auto from_fixed =
+          PolytopicPredictor::from_vertices(A0, before, B, other_input, Aggregation::sum);
       from_fixed->assign_vertices(A0, fixed, B, input, aggregation);
       EXPECT_EQ(outputs(*from_fixed, n), outputs(fresh, n)) << trial;
-      EXPECT_EQ(outputs(*PolytopicPredictor::from_vertices(A0, fixed, B, input, aggregation), n), outputs(fresh, n))
+      EXPECT_EQ(outputs(*PolytopicPredictor::from_vertices(A0, fixed, B, input, aggregation), n),
+                outputs(fresh, n))
           << trial;
     }
     // The model error is the widening given after the assignment, not the one before.
-    const PolytopicPredictor reference(UncertainDynamics::polytope(A0, vertices), B, input, aggregation);
+    const PolytopicPredictor reference(UncertainDynamics::polytope(A0, vertices), B, input,
+                                       aggregation);
     PolytopicPredictor widened = reference;
     widened.widen_for_model_error(VectorXd::Constant(n, 0.5), VectorXd::Constant(n, 0.25));
     assigned->widen_for_model_error(VectorXd::Constant(n, 0.5), VectorXd::Constant(n, 0.25));

@@ -77,13 +77,13 @@ class GuaranteedIntegrator final : public Integrator {
   void bind(const IntervalPredictor& predictor, double dt);
   const Level& level(int depth);
   // The stepping core works on the n values behind raw pointers (step_enclosed checks the sizes).
-  bool try_step(const IntervalPredictor& predictor, const Level& level, double t0, double* lower, double* upper,
-                double* tube_lower, double* tube_upper);
+  bool try_step(const IntervalPredictor& predictor, const Level& level, double t0, double* lower,
+                double* upper, double* tube_lower, double* tube_upper);
   template <int Size>  // Eigen::Dynamic: n_
-  bool try_step_sized(const IntervalPredictor& predictor, const Level& level, double t0, double* lower,
-                      double* upper, double* tube_lower, double* tube_upper);
-  void advance(const IntervalPredictor& predictor, double t0, int depth, double* lower, double* upper,
-               double* tube_lower, double* tube_upper);
+  bool try_step_sized(const IntervalPredictor& predictor, const Level& level, double t0,
+                      double* lower, double* upper, double* tube_lower, double* tube_upper);
+  void advance(const IntervalPredictor& predictor, double t0, int depth, double* lower,
+               double* upper, double* tube_lower, double* tube_upper);
 
   static constexpr int max_depth = 12;
   static constexpr std::size_t max_level_sets = 64;  // kept linear parts (then started afresh)

@@ -53,8 +53,9 @@ class PolytopicPredictor final : public IntervalPredictor {
   /// the sizes (states, inputs, vertices) are those of the last ones, for callers that go through
   /// many admissible sets of one size (the highway's lateral pieces).
   template <typename Vertex>
-  void assign_vertices(const Eigen::MatrixXd& A0, const std::vector<Vertex>& vertices, const Eigen::MatrixXd& B,
-                       const InputBounds& input, Aggregation aggregation = Aggregation::sum);
+  void assign_vertices(const Eigen::MatrixXd& A0, const std::vector<Vertex>& vertices,
+                       const Eigen::MatrixXd& B, const InputBounds& input,
+                       Aggregation aggregation = Aggregation::sum);
 
   /// assign_vertices() keeping this predictor's B, input and aggregation (they have not changed).
   template <typename Vertex>
@@ -88,7 +89,8 @@ class PolytopicPredictor final : public IntervalPredictor {
  private:
   /// from_vertices(): the centre split and the input; finish() does the rest.
   PolytopicPredictor(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& B, InputBounds input, Aggregation aggregation);
-  /// from_vertices() and assign_vertices(): \f$\Delta A_\pm\f$ summed over the vertices, then finish().
+  /// from_vertices() and assign_vertices(): \f$\Delta A_\pm\f$ summed over the vertices, then
+  /// finish().
   template <typename Vertex>
   void set_vertices(const std::vector<Vertex>& vertices);
   /// Checks the parts and fills the vertex data (vertex_row_sums_, stacked_*) from
@@ -113,7 +115,8 @@ class PolytopicPredictor final : public IntervalPredictor {
   bool has_remainder_ = false;
   Aggregation aggregation_;
   Eigen::VectorXd vertex_row_sums_;  // bounds sum_j |Delta A_ij| over admissible Delta A, per row
-  bool has_model_error_ = false;     // widen_for_model_error was called (since the last assign_vertices)
+  // widen_for_model_error was called (since the last assign_vertices).
+  bool has_model_error_ = false;
   Eigen::VectorXd model_error_rows_, model_error_input_;
   InputTerm input_term_;
   mutable Eigen::VectorXd scratch_lower_, scratch_upper_;  // the vertex term's bounds
