@@ -10,6 +10,7 @@ add_executable(lpvbox_tests
   model/test_input_bounds.cpp
   model/test_lpv_system.cpp
   transform/test_metzler_transform.cpp
+  predictor/test_input_term.cpp
   predictor/test_naive_predictor.cpp
   predictor/test_polytopic_predictor.cpp
   integrator/test_euler_integrator.cpp
