@@ -37,6 +37,7 @@ add_executable(lpvbox_tests
   highway/test_simulation.cpp
   highway/test_prediction_callback.cpp
   highway/test_lateral_lyapunov.cpp
+  highway/test_run_model.cpp
   highway/test_vehicle_predictor.cpp
   highway/test_scene_picture.cpp
   highway/test_traffic_predictor.cpp
