@@ -174,9 +174,10 @@ const PolytopicPredictor& FixedBasisPiece::build(const MetzlerTransform& transfo
     const auto bytes = static_cast<std::size_t>(a.size()) * sizeof(double);
     return std::memcmp(a.data(), b.data(), bytes) == 0;
   };
+  // (B_ holds 4 entries once a piece exists.)
   const bool same_input_term = piece_ && aggregation == aggregation_ && same_bits(B, B_) &&
                                same_bits(d_lower, d_lower_) && same_bits(d_upper, d_upper_);
-  B_ = B;
+  B_ = B;  // no reallocation after the first build
   d_lower_ = d_lower;
   d_upper_ = d_upper;
   aggregation_ = aggregation;
@@ -195,12 +196,11 @@ const PolytopicPredictor& FixedBasisPiece::build(const MetzlerTransform& transfo
     centre_ = A0;
   }
   if (!piece_) {
-    piece_ = PolytopicPredictor::from_vertices(centre_, *piece_vertices, Eigen::MatrixXd(B), input,
-                                               aggregation);
+    piece_ = PolytopicPredictor::from_vertices(centre_, *piece_vertices, B_, input, aggregation);
   } else if (same_input_term) {
     piece_->assign_vertices(centre_, *piece_vertices);
   } else {
-    piece_->assign_vertices(centre_, *piece_vertices, B_dynamic_ = B, input, aggregation);
+    piece_->assign_vertices(centre_, *piece_vertices, B_, input, aggregation);
   }
   if (guaranteed) {
     const double d_max = std::max(d_lower.cwiseAbs().maxCoeff(), d_upper.cwiseAbs().maxCoeff());

@@ -96,9 +96,8 @@ class FixedBasisPiece {
   std::unique_ptr<PolytopicPredictor> piece_;
   std::vector<Eigen::Matrix2d> vertices_, z_vertices_;  // V_i - A0, and in z
   Eigen::MatrixXd centre_;                              // A0 in z
-  // The input term of the last build: B (also as a dynamic matrix), the input and aggregation.
-  Eigen::Matrix2d B_ = Eigen::Matrix2d::Zero();
-  Eigen::MatrixXd B_dynamic_;
+  // The input term of the last build: B, the input and aggregation.
+  Eigen::MatrixXd B_;
   Eigen::Vector2d d_lower_ = Eigen::Vector2d::Zero(), d_upper_ = Eigen::Vector2d::Zero();
   Aggregation aggregation_ = Aggregation::sum;
 };
