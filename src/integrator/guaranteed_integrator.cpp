@@ -280,8 +280,12 @@ bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, co
 
   constexpr int attempts = 4;
   for (int attempt = 0; attempt < attempts; ++attempt) {
-    predictor.remainder_bounds(t_begin, t_end, guess_lower, guess_upper, remainder_lower,
-                               remainder_upper);
+    if constexpr (Size == 2) {
+      predictor.remainder_bounds_2(t_begin, t_end, gl, gu, wl, wu);
+    } else {
+      predictor.remainder_bounds(t_begin, t_end, guess_lower, guess_upper, remainder_lower,
+                                 remainder_upper);
+    }
     // Rates J y_k + phi(guess): a lower bound of the lower rate and an upper bound of the upper
     // rate once widened by rate_error (the matrix products' and this addition's rounding).
     // e bounds the error of component i; rate_error, their maximum, enters the slack below.

@@ -52,6 +52,21 @@ void InputTerm::enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
   compute_enclosure(t0, t1, lower, upper);
 }
 
+void InputTerm::enclose_into(double t0, double t1, double* lower, double* upper) const {
+  const Eigen::Index n = B_plus_.rows();
+  if (input_.is_constant()) {
+    const double* __restrict cl = enclosed_lower_.data();
+    const double* __restrict cu = enclosed_upper_.data();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      lower[i] = cl[i];
+      upper[i] = cu[i];
+    }
+    return;
+  }
+  Eigen::Map<Eigen::VectorXd> l(lower, n), u(upper, n);
+  compute_enclosure(t0, t1, l, u);
+}
+
 void InputTerm::compute_enclosure(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
                                   Eigen::Ref<Eigen::VectorXd> upper) const {
   if (d_lower_.size() == 0) {

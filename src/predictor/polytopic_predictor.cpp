@@ -366,4 +366,31 @@ void PolytopicPredictor::remainder_bounds(double t0, double t1,
   }
 }
 
+void PolytopicPredictor::remainder_bounds_2(double t0, double t1, const double* lower,
+                                            const double* upper, double* remainder_lower,
+                                            double* remainder_upper) const {
+  if (per_entry_ || aggregation_ == Aggregation::sum || split_.metzler_part.rows() != 2) {
+    IntervalPredictor::remainder_bounds_2(t0, t1, lower, upper, remainder_lower, remainder_upper);
+    return;
+  }
+  // remainder_bounds()'s operations for n = 2, in its order, on the arrays.
+  input_term_.enclose_into(t0, t1, remainder_lower, remainder_upper);
+  double w_lower[2], w_upper[2];
+  vertex_term_2(lower, upper, w_lower, w_upper);
+  const double x_norm = std::max(std::max(std::abs(lower[0]), std::abs(lower[1])),
+                                 std::max(std::abs(upper[0]), std::abs(upper[1])));
+  constexpr double g = rounding::gamma(2 * 2 + 2), eta = rounding::underflow(2 * 2 + 2);
+  const double* row_sums = vertex_row_sums_.data();
+  for (int i = 0; i < 2; ++i) {
+    const double lo = remainder_lower[i] + w_lower[i];
+    const double hi = remainder_upper[i] + w_upper[i];
+    double pad =
+        g * (row_sums[i] * x_norm + std::abs(remainder_lower[i]) + std::abs(remainder_upper[i])) +
+        eta;
+    if (has_model_error_) pad += model_error_rows_(i) * x_norm + model_error_input_(i);
+    remainder_lower[i] = lo - pad;
+    remainder_upper[i] = hi + pad;
+  }
+}
+
 }  // namespace lpvbox

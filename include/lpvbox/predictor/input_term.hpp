@@ -33,6 +33,8 @@ class InputTerm {
   /// rounding of the products included (for GuaranteedIntegrator; no allocation).
   void enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
                Eigen::Ref<Eigen::VectorXd> upper) const;
+  /// enclose() into arrays of n values (the same values).
+  void enclose_into(double t0, double t1, double* lower, double* upper) const;
 
   const InputBounds& input() const { return input_; }
   const Eigen::MatrixXd& B_plus() const { return B_plus_; }

@@ -50,6 +50,15 @@ class IntervalPredictor {
                                 const Eigen::Ref<const Eigen::VectorXd>& upper,
                                 Eigen::Ref<Eigen::VectorXd> remainder_lower,
                                 Eigen::Ref<Eigen::VectorXd> remainder_upper) const = 0;
+  /// remainder_bounds() of a 2-state predictor on arrays of 2 values (GuaranteedIntegrator's
+  /// known-size step; the highway models), with the same values. The default wraps the arrays
+  /// for remainder_bounds(); a predictor overrides it to skip the dynamic-size views.
+  virtual void remainder_bounds_2(double t0, double t1, const double* lower, const double* upper,
+                                  double* remainder_lower, double* remainder_upper) const {
+    const Eigen::Map<const Eigen::VectorXd> l(lower, 2), u(upper, 2);
+    Eigen::Map<Eigen::VectorXd> rl(remainder_lower, 2), ru(remainder_upper, 2);
+    remainder_bounds(t0, t1, l, u, rl, ru);
+  }
   /// @}
 };
 
