@@ -200,37 +200,32 @@ void GuaranteedIntegrator::advance(const IntervalPredictor& predictor, double t0
 bool GuaranteedIntegrator::try_step(const IntervalPredictor& predictor, const Level& level,
                                     double t0, double* lower, double* upper, double* tube_lower,
                                     double* tube_upper) {
-  // The highway models are 2-state: with the size known the loops unroll (the same operations
-  // in the same order, so the same values).
-  if (n_ == 2) return try_step_sized<2>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
-  return try_step_sized<Eigen::Dynamic>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+  // The highway models are 2-state: their steps run on pairs (the same operations in the same
+  // order, so the same values).
+  if (n_ == 2 && known_size_steps_) {
+    return try_step_2(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+  }
+  return try_step_general(predictor, level, t0, lower, upper, tube_lower, tube_upper);
 }
 
-template <int Size>
-bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, const Level& level,
-                                          double t0, double* lower, double* upper,
-                                          double* tube_lower, double* tube_upper) {
-  const Eigen::Index n = Size == Eigen::Dynamic ? n_ : Size;
+bool GuaranteedIntegrator::try_step_general(const IntervalPredictor& predictor,
+                                            const Level& level, double t0, double* lower,
+                                            double* upper, double* tube_lower,
+                                            double* tube_upper) {
+  const Eigen::Index n = n_;
   const int terms = 2 * static_cast<int>(n) + 2;
   const double g = rounding::gamma(terms), eta = rounding::underflow(terms);
   // The real step is [t0, t0 + h] with t0 = k dt exactly; the computed times are widened.
   const double t_begin = time_below(t0), t_end = time_above(t0 + level.h);
-  // The scratch of the step: on the stack when the size is known (kept in registers), else the
-  // members (sized n).
-  constexpr bool on_stack = Size != Eigen::Dynamic;
-  using Local = Eigen::Matrix<double, on_stack ? Size : 1, 1>;
-  Local local[14];
-  const auto scratch = [&](Eigen::VectorXd& member, int slot) {
-    return on_stack ? local[slot].data() : member.data();
-  };
-  double* __restrict ll = scratch(linear_lower_, 0);
-  double* __restrict lu = scratch(linear_upper_, 1);
+  // The scratch of the step: the members (sized n).
+  double* __restrict ll = linear_lower_.data();
+  double* __restrict lu = linear_upper_.data();
   const double* xl = lower;  // not restrict: lower is written at the end
   const double* xu = upper;
 
   // First guess of the tube: as far past the start as the last step's tube reached, doubled.
-  double* __restrict gl = scratch(guess_lower_, 2);
-  double* __restrict gu = scratch(guess_upper_, 3);
+  double* __restrict gl = guess_lower_.data();
+  double* __restrict gu = guess_upper_.data();
   const double* __restrict pf = previous_fall_.data();
   const double* __restrict pr = previous_rise_.data();
   const bool reach = have_previous_;  // else the values are stale (another run) or unset
@@ -265,27 +260,23 @@ bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, co
     }
   }
 
-  double* __restrict wl = scratch(remainder_lower_, 4);
-  double* __restrict wu = scratch(remainder_upper_, 5);
+  double* __restrict wl = remainder_lower_.data();
+  double* __restrict wu = remainder_upper_.data();
   const Eigen::Map<const Eigen::VectorXd> guess_lower(gl, n), guess_upper(gu, n);
   Eigen::Map<Eigen::VectorXd> remainder_lower(wl, n), remainder_upper(wu, n);
-  double* __restrict rl = scratch(rate_lower_, 6);
-  double* __restrict ru = scratch(rate_upper_, 7);
-  double* __restrict fa = scratch(fall_, 8);
-  double* __restrict ri = scratch(rise_, 9);
-  double* __restrict el = scratch(enclosure_lower_, 10);
-  double* __restrict eu = scratch(enclosure_upper_, 11);
-  double* __restrict nl = scratch(next_lower_, 12);
-  double* __restrict nu = scratch(next_upper_, 13);
+  double* __restrict rl = rate_lower_.data();
+  double* __restrict ru = rate_upper_.data();
+  double* __restrict fa = fall_.data();
+  double* __restrict ri = rise_.data();
+  double* __restrict el = enclosure_lower_.data();
+  double* __restrict eu = enclosure_upper_.data();
+  double* __restrict nl = next_lower_.data();
+  double* __restrict nu = next_upper_.data();
 
   constexpr int attempts = 4;
   for (int attempt = 0; attempt < attempts; ++attempt) {
-    if constexpr (Size == 2) {
-      predictor.remainder_bounds_2(t_begin, t_end, gl, gu, wl, wu);
-    } else {
-      predictor.remainder_bounds(t_begin, t_end, guess_lower, guess_upper, remainder_lower,
-                                 remainder_upper);
-    }
+    predictor.remainder_bounds(t_begin, t_end, guess_lower, guess_upper, remainder_lower,
+                               remainder_upper);
     // Rates J y_k + phi(guess): a lower bound of the lower rate and an upper bound of the upper
     // rate once widened by rate_error (the matrix products' and this addition's rounding).
     // e bounds the error of component i; rate_error, their maximum, enters the slack below.
@@ -372,6 +363,105 @@ bool GuaranteedIntegrator::try_step_sized(const IntervalPredictor& predictor, co
       gl[i] = std::min(gl[i], xl[i] - grow * (xl[i] - el[i]) - epsilon);
       gu[i] = std::max(gu[i], xu[i] + grow * (eu[i] - xu[i]) + epsilon);
     }
+  }
+  return false;
+}
+
+
+bool GuaranteedIntegrator::try_step_2(const IntervalPredictor& predictor, const Level& level,
+                                      double t0, double* lower, double* upper, double* tube_lower,
+                                      double* tube_upper) {
+  // try_step_general's step, line for line (see there for the why), on pairs: component i in
+  // lane i. Eigen's min/max of arrays are std::min/std::max per lane (the same argument order),
+  // and the norms are reduced over the lanes in the scalar loops' order.
+  using Pair = Eigen::Array2d;
+  using In = Eigen::Map<const Pair>;
+  using Out = Eigen::Map<Pair>;
+  constexpr int terms = 2 * 2 + 2;
+  constexpr double g = rounding::gamma(terms), eta = rounding::underflow(terms);
+  const auto fold = [](double start, const Pair& v) { return std::max(std::max(start, v(0)), v(1)); };
+  const double t_begin = time_below(t0), t_end = time_above(t0 + level.h);
+  const Pair xl = In(lower), xu = In(upper);
+  const Pair magnitude = xl.abs().max(xu.abs());
+  const double state_norm = fold(0.0, magnitude);
+  Pair gl, gu;
+  {
+    const Pair epsilon = 2e-12 * magnitude + 0x1p-900;
+    const Pair reach_fall = have_previous_ ? Pair(2.0 * In(previous_fall_.data())) : Pair::Zero();
+    const Pair reach_rise = have_previous_ ? Pair(2.0 * In(previous_rise_.data())) : Pair::Zero();
+    gl = xl - reach_fall - epsilon;
+    gu = xu + reach_rise + epsilon;
+  }
+  Pair ll = Pair::Zero(), lu = Pair::Zero();
+  {
+    const double* m = predictor.linear_metzler().data();
+    ll += In(m) * xl(0);
+    lu += In(m) * xu(0);
+    ll += In(m + 2) * xl(1);
+    lu += In(m + 2) * xu(1);
+    if (has_cross_) {
+      const double* c = predictor.linear_cross().data();
+      ll -= In(c) * xu(0);
+      lu -= In(c) * xl(0);
+      ll -= In(c + 2) * xu(1);
+      lu -= In(c + 2) * xl(1);
+    }
+  }
+  const Pair linear_rows = In(linear_rows_.data());
+  const Pair phi_rows = In(level.phi->rows.data());
+  const Pair radius_rows = In(level.phi->radius_rows.data());
+  const double* pd = level.phi->diagonal.data();
+  const double* pc = has_cross_ ? level.phi->cross.data() : nullptr;
+  constexpr int attempts = 4;
+  for (int attempt = 0; attempt < attempts; ++attempt) {
+    double w_lower[2], w_upper[2];
+    predictor.remainder_bounds_2(t_begin, t_end, gl.data(), gu.data(), w_lower, w_upper);
+    const Pair wl = In(w_lower), wu = In(w_upper);
+    const Pair rl = ll + wl, ru = lu + wu;
+    const Pair e = g * (linear_rows * state_norm + ll.abs() + lu.abs() + wl.abs() + wu.abs()) + eta;
+    const double rate_error = fold(0.0, e);
+    const double rate_norm = fold(0.0, rl.abs().max(ru.abs()));
+    const Pair fa = (e - rl).max(0.0), ri = (ru + e).max(0.0);
+    const double fall_norm = fold(0.0, fa.max(ri));
+    Pair el = xl, eu = xu, nl = xl, nu = xu;
+    for (int j = 0; j < 2; ++j) {
+      const In p(pd + 2 * j);
+      el -= p * fa(j);
+      eu += p * ri(j);
+      nl += p * rl(j);
+      nu += p * ru(j);
+    }
+    if (pc != nullptr) {
+      for (int j = 0; j < 2; ++j) {
+        const In p(pc + 2 * j);
+        el -= p * ri(j);
+        eu += p * fa(j);
+        nl -= p * ru(j);
+        nu -= p * rl(j);
+      }
+    }
+    const Pair tube_slack = g * (magnitude + phi_rows * fall_norm) + eta;
+    const Pair step_slack = phi_rows * rate_error + radius_rows * rate_norm +
+                            g * (magnitude + phi_rows * rate_norm) + eta;
+    el -= tube_slack;
+    eu += tube_slack;
+    nl -= step_slack;
+    nu += step_slack;
+    if ((el > gl).all() && (eu < gu).all()) {
+      const auto store = [](double* to, const Pair& v) { Out{to} = v; };
+      store(previous_fall_.data(), xl - el);
+      store(previous_rise_.data(), eu - xu);
+      store(tube_lower, el);
+      store(tube_upper, eu);
+      store(lower, nl.max(el));
+      store(upper, nu.min(eu));
+      have_previous_ = true;
+      return true;
+    }
+    const double grow = 2.0 * (1 << attempt);
+    const Pair epsilon = 1e-9 * (xl.abs() + xu.abs()) + 0x1p-900;
+    gl = gl.min(xl - grow * (xl - el) - epsilon);
+    gu = gu.max(xu + grow * (eu - xu) + epsilon);
   }
   return false;
 }

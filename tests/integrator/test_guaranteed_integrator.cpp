@@ -9,9 +9,19 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <random>
 #include <thread>
 
 namespace lpvbox {
+
+/// Switches an integrator to its general (any size) step, to compare it with the 2-state one.
+struct GuaranteedIntegratorTestAccess {
+  static void use_general_steps(GuaranteedIntegrator& integrator) {
+    integrator.known_size_steps_ = false;
+  }
+};
+
 namespace {
 
 using Eigen::MatrixXd;
@@ -213,5 +223,98 @@ TEST(GuaranteedIntegrator, IntegratorsOnTwoThreadsShareTheirPhiAndGiveTheBoundsO
     }
   }
 }
+
+/// The exact bits of a vector (== would take -0.0 for 0.0).
+std::vector<std::uint64_t> bits_of(const VectorXd& v) {
+  std::vector<std::uint64_t> out(static_cast<std::size_t>(v.size()));
+  std::memcpy(out.data(), v.data(), out.size() * sizeof(double));
+  return out;
+}
+
+TEST(GuaranteedIntegrator, TwoStateStepGivesTheBitsOfTheGeneralStep) {
+  // Random 2-state predictors of every kind the 2-state step meets: polytopes with 1 to 4
+  // vertices and every aggregation, Metzler centres and not (N = 0 and N != 0), constant and
+  // time-varying inputs, with and without a model error, the naive predictor; step lengths
+  // that need no split, retries, and splits. Both steps must give the same bits everywhere.
+  std::mt19937 rng(20261214);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const auto random_matrix = [&](Eigen::Index rows, Eigen::Index cols, double scale) {
+    MatrixXd m(rows, cols);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = scale * unit(rng);
+    return m;
+  };
+  const Aggregation aggregations[] = {Aggregation::sum, Aggregation::max, Aggregation::max_lemma1};
+  const double step_lengths[] = {0.01, 0.1, 0.7};
+  int compared_steps = 0, throwing_runs = 0;
+  for (int trial = 0; trial < 240; ++trial) {
+    MatrixXd A0 = random_matrix(2, 2, 1.0);
+    A0(0, 0) = -0.3 - std::abs(A0(0, 0));
+    A0(1, 1) = -0.3 - std::abs(A0(1, 1));
+    if (trial % 2 == 0) A0 = A0.cwiseAbs() - 2.0 * MatrixXd(A0.cwiseAbs().diagonal().asDiagonal());
+    const Eigen::Index m = 1 + trial % 2;
+    const MatrixXd B = random_matrix(2, m, 1.0);
+    InputBounds input = InputBounds::zero(m);
+    if (trial % 3 == 0) {
+      const VectorXd d = random_matrix(m, 1, 0.2);
+      input = InputBounds::constant(d - VectorXd::Constant(m, 0.1), d + VectorXd::Constant(m, 0.1));
+    } else {
+      std::vector<double> times;
+      MatrixXd lower(m, 6), upper(m, 6);
+      for (Eigen::Index k = 0; k < 6; ++k) {
+        times.push_back(0.5 * static_cast<double>(k));
+        const VectorXd d = random_matrix(m, 1, 0.3);
+        lower.col(k) = d - VectorXd::Constant(m, 0.05);
+        upper.col(k) = d + VectorXd::Constant(m, 0.05);
+      }
+      input = InputBounds::piecewise_linear_columns(std::move(times), std::move(lower), std::move(upper));
+    }
+    std::unique_ptr<IntervalPredictor> predictor;
+    if (trial % 8 == 7) {
+      const MatrixXd spread = random_matrix(2, 2, 0.1).cwiseAbs();
+      predictor = std::make_unique<NaivePredictor>(IntervalMatrix{A0 - spread, A0 + spread}, B, input);
+    } else {
+      std::vector<MatrixXd> vertices;
+      for (int v = 0; v <= trial % 4; ++v) vertices.push_back(random_matrix(2, 2, 0.3));
+      auto polytopic = PolytopicPredictor::from_vertices(A0, vertices, B, input,
+                                                         aggregations[trial % 3]);
+      if (trial % 5 == 0) polytopic->widen_for_model_error(Eigen::Vector2d(1e-12, 3e-12), Eigen::Vector2d(1e-14, 0.0));
+      predictor = std::move(polytopic);
+    }
+    const double dt = step_lengths[(trial / 3) % 3];
+    GuaranteedIntegrator known_size(2), general(2);
+    GuaranteedIntegratorTestAccess::use_general_steps(general);
+    VectorXd lower[2], upper[2], tube_lower[2], tube_upper[2];
+    const VectorXd x0 = random_matrix(2, 1, 2.0);
+    for (int i = 0; i < 2; ++i) {
+      lower[i] = x0 - VectorXd::Constant(2, 0.1);
+      upper[i] = x0 + VectorXd::Constant(2, 0.2);
+      tube_lower[i] = tube_upper[i] = VectorXd::Zero(2);
+    }
+    for (int k = 0; k < 12; ++k) {
+      bool threw[2] = {false, false};
+      GuaranteedIntegrator* integrators[2] = {&known_size, &general};
+      for (int i = 0; i < 2; ++i) {
+        try {
+          integrators[i]->step_enclosed(*predictor, k * dt, dt, lower[i], upper[i], tube_lower[i], tube_upper[i]);
+        } catch (const NumericalError&) {
+          threw[i] = true;
+        }
+      }
+      ASSERT_EQ(threw[0], threw[1]) << "trial " << trial << ", step " << k;
+      if (threw[0]) {
+        ++throwing_runs;
+        break;
+      }
+      ASSERT_EQ(bits_of(lower[0]), bits_of(lower[1])) << "trial " << trial << ", step " << k;
+      ASSERT_EQ(bits_of(upper[0]), bits_of(upper[1])) << "trial " << trial << ", step " << k;
+      ASSERT_EQ(bits_of(tube_lower[0]), bits_of(tube_lower[1])) << "trial " << trial << ", step " << k;
+      ASSERT_EQ(bits_of(tube_upper[0]), bits_of(tube_upper[1])) << "trial " << trial << ", step " << k;
+      ++compared_steps;
+    }
+  }
+  EXPECT_GT(compared_steps, 2000);  // most runs are compared to the end
+  EXPECT_LT(throwing_runs, 60);
+}
+
 }  // namespace
 }  // namespace lpvbox

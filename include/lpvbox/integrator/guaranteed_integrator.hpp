@@ -79,9 +79,12 @@ class GuaranteedIntegrator final : public Integrator {
   // The stepping core works on the n values behind raw pointers (step_enclosed checks the sizes).
   bool try_step(const IntervalPredictor& predictor, const Level& level, double t0, double* lower,
                 double* upper, double* tube_lower, double* tube_upper);
-  template <int Size>  // Eigen::Dynamic: n_
-  bool try_step_sized(const IntervalPredictor& predictor, const Level& level, double t0,
-                      double* lower, double* upper, double* tube_lower, double* tube_upper);
+  bool try_step_general(const IntervalPredictor& predictor, const Level& level, double t0,
+                        double* lower, double* upper, double* tube_lower, double* tube_upper);
+  /// try_step_general for 2 states (the highway models), both components in the two lanes of
+  /// one SSE2 register: each lane does the general step's operations in its order.
+  bool try_step_2(const IntervalPredictor& predictor, const Level& level, double t0,
+                  double* lower, double* upper, double* tube_lower, double* tube_upper);
   void advance(const IntervalPredictor& predictor, double t0, int depth, double* lower,
                double* upper, double* tube_lower, double* tube_upper);
 
@@ -102,6 +105,8 @@ class GuaranteedIntegrator final : public Integrator {
   Eigen::VectorXd previous_fall_, previous_rise_;  // how far the last tube reached past its start
   bool have_previous_ = false;
   Eigen::VectorXd tube_lower_, tube_upper_;  // for step() without a tube
+  bool known_size_steps_ = true;  // try_step_2 for 2 states (tests compare it with the general step)
+  friend struct GuaranteedIntegratorTestAccess;
 };
 
 }  // namespace lpvbox
