@@ -22,14 +22,6 @@ namespace {
 
 constexpr double max_steps = 1e8;  // (K+1) x n x 2 doubles must fit in memory
 
-/// Lemma 1 (eq. Interval1) for every row at once: bounds of S z for z in [z_lower, z_upper].
-void map_rows(const Eigen::MatrixXd& S, const TimeSeries& z_lower, const TimeSeries& z_upper,
-              TimeSeries& lower, TimeSeries& upper) {
-  const Eigen::MatrixXd Sp = positive_part(S), Sm = negative_part(S);
-  lower = z_lower * Sp.transpose() - z_upper * Sm.transpose();
-  upper = z_upper * Sp.transpose() - z_lower * Sm.transpose();
-}
-
 template <typename Enum, std::size_t N>
 Enum parse_enum(std::string_view text, std::string_view field, const Enum (&values)[N]) {
   std::string accepted;
@@ -68,6 +60,13 @@ detail::CoordinateError coordinate_error(const MetzlerTransform& transform, cons
 }  // namespace
 
 namespace detail {
+
+void map_rows(const Eigen::MatrixXd& S, const TimeSeries& z_lower, const TimeSeries& z_upper,
+              TimeSeries& lower, TimeSeries& upper) {
+  const Eigen::MatrixXd Sp = positive_part(S), Sm = negative_part(S);
+  lower = z_lower * Sp.transpose() - z_upper * Sm.transpose();
+  upper = z_upper * Sp.transpose() - z_lower * Sm.transpose();
+}
 
 void add_centre(TimeSeries& lower, TimeSeries& upper, const Eigen::VectorXd& c, bool outward) {
   lower.rowwise() += c.transpose();
@@ -353,7 +352,7 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
       // Back to x - x_c by eq. (Interval1), all rows at once: x = S z.
       TimeSeries lower, upper;
       const auto back = [&](TimeSeries& lo, TimeSeries& hi) {
-        map_rows(transform.S, lo, hi, lower, upper);
+        detail::map_rows(transform.S, lo, hi, lower, upper);
         if (error) {
           // The pad uses the norm of z, so it is computed before the rows are replaced.
           for (Eigen::Index k = 0; k < lo.rows(); ++k) {

@@ -27,6 +27,9 @@ std::unique_ptr<Integrator> make_integrator(IntegratorKind kind, Eigen::Index n)
 /// (guaranteed) each rounded subtraction is pushed outward (docs/soundness.md section 5).
 Box shifted_initial_box(const LpvSystem& system, bool outward);
 
+/// Lemma 1 (eq. Interval1) for every row at once: bounds of S z for z in [z_lower, z_upper].
+void map_rows(const Eigen::MatrixXd& S, const TimeSeries& z_lower, const TimeSeries& z_upper,
+              TimeSeries& lower, TimeSeries& upper);
 /// Adds the centre x_c back to every row, rounded outward with `outward`.
 void add_centre(TimeSeries& lower, TimeSeries& upper, const Eigen::VectorXd& c, bool outward);
 

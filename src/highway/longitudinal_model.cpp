@@ -38,10 +38,24 @@ LongitudinalTrack ego_track(const EgoPlan& plan, Eigen::Index steps, double dt, 
   return track;
 }
 
-LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
-                                       const std::vector<const LongitudinalTrack*>& fronts,
-                                       Eigen::Index steps, const HighwayPredictionOptions& options,
-                                       const std::vector<std::vector<char>>& present) {
+namespace {
+
+/// The parts of a LongitudinalSystem, before its LpvSystem is built: A, the affine terms, the
+/// input and the initial box (B = I), and the frame.
+struct LongitudinalParts {
+  Eigen::Matrix2d A;
+  std::vector<detail::AffineTerm2> affine;
+  InputBounds input = InputBounds::zero(2);
+  Box x0;
+  double p0 = 0.0, p_rate = 0.0, v0 = 0.0;
+  InteractionTerms terms;
+  bool saturation = false;
+};
+
+LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
+                                     const std::vector<const LongitudinalTrack*>& fronts,
+                                     Eigen::Index steps, const HighwayPredictionOptions& options,
+                                     const std::vector<std::vector<char>>& present) {
   const double dt = options.dt;
   const double v0 = vehicle.desired_speed;
   const double d0 = options.jam_distance, T = options.time_gap;
@@ -152,9 +166,8 @@ LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
         InputBounds::piecewise_linear_columns(std::move(times), std::move(lower), std::move(upper));
   }
   // A(theta) = [[0, 1], [-eta3, -(theta1 + eta2 + eta3 T)]], affine in c = theta1 + eta2 and eta3.
-  Eigen::Matrix2d A;
-  A << 0.0, 1.0, 0.0, 0.0;
-  std::vector<AffineTerm> affine;
+  LongitudinalParts out;
+  out.A << 0.0, 1.0, 0.0, 0.0;
   Eigen::Matrix2d M_c;
   M_c << 0.0, 0.0, 0.0, -1.0;
   const double c_hi = terms.speed ? rounding::up(th.theta1[1] + th.theta2[1]) : th.theta1[1];
@@ -170,23 +183,49 @@ LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
       rounding::up(th.theta1[1] * std::max(std::abs(v_init[0] - v0), std::abs(v_init[1] - v0)) * (1.0 + 1e-15));
   const bool saturates =
       std::isfinite(a_max) && (terms.speed || terms.distance || !(free_command <= a_max));
-  affine.push_back({"theta1+eta2", saturates ? 0.0 : th.theta1[0], c_hi, M_c});
+  out.affine.push_back({"theta1+eta2", saturates ? 0.0 : th.theta1[0], c_hi, M_c});
   if (terms.distance) {
     Eigen::Matrix2d M_3;
     M_3 << 0.0, 0.0, -1.0, -T;
-    affine.push_back({"eta3", 0.0, th.theta3[1], M_3});
+    out.affine.push_back({"eta3", 0.0, th.theta3[1], M_3});
   }
   const Bounds dx0 = add(x_init, -p0);
   const Bounds dv0 = add(v_init, -v0);
-  Box x0(Eigen::Vector2d(dx0[0], dv0[0]), Eigen::Vector2d(dx0[1], dv0[1]));
-  LongitudinalSystem out{LpvSystem(UncertainDynamics::affine(A, affine), Eigen::Matrix2d::Identity(),
-                                   std::move(input), std::move(x0)),
-                         p0, rate, v0, terms, saturates};
-  out.system.name = "longitudinal-" + std::to_string(vehicle.id);
-  out.system.state_names = {"x - p(t)", "v - v0"};
-  out.system.dt = dt;
-  out.system.horizon = static_cast<double>(steps) * dt;
+  out.x0 = Box(Eigen::Vector2d(dx0[0], dv0[0]), Eigen::Vector2d(dx0[1], dv0[1]));
+  out.input = std::move(input);
+  out.p0 = p0;
+  out.p_rate = rate;
+  out.v0 = v0;
+  out.terms = terms;
+  out.saturation = saturates;
   return out;
+}
+
+/// The LpvSystem of the parts.
+LpvSystem lpv_system(const LongitudinalParts& parts, const ObservedVehicle& vehicle,
+                     Eigen::Index steps, double dt) {
+  std::vector<AffineTerm> affine;
+  for (const detail::AffineTerm2& term : parts.affine) {
+    affine.push_back({term.name, term.lower, term.upper, term.matrix});
+  }
+  LpvSystem system(UncertainDynamics::affine(parts.A, affine), Eigen::Matrix2d::Identity(),
+                   parts.input, parts.x0);
+  system.name = "longitudinal-" + std::to_string(vehicle.id);
+  system.state_names = {"x - p(t)", "v - v0"};
+  system.dt = dt;
+  system.horizon = static_cast<double>(steps) * dt;
+  return system;
+}
+
+}  // namespace
+
+LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
+                                       const std::vector<const LongitudinalTrack*>& fronts,
+                                       Eigen::Index steps, const HighwayPredictionOptions& options,
+                                       const std::vector<std::vector<char>>& present) {
+  const LongitudinalParts parts = longitudinal_parts(vehicle, fronts, steps, options, present);
+  return {lpv_system(parts, vehicle, steps, options.dt), parts.p0, parts.p_rate, parts.v0,
+          parts.terms, parts.saturation};
 }
 
 LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
@@ -194,11 +233,22 @@ LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
                                        Eigen::Index steps, const HighwayPredictionOptions& options,
                                        detail::HighwayCache* cache,
                                        const std::vector<std::vector<char>>& present) {
-  const LongitudinalSystem model = longitudinal_system(vehicle, fronts, steps, options, present);
+  const LongitudinalParts model = longitudinal_parts(vehicle, fronts, steps, options, present);
   // The clip's gamma(t) varies in time: subdivision is only sound where it cannot act.
   const bool invariant = options.theta_constant && !model.terms.speed && !model.terms.distance && !model.saturation;
-  const detail::ModelRun run = detail::run_model(model.system, options, invariant, options.dt, steps,
-                                                 cache != nullptr ? &cache->prediction : nullptr);
+  // The novel method runs in the cache's storage, without the LpvSystem (the same rows).
+  const bool novel = options.method == Method::novel || (options.method == Method::subdivision && !invariant);
+  const detail::ModelRun* kept = nullptr;
+  if (novel && cache != nullptr) {
+    kept = cache->longitudinal.run(model.A, model.affine, model.input, model.x0, options, options.dt,
+                                   steps, cache->prediction);
+  }
+  detail::ModelRun general;
+  if (kept == nullptr) {
+    general = detail::run_model(lpv_system(model, vehicle, steps, options.dt), options, invariant, options.dt,
+                                steps, cache != nullptr ? &cache->prediction : nullptr);
+  }
+  const detail::ModelRun& run = kept != nullptr ? *kept : general;
   LongitudinalTrack track;
   track.method = run.method;
   const auto count = static_cast<std::size_t>(steps + 1);

@@ -40,16 +40,15 @@ ModelRun run_model(const LpvSystem& system, const HighwayPredictionOptions& opti
 
 #include <lpvbox/interval/interval_arithmetic.hpp>
 
+#include "../model/affine_vertices.hpp"
+
 #include <cstring>
+#include <string>
 
 namespace lpvbox::highway::detail {
-namespace {
 
-/// lpvbox::detail::transform_error (src/prediction.cpp, docs/soundness.md section 5), which
-/// depends on S and S^-1 only, remembered per thread for the last few transforms (the lanes,
-/// decisions and pieces of a vehicle use the same one), keyed by the exact bits of S and S^-1:
-/// the same values as computing them afresh.
-const lpvbox::detail::TransformError& remembered_rows(const MetzlerTransform& transform) {
+const lpvbox::detail::TransformError& remembered_rows(const MetzlerTransform& transform,
+                                                      const char* hint) {
   struct Entry {
     Eigen::MatrixXd S, S_inverse;
     lpvbox::detail::TransformError rows;
@@ -72,17 +71,11 @@ const lpvbox::detail::TransformError& remembered_rows(const MetzlerTransform& tr
   entry.filled = false;  // until filled (transform_error may throw)
   entry.S = transform.S;
   entry.S_inverse = transform.S_inverse;
-  entry.rows = lpvbox::detail::transform_error(transform, " (highway lateral model)");
+  entry.rows = lpvbox::detail::transform_error(transform, hint);
   entry.filled = true;
   return entry.rows;
 }
 
-/// lpvbox::detail::coordinate_error's state_rows and input_pad for 2 states and B = I, its
-/// operations written out for 2 x 2 (Eigen's small dynamic products are coefficient-based, with
-/// a scalar factor applied to the sum): the same values, without heap temporaries.
-struct PieceError {
-  Eigen::Vector2d state_rows, input_pad;
-};
 PieceError coordinate_error_2(const MetzlerTransform& transform,
                               const lpvbox::detail::TransformError& own,
                               const Eigen::Matrix2d& A_abs, double d_max) {
@@ -108,6 +101,8 @@ PieceError coordinate_error_2(const MetzlerTransform& transform,
   return e;
 }
 
+namespace {
+constexpr const char* lateral_hint = " (highway lateral model)";
 }  // namespace
 
 FixedBasisRunner::FixedBasisRunner(std::shared_ptr<const MetzlerTransform> transform, const Eigen::MatrixXd& A0,
@@ -132,7 +127,7 @@ FixedBasisRunner::FixedBasisRunner(std::shared_ptr<const MetzlerTransform> trans
     }
     // back_rows depends on S and S^-1 only (coordinate_error's other rows are the piece's):
     // remembered for the last few transforms, by the exact bits of S and S^-1.
-    back_rows_ = remembered_rows(*transform_).back_rows;
+    back_rows_ = remembered_rows(*transform_, lateral_hint).back_rows;
   }
 }
 
@@ -206,7 +201,7 @@ const PolytopicPredictor& FixedBasisPiece::build(const MetzlerTransform& transfo
     const double d_max = std::max(d_lower.cwiseAbs().maxCoeff(), d_upper.cwiseAbs().maxCoeff());
     // B = I (its |B| product is exact).
     const PieceError error =
-        coordinate_error_2(transform, remembered_rows(transform), 2.0 * abs_max, d_max);
+        coordinate_error_2(transform, remembered_rows(transform, lateral_hint), 2.0 * abs_max, d_max);
     // The vertices V_i - A0 were rounded: |fl(V - A0) - (V - A0)| <= u |V - A0|, per ||x||.
     // Every factor is >= 0: fixed-size products, no temporaries on the heap.
     const Eigen::Matrix2d P_abs = transform.S_inverse.cwiseAbs(), S_abs = transform.S.cwiseAbs();
@@ -256,6 +251,159 @@ void FixedBasisRunner::advance(const PolytopicPredictor& piece, double dt, Eigen
     finite = finite && std::isfinite(lo(0)) && std::isfinite(lo(1)) && std::isfinite(hi(0)) && std::isfinite(hi(1));
   }
   if (!finite) throw NumericalError("the lateral bounds overflowed to infinity");
+}
+
+const ModelRun* AffineModelRunner::run(const Eigen::Matrix2d& A, const std::vector<AffineTerm2>& terms,
+                                       const InputBounds& input, const Box& x0,
+                                       const HighwayPredictionOptions& options, double dt,
+                                       Eigen::Index steps, PredictionCache& cache) {
+  LPVBOX_DEMAND(x0.size() == 2 && input.dimension() == 2 && steps >= 1 && !terms.empty() &&
+                std::isfinite(dt) && dt > 0.0);
+  // UncertainDynamics::affine(A, terms): its checks (a non-finite entry goes to the general
+  // path, which names it), the mean as the centre A0, the corners minus A0 as the vertices.
+  if (!A.allFinite()) return nullptr;
+  for (const AffineTerm2& term : terms) {
+    if (!std::isfinite(term.lower) || !std::isfinite(term.upper) || term.lower > term.upper ||
+        !term.matrix.allFinite()) {
+      return nullptr;
+    }
+  }
+  const std::size_t count = terms.size();
+  const auto lower = [&](std::size_t j) { return terms[j].lower; };
+  const auto upper = [&](std::size_t j) { return terms[j].upper; };
+  const auto matrix = [&](std::size_t j) -> const Eigen::Matrix2d& { return terms[j].matrix; };
+  const Eigen::Matrix2d centre = lpvbox::detail::affine_mean(A, count, lower, upper, matrix);
+  if (!centre.allFinite()) return nullptr;
+  lpvbox::detail::affine_vertices(A, centre, count, lower, upper, matrix, vertices_);
+  for (const Eigen::Matrix2d& v : vertices_) {
+    if (!v.allFinite()) return nullptr;
+  }
+
+  // predict() with the novel method (src/prediction.cpp), step by step. x_c = 0: x - x_c is x.
+  const bool outward = options.integrator == IntegratorKind::guaranteed;
+  centre_ = centre;  // no reallocation after the first run
+  const std::shared_ptr<const MetzlerTransform> transform =
+      cache.metzler_transform(centre_, PredictionOptions{}.transform);
+  const bool changes = transform->changes_coordinates();
+  Box z0 = x0;
+  Eigen::Vector2d back_rows = Eigen::Vector2d::Zero();
+  if (changes) {
+    // transform.apply(dynamics): S^-1 A0 S and S^-1 Delta A_i S (the same products for 2 x 2),
+    // B = S^-1 I.
+    const Eigen::Matrix2d S = transform->S, P = transform->S_inverse;
+    centre_ = Eigen::Matrix2d(P * centre * S);
+    z_vertices_.clear();
+    for (const Eigen::Matrix2d& v : vertices_) z_vertices_.push_back(P * v * S);
+    B_ = Eigen::Matrix2d(P * Eigen::Matrix2d::Identity());
+  } else {
+    B_ = Eigen::Matrix2d::Identity();
+  }
+  const std::vector<Eigen::Matrix2d>& predictor_vertices = changes ? z_vertices_ : vertices_;
+  if (!predictor_) {
+    predictor_ = PolytopicPredictor::from_vertices(centre_, predictor_vertices, B_, input, options.aggregation);
+  } else {
+    predictor_->assign_vertices(centre_, predictor_vertices, B_, input, options.aggregation);
+  }
+  if (changes) {
+    z0 = lpvbox::multiply(transform->S_inverse, x0);
+    if (outward) {
+      // coordinate_error(transform, system): |A(theta)| bounded by the hull of the dynamics
+      // and by |A0| + max_i |Delta A_i|, the largest |d| of the input samples.
+      const lpvbox::detail::TransformError& own =
+          remembered_rows(*transform, "; use --integrator euler or another model");
+      Eigen::Matrix2d hull_lower = centre + vertices_.front(), hull_upper = hull_lower;
+      Eigen::Matrix2d vertex_abs = Eigen::Matrix2d::Zero();
+      for (const Eigen::Matrix2d& v : vertices_) {
+        hull_lower = hull_lower.cwiseMin(centre + v);
+        hull_upper = hull_upper.cwiseMax(centre + v);
+        vertex_abs = vertex_abs.cwiseMax(v.cwiseAbs());
+      }
+      const Eigen::Matrix2d A_abs = hull_lower.cwiseAbs()
+                                        .cwiseMax(hull_upper.cwiseAbs())
+                                        .cwiseMax(centre.cwiseAbs() + vertex_abs);
+      double d_max = 0.0;
+      const Eigen::MatrixXd& d_lower = input.lower_samples();
+      const Eigen::MatrixXd& d_upper = input.upper_samples();
+      for (Eigen::Index k = 0; k < d_lower.cols(); ++k) d_max = std::max(d_max, d_lower.col(k).cwiseAbs().maxCoeff());
+      for (Eigen::Index k = 0; k < d_upper.cols(); ++k) d_max = std::max(d_max, d_upper.col(k).cwiseAbs().maxCoeff());
+      const PieceError error = coordinate_error_2(*transform, own, A_abs, d_max);
+      predictor_->widen_for_model_error(error.state_rows, error.input_pad);
+      const Eigen::Vector2d forward =
+          rounding::gamma(2 * 2 + 2) * transform->S_inverse.cwiseAbs().rowwise().sum();
+      const double norm = std::max(x0.lower.cwiseAbs().maxCoeff(), x0.upper.cwiseAbs().maxCoeff());
+      for (Eigen::Index i = 0; i < 2; ++i) {
+        const double pad = forward(i) * norm + rounding::underflow(8);
+        z0.lower(i) = rounding::down(z0.lower(i) - pad);
+        z0.upper(i) = rounding::up(z0.upper(i) + pad);
+      }
+      back_rows = own.back_rows;
+    }
+  }
+
+  // lpvbox::detail::integrate.
+  Integrator& integrator = cache.integrator(options.integrator, 2);
+  integrator.reset();
+  const bool enclosed = integrator.encloses_steps();
+  z_lower_.resize(steps + 1, 2);
+  z_upper_.resize(steps + 1, 2);
+  lower_ = z0.lower;
+  upper_ = z0.upper;
+  z_lower_.row(0) = lower_.transpose();
+  z_upper_.row(0) = upper_.transpose();
+  if (enclosed) {
+    z_tube_lower_.resize(steps, 2);
+    z_tube_upper_.resize(steps, 2);
+    tube_lower_.resize(2);
+    tube_upper_.resize(2);
+  }
+  for (Eigen::Index k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    if (enclosed) {
+      integrator.step_enclosed(*predictor_, t, dt, lower_, upper_, tube_lower_, tube_upper_);
+      z_tube_lower_.row(k) = tube_lower_.transpose();
+      z_tube_upper_.row(k) = tube_upper_.transpose();
+    } else {
+      integrator.step(*predictor_, t, dt, lower_, upper_);
+    }
+    z_lower_.row(k + 1) = lower_.transpose();
+    z_upper_.row(k + 1) = upper_.transpose();
+  }
+
+  // Back to x by eq. (Interval1), widened by the coordinates' error per ||z||, then the centre
+  // x_c = 0 added (as predict(): x + 0 turns -0 into 0).
+  const auto back = [&](TimeSeries& z_lo, TimeSeries& z_hi, TimeSeries& lo, TimeSeries& hi) {
+    if (!changes) {
+      std::swap(lo, z_lo);
+      std::swap(hi, z_hi);
+    } else {
+      lpvbox::detail::map_rows(transform->S, z_lo, z_hi, lo, hi);
+      if (outward) {
+        for (Eigen::Index k = 0; k < lo.rows(); ++k) {
+          const double norm = std::max(z_lo.row(k).cwiseAbs().maxCoeff(), z_hi.row(k).cwiseAbs().maxCoeff());
+          for (Eigen::Index i = 0; i < 2; ++i) {
+            const double pad = back_rows(i) * norm + rounding::underflow(8);
+            lo(k, i) = rounding::down(lo(k, i) - pad);
+            hi(k, i) = rounding::up(hi(k, i) + pad);
+          }
+        }
+      }
+    }
+    lo.array() += 0.0;
+    hi.array() += 0.0;
+  };
+  back(z_lower_, z_upper_, run_.lower, run_.upper);
+  if (!run_.lower.allFinite() || !run_.upper.allFinite()) {
+    throw NumericalError("the bounds overflowed to infinity (the " + std::string(to_string(Method::novel)) +
+                         " predictor diverges); shorten --horizon or use --method novel");
+  }
+  if (enclosed) {
+    back(z_tube_lower_, z_tube_upper_, run_.tube_lower, run_.tube_upper);
+  } else {
+    run_.tube_lower = run_.lower.topRows(steps).cwiseMin(run_.lower.bottomRows(steps));
+    run_.tube_upper = run_.upper.topRows(steps).cwiseMax(run_.upper.bottomRows(steps));
+  }
+  run_.method = Method::novel;
+  return &run_;
 }
 
 LateralPieceCache::Key LateralPieceCache::make_key(const Eigen::Matrix2d& A0, const Bounds& speed,

@@ -55,6 +55,8 @@ inline Bounds grid_time(Eigen::Index k, double dt) {
 
 }  // namespace lpvbox::highway::detail
 
+#include "../prediction_detail.hpp"
+
 #include <lpvbox/integrator/integrator.hpp>
 #include <lpvbox/interval/box.hpp>
 #include <lpvbox/model/uncertain_dynamics.hpp>
@@ -68,6 +70,24 @@ inline Bounds grid_time(Eigen::Index k, double dt) {
 #include <vector>
 
 namespace lpvbox::highway::detail {
+
+/// lpvbox::detail::transform_error (src/prediction.cpp, docs/soundness.md section 5), which
+/// depends on S and S^-1 only, remembered per thread for the last few transforms (the lanes,
+/// decisions and pieces of a vehicle use the same one), keyed by the exact bits of S and S^-1:
+/// the same values as computing them afresh. `hint` ends the message when it throws.
+const lpvbox::detail::TransformError& remembered_rows(const MetzlerTransform& transform,
+                                                      const char* hint);
+
+/// lpvbox::detail::coordinate_error's state_rows and input_pad for 2 states and B = I, its
+/// operations written out for 2 x 2 (Eigen's small dynamic products are coefficient-based, with
+/// a scalar factor applied to the sum): the same values, without heap temporaries. (`A_abs`
+/// bounds |A| over the admissible set, `d_max` the input.)
+struct PieceError {
+  Eigen::Vector2d state_rows, input_pad;
+};
+PieceError coordinate_error_2(const MetzlerTransform& transform,
+                              const lpvbox::detail::TransformError& own,
+                              const Eigen::Matrix2d& A_abs, double d_max);
 
 /// A 2-state polytopic admissible set as UncertainDynamics::polytope holds it: the centre and
 /// the vertices \f$V_i\f$ minus the centre.
@@ -173,6 +193,38 @@ class LateralPieceCache {
   std::array<FixedBasisPiece, 2> scratch_;  // the spec's form, the rate form
 };
 
+/// One parameter of a 2-state affine model: p in [lower, upper] multiplies `matrix`.
+struct AffineTerm2 {
+  const char* name;
+  double lower, upper;
+  Eigen::Matrix2d matrix;
+};
+
+/// lpvbox::predict() with the novel method for a 2-state affine model with B = I (the
+/// longitudinal model), without building the LpvSystem: \f$\dot x = (A + \sum_j p_j M_j) x +
+/// d(t)\f$, \f$p_j \in [\underline{p}_j, \overline{p}_j]\f$, from x0. Its rows are those of
+/// run_model() for that system (the same operations: UncertainDynamics::affine's vertices,
+/// the cached change of coordinates of A0, eq. (IP_main) with the model error of the
+/// coordinates, Lemma 1 back), in storage kept from run to run.
+class AffineModelRunner {
+ public:
+  /// The run over `steps` steps of `dt` with the options' aggregation and integrator, valid
+  /// until the next run; nullptr when the model has a non-finite entry (run_model() on the
+  /// LpvSystem then throws the InputError that names it).
+  /// @throws NumericalError as predict() (ill-conditioned coordinates, bounds overflowing).
+  const ModelRun* run(const Eigen::Matrix2d& A, const std::vector<AffineTerm2>& terms,
+                      const InputBounds& input, const Box& x0, const HighwayPredictionOptions& options,
+                      double dt, Eigen::Index steps, PredictionCache& cache);
+
+ private:
+  std::vector<Eigen::Matrix2d> vertices_, z_vertices_;
+  Eigen::MatrixXd centre_, B_;  // of the predictor (z coordinates when they change)
+  std::unique_ptr<PolytopicPredictor> predictor_;
+  Eigen::VectorXd lower_, upper_, tube_lower_, tube_upper_;  // one step's
+  TimeSeries z_lower_, z_upper_, z_tube_lower_, z_tube_upper_;
+  ModelRun run_;
+};
+
 /// Everything predict_traffic's models can share within one options set: changes of coordinates,
 /// integrators with their Phi(h), lateral pieces (kept with `keep_pieces`: for callers that
 /// predict the same traffic again, LateralPieceCache). Pure memoisation (the same results as
@@ -182,6 +234,7 @@ class HighwayCache {
   explicit HighwayCache(bool keep_pieces = false) : lateral(keep_pieces) {}
   PredictionCache prediction;
   LateralPieceCache lateral;
+  AffineModelRunner longitudinal;  // the longitudinal models' storage
 };
 
 /// \name Internal to predict_traffic and TrafficPredictor (src/highway/vehicle_predictor.cpp)

@@ -1,5 +1,6 @@
-// The lateral model's pieces (src/highway/run_model.hpp, internal): built in place, a piece is
-// the predictor that the general path builds for the same dynamics in the runner's coordinates.
+// The highway's model runs (src/highway/run_model.hpp, internal). The lateral model's pieces,
+// built in place, are the predictors that the general path builds for the same dynamics in the
+// runner's coordinates; the longitudinal model's runner gives run_model()'s rows.
 #include "highway/run_model.hpp"
 #include "prediction_detail.hpp"
 
@@ -10,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <cstring>
+#include <random>
 #include <vector>
 
 namespace lpvbox::highway::detail {
@@ -96,6 +99,95 @@ TEST(FixedBasisPiece, BuiltInPlaceIsThePieceOfTheGeneralPath) {
           << trial << " " << count;
     }
   }
+}
+
+/// The exact bits of a run's rows.
+std::vector<std::uint64_t> bits_of(const ModelRun& run) {
+  std::vector<std::uint64_t> out;
+  for (const TimeSeries* rows : {&run.lower, &run.upper, &run.tube_lower, &run.tube_upper}) {
+    out.push_back(static_cast<std::uint64_t>(rows->rows()));
+    const std::size_t begin = out.size();
+    out.resize(begin + static_cast<std::size_t>(rows->size()));
+    std::memcpy(out.data() + begin, rows->data(), static_cast<std::size_t>(rows->size()) * sizeof(double));
+  }
+  return out;
+}
+
+TEST(AffineModelRunner, GivesTheRowsOfTheGeneralPath) {
+  // Longitudinal-like models (one term: a Metzler centre, no change of coordinates; two terms:
+  // a non-Metzler centre, changed coordinates) and random ones, constant and time-varying
+  // inputs, every aggregation, both integrators, horizons whose row mappings take Eigen's
+  // small and large product paths, a -0 in the initial box; one runner for every trial (its
+  // storage reused). Each run must give run_model()'s bits on the LpvSystem of the same model.
+  std::mt19937 rng(1214);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  AffineModelRunner runner;
+  PredictionCache runner_cache;
+  const Aggregation aggregations[] = {Aggregation::sum, Aggregation::max, Aggregation::max_lemma1};
+  int changed = 0;
+  for (int trial = 0; trial < 72; ++trial) {
+    Matrix2d A, M_c, M_3;
+    A << 0.0, 1.0, 0.0, 0.0;
+    M_c << 0.0, 0.0, 0.0, -1.0;
+    const double T = 1.0 + unit(rng);
+    M_3 << 0.0, 0.0, -1.0, -T;
+    std::vector<AffineTerm2> terms{{"theta1+eta2", 0.1 + 0.5 * unit(rng), 1.0 + unit(rng), M_c}};
+    if (trial % 3 != 0) terms.push_back({"eta3", 0.0, 0.2 + unit(rng), M_3});
+    if (trial % 6 == 5) {  // a random model
+      A = Matrix2d::Random() - 2.0 * Matrix2d::Identity();
+      terms[1].matrix = 0.3 * Matrix2d::Random();
+    }
+    const Eigen::Index steps = trial % 2 == 0 ? 30 : 8;
+    const double dt = 1.0 / 15.0;
+    InputBounds input = InputBounds::constant(Eigen::Vector2d(-0.5, 0.0), Eigen::Vector2d(0.5, 0.0));
+    if (trial % 4 != 0) {
+      std::vector<double> times;
+      MatrixXd lower(2, steps + 1), upper(2, steps + 1);
+      for (Eigen::Index k = 0; k <= steps; ++k) {
+        times.push_back(static_cast<double>(k) * dt);
+        const double e = -3.0 * unit(rng);
+        lower.col(k) << -0.5 - 0.1 * unit(rng), e - unit(rng);
+        upper.col(k) << 0.5 + 0.1 * unit(rng), e + unit(rng);
+      }
+      input = InputBounds::piecewise_linear_columns(std::move(times), std::move(lower), std::move(upper));
+    }
+    Box x0(Eigen::Vector2d(-1.0 - unit(rng), -2.0 * unit(rng)), Eigen::Vector2d(1.0 + unit(rng), -0.0));
+    HighwayPredictionOptions options;
+    options.aggregation = aggregations[trial % 3];
+    options.integrator = trial % 8 == 7 ? IntegratorKind::euler : IntegratorKind::guaranteed;
+    const ModelRun* run = runner.run(A, terms, input, x0, options, dt, steps, runner_cache);
+    ASSERT_NE(run, nullptr);
+
+    std::vector<AffineTerm> general_terms;
+    for (const AffineTerm2& t : terms) general_terms.push_back({t.name, t.lower, t.upper, t.matrix});
+    const UncertainDynamics dynamics = UncertainDynamics::affine(A, general_terms);
+    changed += choose_metzler_transform(dynamics.A0()).changes_coordinates() ? 1 : 0;
+    const LpvSystem system(dynamics, MatrixXd::Identity(2, 2), input, x0);
+    PredictionCache cache;
+    const ModelRun general = run_model(system, options, false, dt, steps, &cache);
+    EXPECT_EQ(bits_of(*run), bits_of(general)) << "trial " << trial;
+    EXPECT_EQ(run->method, general.method);
+  }
+  EXPECT_GT(changed, 20);  // both branches are compared
+  EXPECT_LT(changed, 60);
+}
+
+TEST(AffineModelRunner, LeavesANonFiniteModelToTheGeneralPath) {
+  AffineModelRunner runner;
+  PredictionCache cache;
+  Matrix2d A;
+  A << 0.0, 1.0, 0.0, 0.0;
+  const InputBounds input = InputBounds::constant(Eigen::Vector2d(-0.5, 0.0), Eigen::Vector2d(0.5, 0.0));
+  const Box x0(Eigen::Vector2d(-1.0, -1.0), Eigen::Vector2d(1.0, 1.0));
+  const HighwayPredictionOptions options;
+  const std::vector<AffineTerm2> infinite_range{{"c", 0.0, INFINITY, Matrix2d::Identity()}};
+  EXPECT_EQ(runner.run(A, infinite_range, input, x0, options, 0.1, 5, cache), nullptr);
+  Matrix2d nan_matrix = Matrix2d::Identity();
+  nan_matrix(1, 0) = NAN;
+  const std::vector<AffineTerm2> nan_term{{"c", 0.0, 1.0, nan_matrix}};
+  EXPECT_EQ(runner.run(A, nan_term, input, x0, options, 0.1, 5, cache), nullptr);
+  const std::vector<AffineTerm2> finite{{"c", 0.0, 1.0, -Matrix2d::Identity()}};
+  EXPECT_NE(runner.run(A, finite, input, x0, options, 0.1, 5, cache), nullptr);
 }
 
 }  // namespace
