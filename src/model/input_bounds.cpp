@@ -178,6 +178,33 @@ void InputBounds::enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lowe
   const Eigen::Index first_inside = at0.side < 0   ? (t0 < times.front() ? 0 : 1)
                                     : at0.side > 0 ? count
                                                    : at0.k;
+  if (lower.size() == 2 && lower_samples.rows() == 2) {
+    // The loop below for both components at once (the longitudinal model's input): component i
+    // in lane i, each lane the same operations (Eigen's min/max are std::min/std::max).
+    using Pair = Eigen::Array2d;
+    const auto column = [](const Eigen::MatrixXd& samples, Eigen::Index k) {
+      return Eigen::Map<const Pair>(samples.data() + 2 * k);
+    };
+    const auto pair_at = [&](const Where& at, const Eigen::MatrixXd& samples, bool lower_side) -> Pair {
+      if (at.side < 0) return column(samples, 0);
+      if (at.side > 0) return column(samples, count - 1);
+      const Pair a = column(samples, at.k - 1), b = column(samples, at.k);
+      const Pair v = (1.0 - at.w) * a + at.w * b;
+      const Pair pad = 8.0 * rounding::unit * (a.abs() + b.abs()) + rounding::underflow(4);
+      return lower_side ? Pair((v - pad).max(a.min(b))) : Pair((v + pad).min(a.max(b)));
+    };
+    Pair lo = pair_at(at0, lower_samples, true).min(pair_at(at1, lower_samples, true));
+    Pair hi = pair_at(at0, upper_samples, false).max(pair_at(at1, upper_samples, false));
+    for (Eigen::Index k = first_inside; k < count && times[static_cast<std::size_t>(k)] < t1; ++k) {
+      lo = lo.min(column(lower_samples, k));
+      hi = hi.max(column(upper_samples, k));
+    }
+    lower(0) = lo(0);
+    lower(1) = lo(1);
+    upper(0) = hi(0);
+    upper(1) = hi(1);
+    return;
+  }
   for (Eigen::Index i = 0; i < lower.size(); ++i) {
     double lo = std::min(value_at(at0, lower_samples, i, true), value_at(at1, lower_samples, i, true));
     double hi = std::max(value_at(at0, upper_samples, i, false), value_at(at1, upper_samples, i, false));

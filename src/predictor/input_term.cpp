@@ -63,6 +63,24 @@ void InputTerm::enclose_into(double t0, double t1, double* lower, double* upper)
     }
     return;
   }
+  if (n == 2 && B_plus_.cols() == 2) {
+    // compute_enclosure's operations for 2 states and 2 inputs (the longitudinal model), on
+    // local arrays: the same values.
+    double dl[2], du[2];
+    Eigen::Map<Eigen::VectorXd> d_lower(dl, 2), d_upper(du, 2);
+    input_.enclose(t0, t1, d_lower, d_upper);
+    Eigen::Map<Eigen::Vector2d> l(lower), u(upper);
+    detail::lemma1_product(B_plus_.data(), B_minus_.data(), 2, 2, dl, du, l, u);
+    const double d_norm = std::max(std::max(std::abs(dl[0]), std::abs(dl[1])),
+                                   std::max(std::abs(du[0]), std::abs(du[1])));
+    const double g = rounding::gamma(2 * 2 + 1) * d_norm, eta = rounding::underflow(2 * 2);
+    for (Eigen::Index i = 0; i < 2; ++i) {
+      const double pad = g * B_row_sums_(i) + eta;
+      lower[i] -= pad;
+      upper[i] += pad;
+    }
+    return;
+  }
   Eigen::Map<Eigen::VectorXd> l(lower, n), u(upper, n);
   compute_enclosure(t0, t1, l, u);
 }
