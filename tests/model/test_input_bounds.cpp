@@ -4,6 +4,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <random>
+
 namespace lpvbox {
 namespace {
 
@@ -93,6 +96,42 @@ TEST(InputBounds, ColumnSamplesAreTheSamplesOfEachColumn) {
         InputBounds::piecewise_linear_columns({0.0, 1.0, 3.0}, upper, lower);
       },
       ThrowsMessage<InputError>(ContainsRegex("input\\[0\\]\\[0\\]: expected lower <= upper")));
+}
+
+TEST(InputBounds, TwoComponentEnclosureIsEachComponentsOwn) {
+  // Two components are enclosed together (on pairs): each must be the enclosure of an input
+  // made of that component alone (the one-by-one loop), bit for bit, over random intervals
+  // inside, across and outside the samples, and at the samples themselves.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    const int count = 2 + trial % 7;
+    std::vector<double> times;
+    Eigen::MatrixXd lower(2, count), upper(2, count);
+    for (int k = 0; k < count; ++k) {
+      times.push_back(k == 0 ? 0.0 : times.back() + 0.1 + std::abs(unit(rng)));
+      for (int i = 0; i < 2; ++i) {
+        lower(i, k) = 10.0 * unit(rng);
+        upper(i, k) = lower(i, k) + std::abs(unit(rng));
+      }
+    }
+    const auto both = InputBounds::piecewise_linear_columns(times, lower, upper);
+    const auto first = InputBounds::piecewise_linear_columns(times, lower.topRows(1), upper.topRows(1));
+    const auto second =
+        InputBounds::piecewise_linear_columns(times, lower.bottomRows(1), upper.bottomRows(1));
+    for (int probe = 0; probe < 40; ++probe) {
+      double t0 = probe % 5 == 0 ? times[static_cast<std::size_t>(probe % count)]
+                                 : times.back() * (0.6 * unit(rng) + 0.5);
+      double t1 = t0 + (probe % 3 == 0 ? 0.0 : std::abs(unit(rng)));
+      Eigen::VectorXd lo(2), hi(2), lo0(1), hi0(1), lo1(1), hi1(1);
+      both.enclose(t0, t1, lo, hi);
+      first.enclose(t0, t1, lo0, hi0);
+      second.enclose(t0, t1, lo1, hi1);
+      const double expected[4] = {lo0(0), lo1(0), hi0(0), hi1(0)};
+      const double got[4] = {lo(0), lo(1), hi(0), hi(1)};
+      EXPECT_EQ(std::memcmp(expected, got, sizeof got), 0) << trial << " [" << t0 << ", " << t1 << "]";
+    }
+  }
 }
 
 }  // namespace
