@@ -197,8 +197,7 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   const auto system_of = [&](const Bounds& speed, const Box& e) {
     return rate_form ? lateral_rate_system(speed, e, options) : lateral_system(speed, e, options);
   };
-  const InputBounds input = InputBounds::constant(Eigen::Vector2d(-options.omega_y, 0.0),
-                                                  Eigen::Vector2d(options.omega_y, 0.0));
+  const InputBounds& input = cache->lateral_input(options.omega_y);
   // The Lyapunov bound of the rate form (lateral_lyapunov.hpp; not for the naive baseline), in
   // either form (the spec's second state psi is w / v): per lane, level[lane] bounds
   // W = sqrt(e^T P e), e = [y - y_L, w], at the start of the current piece. P is chosen for the

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 namespace lpvbox::highway {
@@ -45,7 +46,7 @@ namespace {
 struct LongitudinalParts {
   Eigen::Matrix2d A;
   std::vector<detail::AffineTerm2> affine;
-  InputBounds input = InputBounds::zero(2);
+  std::optional<InputBounds> input;  // always set
   Box x0;
   double p0 = 0.0, p_rate = 0.0, v0 = 0.0;
   InteractionTerms terms;
@@ -147,9 +148,9 @@ LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
   const Bounds d1 = add(Bounds{-options.omega_x, options.omega_x}, v0 - rate);
   const Bounds d1_out{rounding::down(d1[0] - 4.0 * rounding::unit * (std::abs(v0) + std::abs(rate))),
                       rounding::up(d1[1] + 4.0 * rounding::unit * (std::abs(v0) + std::abs(rate)))};
-  InputBounds input = InputBounds::zero(2);
+  LongitudinalParts out;
   if (fronts.empty()) {
-    input = InputBounds::constant(Eigen::Vector2d(d1_out[0], 0.0), Eigen::Vector2d(d1_out[1], 0.0));
+    out.input = InputBounds::constant(Eigen::Vector2d(d1_out[0], 0.0), Eigen::Vector2d(d1_out[1], 0.0));
   } else {
     std::vector<double> times(k_count + 1);
     Eigen::MatrixXd lower(2, static_cast<Eigen::Index>(k_count + 1)),
@@ -162,11 +163,10 @@ LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
       lower.col(c) << d1_out[0], ek[0];
       upper.col(c) << d1_out[1], ek[1];
     }
-    input =
+    out.input =
         InputBounds::piecewise_linear_columns(std::move(times), std::move(lower), std::move(upper));
   }
   // A(theta) = [[0, 1], [-eta3, -(theta1 + eta2 + eta3 T)]], affine in c = theta1 + eta2 and eta3.
-  LongitudinalParts out;
   out.A << 0.0, 1.0, 0.0, 0.0;
   Eigen::Matrix2d M_c;
   M_c << 0.0, 0.0, 0.0, -1.0;
@@ -192,7 +192,6 @@ LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
   const Bounds dx0 = add(x_init, -p0);
   const Bounds dv0 = add(v_init, -v0);
   out.x0 = Box(Eigen::Vector2d(dx0[0], dv0[0]), Eigen::Vector2d(dx0[1], dv0[1]));
-  out.input = std::move(input);
   out.p0 = p0;
   out.p_rate = rate;
   out.v0 = v0;
@@ -209,7 +208,7 @@ LpvSystem lpv_system(const LongitudinalParts& parts, const ObservedVehicle& vehi
     affine.push_back({term.name, term.lower, term.upper, term.matrix});
   }
   LpvSystem system(UncertainDynamics::affine(parts.A, affine), Eigen::Matrix2d::Identity(),
-                   parts.input, parts.x0);
+                   *parts.input, parts.x0);
   system.name = "longitudinal-" + std::to_string(vehicle.id);
   system.state_names = {"x - p(t)", "v - v0"};
   system.dt = dt;
@@ -240,7 +239,7 @@ LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
   const bool novel = options.method == Method::novel || (options.method == Method::subdivision && !invariant);
   const detail::ModelRun* kept = nullptr;
   if (novel && cache != nullptr) {
-    kept = cache->longitudinal.run(model.A, model.affine, model.input, model.x0, options, options.dt,
+    kept = cache->longitudinal.run(model.A, model.affine, *model.input, model.x0, options, options.dt,
                                    steps, cache->prediction);
   }
   detail::ModelRun general;

@@ -65,7 +65,9 @@ inline Bounds grid_time(Eigen::Index k, double dt) {
 
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <memory>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -235,6 +237,18 @@ class HighwayCache {
   PredictionCache prediction;
   LateralPieceCache lateral;
   AffineModelRunner longitudinal;  // the longitudinal models' storage
+  /// The lateral models' input box, \f$[-\omega_y, \omega_y] \times \{0\}\f$, built once.
+  const InputBounds& lateral_input(double omega_y) {
+    if (!lateral_input_ || std::memcmp(&lateral_omega_y_, &omega_y, sizeof omega_y) != 0) {
+      lateral_input_ = InputBounds::constant(Eigen::Vector2d(-omega_y, 0.0), Eigen::Vector2d(omega_y, 0.0));
+      lateral_omega_y_ = omega_y;
+    }
+    return *lateral_input_;
+  }
+
+ private:
+  std::optional<InputBounds> lateral_input_;
+  double lateral_omega_y_ = 0.0;
 };
 
 /// \name Internal to predict_traffic and TrafficPredictor (src/highway/vehicle_predictor.cpp)
