@@ -68,6 +68,7 @@ inline Bounds grid_time(Eigen::Index k, double dt) {
 #include <cstring>
 #include <memory>
 #include <optional>
+#include <span>
 #include <unordered_map>
 #include <vector>
 
@@ -272,8 +273,13 @@ TrafficSetup traffic_setup(const TrafficSnapshot& snapshot, const HighwayPredict
 struct EgoFront {
   double x0 = 0.0;
   LongitudinalTrack track;
-  std::vector<int> lanes;                    ///< over the horizon
-  std::vector<std::vector<int>> step_lanes;  ///< K rows: on step [t_k, t_k+1] (target and position)
+  std::vector<int> lanes;  ///< over the horizon
+  /// The lanes on step [t_k, t_k+1] (target and position), k < K.
+  std::span<const int> step_lanes(std::size_t k) const {
+    return {step_lane_values.data() + step_lane_starts[k], step_lane_starts[k + 1] - step_lane_starts[k]};
+  }
+  std::vector<int> step_lane_values;          ///< every step's lanes, one after the other
+  std::vector<std::size_t> step_lane_starts;  ///< K + 1 offsets into step_lane_values
 };
 
 /// @throws InputError when the plan is shorter than the horizon (ego_track).
@@ -304,7 +310,7 @@ bool ego_may_overtake(const TrafficSnapshot& snapshot, const TrafficSetup& setup
 
 /// Adds to `present` (one entry per step) the steps k where the ego may be ahead of the
 /// vehicle of `track` in one of its `lanes`: ego x_tube[k] upper >= track.x_tube[k] lower and
-/// ego.step_lanes[k] meets `lanes`. Returns whether any was added.
+/// ego.step_lanes(k) meets `lanes`. Returns whether any was added.
 bool grow_ego_presence(const EgoFront& ego, const std::vector<int>& lanes, const LongitudinalTrack& track,
                        std::vector<char>& present);
 

@@ -92,6 +92,7 @@ EgoFront ego_front(const TrafficSnapshot& snapshot, const EgoPlan& plan, Eigen::
   EgoFront ego;
   ego.x0 = plan.states.empty() ? 0.0 : plan.states.front().x;
   ego.track = ego_track(plan, steps, options.dt, options.ego_max_acceleration);
+  ego.lanes.reserve(2 * static_cast<std::size_t>(steps + 1));
   for (Eigen::Index k = 0; k <= steps; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     ego.lanes.push_back(lane_of(plan.states[ku].y, snapshot.lane_width, snapshot.lanes));
@@ -102,15 +103,19 @@ EgoFront ego_front(const TrafficSnapshot& snapshot, const EgoPlan& plan, Eigen::
   // Per step [t_k, t_k+1]: the target lanes of the step and every lane the ego's y crosses
   // between the two samples (y moves by far less than a lane within a step, so the lanes
   // between the two samples' lanes are all it can be in).
-  ego.step_lanes.resize(static_cast<std::size_t>(steps));
-  for (std::size_t k = 0; k < ego.step_lanes.size(); ++k) {
+  const auto step_count = static_cast<std::size_t>(steps);
+  ego.step_lane_starts.reserve(step_count + 1);
+  ego.step_lane_values.reserve(4 * step_count);
+  ego.step_lane_starts.push_back(0);
+  for (std::size_t k = 0; k < step_count; ++k) {
     const int a = lane_of(plan.states[k].y, snapshot.lane_width, snapshot.lanes);
     const int b = lane_of(plan.states[k + 1].y, snapshot.lane_width, snapshot.lanes);
-    for (int lane = std::min(a, b); lane <= std::max(a, b); ++lane) ego.step_lanes[k].push_back(lane);
+    for (int lane = std::min(a, b); lane <= std::max(a, b); ++lane) ego.step_lane_values.push_back(lane);
     // The target may change within the step (a decision instant off the grid): both samples'.
     for (std::size_t j = k; j <= k + 1 && j < plan.target_lanes.size(); ++j) {
-      ego.step_lanes[k].push_back(plan.target_lanes[j]);
+      ego.step_lane_values.push_back(plan.target_lanes[j]);
     }
+    ego.step_lane_starts.push_back(ego.step_lane_values.size());
   }
   return ego;
 }
@@ -193,8 +198,7 @@ bool grow_ego_presence(const EgoFront& ego, const std::vector<int>& lanes, const
   bool grew = false;
   for (std::size_t k = 0; k < present.size(); ++k) {
     if (present[k] == 0 && ego.track.x_tube[k][1] >= track.x_tube[k][0] &&
-        std::any_of(ego.step_lanes[k].begin(), ego.step_lanes[k].end(),
-                    [&](int lane) { return contains(lanes, lane); })) {
+        std::ranges::any_of(ego.step_lanes(k), [&](int lane) { return contains(lanes, lane); })) {
       present[k] = 1;
       grew = true;
     }
