@@ -22,6 +22,18 @@ constexpr double infinity = std::numeric_limits<double>::infinity();
 
 Bounds point(double x) { return {x, x}; }
 Bounds negate(const Bounds& a) { return {-a[1], -a[0]}; }
+/// multiply(point(a), point(b)): its four products are the one a b, rounded outward (the same
+/// bits without the copies and the searches: thousands of these per prediction).
+Bounds point_product(double a, double b) {
+  const double p = a * b;
+  return {rounding::down(p), rounding::up(p)};
+}
+/// multiply(point(a), b): its products a b_lo, a b_hi (each twice); the first smallest and the
+/// first largest of the four are std::min and std::max of the two.
+Bounds point_times(double a, const Bounds& b) {
+  const double lo = a * b[0], hi = a * b[1];
+  return {rounding::down(std::min(lo, hi)), rounding::up(std::max(lo, hi))};
+}
 
 /// The smallest generalised eigenvalue of (Q, P), P > 0, 2x2 symmetric: the root of
 /// det(Q - l P) = 0. Only an estimate (certified_decay checks the result rigorously).
@@ -54,16 +66,15 @@ double estimated_decay(const Eigen::Matrix2d& P, const Bounds& k, const Bounds& 
 /// arithmetic: a symmetric 2x2 M is negative semidefinite iff M11 <= 0, M22 <= 0 and
 /// M11 M22 >= M12^2.
 bool certified_at(const Eigen::Matrix2d& P, double k, double c, double alpha) {
-  const Bounds p11 = point(P(0, 0)), p12 = point(P(0, 1)), p22 = point(P(1, 1));
-  const Bounds K = point(k), C = point(c), a = point(alpha);
+  const double p11 = P(0, 0), p12 = P(0, 1), p22 = P(1, 1);
   // M11 = -2 k p12 + alpha p11
-  const Bounds m11 = add(negate(multiply(point(2.0 * k), p12)), multiply(a, p11));
+  const Bounds m11 = add(negate(point_product(2.0 * k, p12)), point_product(alpha, p11));
   // M12 = p11 - c p12 - k p22 + alpha p12
-  const Bounds m12 =
-      add(add(add(p11, negate(multiply(C, p12))), negate(multiply(K, p22))), multiply(a, p12));
+  const Bounds m12 = add(add(add(point(p11), negate(point_product(c, p12))), negate(point_product(k, p22))),
+                         point_product(alpha, p12));
   // M22 = 2 p12 - 2 c p22 + alpha p22
-  const Bounds m22 =
-      add(add(point(2.0 * P(0, 1)), negate(multiply(point(2.0 * c), p22))), multiply(a, p22));
+  const Bounds m22 = add(add(point(2.0 * P(0, 1)), negate(point_product(2.0 * c, p22))),
+                         point_product(alpha, p22));
   if (!(m11[1] <= 0.0 && m22[1] <= 0.0)) return false;
   return multiply(m11, m22)[0] >= multiply(m12, m12)[1];
 }
@@ -170,10 +181,9 @@ double level_of(const LateralLyapunov& form, const Box& box) {
   double level = 0.0;
   for (const double e1 : {box.lower(0), box.upper(0)}) {
     for (const double e2 : {box.lower(1), box.upper(1)}) {
-      const Bounds x = point(e1), y = point(e2);
-      const Bounds v = add(add(multiply(point(form.P(0, 0)), multiply(x, x)),
-                               multiply(point(2.0 * form.P(0, 1)), multiply(x, y))),
-                           multiply(point(form.P(1, 1)), multiply(y, y)));
+      const Bounds v = add(add(point_times(form.P(0, 0), point_product(e1, e1)),
+                               point_times(2.0 * form.P(0, 1), point_product(e1, e2))),
+                           point_times(form.P(1, 1), point_product(e2, e2)));
       level = std::max(level, v[1]);
     }
   }
