@@ -143,8 +143,10 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
     box[static_cast<std::size_t>(lane)] =
         Box(Eigen::Vector2d(ey[0], second0[0]), Eigen::Vector2d(ey[1], second0[1]));
   }
+  detail::LateralScratch& scratch = cache->lateral_scratch;
   // Sub-horizon breakpoints (in steps): every lateral_refresh_steps, and the decision instants.
-  std::vector<double> breaks;
+  std::vector<double>& breaks = scratch.breaks;
+  breaks.clear();
   for (Eigen::Index k = 0; k <= steps; k += options.lateral_refresh_steps) breaks.push_back(static_cast<double>(k));
   breaks.push_back(static_cast<double>(steps));
   const bool switches = vehicle.lane_changes;
@@ -204,7 +206,8 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   // largest |rho| of the horizon (rounded up to a multiple of 0.5, at most 4, beyond which no
   // common P decays); each piece certifies its own rate for its own rho.
   const LateralLyapunov* form = nullptr;
-  std::vector<double> level(n_lanes, INFINITY);
+  std::vector<double>& level = scratch.level;
+  level.assign(n_lanes, INFINITY);
   if (options.method != Method::naive && std::isfinite(options.max_acceleration)) {
     double v_lo = INFINITY;
     for (const Bounds& v : own.v_tube) v_lo = std::min(v_lo, v[0]);
@@ -243,9 +246,12 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
     if (box[lane]) record(0, lane, {box[lane]->lower(0), box[lane]->upper(0)}, heading0);
   }
   bool kinematic = false;
-  TimeSeries lo, hi;  // one piece's rows, reused
-  detail::FixedSizePolytope set;  // a piece's admissible set, reused
-  Box rate_box(Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());  // e with w = v psi, reused
+  TimeSeries& lo = scratch.lo;  // one piece's rows
+  TimeSeries& hi = scratch.hi;
+  detail::FixedSizePolytope& set = scratch.set;  // a piece's admissible set
+  Box& rate_box = scratch.rate_box;                // e with w = v psi
+  rate_box.lower.resize(2);
+  rate_box.upper.resize(2);
   for (std::size_t b = 0; b + 1 < breaks.size(); ++b) {
     const double a = breaks[b], z = breaks[b + 1];
     if (b > 0 && is_decision(a)) reanchor();
@@ -290,7 +296,10 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
       }
       const bool invariant = options.theta_constant && speed[0] == speed[1];
       if (options.method == Method::novel || (options.method == Method::subdivision && !invariant)) {
-        if (!transform) transform = cache->prediction.metzler_transform(A0);
+        if (!transform) {
+          scratch.A0 = A0;  // no reallocation after the first run
+          transform = cache->prediction.metzler_transform(scratch.A0);
+        }
         if (!runner[lane]) {
           runner[lane].emplace(transform, A0, e, cache->prediction.integrator(options.integrator, 2),
                                options.integrator);
@@ -360,7 +369,8 @@ LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalT
                              const HighwayPredictionOptions& options, detail::HighwayCache* cache) {
   std::optional<detail::HighwayCache> local;
   if (cache == nullptr) cache = &local.emplace();
-  std::vector<double> decays;
+  std::vector<double>& decays = cache->lateral_scratch.decays;
+  decays.clear();
   LateralTrack spec_form =
       predict_lateral_in(vehicle, own, lanes, lane_width, decisions, options, cache, false, decays);
   // The rate form needs the acceleration bound; it only helps when the speed is not known

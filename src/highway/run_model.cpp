@@ -103,9 +103,18 @@ PieceError coordinate_error_2(const MetzlerTransform& transform,
 
 namespace {
 constexpr const char* lateral_hint = " (highway lateral model)";
+
+/// lpvbox::multiply(A, x) (eq. Interval1) for a 2 x 2 A: the operations of its Eigen products
+/// (lemma1_product), without heap temporaries.
+void multiply_2(const Eigen::MatrixXd& A, const Box& x, Eigen::Ref<Eigen::VectorXd> lower,
+                Eigen::Ref<Eigen::VectorXd> upper) {
+  LPVBOX_DEMAND(A.rows() == 2 && A.cols() == 2 && x.size() == 2);
+  const Eigen::Matrix2d plus = positive_part(A), minus = negative_part(A);
+  lpvbox::detail::lemma1_product(plus.data(), minus.data(), 2, 2, x.lower.data(), x.upper.data(), lower, upper);
+}
 }  // namespace
 
-FixedBasisRunner::FixedBasisRunner(std::shared_ptr<const MetzlerTransform> transform, const Eigen::MatrixXd& A0,
+FixedBasisRunner::FixedBasisRunner(std::shared_ptr<const MetzlerTransform> transform, const Eigen::Matrix2d& A0,
                                    const Box& x0, Integrator& integrator, IntegratorKind kind)
     : transform_(std::move(transform)),
       integrator_(&integrator),
@@ -113,9 +122,7 @@ FixedBasisRunner::FixedBasisRunner(std::shared_ptr<const MetzlerTransform> trans
       S_plus_(positive_part(transform_->S)),
       S_minus_(negative_part(transform_->S)) {
   LPVBOX_DEMAND(A0.rows() == 2 && A0.cols() == 2 && x0.size() == 2 && transform_->S.rows() == 2);
-  const Box z0 = lpvbox::multiply(transform_->S_inverse, x0);
-  z_lower_ = z0.lower;
-  z_upper_ = z0.upper;
+  multiply_2(transform_->S_inverse, x0, z_lower_, z_upper_);
   if (guaranteed_) {
     const Eigen::Vector2d forward = rounding::gamma(2 * static_cast<int>(A0.rows()) + 2) *
                                     transform_->S_inverse.cwiseAbs().rowwise().sum();
@@ -305,7 +312,7 @@ const ModelRun* AffineModelRunner::run(const Eigen::Matrix2d& A, const std::vect
     predictor_->assign_vertices(centre_, predictor_vertices, B_, input, options.aggregation);
   }
   if (changes) {
-    z0 = lpvbox::multiply(transform->S_inverse, x0);
+    multiply_2(transform->S_inverse, x0, z0.lower, z0.upper);
     if (outward) {
       // coordinate_error(transform, system): |A(theta)| bounded by the hull of the dynamics
       // and by |A0| + max_i |Delta A_i|, the largest |d| of the input samples.

@@ -138,7 +138,7 @@ class FixedBasisRunner {
  public:
   /// `transform` is choose_metzler_transform(A0) of a 2x2 A0; `integrator` (of `kind`,
   /// dimension 2) is borrowed and reset at every piece.
-  FixedBasisRunner(std::shared_ptr<const MetzlerTransform> transform, const Eigen::MatrixXd& A0,
+  FixedBasisRunner(std::shared_ptr<const MetzlerTransform> transform, const Eigen::Matrix2d& A0,
                    const Box& x0, Integrator& integrator, IntegratorKind kind);
   /// Advances `steps` steps of `dt` with `piece` (FixedBasisPiece::build with this runner's
   /// transform and A0). Writes the x-boxes at the ends of the steps into rows 0..steps-1 of
@@ -228,6 +228,15 @@ class AffineModelRunner {
   ModelRun run_;
 };
 
+/// The buffers of one lateral run (predict_lateral in one form), kept from run to run.
+struct LateralScratch {
+  std::vector<double> breaks, level, decays;
+  TimeSeries lo, hi;          // one piece's rows
+  FixedSizePolytope set;      // a piece's admissible set
+  Box rate_box;               // e with w = v psi
+  Eigen::MatrixXd A0;         // the runners' centre, for the transform lookup
+};
+
 /// Everything predict_traffic's models can share within one options set: changes of coordinates,
 /// integrators with their Phi(h), lateral pieces (kept with `keep_pieces`: for callers that
 /// predict the same traffic again, LateralPieceCache). Pure memoisation (the same results as
@@ -238,6 +247,7 @@ class HighwayCache {
   PredictionCache prediction;
   LateralPieceCache lateral;
   AffineModelRunner longitudinal;  // the longitudinal models' storage
+  LateralScratch lateral_scratch;
   /// The lateral models' input box, \f$[-\omega_y, \omega_y] \times \{0\}\f$, built once.
   const InputBounds& lateral_input(double omega_y) {
     if (!lateral_input_ || std::memcmp(&lateral_omega_y_, &omega_y, sizeof omega_y) != 0) {
