@@ -83,26 +83,25 @@ LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
   // x(t) <= x(0) + (v_max + omega_x) t.
   const double v_max = std::max(v_init[1], v0);
   const auto k_count = static_cast<std::size_t>(steps);
-  std::vector<Bounds> grid(k_count + 1);  // [k dt], computed once per grid point
-  for (std::size_t k = 0; k <= k_count; ++k) grid[k] = grid_time(static_cast<Eigen::Index>(k), dt);
-  std::vector<double> x_max_at(k_count + 1);
-  for (std::size_t k = 0; k <= k_count; ++k) {
-    x_max_at[k] = rounding::up(x_init[1] + (v_max + options.omega_x) * grid[k][1] * (1.0 + 1e-15));
-  }
+  const auto x_max_at = [&](std::size_t k) {
+    return rounding::up(x_init[1] + (v_max + options.omega_x) *
+                                        grid_time(static_cast<Eigen::Index>(k), dt)[1] * (1.0 + 1e-15));
+  };
   // Per front vehicle and step: may each term be active (nonzero) there?
-  std::vector<std::vector<char>> speed_active(fronts.size(), std::vector<char>(k_count, 0));
-  std::vector<std::vector<char>> distance_active(fronts.size(), std::vector<char>(k_count, 0));
+  // min(v_f - v, 0) < 0 requires v_f < v <= v_max.
+  // (Neither term exists on a step where f cannot be the front vehicle.)
+  const auto speed_active = [&](std::size_t f, std::size_t k) {
+    return is_present(f, k) && fronts[f]->v_tube[k][0] < v_max;
+  };
+  // min(x_f - x - d0 - v T, 0) < 0 requires x_f < x + d0 + v T <= x_max + d0 + v_max T.
+  const auto distance_active = [&](std::size_t f, std::size_t k) {
+    return is_present(f, k) && fronts[f]->x_tube[k][0] < x_max_at(k + 1) + d0 + v_max * T + 1e-9;
+  };
   InteractionTerms terms;
   for (std::size_t f = 0; f < fronts.size(); ++f) {
     for (std::size_t k = 0; k < k_count; ++k) {
-      // min(v_f - v, 0) < 0 requires v_f < v <= v_max.
-      // (Neither term exists on a step where f cannot be the front vehicle.)
-      speed_active[f][k] = is_present(f, k) && fronts[f]->v_tube[k][0] < v_max;
-      // min(x_f - x - d0 - v T, 0) < 0 requires x_f < x + d0 + v T <= x_max + d0 + v_max T.
-      distance_active[f][k] =
-          is_present(f, k) && fronts[f]->x_tube[k][0] < x_max_at[k + 1] + d0 + v_max * T + 1e-9;
-      terms.speed = terms.speed || speed_active[f][k];
-      terms.distance = terms.distance || distance_active[f][k];
+      terms.speed = terms.speed || speed_active(f, k);
+      terms.distance = terms.distance || distance_active(f, k);
     }
   }
   // The moving frame p(t) = p0 + v_hat t: anchored at the desired position behind the nearest
@@ -123,27 +122,6 @@ LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
     rate = (end - start) / (static_cast<double>(steps) * dt);
     p0 = start - d0 - v0 * T;
   }
-  // e(t) on each step: the hull over the candidate front vehicles of
-  // eta_2 (v_f - v0) + eta_3 (x_f - p(t) - d0 - v0 T), eta in [0, theta_max].
-  const double offset = d0 + v0 * T;
-  std::vector<Bounds> e(k_count, Bounds{0.0, 0.0});
-  std::vector<Bounds> centre(k_count + 1);
-  for (std::size_t k = 0; k <= k_count; ++k) centre[k] = add(multiply({rate, rate}, grid[k]), p0);
-  for (std::size_t k = 0; k < k_count; ++k) {
-    const Bounds p = hull(centre[k], centre[k + 1]);
-    for (std::size_t f = 0; f < fronts.size(); ++f) {
-      Bounds term{0.0, 0.0};
-      if (speed_active[f][k]) {
-        const Bounds s = add(fronts[f]->v_tube[k], -v0);
-        term = add(term, multiply({0.0, th.theta2[1]}, s));
-      }
-      if (distance_active[f][k]) {
-        const Bounds s = add(add(fronts[f]->x_tube[k], Bounds{-p[1], -p[0]}), -offset);
-        term = add(term, multiply({0.0, th.theta3[1]}, s));
-      }
-      e[k] = hull(e[k], term);
-    }
-  }
   // Input d = [omega_x + v0 - v_hat, e(t)], B = I.
   const Bounds d1 = add(Bounds{-options.omega_x, options.omega_x}, v0 - rate);
   const Bounds d1_out{rounding::down(d1[0] - 4.0 * rounding::unit * (std::abs(v0) + std::abs(rate))),
@@ -152,22 +130,51 @@ LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
   if (fronts.empty()) {
     out.input = InputBounds::constant(Eigen::Vector2d(d1_out[0], 0.0), Eigen::Vector2d(d1_out[1], 0.0));
   } else {
+    // e(t) on each step: the hull over the candidate front vehicles of
+    // eta_2 (v_f - v0) + eta_3 (x_f - p(t) - d0 - v0 T), eta in [0, theta_max]. Sample k bounds
+    // the steps on either side of t_k: linear interpolation between samples that both bound
+    // step k's e bounds step k.
+    const double offset = d0 + v0 * T;
     std::vector<double> times(k_count + 1);
     Eigen::MatrixXd lower(2, static_cast<Eigen::Index>(k_count + 1)),
         upper(2, static_cast<Eigen::Index>(k_count + 1));
-    for (std::size_t k = 0; k <= k_count; ++k) {
+    const auto centre = [&](std::size_t k) {
+      return add(multiply({rate, rate}, grid_time(static_cast<Eigen::Index>(k), dt)), p0);
+    };
+    const auto sample = [&](std::size_t k, const Bounds& ek) {
       times[k] = static_cast<double>(k) * dt;
-      // Linear interpolation between samples that both bound step k's tube bounds step k.
-      const Bounds ek = k == 0 ? e[0] : k == k_count ? e[k - 1] : hull(e[k - 1], e[k]);
       const auto c = static_cast<Eigen::Index>(k);
       lower.col(c) << d1_out[0], ek[0];
       upper.col(c) << d1_out[1], ek[1];
+    };
+    Bounds centre_k = centre(0), e_before{0.0, 0.0};
+    for (std::size_t k = 0; k < k_count; ++k) {
+      const Bounds centre_next = centre(k + 1);
+      const Bounds p = hull(centre_k, centre_next);
+      Bounds e{0.0, 0.0};
+      for (std::size_t f = 0; f < fronts.size(); ++f) {
+        Bounds term{0.0, 0.0};
+        if (speed_active(f, k)) {
+          const Bounds s = add(fronts[f]->v_tube[k], -v0);
+          term = add(term, multiply({0.0, th.theta2[1]}, s));
+        }
+        if (distance_active(f, k)) {
+          const Bounds s = add(add(fronts[f]->x_tube[k], Bounds{-p[1], -p[0]}), -offset);
+          term = add(term, multiply({0.0, th.theta3[1]}, s));
+        }
+        e = hull(e, term);
+      }
+      sample(k, k == 0 ? e : hull(e_before, e));
+      e_before = e;
+      centre_k = centre_next;
     }
+    sample(k_count, e_before);
     out.input =
         InputBounds::piecewise_linear_columns(std::move(times), std::move(lower), std::move(upper));
   }
   // A(theta) = [[0, 1], [-eta3, -(theta1 + eta2 + eta3 T)]], affine in c = theta1 + eta2 and eta3.
   out.A << 0.0, 1.0, 0.0, 0.0;
+  out.affine.reserve(2);
   Eigen::Matrix2d M_c;
   M_c << 0.0, 0.0, 0.0, -1.0;
   const double c_hi = terms.speed ? rounding::up(th.theta1[1] + th.theta2[1]) : th.theta1[1];
