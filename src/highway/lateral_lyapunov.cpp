@@ -28,12 +28,6 @@ Bounds point_product(double a, double b) {
   const double p = a * b;
   return {rounding::down(p), rounding::up(p)};
 }
-/// multiply(point(a), b): its products a b_lo, a b_hi (each twice); the first smallest and the
-/// first largest of the four are std::min and std::max of the two.
-Bounds point_times(double a, const Bounds& b) {
-  const double lo = a * b[0], hi = a * b[1];
-  return {rounding::down(std::min(lo, hi)), rounding::up(std::max(lo, hi))};
-}
 
 /// The smallest generalised eigenvalue of (Q, P), P > 0, 2x2 symmetric: the root of
 /// det(Q - l P) = 0. Only an estimate (certified_decay checks the result rigorously).
@@ -181,9 +175,9 @@ double level_of(const LateralLyapunov& form, const Box& box) {
   double level = 0.0;
   for (const double e1 : {box.lower(0), box.upper(0)}) {
     for (const double e2 : {box.lower(1), box.upper(1)}) {
-      const Bounds v = add(add(point_times(form.P(0, 0), point_product(e1, e1)),
-                               point_times(2.0 * form.P(0, 1), point_product(e1, e2))),
-                           point_times(form.P(1, 1), point_product(e2, e2)));
+      const Bounds v = add(add(multiply(form.P(0, 0), point_product(e1, e1)),
+                               multiply(2.0 * form.P(0, 1), point_product(e1, e2))),
+                           multiply(form.P(1, 1), point_product(e2, e2)));
       level = std::max(level, v[1]);
     }
   }

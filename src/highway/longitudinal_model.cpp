@@ -139,7 +139,7 @@ LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
     Eigen::MatrixXd lower(2, static_cast<Eigen::Index>(k_count + 1)),
         upper(2, static_cast<Eigen::Index>(k_count + 1));
     const auto centre = [&](std::size_t k) {
-      return add(multiply({rate, rate}, grid_time(static_cast<Eigen::Index>(k), dt)), p0);
+      return add(multiply(rate, grid_time(static_cast<Eigen::Index>(k), dt)), p0);
     };
     const auto sample = [&](std::size_t k, const Bounds& ek) {
       times[k] = static_cast<double>(k) * dt;
@@ -288,13 +288,13 @@ LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
   const Bounds v_init = add({vehicle.state.v, vehicle.state.v},
                             Bounds{-vehicle.observation_error.v, vehicle.observation_error.v});
   const auto a_priori = [&](const Bounds& time) {
-    const Bounds dv = multiply({a_max, a_max}, time);
-    const Bounds dx = multiply(multiply({0.5 * a_max, 0.5 * a_max}, time), time);
+    const Bounds dv = multiply(a_max, time);
+    const Bounds dx = multiply(multiply(0.5 * a_max, time), time);
     const Bounds v{add({v_init[0], v_init[0]}, Bounds{-dv[1], -dv[0]})[0], add({v_init[1], v_init[1]}, dv)[1]};
-    const Bounds x_lo = add(add(multiply({v_init[0] - options.omega_x, v_init[0] - options.omega_x}, time),
+    const Bounds x_lo = add(add(multiply(v_init[0] - options.omega_x, time),
                                 Bounds{-dx[1], -dx[0]}),
                             x_init[0]);
-    const Bounds x_hi = add(add(multiply({v_init[1] + options.omega_x, v_init[1] + options.omega_x}, time), dx),
+    const Bounds x_hi = add(add(multiply(v_init[1] + options.omega_x, time), dx),
                             x_init[1]);
     // v_init +- omega_x is rounded to nearest: widen by one ulp of the product's size.
     const double slack = 4.0 * rounding::unit * (std::abs(v_init[0]) + std::abs(v_init[1]) + options.omega_x) * time[1];
@@ -308,7 +308,7 @@ LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
   for (std::size_t k = 0; k < count; ++k) {
     const Eigen::Index kk = static_cast<Eigen::Index>(k);
     const Bounds time = grid_time(kk, options.dt);
-    const Bounds p = add(multiply({model.p_rate, model.p_rate}, time), model.p0);  // p(t_k)
+    const Bounds p = add(multiply(model.p_rate, time), model.p0);  // p(t_k)
     const double x_hi = x_cap(time);
     track.x[k] = cap(add(Bounds{run.lower(kk, 0), run.upper(kk, 0)}, p), x_hi);
     track.v[k] = cap(add(Bounds{run.lower(kk, 1), run.upper(kk, 1)}, model.v0), v_max);

@@ -42,6 +42,13 @@ inline Bounds multiply(const Bounds& a, const Bounds& b) {
   const double p[4] = {a[0] * b[0], a[0] * b[1], a[1] * b[0], a[1] * b[1]};
   return {rounding::down(*std::min_element(p, p + 4)), rounding::up(*std::max_element(p, p + 4))};
 }
+/// The interval product [a, a][b] rounded outward: multiply({a, a}, b) with the same bits (its
+/// four products are a b_lo and a b_hi, each twice: the first smallest and the first largest of
+/// the four are std::min and std::max of the two).
+inline Bounds multiply(double a, const Bounds& b) {
+  const double lo = a * b[0], hi = a * b[1];
+  return {rounding::down(std::min(lo, hi)), rounding::up(std::max(lo, hi))};
+}
 /// The hull of two intervals.
 inline Bounds hull(const Bounds& a, const Bounds& b) {
   return {a[0] < b[0] ? a[0] : b[0], a[1] > b[1] ? a[1] : b[1]};

@@ -53,30 +53,33 @@ void GuaranteedIntegrator::bind(const IntervalPredictor& predictor, double dt) {
   LPVBOX_DEMAND(predictor.dimension() == n_ && std::isfinite(dt) && dt > 0.0);
   const Eigen::MatrixXd& M = predictor.linear_metzler();
   const Eigen::MatrixXd& N = predictor.linear_cross();
-  LPVBOX_DEMAND(M.rows() == n_ && N.rows() == n_ && (N.array() >= 0.0).all());
   predictor_ = &predictor;
   dt_ = dt;
-  has_cross_ = (N.array() != 0.0).any();
-  linear_rows_ = (M.cwiseAbs() + N).rowwise().sum();
   have_previous_ = false;
   const auto matches = [&](const LevelSet& set) {
     return std::memcmp(&set.dt, &dt, sizeof dt) == 0 && same_bits(set.M, M) && same_bits(set.N, N);
   };
+  // A set holds what depends on M and N alone (checked when it was made).
+  const auto use = [&](LevelSet& set) {
+    current_ = &set;
+    has_cross_ = set.has_cross;
+    linear_rows_ = set.linear_rows;
+  };
   // Most rebinds come back to the last set (the pieces of one run share M, N and dt).
-  if (current_ != nullptr && matches(*current_)) return;
+  if (current_ != nullptr && matches(*current_)) return use(*current_);
   current_ = nullptr;
   for (LevelSet& set : level_sets_) {
-    if (matches(set)) {
-      current_ = &set;
-      return;
-    }
+    if (matches(set)) return use(set);
   }
+  LPVBOX_DEMAND(M.rows() == n_ && N.rows() == n_ && (N.array() >= 0.0).all());
   if (level_sets_.size() == max_level_sets) level_sets_.clear();
   if (level_sets_.capacity() == 0) level_sets_.reserve(max_level_sets);  // current_ stays valid
   LevelSet set;
   set.M = M;
   set.N = N;
   set.dt = dt;
+  set.has_cross = (N.array() != 0.0).any();
+  set.linear_rows = (M.cwiseAbs() + N).rowwise().sum();
   // Most steps need level 0 only. A deeper level may move the others (advance() keeps no
   // reference to a Level across a call of level(), only Refs to their vectors' heap data,
   // which a move keeps): no reservation for all max_depth + 1 levels, a 1.5 kB block whose
@@ -84,7 +87,7 @@ void GuaranteedIntegrator::bind(const IntervalPredictor& predictor, double dt) {
   static_assert(std::is_nothrow_move_constructible_v<Level>, "a reallocation must move the vectors' heap data");
   set.levels.reserve(2);
   level_sets_.push_back(std::move(set));
-  current_ = &level_sets_.back();
+  use(level_sets_.back());
 }
 
 namespace {

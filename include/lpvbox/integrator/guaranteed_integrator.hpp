@@ -71,6 +71,8 @@ class GuaranteedIntegrator final : public Integrator {
   struct LevelSet {
     Eigen::MatrixXd M, N;
     double dt = 0.0;
+    bool has_cross = false;       // N != 0
+    Eigen::VectorXd linear_rows;  // row sums of |M| + N
     std::vector<Level> levels;
   };
 
