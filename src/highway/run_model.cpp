@@ -118,6 +118,7 @@ FixedBasisRunner::FixedBasisRunner(std::shared_ptr<const MetzlerTransform> trans
                                    const Box& x0, Integrator& integrator, IntegratorKind kind)
     : transform_(std::move(transform)),
       integrator_(&integrator),
+      guaranteed_integrator_(dynamic_cast<GuaranteedIntegrator*>(&integrator)),
       guaranteed_(kind == IntegratorKind::guaranteed),
       S_plus_(positive_part(transform_->S)),
       S_minus_(negative_part(transform_->S)) {
@@ -233,7 +234,10 @@ void FixedBasisRunner::advance(const PolytopicPredictor& piece, double dt, Eigen
   const bool enclosed = integrator_->encloses_steps();
   bool finite = true;
   for (Eigen::Index k = 0; k < steps; ++k) {
-    if (enclosed) {
+    if (guaranteed_integrator_ != nullptr) {
+      guaranteed_integrator_->step_enclosed_2(piece, t_, dt, z_lower_.data(), z_upper_.data(),
+                                              tube_lower_.data(), tube_upper_.data());
+    } else if (enclosed) {
       integrator_->step_enclosed(piece, t_, dt, z_lower_, z_upper_, tube_lower_, tube_upper_);
     } else {
       integrator_->step(piece, t_, dt, z_lower_, z_upper_);
@@ -351,6 +355,7 @@ const ModelRun* AffineModelRunner::run(const Eigen::Matrix2d& A, const std::vect
   Integrator& integrator = cache.integrator(options.integrator, 2);
   integrator.reset();
   const bool enclosed = integrator.encloses_steps();
+  auto* const guaranteed = dynamic_cast<GuaranteedIntegrator*>(&integrator);
   z_lower_.resize(steps + 1, 2);
   z_upper_.resize(steps + 1, 2);
   lower_ = z0.lower;
@@ -365,7 +370,12 @@ const ModelRun* AffineModelRunner::run(const Eigen::Matrix2d& A, const std::vect
   }
   for (Eigen::Index k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    if (enclosed) {
+    if (guaranteed != nullptr) {
+      guaranteed->step_enclosed_2(*predictor_, t, dt, lower_.data(), upper_.data(), tube_lower_.data(),
+                                  tube_upper_.data());
+      z_tube_lower_.row(k) = tube_lower_.transpose();
+      z_tube_upper_.row(k) = tube_upper_.transpose();
+    } else if (enclosed) {
       integrator.step_enclosed(*predictor_, t, dt, lower_, upper_, tube_lower_, tube_upper_);
       z_tube_lower_.row(k) = tube_lower_.transpose();
       z_tube_upper_.row(k) = tube_upper_.transpose();

@@ -64,6 +64,7 @@ inline Bounds grid_time(Eigen::Index k, double dt) {
 
 #include "../prediction_detail.hpp"
 
+#include <lpvbox/integrator/guaranteed_integrator.hpp>
 #include <lpvbox/integrator/integrator.hpp>
 #include <lpvbox/interval/box.hpp>
 #include <lpvbox/model/uncertain_dynamics.hpp>
@@ -156,6 +157,7 @@ class FixedBasisRunner {
  private:
   std::shared_ptr<const MetzlerTransform> transform_;
   Integrator* integrator_;
+  GuaranteedIntegrator* guaranteed_integrator_;  // integrator_ when it is one (its 2-state steps)
   bool guaranteed_;
   Eigen::Matrix2d S_plus_, S_minus_;
   Eigen::Vector2d back_rows_ = Eigen::Vector2d::Zero();  // coordinate error of x = S z per ||z|| (guaranteed only)

@@ -167,6 +167,14 @@ void GuaranteedIntegrator::step_enclosed(const IntervalPredictor& predictor, dou
   advance(predictor, t, 0, lower.data(), upper.data(), tube_lower.data(), tube_upper.data());
 }
 
+void GuaranteedIntegrator::step_enclosed_2(const IntervalPredictor& predictor, double t, double dt,
+                                           double* lower, double* upper, double* tube_lower,
+                                           double* tube_upper) {
+  LPVBOX_DEMAND(n_ == 2);
+  bind(predictor, dt);
+  advance(predictor, t, 0, lower, upper, tube_lower, tube_upper);
+}
+
 void GuaranteedIntegrator::advance(const IntervalPredictor& predictor, double t0, int depth,
                                    double* lower, double* upper, double* tube_lower,
                                    double* tube_upper) {

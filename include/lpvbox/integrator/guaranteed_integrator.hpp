@@ -50,6 +50,10 @@ class GuaranteedIntegrator final : public Integrator {
                      Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper,
                      Eigen::Ref<Eigen::VectorXd> tube_lower,
                      Eigen::Ref<Eigen::VectorXd> tube_upper) override;
+  /// step_enclosed() of a 2-state predictor on arrays of 2 values (the highway models' runs):
+  /// the same values, without the dynamic views and their size checks.
+  void step_enclosed_2(const IntervalPredictor& predictor, double t, double dt, double* lower,
+                       double* upper, double* tube_lower, double* tube_upper);
 
  private:
   /// \f$\Phi(h)\f$'s enclosure for one (M, N, h), as the integrator uses it (immutable: shared
