@@ -260,6 +260,9 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
     Bounds speed{INFINITY, -INFINITY};
     for (std::size_t k = first; k < last; ++k) speed = hull(speed, own.v_tube[k]);
     const bool integer_chunk = a == std::floor(a) && z == std::floor(z);
+    // Whether the end of step j of the chunk is a grid point: every one of an integer chunk
+    // (a + j, a integral), else the chunk's one step ends at z.
+    const bool ends_on_grid = integer_chunk || z == std::floor(z);
     const Eigen::Index chunk_steps = integer_chunk ? static_cast<Eigen::Index>(z - a) : 1;
     const double chunk_dt = integer_chunk ? options.dt : (z - a) * options.dt;
     kinematic = kinematic || !(speed[0] >= options.lateral_min_speed);
@@ -286,7 +289,7 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
           const double grow = rounding::up(rate * chunk_dt * static_cast<double>(j) * (1.0 + 1e-12));
           const Bounds ey{rounding::down(e.lower(0) - grow), rounding::up(e.upper(0) + grow)};
           const double at = integer_chunk ? a + static_cast<double>(j) : z;
-          if (at == std::floor(at)) record(static_cast<std::size_t>(at), lane, ey, {-std::numbers::pi, std::numbers::pi});
+          if (ends_on_grid) record(static_cast<std::size_t>(at), lane, ey, {-std::numbers::pi, std::numbers::pi});
           if (j == chunk_steps) {
             e.lower = Eigen::Vector2d(ey[0], -std::numbers::pi);
             e.upper = Eigen::Vector2d(ey[1], std::numbers::pi);
@@ -350,7 +353,7 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
       }
       for (Eigen::Index j = 1; j <= chunk_steps; ++j) {
         const double at = integer_chunk ? a + static_cast<double>(j) : z;
-        if (at == std::floor(at)) {
+        if (ends_on_grid) {
           const auto k = static_cast<std::size_t>(at);
           record(k, lane, {lo(j - 1, 0), hi(j - 1, 0)}, heading_of(k, {lo(j - 1, 1), hi(j - 1, 1)}));
         }
