@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <random>
@@ -111,6 +113,33 @@ std::vector<std::uint64_t> bits_of(const ModelRun& run) {
     std::memcpy(out.data() + begin, rows->data(), static_cast<std::size_t>(rows->size()) * sizeof(double));
   }
   return out;
+}
+
+TEST(HighwayIntervalHelpers, PointTimesIntervalIsTheFourProductForm) {
+  // multiply(a, b) is multiply({a, a}, b) bit for bit: signed zeros, infinities, NaN,
+  // subnormals and random values, on either side of each bound.
+  const double special[] = {0.0, -0.0, 1.0, -1.0, 0x1p-1070, -0x1p-1070, 1e308, -1e308,
+                            INFINITY, -INFINITY, NAN, 3.0, -2.5};
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(-10.0, 10.0);
+  std::vector<double> values(std::begin(special), std::end(special));
+  for (int i = 0; i < 40; ++i) values.push_back(unit(rng));
+  const auto bits = [](const Bounds& b) {
+    std::array<std::uint64_t, 2> out{};
+    std::memcpy(out.data(), b.data(), sizeof out);
+    return out;
+  };
+  int compared = 0;
+  for (const double a : values) {
+    for (const double lo : values) {
+      for (const double hi : {lo, 0.0, -0.0, 7.0, double(INFINITY), double(NAN)}) {
+        const Bounds b{lo, hi};
+        ASSERT_EQ(bits(multiply(a, b)), bits(multiply(Bounds{a, a}, b))) << a << " [" << lo << ", " << hi << "]";
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 10000);
 }
 
 TEST(AffineModelRunner, GivesTheRowsOfTheGeneralPath) {
