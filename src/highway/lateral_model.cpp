@@ -346,10 +346,12 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
         const double r0 = rounding::up(w * form->radius(0));
         const double r1 = rate_form ? rounding::up(w * form->radius(1))
                                     : rounding::up(rounding::up(w * form->radius(1)) / speed[0]);
-        lo.col(0) = lo.col(0).cwiseMax(-r0);
-        hi.col(0) = hi.col(0).cwiseMin(r0);
-        lo.col(1) = lo.col(1).cwiseMax(-r1);
-        hi.col(1) = hi.col(1).cwiseMin(r1);
+        for (Eigen::Index j = 0; j < chunk_steps; ++j) {  // (cwiseMax is std::max per entry)
+          lo(j, 0) = std::max(lo(j, 0), -r0);
+          hi(j, 0) = std::min(hi(j, 0), r0);
+          lo(j, 1) = std::max(lo(j, 1), -r1);
+          hi(j, 1) = std::min(hi(j, 1), r1);
+        }
       }
       for (Eigen::Index j = 1; j <= chunk_steps; ++j) {
         const double at = integer_chunk ? a + static_cast<double>(j) : z;
