@@ -198,7 +198,10 @@ bool grow_ego_presence(const EgoFront& ego, const std::vector<int>& lanes, const
   bool grew = false;
   for (std::size_t k = 0; k < present.size(); ++k) {
     if (present[k] == 0 && ego.track.x_tube[k][1] >= track.x_tube[k][0] &&
-        std::ranges::any_of(ego.step_lanes(k), [&](int lane) { return contains(lanes, lane); })) {
+        [&] {
+          const std::span<const int> step = ego.step_lanes(k);
+          return std::any_of(step.begin(), step.end(), [&](int lane) { return contains(lanes, lane); });
+        }()) {
       present[k] = 1;
       grew = true;
     }
