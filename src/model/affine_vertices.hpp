@@ -3,6 +3,8 @@
 // UncertainDynamics::affine (Eigen::MatrixXd) and the highway's lateral pieces (fixed-size
 // 2x2, no heap matrix per vertex). The same operations for every matrix type, so the same values.
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <cstddef>
 #include <vector>
@@ -35,7 +37,16 @@ void affine_vertices(const Matrix& A, const Matrix& centre, std::size_t count, c
     }
   }
   const auto less = [](const Matrix& a, const Matrix& b) {
-    return std::lexicographical_compare(a.data(), a.data() + a.size(), b.data(), b.data() + b.size());
+    if constexpr (Matrix::SizeAtCompileTime != Eigen::Dynamic) {
+      // std::lexicographical_compare's comparisons, unrolled for a known size.
+      for (Eigen::Index i = 0; i < Matrix::SizeAtCompileTime; ++i) {
+        if (a.data()[i] < b.data()[i]) return true;
+        if (b.data()[i] < a.data()[i]) return false;
+      }
+      return false;
+    } else {
+      return std::lexicographical_compare(a.data(), a.data() + a.size(), b.data(), b.data() + b.size());
+    }
   };
   std::sort(vertices.begin(), vertices.end(), less);
   vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
