@@ -238,7 +238,7 @@ void PolytopicPredictor::vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lo
   }
 }
 
-void PolytopicPredictor::vertex_term_2(const double* lower, const double* upper, double* w_lower,
+[[gnu::always_inline]] inline void PolytopicPredictor::vertex_term_2(const double* lower, const double* upper, double* w_lower,
                                        double* w_upper) const {
   // The same sums in the same order as vertex_term's general loop, a vertex's two rows at once
   // (Array2d: one SSE2 lane per row, each lane the scalar operations), in registers (the highway
