@@ -52,17 +52,8 @@ void InputTerm::enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
   compute_enclosure(t0, t1, lower, upper);
 }
 
-void InputTerm::enclose_into(double t0, double t1, double* lower, double* upper) const {
+void InputTerm::enclose_varying_into(double t0, double t1, double* lower, double* upper) const {
   const Eigen::Index n = B_plus_.rows();
-  if (input_.is_constant()) {
-    const double* __restrict cl = enclosed_lower_.data();
-    const double* __restrict cu = enclosed_upper_.data();
-    for (Eigen::Index i = 0; i < n; ++i) {
-      lower[i] = cl[i];
-      upper[i] = cu[i];
-    }
-    return;
-  }
   if (n == 2 && B_plus_.cols() == 2) {
     // compute_enclosure's operations for 2 states and 2 inputs (the longitudinal model), on
     // local arrays: the same values.

@@ -33,8 +33,19 @@ class InputTerm {
   /// rounding of the products included (for GuaranteedIntegrator; no allocation).
   void enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
                Eigen::Ref<Eigen::VectorXd> upper) const;
-  /// enclose() into arrays of n values (the same values).
-  void enclose_into(double t0, double t1, double* lower, double* upper) const;
+  /// enclose() into arrays of n values (the same values). (Inline: every step of the
+  /// guaranteed integrator asks, and most inputs are constant.)
+  void enclose_into(double t0, double t1, double* lower, double* upper) const {
+    if (input_.is_constant()) {
+      const Eigen::Index n = enclosed_lower_.size();
+      for (Eigen::Index i = 0; i < n; ++i) {
+        lower[i] = enclosed_lower_.data()[i];
+        upper[i] = enclosed_upper_.data()[i];
+      }
+      return;
+    }
+    enclose_varying_into(t0, t1, lower, upper);
+  }
 
   const InputBounds& input() const { return input_; }
   const Eigen::MatrixXd& B_plus() const { return B_plus_; }
@@ -46,6 +57,7 @@ class InputTerm {
   /// The constructor's work for `B` and input_, in place.
   void fill(const Eigen::MatrixXd& B);
   /// enclose() computed from the input (what enclose() returns is these for a constant input).
+  void enclose_varying_into(double t0, double t1, double* lower, double* upper) const;
   void compute_enclosure(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
                          Eigen::Ref<Eigen::VectorXd> upper) const;
 
