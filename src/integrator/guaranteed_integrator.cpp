@@ -171,8 +171,14 @@ void GuaranteedIntegrator::step_enclosed_2(const IntervalPredictor& predictor, d
                                            double* lower, double* upper, double* tube_lower,
                                            double* tube_upper) {
   LPVBOX_DEMAND(n_ == 2);
-  bind(predictor, dt);
-  advance(predictor, t, 0, lower, upper, tube_lower, tube_upper);
+  if (predictor_ != &predictor || dt_ != dt) bind(predictor, dt);  // (bind's own first check)
+  // advance() at depth 0, its first try without the dispatch.
+  const std::vector<Level>& built = current_->levels;
+  const Level& here = !built.empty() ? built.front() : level(0);
+  const bool done = known_size_steps_
+                        ? try_step_2(predictor, here, t, lower, upper, tube_lower, tube_upper)
+                        : try_step(predictor, here, t, lower, upper, tube_lower, tube_upper);
+  if (!done) split(predictor, t, 0, lower, upper, tube_lower, tube_upper);
 }
 
 void GuaranteedIntegrator::advance(const IntervalPredictor& predictor, double t0, int depth,
@@ -183,6 +189,12 @@ void GuaranteedIntegrator::advance(const IntervalPredictor& predictor, double t0
                           ? built[static_cast<std::size_t>(depth)]
                           : level(depth);
   if (try_step(predictor, here, t0, lower, upper, tube_lower, tube_upper)) return;
+  split(predictor, t0, depth, lower, upper, tube_lower, tube_upper);
+}
+
+void GuaranteedIntegrator::split(const IntervalPredictor& predictor, double t0, int depth,
+                                 double* lower, double* upper, double* tube_lower,
+                                 double* tube_upper) {
   if (depth == max_depth) {
     std::ostringstream message;
     message << "guaranteed integrator: no enclosure of the step at t = " << t0 << " s even split into "

@@ -235,7 +235,8 @@ TEST(GuaranteedIntegrator, TwoStateStepGivesTheBitsOfTheGeneralStep) {
   // Random 2-state predictors of every kind the 2-state step meets: polytopes with 1 to 4
   // vertices and every aggregation, Metzler centres and not (N = 0 and N != 0), constant and
   // time-varying inputs, with and without a model error, the naive predictor; step lengths
-  // that need no split, retries, and splits. Both steps must give the same bits everywhere.
+  // that need no split, retries, and splits. Both steps, and the 2-state step entered on arrays
+  // (step_enclosed_2), must give the same bits everywhere.
   std::mt19937 rng(20261214);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const auto random_matrix = [&](Eigen::Index rows, Eigen::Index cols, double scale) {
@@ -281,26 +282,33 @@ TEST(GuaranteedIntegrator, TwoStateStepGivesTheBitsOfTheGeneralStep) {
       predictor = std::move(polytopic);
     }
     const double dt = step_lengths[(trial / 3) % 3];
-    GuaranteedIntegrator known_size(2), general(2);
+    GuaranteedIntegrator known_size(2), general(2), on_arrays(2);
     GuaranteedIntegratorTestAccess::use_general_steps(general);
-    VectorXd lower[2], upper[2], tube_lower[2], tube_upper[2];
+    VectorXd lower[3], upper[3], tube_lower[3], tube_upper[3];
     const VectorXd x0 = random_matrix(2, 1, 2.0);
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < 3; ++i) {
       lower[i] = x0 - VectorXd::Constant(2, 0.1);
       upper[i] = x0 + VectorXd::Constant(2, 0.2);
       tube_lower[i] = tube_upper[i] = VectorXd::Zero(2);
     }
     for (int k = 0; k < 12; ++k) {
-      bool threw[2] = {false, false};
-      GuaranteedIntegrator* integrators[2] = {&known_size, &general};
-      for (int i = 0; i < 2; ++i) {
+      bool threw[3] = {false, false, false};
+      GuaranteedIntegrator* integrators[3] = {&known_size, &general, &on_arrays};
+      for (int i = 0; i < 3; ++i) {
         try {
-          integrators[i]->step_enclosed(*predictor, k * dt, dt, lower[i], upper[i], tube_lower[i], tube_upper[i]);
+          if (i == 2) {  // the arrays' entry point (the highway runners')
+            on_arrays.step_enclosed_2(*predictor, k * dt, dt, lower[i].data(), upper[i].data(),
+                                      tube_lower[i].data(), tube_upper[i].data());
+          } else {
+            integrators[i]->step_enclosed(*predictor, k * dt, dt, lower[i], upper[i], tube_lower[i],
+                                          tube_upper[i]);
+          }
         } catch (const NumericalError&) {
           threw[i] = true;
         }
       }
       ASSERT_EQ(threw[0], threw[1]) << "trial " << trial << ", step " << k;
+      ASSERT_EQ(threw[0], threw[2]) << "trial " << trial << ", step " << k;
       if (threw[0]) {
         ++throwing_runs;
         break;
@@ -309,6 +317,10 @@ TEST(GuaranteedIntegrator, TwoStateStepGivesTheBitsOfTheGeneralStep) {
       ASSERT_EQ(bits_of(upper[0]), bits_of(upper[1])) << "trial " << trial << ", step " << k;
       ASSERT_EQ(bits_of(tube_lower[0]), bits_of(tube_lower[1])) << "trial " << trial << ", step " << k;
       ASSERT_EQ(bits_of(tube_upper[0]), bits_of(tube_upper[1])) << "trial " << trial << ", step " << k;
+      ASSERT_EQ(bits_of(lower[0]), bits_of(lower[2])) << "trial " << trial << ", step " << k;
+      ASSERT_EQ(bits_of(upper[0]), bits_of(upper[2])) << "trial " << trial << ", step " << k;
+      ASSERT_EQ(bits_of(tube_lower[0]), bits_of(tube_lower[2])) << "trial " << trial << ", step " << k;
+      ASSERT_EQ(bits_of(tube_upper[0]), bits_of(tube_upper[2])) << "trial " << trial << ", step " << k;
       ++compared_steps;
     }
   }

@@ -93,6 +93,9 @@ class GuaranteedIntegrator final : public Integrator {
                   double* lower, double* upper, double* tube_lower, double* tube_upper);
   void advance(const IntervalPredictor& predictor, double t0, int depth, double* lower,
                double* upper, double* tube_lower, double* tube_upper);
+  /// The step at `depth` whose try failed, in two halves at depth + 1.
+  void split(const IntervalPredictor& predictor, double t0, int depth, double* lower,
+             double* upper, double* tube_lower, double* tube_upper);
 
   static constexpr int max_depth = 12;
   static constexpr std::size_t max_level_sets = 64;  // kept linear parts (then started afresh)
