@@ -64,8 +64,9 @@ bool certified_at(const Eigen::Matrix2d& P, double k, double c, double alpha) {
   // M11 = -2 k p12 + alpha p11
   const Bounds m11 = add(negate(point_product(2.0 * k, p12)), point_product(alpha, p11));
   // M12 = p11 - c p12 - k p22 + alpha p12
-  const Bounds m12 = add(add(add(point(p11), negate(point_product(c, p12))), negate(point_product(k, p22))),
-                         point_product(alpha, p12));
+  const Bounds m12 =
+      add(add(add(point(p11), negate(point_product(c, p12))), negate(point_product(k, p22))),
+          point_product(alpha, p12));
   // M22 = 2 p12 - 2 c p22 + alpha p22
   const Bounds m22 = add(add(point(2.0 * P(0, 1)), negate(point_product(2.0 * c, p22))),
                          point_product(alpha, p22));

@@ -249,7 +249,7 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   TimeSeries& lo = scratch.lo;  // one piece's rows
   TimeSeries& hi = scratch.hi;
   detail::FixedSizePolytope& set = scratch.set;  // a piece's admissible set
-  Box& rate_box = scratch.rate_box;                // e with w = v psi
+  Box& rate_box = scratch.rate_box;              // e with w = v psi
   rate_box.lower.resize(2);
   rate_box.upper.resize(2);
   for (std::size_t b = 0; b + 1 < breaks.size(); ++b) {
@@ -289,7 +289,8 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
           const double grow = rounding::up(rate * chunk_dt * static_cast<double>(j) * (1.0 + 1e-12));
           const Bounds ey{rounding::down(e.lower(0) - grow), rounding::up(e.upper(0) + grow)};
           const double at = integer_chunk ? a + static_cast<double>(j) : z;
-          if (ends_on_grid) record(static_cast<std::size_t>(at), lane, ey, {-std::numbers::pi, std::numbers::pi});
+          if (ends_on_grid)
+            record(static_cast<std::size_t>(at), lane, ey, {-std::numbers::pi, std::numbers::pi});
           if (j == chunk_steps) {
             e.lower = Eigen::Vector2d(ey[0], -std::numbers::pi);
             e.upper = Eigen::Vector2d(ey[1], std::numbers::pi);

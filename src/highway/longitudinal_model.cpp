@@ -85,7 +85,8 @@ LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
   const auto k_count = static_cast<std::size_t>(steps);
   const auto x_max_at = [&](std::size_t k) {
     return rounding::up(x_init[1] + (v_max + options.omega_x) *
-                                        grid_time(static_cast<Eigen::Index>(k), dt)[1] * (1.0 + 1e-15));
+                                        grid_time(static_cast<Eigen::Index>(k), dt)[1] *
+                                        (1.0 + 1e-15));
   };
   // Per front vehicle and step: may each term be active (nonzero) there?
   // min(v_f - v, 0) < 0 requires v_f < v <= v_max.
@@ -128,7 +129,8 @@ LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
                       rounding::up(d1[1] + 4.0 * rounding::unit * (std::abs(v0) + std::abs(rate)))};
   LongitudinalParts out;
   if (fronts.empty()) {
-    out.input = InputBounds::constant(Eigen::Vector2d(d1_out[0], 0.0), Eigen::Vector2d(d1_out[1], 0.0));
+    out.input =
+        InputBounds::constant(Eigen::Vector2d(d1_out[0], 0.0), Eigen::Vector2d(d1_out[1], 0.0));
   } else {
     // e(t) on each step: the hull over the candidate front vehicles of
     // eta_2 (v_f - v0) + eta_3 (x_f - p(t) - d0 - v0 T), eta in [0, theta_max]. Sample k bounds
@@ -230,8 +232,12 @@ LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
                                        Eigen::Index steps, const HighwayPredictionOptions& options,
                                        const std::vector<std::vector<char>>& present) {
   const LongitudinalParts parts = longitudinal_parts(vehicle, fronts, steps, options, present);
-  return {lpv_system(parts, vehicle, steps, options.dt), parts.p0, parts.p_rate, parts.v0,
-          parts.terms, parts.saturation};
+  return {lpv_system(parts, vehicle, steps, options.dt),
+          parts.p0,
+          parts.p_rate,
+          parts.v0,
+          parts.terms,
+          parts.saturation};
 }
 
 LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
@@ -243,16 +249,17 @@ LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
   // The clip's gamma(t) varies in time: subdivision is only sound where it cannot act.
   const bool invariant = options.theta_constant && !model.terms.speed && !model.terms.distance && !model.saturation;
   // The novel method runs in the cache's storage, without the LpvSystem (the same rows).
-  const bool novel = options.method == Method::novel || (options.method == Method::subdivision && !invariant);
+  const bool novel =
+      options.method == Method::novel || (options.method == Method::subdivision && !invariant);
   const detail::ModelRun* kept = nullptr;
   if (novel && cache != nullptr) {
-    kept = cache->longitudinal.run(model.A, model.affine, *model.input, model.x0, options, options.dt,
-                                   steps, cache->prediction);
+    kept = cache->longitudinal.run(model.A, model.affine, *model.input, model.x0, options,
+                                   options.dt, steps, cache->prediction);
   }
   detail::ModelRun general;
   if (kept == nullptr) {
-    general = detail::run_model(lpv_system(model, vehicle, steps, options.dt), options, invariant, options.dt,
-                                steps, cache != nullptr ? &cache->prediction : nullptr);
+    general = detail::run_model(lpv_system(model, vehicle, steps, options.dt), options, invariant,
+                                options.dt, steps, cache != nullptr ? &cache->prediction : nullptr);
   }
   const detail::ModelRun& run = kept != nullptr ? *kept : general;
   LongitudinalTrack track;
@@ -291,11 +298,9 @@ LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
     const Bounds dv = multiply(a_max, time);
     const Bounds dx = multiply(multiply(0.5 * a_max, time), time);
     const Bounds v{add({v_init[0], v_init[0]}, Bounds{-dv[1], -dv[0]})[0], add({v_init[1], v_init[1]}, dv)[1]};
-    const Bounds x_lo = add(add(multiply(v_init[0] - options.omega_x, time),
-                                Bounds{-dx[1], -dx[0]}),
-                            x_init[0]);
-    const Bounds x_hi = add(add(multiply(v_init[1] + options.omega_x, time), dx),
-                            x_init[1]);
+    const Bounds x_lo =
+        add(add(multiply(v_init[0] - options.omega_x, time), Bounds{-dx[1], -dx[0]}), x_init[0]);
+    const Bounds x_hi = add(add(multiply(v_init[1] + options.omega_x, time), dx), x_init[1]);
     // v_init +- omega_x is rounded to nearest: widen by one ulp of the product's size.
     const double slack = 4.0 * rounding::unit * (std::abs(v_init[0]) + std::abs(v_init[1]) + options.omega_x) * time[1];
     return std::array<Bounds, 2>{Bounds{rounding::down(x_lo[0] - slack), rounding::up(x_hi[1] + slack)}, v};

@@ -110,12 +110,14 @@ void multiply_2(const Eigen::MatrixXd& A, const Box& x, Eigen::Ref<Eigen::Vector
                 Eigen::Ref<Eigen::VectorXd> upper) {
   LPVBOX_DEMAND(A.rows() == 2 && A.cols() == 2 && x.size() == 2);
   const Eigen::Matrix2d plus = positive_part(A), minus = negative_part(A);
-  lpvbox::detail::lemma1_product(plus.data(), minus.data(), 2, 2, x.lower.data(), x.upper.data(), lower, upper);
+  lpvbox::detail::lemma1_product(plus.data(), minus.data(), 2, 2, x.lower.data(), x.upper.data(),
+                                 lower, upper);
 }
 }  // namespace
 
-FixedBasisRunner::FixedBasisRunner(std::shared_ptr<const MetzlerTransform> transform, const Eigen::Matrix2d& A0,
-                                   const Box& x0, Integrator& integrator, IntegratorKind kind)
+FixedBasisRunner::FixedBasisRunner(std::shared_ptr<const MetzlerTransform> transform,
+                                   const Eigen::Matrix2d& A0, const Box& x0, Integrator& integrator,
+                                   IntegratorKind kind)
     : transform_(std::move(transform)),
       integrator_(&integrator),
       guaranteed_integrator_(dynamic_cast<GuaranteedIntegrator*>(&integrator)),
@@ -208,8 +210,8 @@ const PolytopicPredictor& FixedBasisPiece::build(const MetzlerTransform& transfo
   if (guaranteed) {
     const double d_max = std::max(d_lower.cwiseAbs().maxCoeff(), d_upper.cwiseAbs().maxCoeff());
     // B = I (its |B| product is exact).
-    const PieceError error =
-        coordinate_error_2(transform, remembered_rows(transform, lateral_hint), 2.0 * abs_max, d_max);
+    const PieceError error = coordinate_error_2(transform, remembered_rows(transform, lateral_hint),
+                                                2.0 * abs_max, d_max);
     // The vertices V_i - A0 were rounded: |fl(V - A0) - (V - A0)| <= u |V - A0|, per ||x||.
     // Every factor is >= 0: fixed-size products, no temporaries on the heap.
     const Eigen::Matrix2d P_abs = transform.S_inverse.cwiseAbs(), S_abs = transform.S.cwiseAbs();
@@ -264,7 +266,8 @@ void FixedBasisRunner::advance(const PolytopicPredictor& piece, double dt, Eigen
   if (!finite) throw NumericalError("the lateral bounds overflowed to infinity");
 }
 
-const ModelRun* AffineModelRunner::run(const Eigen::Matrix2d& A, const std::vector<AffineTerm2>& terms,
+const ModelRun* AffineModelRunner::run(const Eigen::Matrix2d& A,
+                                       const std::vector<AffineTerm2>& terms,
                                        const InputBounds& input, const Box& x0,
                                        const HighwayPredictionOptions& options, double dt,
                                        Eigen::Index steps, PredictionCache& cache) {
@@ -311,7 +314,8 @@ const ModelRun* AffineModelRunner::run(const Eigen::Matrix2d& A, const std::vect
   }
   const std::vector<Eigen::Matrix2d>& predictor_vertices = changes ? z_vertices_ : vertices_;
   if (!predictor_) {
-    predictor_ = PolytopicPredictor::from_vertices(centre_, predictor_vertices, B_, input, options.aggregation);
+    predictor_ = PolytopicPredictor::from_vertices(centre_, predictor_vertices, B_, input,
+                                                   options.aggregation);
   } else {
     predictor_->assign_vertices(centre_, predictor_vertices, B_, input, options.aggregation);
   }
@@ -335,8 +339,10 @@ const ModelRun* AffineModelRunner::run(const Eigen::Matrix2d& A, const std::vect
       double d_max = 0.0;
       const Eigen::MatrixXd& d_lower = input.lower_samples();
       const Eigen::MatrixXd& d_upper = input.upper_samples();
-      for (Eigen::Index k = 0; k < d_lower.cols(); ++k) d_max = std::max(d_max, d_lower.col(k).cwiseAbs().maxCoeff());
-      for (Eigen::Index k = 0; k < d_upper.cols(); ++k) d_max = std::max(d_max, d_upper.col(k).cwiseAbs().maxCoeff());
+      for (Eigen::Index k = 0; k < d_lower.cols(); ++k)
+        d_max = std::max(d_max, d_lower.col(k).cwiseAbs().maxCoeff());
+      for (Eigen::Index k = 0; k < d_upper.cols(); ++k)
+        d_max = std::max(d_max, d_upper.col(k).cwiseAbs().maxCoeff());
       const PieceError error = coordinate_error_2(*transform, own, A_abs, d_max);
       predictor_->widen_for_model_error(error.state_rows, error.input_pad);
       const Eigen::Vector2d forward =
@@ -371,8 +377,8 @@ const ModelRun* AffineModelRunner::run(const Eigen::Matrix2d& A, const std::vect
   for (Eigen::Index k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     if (guaranteed != nullptr) {
-      guaranteed->step_enclosed_2(*predictor_, t, dt, lower_.data(), upper_.data(), tube_lower_.data(),
-                                  tube_upper_.data());
+      guaranteed->step_enclosed_2(*predictor_, t, dt, lower_.data(), upper_.data(),
+                                  tube_lower_.data(), tube_upper_.data());
       z_tube_lower_.row(k) = tube_lower_.transpose();
       z_tube_upper_.row(k) = tube_upper_.transpose();
     } else if (enclosed) {
@@ -396,7 +402,8 @@ const ModelRun* AffineModelRunner::run(const Eigen::Matrix2d& A, const std::vect
       lpvbox::detail::map_rows(transform->S, z_lo, z_hi, lo, hi);
       if (outward) {
         for (Eigen::Index k = 0; k < lo.rows(); ++k) {
-          const double norm = std::max(z_lo.row(k).cwiseAbs().maxCoeff(), z_hi.row(k).cwiseAbs().maxCoeff());
+          const double norm =
+              std::max(z_lo.row(k).cwiseAbs().maxCoeff(), z_hi.row(k).cwiseAbs().maxCoeff());
           for (Eigen::Index i = 0; i < 2; ++i) {
             const double pad = back_rows(i) * norm + rounding::underflow(8);
             lo(k, i) = rounding::down(lo(k, i) - pad);
@@ -410,7 +417,8 @@ const ModelRun* AffineModelRunner::run(const Eigen::Matrix2d& A, const std::vect
   };
   back(z_lower_, z_upper_, run_.lower, run_.upper);
   if (!run_.lower.allFinite() || !run_.upper.allFinite()) {
-    throw NumericalError("the bounds overflowed to infinity (the " + std::string(to_string(Method::novel)) +
+    throw NumericalError("the bounds overflowed to infinity (the " +
+                         std::string(to_string(Method::novel)) +
                          " predictor diverges); shorten --horizon or use --method novel");
   }
   if (enclosed) {

@@ -225,8 +225,9 @@ class AffineModelRunner {
   /// LpvSystem then throws the InputError that names it).
   /// @throws NumericalError as predict() (ill-conditioned coordinates, bounds overflowing).
   const ModelRun* run(const Eigen::Matrix2d& A, const std::vector<AffineTerm2>& terms,
-                      const InputBounds& input, const Box& x0, const HighwayPredictionOptions& options,
-                      double dt, Eigen::Index steps, PredictionCache& cache);
+                      const InputBounds& input, const Box& x0,
+                      const HighwayPredictionOptions& options, double dt, Eigen::Index steps,
+                      PredictionCache& cache);
 
  private:
   std::vector<Eigen::Matrix2d> vertices_, z_vertices_;
@@ -240,10 +241,10 @@ class AffineModelRunner {
 /// The buffers of one lateral run (predict_lateral in one form), kept from run to run.
 struct LateralScratch {
   std::vector<double> breaks, level, decays;
-  TimeSeries lo, hi;          // one piece's rows
-  FixedSizePolytope set;      // a piece's admissible set
-  Box rate_box;               // e with w = v psi
-  Eigen::MatrixXd A0;         // the runners' centre, for the transform lookup
+  TimeSeries lo, hi;      // one piece's rows
+  FixedSizePolytope set;  // a piece's admissible set
+  Box rate_box;           // e with w = v psi
+  Eigen::MatrixXd A0;     // the runners' centre, for the transform lookup
 };
 
 /// Everything predict_traffic's models can share within one options set: changes of coordinates,
@@ -260,7 +261,8 @@ class HighwayCache {
   /// The lateral models' input box, \f$[-\omega_y, \omega_y] \times \{0\}\f$, built once.
   const InputBounds& lateral_input(double omega_y) {
     if (!lateral_input_ || std::memcmp(&lateral_omega_y_, &omega_y, sizeof omega_y) != 0) {
-      lateral_input_ = InputBounds::constant(Eigen::Vector2d(-omega_y, 0.0), Eigen::Vector2d(omega_y, 0.0));
+      lateral_input_ =
+          InputBounds::constant(Eigen::Vector2d(-omega_y, 0.0), Eigen::Vector2d(omega_y, 0.0));
       lateral_omega_y_ = omega_y;
     }
     return *lateral_input_;
@@ -295,7 +297,8 @@ struct EgoFront {
   std::vector<int> lanes;  ///< over the horizon
   /// The lanes on step [t_k, t_k+1] (target and position), k < K.
   std::span<const int> step_lanes(std::size_t k) const {
-    return {step_lane_values.data() + step_lane_starts[k], step_lane_starts[k + 1] - step_lane_starts[k]};
+    return {step_lane_values.data() + step_lane_starts[k],
+            step_lane_starts[k + 1] - step_lane_starts[k]};
   }
   std::vector<int> step_lane_values;          ///< every step's lanes, one after the other
   std::vector<std::size_t> step_lane_starts;  ///< K + 1 offsets into step_lane_values

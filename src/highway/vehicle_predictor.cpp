@@ -110,7 +110,8 @@ EgoFront ego_front(const TrafficSnapshot& snapshot, const EgoPlan& plan, Eigen::
   for (std::size_t k = 0; k < step_count; ++k) {
     const int a = lane_of(plan.states[k].y, snapshot.lane_width, snapshot.lanes);
     const int b = lane_of(plan.states[k + 1].y, snapshot.lane_width, snapshot.lanes);
-    for (int lane = std::min(a, b); lane <= std::max(a, b); ++lane) ego.step_lane_values.push_back(lane);
+    for (int lane = std::min(a, b); lane <= std::max(a, b); ++lane)
+      ego.step_lane_values.push_back(lane);
     // The target may change within the step (a decision instant off the grid): both samples'.
     for (std::size_t j = k; j <= k + 1 && j < plan.target_lanes.size(); ++j) {
       ego.step_lane_values.push_back(plan.target_lanes[j]);
@@ -197,10 +198,10 @@ bool grow_ego_presence(const EgoFront& ego, const std::vector<int>& lanes, const
                        std::vector<char>& present) {
   bool grew = false;
   for (std::size_t k = 0; k < present.size(); ++k) {
-    if (present[k] == 0 && ego.track.x_tube[k][1] >= track.x_tube[k][0] &&
-        [&] {
+    if (present[k] == 0 && ego.track.x_tube[k][1] >= track.x_tube[k][0] && [&] {
           const std::span<const int> step = ego.step_lanes(k);
-          return std::any_of(step.begin(), step.end(), [&](int lane) { return contains(lanes, lane); });
+          return std::any_of(step.begin(), step.end(),
+                             [&](int lane) { return contains(lanes, lane); });
         }()) {
       present[k] = 1;
       grew = true;

@@ -231,10 +231,9 @@ bool GuaranteedIntegrator::try_step(const IntervalPredictor& predictor, const Le
   return try_step_general(predictor, level, t0, lower, upper, tube_lower, tube_upper);
 }
 
-bool GuaranteedIntegrator::try_step_general(const IntervalPredictor& predictor,
-                                            const Level& level, double t0, double* lower,
-                                            double* upper, double* tube_lower,
-                                            double* tube_upper) {
+bool GuaranteedIntegrator::try_step_general(const IntervalPredictor& predictor, const Level& level,
+                                            double t0, double* lower, double* upper,
+                                            double* tube_lower, double* tube_upper) {
   const Eigen::Index n = n_;
   const int terms = 2 * static_cast<int>(n) + 2;
   const double g = rounding::gamma(terms), eta = rounding::underflow(terms);
@@ -390,7 +389,6 @@ bool GuaranteedIntegrator::try_step_general(const IntervalPredictor& predictor,
   return false;
 }
 
-
 bool GuaranteedIntegrator::try_step_2(const IntervalPredictor& predictor, const Level& level,
                                       double t0, double* lower, double* upper, double* tube_lower,
                                       double* tube_upper) {
@@ -402,7 +400,9 @@ bool GuaranteedIntegrator::try_step_2(const IntervalPredictor& predictor, const 
   using Out = Eigen::Map<Pair>;
   constexpr int terms = 2 * 2 + 2;
   constexpr double g = rounding::gamma(terms), eta = rounding::underflow(terms);
-  const auto fold = [](double start, const Pair& v) { return std::max(std::max(start, v(0)), v(1)); };
+  const auto fold = [](double start, const Pair& v) {
+    return std::max(std::max(start, v(0)), v(1));
+  };
   const double t_begin = time_below(t0), t_end = time_above(t0 + level.h);
   const Pair xl = In(lower), xu = In(upper);
   const Pair magnitude = xl.abs().max(xu.abs());

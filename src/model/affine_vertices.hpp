@@ -45,7 +45,8 @@ void affine_vertices(const Matrix& A, const Matrix& centre, std::size_t count, c
       }
       return false;
     } else {
-      return std::lexicographical_compare(a.data(), a.data() + a.size(), b.data(), b.data() + b.size());
+      return std::lexicographical_compare(a.data(), a.data() + a.size(), b.data(),
+                                          b.data() + b.size());
     }
   };
   std::sort(vertices.begin(), vertices.end(), less);

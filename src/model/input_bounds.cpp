@@ -185,7 +185,8 @@ void InputBounds::enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lowe
     const auto column = [](const Eigen::MatrixXd& samples, Eigen::Index k) {
       return Eigen::Map<const Pair>(samples.data() + 2 * k);
     };
-    const auto pair_at = [&](const Where& at, const Eigen::MatrixXd& samples, bool lower_side) -> Pair {
+    const auto pair_at = [&](const Where& at, const Eigen::MatrixXd& samples,
+                             bool lower_side) -> Pair {
       if (at.side < 0) return column(samples, 0);
       if (at.side > 0) return column(samples, count - 1);
       const Pair a = column(samples, at.k - 1), b = column(samples, at.k);

@@ -238,8 +238,10 @@ void PolytopicPredictor::vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lo
   }
 }
 
-[[gnu::always_inline]] inline void PolytopicPredictor::vertex_term_2(const double* lower, const double* upper, double* w_lower,
-                                       double* w_upper) const {
+[[gnu::always_inline]] inline void PolytopicPredictor::vertex_term_2(const double* lower,
+                                                                     const double* upper,
+                                                                     double* w_lower,
+                                                                     double* w_upper) const {
   // The same sums in the same order as vertex_term's general loop, a vertex's two rows at once
   // (Array2d: one SSE2 lane per row, each lane the scalar operations), in registers (the highway
   // models are 2-state: most of their steps come here).

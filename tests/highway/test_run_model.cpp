@@ -110,7 +110,8 @@ std::vector<std::uint64_t> bits_of(const ModelRun& run) {
     out.push_back(static_cast<std::uint64_t>(rows->rows()));
     const std::size_t begin = out.size();
     out.resize(begin + static_cast<std::size_t>(rows->size()));
-    std::memcpy(out.data() + begin, rows->data(), static_cast<std::size_t>(rows->size()) * sizeof(double));
+    std::memcpy(out.data() + begin, rows->data(),
+                static_cast<std::size_t>(rows->size()) * sizeof(double));
   }
   return out;
 }
@@ -118,8 +119,8 @@ std::vector<std::uint64_t> bits_of(const ModelRun& run) {
 TEST(HighwayIntervalHelpers, PointTimesIntervalIsTheFourProductForm) {
   // multiply(a, b) is multiply({a, a}, b) bit for bit: signed zeros, infinities, NaN,
   // subnormals and random values, on either side of each bound.
-  const double special[] = {0.0, -0.0, 1.0, -1.0, 0x1p-1070, -0x1p-1070, 1e308, -1e308,
-                            INFINITY, -INFINITY, NAN, 3.0, -2.5};
+  const double special[] = {0.0,    -0.0,     1.0,       -1.0, 0x1p-1070, -0x1p-1070, 1e308,
+                            -1e308, INFINITY, -INFINITY, NAN,  3.0,       -2.5};
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> unit(-10.0, 10.0);
   std::vector<double> values(std::begin(special), std::end(special));
@@ -134,7 +135,8 @@ TEST(HighwayIntervalHelpers, PointTimesIntervalIsTheFourProductForm) {
     for (const double lo : values) {
       for (const double hi : {lo, 0.0, -0.0, 7.0, double(INFINITY), double(NAN)}) {
         const Bounds b{lo, hi};
-        ASSERT_EQ(bits(multiply(a, b)), bits(multiply(Bounds{a, a}, b))) << a << " [" << lo << ", " << hi << "]";
+        ASSERT_EQ(bits(multiply(a, b)), bits(multiply(Bounds{a, a}, b)))
+            << a << " [" << lo << ", " << hi << "]";
         ++compared;
       }
     }
@@ -168,7 +170,8 @@ TEST(AffineModelRunner, GivesTheRowsOfTheGeneralPath) {
     }
     const Eigen::Index steps = trial % 2 == 0 ? 30 : 8;
     const double dt = 1.0 / 15.0;
-    InputBounds input = InputBounds::constant(Eigen::Vector2d(-0.5, 0.0), Eigen::Vector2d(0.5, 0.0));
+    InputBounds input =
+        InputBounds::constant(Eigen::Vector2d(-0.5, 0.0), Eigen::Vector2d(0.5, 0.0));
     if (trial % 4 != 0) {
       std::vector<double> times;
       MatrixXd lower(2, steps + 1), upper(2, steps + 1);
@@ -178,9 +181,11 @@ TEST(AffineModelRunner, GivesTheRowsOfTheGeneralPath) {
         lower.col(k) << -0.5 - 0.1 * unit(rng), e - unit(rng);
         upper.col(k) << 0.5 + 0.1 * unit(rng), e + unit(rng);
       }
-      input = InputBounds::piecewise_linear_columns(std::move(times), std::move(lower), std::move(upper));
+      input = InputBounds::piecewise_linear_columns(std::move(times), std::move(lower),
+                                                    std::move(upper));
     }
-    Box x0(Eigen::Vector2d(-1.0 - unit(rng), -2.0 * unit(rng)), Eigen::Vector2d(1.0 + unit(rng), -0.0));
+    Box x0(Eigen::Vector2d(-1.0 - unit(rng), -2.0 * unit(rng)),
+           Eigen::Vector2d(1.0 + unit(rng), -0.0));
     HighwayPredictionOptions options;
     options.aggregation = aggregations[trial % 3];
     options.integrator = trial % 8 == 7 ? IntegratorKind::euler : IntegratorKind::guaranteed;
@@ -188,7 +193,8 @@ TEST(AffineModelRunner, GivesTheRowsOfTheGeneralPath) {
     ASSERT_NE(run, nullptr);
 
     std::vector<AffineTerm> general_terms;
-    for (const AffineTerm2& t : terms) general_terms.push_back({t.name, t.lower, t.upper, t.matrix});
+    for (const AffineTerm2& t : terms)
+      general_terms.push_back({t.name, t.lower, t.upper, t.matrix});
     const UncertainDynamics dynamics = UncertainDynamics::affine(A, general_terms);
     changed += choose_metzler_transform(dynamics.A0()).changes_coordinates() ? 1 : 0;
     const LpvSystem system(dynamics, MatrixXd::Identity(2, 2), input, x0);
@@ -206,7 +212,8 @@ TEST(AffineModelRunner, LeavesANonFiniteModelToTheGeneralPath) {
   PredictionCache cache;
   Matrix2d A;
   A << 0.0, 1.0, 0.0, 0.0;
-  const InputBounds input = InputBounds::constant(Eigen::Vector2d(-0.5, 0.0), Eigen::Vector2d(0.5, 0.0));
+  const InputBounds input =
+      InputBounds::constant(Eigen::Vector2d(-0.5, 0.0), Eigen::Vector2d(0.5, 0.0));
   const Box x0(Eigen::Vector2d(-1.0, -1.0), Eigen::Vector2d(1.0, 1.0));
   const HighwayPredictionOptions options;
   const std::vector<AffineTerm2> infinite_range{{"c", 0.0, INFINITY, Matrix2d::Identity()}};

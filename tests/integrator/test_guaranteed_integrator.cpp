@@ -267,18 +267,22 @@ TEST(GuaranteedIntegrator, TwoStateStepGivesTheBitsOfTheGeneralStep) {
         lower.col(k) = d - VectorXd::Constant(m, 0.05);
         upper.col(k) = d + VectorXd::Constant(m, 0.05);
       }
-      input = InputBounds::piecewise_linear_columns(std::move(times), std::move(lower), std::move(upper));
+      input = InputBounds::piecewise_linear_columns(std::move(times), std::move(lower),
+                                                    std::move(upper));
     }
     std::unique_ptr<IntervalPredictor> predictor;
     if (trial % 8 == 7) {
       const MatrixXd spread = random_matrix(2, 2, 0.1).cwiseAbs();
-      predictor = std::make_unique<NaivePredictor>(IntervalMatrix{A0 - spread, A0 + spread}, B, input);
+      predictor =
+          std::make_unique<NaivePredictor>(IntervalMatrix{A0 - spread, A0 + spread}, B, input);
     } else {
       std::vector<MatrixXd> vertices;
       for (int v = 0; v <= trial % 4; ++v) vertices.push_back(random_matrix(2, 2, 0.3));
-      auto polytopic = PolytopicPredictor::from_vertices(A0, vertices, B, input,
-                                                         aggregations[trial % 3]);
-      if (trial % 5 == 0) polytopic->widen_for_model_error(Eigen::Vector2d(1e-12, 3e-12), Eigen::Vector2d(1e-14, 0.0));
+      auto polytopic =
+          PolytopicPredictor::from_vertices(A0, vertices, B, input, aggregations[trial % 3]);
+      if (trial % 5 == 0)
+        polytopic->widen_for_model_error(Eigen::Vector2d(1e-12, 3e-12),
+                                         Eigen::Vector2d(1e-14, 0.0));
       predictor = std::move(polytopic);
     }
     const double dt = step_lengths[(trial / 3) % 3];
@@ -315,12 +319,16 @@ TEST(GuaranteedIntegrator, TwoStateStepGivesTheBitsOfTheGeneralStep) {
       }
       ASSERT_EQ(bits_of(lower[0]), bits_of(lower[1])) << "trial " << trial << ", step " << k;
       ASSERT_EQ(bits_of(upper[0]), bits_of(upper[1])) << "trial " << trial << ", step " << k;
-      ASSERT_EQ(bits_of(tube_lower[0]), bits_of(tube_lower[1])) << "trial " << trial << ", step " << k;
-      ASSERT_EQ(bits_of(tube_upper[0]), bits_of(tube_upper[1])) << "trial " << trial << ", step " << k;
+      ASSERT_EQ(bits_of(tube_lower[0]), bits_of(tube_lower[1]))
+          << "trial " << trial << ", step " << k;
+      ASSERT_EQ(bits_of(tube_upper[0]), bits_of(tube_upper[1]))
+          << "trial " << trial << ", step " << k;
       ASSERT_EQ(bits_of(lower[0]), bits_of(lower[2])) << "trial " << trial << ", step " << k;
       ASSERT_EQ(bits_of(upper[0]), bits_of(upper[2])) << "trial " << trial << ", step " << k;
-      ASSERT_EQ(bits_of(tube_lower[0]), bits_of(tube_lower[2])) << "trial " << trial << ", step " << k;
-      ASSERT_EQ(bits_of(tube_upper[0]), bits_of(tube_upper[2])) << "trial " << trial << ", step " << k;
+      ASSERT_EQ(bits_of(tube_lower[0]), bits_of(tube_lower[2]))
+          << "trial " << trial << ", step " << k;
+      ASSERT_EQ(bits_of(tube_upper[0]), bits_of(tube_upper[2]))
+          << "trial " << trial << ", step " << k;
       ++compared_steps;
     }
   }

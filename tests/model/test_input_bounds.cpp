@@ -116,7 +116,8 @@ TEST(InputBounds, TwoComponentEnclosureIsEachComponentsOwn) {
       }
     }
     const auto both = InputBounds::piecewise_linear_columns(times, lower, upper);
-    const auto first = InputBounds::piecewise_linear_columns(times, lower.topRows(1), upper.topRows(1));
+    const auto first =
+        InputBounds::piecewise_linear_columns(times, lower.topRows(1), upper.topRows(1));
     const auto second =
         InputBounds::piecewise_linear_columns(times, lower.bottomRows(1), upper.bottomRows(1));
     for (int probe = 0; probe < 40; ++probe) {
@@ -129,7 +130,8 @@ TEST(InputBounds, TwoComponentEnclosureIsEachComponentsOwn) {
       second.enclose(t0, t1, lo1, hi1);
       const double expected[4] = {lo0(0), lo1(0), hi0(0), hi1(0)};
       const double got[4] = {lo(0), lo(1), hi(0), hi(1)};
-      EXPECT_EQ(std::memcmp(expected, got, sizeof got), 0) << trial << " [" << t0 << ", " << t1 << "]";
+      EXPECT_EQ(std::memcmp(expected, got, sizeof got), 0)
+          << trial << " [" << t0 << ", " << t1 << "]";
     }
   }
 }

@@ -89,13 +89,13 @@ class GuaranteedIntegrator final : public Integrator {
                         double* lower, double* upper, double* tube_lower, double* tube_upper);
   /// try_step_general for 2 states (the highway models), both components in the two lanes of
   /// one SSE2 register: each lane does the general step's operations in its order.
-  bool try_step_2(const IntervalPredictor& predictor, const Level& level, double t0,
-                  double* lower, double* upper, double* tube_lower, double* tube_upper);
+  bool try_step_2(const IntervalPredictor& predictor, const Level& level, double t0, double* lower,
+                  double* upper, double* tube_lower, double* tube_upper);
   void advance(const IntervalPredictor& predictor, double t0, int depth, double* lower,
                double* upper, double* tube_lower, double* tube_upper);
   /// The step at `depth` whose try failed, in two halves at depth + 1.
-  void split(const IntervalPredictor& predictor, double t0, int depth, double* lower,
-             double* upper, double* tube_lower, double* tube_upper);
+  void split(const IntervalPredictor& predictor, double t0, int depth, double* lower, double* upper,
+             double* tube_lower, double* tube_upper);
 
   static constexpr int max_depth = 12;
   static constexpr std::size_t max_level_sets = 64;  // kept linear parts (then started afresh)
@@ -114,7 +114,8 @@ class GuaranteedIntegrator final : public Integrator {
   Eigen::VectorXd previous_fall_, previous_rise_;  // how far the last tube reached past its start
   bool have_previous_ = false;
   Eigen::VectorXd tube_lower_, tube_upper_;  // for step() without a tube
-  bool known_size_steps_ = true;  // try_step_2 for 2 states (tests compare it with the general step)
+  // try_step_2 for 2 states (tests compare it with the general step).
+  bool known_size_steps_ = true;
   friend struct GuaranteedIntegratorTestAccess;
 };
 
