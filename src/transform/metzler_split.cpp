@@ -1,10 +1,24 @@
 #include <lpvbox/transform/metzler_split.hpp>
 
+#include <cstring>
+
 namespace lpvbox {
 
 MetzlerSplit::MetzlerSplit(const Eigen::MatrixXd& A) { assign(A); }
 
 void MetzlerSplit::assign(const Eigen::MatrixXd& A) {
+  // Already the split of A? Each entry of A is M - N exactly (one of them is zero), and the
+  // split is a function of A's bits: the same bits mean the same split (the highway's lateral
+  // pieces reassign one centre over and over).
+  if (metzler_part.rows() == A.rows() && metzler_part.cols() == A.cols() &&
+      remainder.rows() == A.rows() && remainder.cols() == A.cols()) {
+    bool same = true;
+    for (Eigen::Index k = 0; k < A.size() && same; ++k) {
+      const double a = metzler_part.data()[k] - remainder.data()[k];
+      same = std::memcmp(&a, A.data() + k, sizeof a) == 0;
+    }
+    if (same) return;
+  }
   metzler_part = A;
   remainder.setZero(A.rows(), A.cols());
   for (Eigen::Index j = 0; j < A.cols(); ++j)
