@@ -136,5 +136,40 @@ TEST(InputBounds, TwoComponentEnclosureIsEachComponentsOwn) {
   }
 }
 
+TEST(InputBounds, EnclosureContainsTheBoundsAtEveryTimeOfTheInterval) {
+  // The enclosure over [t0, t1] must contain the bounds at every t of it (evaluate(), which
+  // finds its sample with its own search), and at t0 = t1 be those bounds up to the
+  // interpolation pad: on an even grid (where enclose() guesses the sample) and an uneven one.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const bool even : {true, false}) {
+    std::vector<double> times;
+    Eigen::MatrixXd lower(1, 31), upper(1, 31);
+    for (int k = 0; k < 31; ++k) {
+      times.push_back(even ? static_cast<double>(k) * (1.0 / 15.0)
+                           : (k == 0 ? 0.0 : times.back() + 0.01 + 0.2 * unit(rng)));
+      lower(0, k) = 10.0 * unit(rng) - 5.0;
+      upper(0, k) = lower(0, k) + unit(rng);
+    }
+    const auto input = InputBounds::piecewise_linear_columns(times, lower, upper);
+    for (int probe = 0; probe < 300; ++probe) {
+      const double t0 = (1.1 * unit(rng) - 0.05) * times.back();
+      const double t1 = probe % 4 == 0 ? t0 : t0 + 0.3 * unit(rng);
+      Eigen::VectorXd lo(1), hi(1);
+      input.enclose(t0, t1, lo, hi);
+      for (int s = 0; s <= 10; ++s) {
+        const double t = t0 + (t1 - t0) * s / 10.0;
+        const Box at = input.at(t);
+        EXPECT_LE(lo(0), at.lower(0)) << even << " " << t;
+        EXPECT_GE(hi(0), at.upper(0)) << even << " " << t;
+      }
+      if (t0 == t1) {
+        EXPECT_NEAR(lo(0), input.at(t0).lower(0), 1e-13) << even << " " << t0;
+        EXPECT_NEAR(hi(0), input.at(t0).upper(0), 1e-13) << even << " " << t0;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace lpvbox
