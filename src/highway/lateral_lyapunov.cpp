@@ -173,12 +173,19 @@ double level_after(double w0, double alpha, double gain, const Bounds& t) {
 
 double level_of(const LateralLyapunov& form, const Box& box) {
   LPVBOX_DEMAND(box.lower.size() == 2 && box.upper.size() == 2);
+  // P11 e1^2 + 2 P12 e1 e2 + P22 e2^2 at the four corners; the squared terms are computed once
+  // per coordinate value (the same operations as per corner).
+  const double e1s[2] = {box.lower(0), box.upper(0)}, e2s[2] = {box.lower(1), box.upper(1)};
+  Bounds first[2], last[2];
+  for (int i = 0; i < 2; ++i) {
+    first[i] = multiply(form.P(0, 0), point_product(e1s[i], e1s[i]));
+    last[i] = multiply(form.P(1, 1), point_product(e2s[i], e2s[i]));
+  }
   double level = 0.0;
-  for (const double e1 : {box.lower(0), box.upper(0)}) {
-    for (const double e2 : {box.lower(1), box.upper(1)}) {
-      const Bounds v = add(add(multiply(form.P(0, 0), point_product(e1, e1)),
-                               multiply(2.0 * form.P(0, 1), point_product(e1, e2))),
-                           multiply(form.P(1, 1), point_product(e2, e2)));
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      const Bounds v =
+          add(add(first[i], multiply(2.0 * form.P(0, 1), point_product(e1s[i], e2s[j]))), last[j]);
       level = std::max(level, v[1]);
     }
   }
