@@ -313,7 +313,7 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
               A0, speed, rate_form,
               [&](detail::FixedBasisPiece& storage) -> const PolytopicPredictor& {
                 return storage.build(
-                    *transform, A0, lateral_polytope(lateral_form(speed, options, rate_form), set),
+                    transform, A0, lateral_polytope(lateral_form(speed, options, rate_form), set),
                     input, options.aggregation, options.integrator == IntegratorKind::guaranteed);
               });
         }

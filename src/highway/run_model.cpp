@@ -141,13 +141,14 @@ FixedBasisRunner::FixedBasisRunner(std::shared_ptr<const MetzlerTransform> trans
   }
 }
 
-const PolytopicPredictor& FixedBasisPiece::build(const MetzlerTransform& transform,
-                                                 const Eigen::Matrix2d& A0,
-                                                 const FixedSizePolytope& set,
-                                                 const InputBounds& input, Aggregation aggregation,
-                                                 bool guaranteed) {
+const PolytopicPredictor& FixedBasisPiece::build(
+    const std::shared_ptr<const MetzlerTransform>& transform_pointer, const Eigen::Matrix2d& A0,
+    const FixedSizePolytope& set, const InputBounds& input, Aggregation aggregation,
+    bool guaranteed) {
   constexpr Eigen::Index n = 2;
-  LPVBOX_DEMAND(!set.vertices.empty() && input.is_constant() && input.dimension() == n);
+  LPVBOX_DEMAND(transform_pointer != nullptr && !set.vertices.empty() && input.is_constant() &&
+                input.dimension() == n);
+  const MetzlerTransform& transform = *transform_pointer;
   // The same set around the runner's centre: V_i = A0' + Delta A_i', Delta A_i = V_i - A0.
   vertices_.clear();
   Eigen::Matrix2d abs_max = A0.cwiseAbs();
@@ -173,8 +174,8 @@ const PolytopicPredictor& FixedBasisPiece::build(const MetzlerTransform& transfo
   // aggregation are those of the last build (a vehicle's pieces share its transform).
   const Eigen::Matrix2d B =
       changes ? Eigen::Matrix2d(transform.S_inverse) : Eigen::Matrix2d::Identity();
-  Eigen::Vector2d d_lower, d_upper;
-  input.evaluate(0.0, d_lower, d_upper);
+  // The constant input's bounds (evaluate() of a constant input is its one sample).
+  const Eigen::Vector2d d_lower = input.lower_samples().col(0), d_upper = input.upper_samples().col(0);
   const auto same_bits = [](const auto& a, const auto& b) {
     const auto bytes = static_cast<std::size_t>(a.size()) * sizeof(double);
     return std::memcmp(a.data(), b.data(), bytes) == 0;
@@ -210,7 +211,13 @@ const PolytopicPredictor& FixedBasisPiece::build(const MetzlerTransform& transfo
   if (guaranteed) {
     const double d_max = std::max(d_lower.cwiseAbs().maxCoeff(), d_upper.cwiseAbs().maxCoeff());
     // B = I (its |B| product is exact).
-    const PieceError error = coordinate_error_2(transform, remembered_rows(transform, lateral_hint),
+    if (transform_ != transform_pointer) {  // a lateral run's pieces share one
+      transform_delta_ = remembered_rows(transform, lateral_hint).delta;
+      transform_ = transform_pointer;
+    }
+    lpvbox::detail::TransformError own;
+    own.delta = transform_delta_;  // (coordinate_error_2 reads the delta alone)
+    const PieceError error = coordinate_error_2(transform, own,
                                                 2.0 * abs_max, d_max);
     // The vertices V_i - A0 were rounded: |fl(V - A0) - (V - A0)| <= u |V - A0|, per ||x||.
     // Every factor is >= 0: fixed-size products, no temporaries on the heap.

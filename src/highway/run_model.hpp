@@ -117,9 +117,10 @@ struct FixedSizePolytope {
 class FixedBasisPiece {
  public:
   /// The piece for `set` (`input` constant, of dimension 2), valid until the next build.
-  const PolytopicPredictor& build(const MetzlerTransform& transform, const Eigen::Matrix2d& A0,
-                                  const FixedSizePolytope& set, const InputBounds& input,
-                                  Aggregation aggregation, bool guaranteed);
+  const PolytopicPredictor& build(const std::shared_ptr<const MetzlerTransform>& transform,
+                                  const Eigen::Matrix2d& A0, const FixedSizePolytope& set,
+                                  const InputBounds& input, Aggregation aggregation,
+                                  bool guaranteed);
   /// The last build's piece.
   const PolytopicPredictor& piece() const { return *piece_; }
 
@@ -131,6 +132,9 @@ class FixedBasisPiece {
   Eigen::MatrixXd B_;
   Eigen::Vector2d d_lower_ = Eigen::Vector2d::Zero(), d_upper_ = Eigen::Vector2d::Zero();
   Aggregation aggregation_ = Aggregation::sum;
+  // The transform of the last build (kept alive, so compared by identity) and its |Q - S| bound.
+  std::shared_ptr<const MetzlerTransform> transform_;
+  double transform_delta_ = 0.0;
 };
 
 /// Eq. (IP_main) run piecewise in one fixed basis \f$z = S^{-1}x\f$ over successive sub-horizons

@@ -93,8 +93,13 @@ InputBounds InputBounds::piecewise_linear_columns(std::vector<double> times, Eig
   check_times(times, static_cast<std::size_t>(lower.cols()),
               static_cast<std::size_t>(upper.cols()));
   const Eigen::Index m = lower.rows();
+  // Every sample checked at once (the highway's inputs: one per step); one by one, in the
+  // times' order, only to name the first bad one.
+  const bool samples_ok = upper.rows() == m && lower.allFinite() && upper.allFinite() &&
+                          (lower.array() <= upper.array()).all();
   for (std::size_t k = 0; k < times.size(); ++k) {
     check_time(times, k);
+    if (samples_ok) continue;
     const auto c = static_cast<Eigen::Index>(k);
     check_sample(lower.col(c), upper.col(c), m, [k] { return "input[" + std::to_string(k) + "]"; });
   }

@@ -91,12 +91,13 @@ TEST(FixedBasisPiece, BuiltInPlaceIsThePieceOfTheGeneralPath) {
   for (int trial = 0; trial < 40; ++trial) {
     Matrix2d A0;
     A0 << 0.0, 15.0 + trial % 5 * 3.0, -(0.05 + 0.02 * (trial % 4)), -(0.5 + 0.1 * (trial % 3));
-    const MetzlerTransform transform = choose_metzler_transform(A0);
+    const auto kept = std::make_shared<const MetzlerTransform>(choose_metzler_transform(A0));
+    const MetzlerTransform& transform = *kept;
     const auto aggregation = trial % 3 == 0 ? Aggregation::max : Aggregation::max_lemma1;
     for (const int count : {8, 4}) {
       const FixedSizePolytope set = random_set(A0 + 0.1 * Matrix2d::Random(), count);
       FixedBasisPiece& storage = count == 8 ? eight : four;
-      const PolytopicPredictor& built = storage.build(transform, A0, set, input, aggregation, true);
+      const PolytopicPredictor& built = storage.build(kept, A0, set, input, aggregation, true);
       EXPECT_EQ(outputs(built), outputs(general_piece(transform, A0, set, input, aggregation)))
           << trial << " " << count;
     }
