@@ -175,7 +175,8 @@ const PolytopicPredictor& FixedBasisPiece::build(
   const Eigen::Matrix2d B =
       changes ? Eigen::Matrix2d(transform.S_inverse) : Eigen::Matrix2d::Identity();
   // The constant input's bounds (evaluate() of a constant input is its one sample).
-  const Eigen::Vector2d d_lower = input.lower_samples().col(0), d_upper = input.upper_samples().col(0);
+  const Eigen::Vector2d d_lower = input.lower_samples().col(0),
+                        d_upper = input.upper_samples().col(0);
   const auto same_bits = [](const auto& a, const auto& b) {
     const auto bytes = static_cast<std::size_t>(a.size()) * sizeof(double);
     return std::memcmp(a.data(), b.data(), bytes) == 0;
@@ -217,8 +218,7 @@ const PolytopicPredictor& FixedBasisPiece::build(
     }
     lpvbox::detail::TransformError own;
     own.delta = transform_delta_;  // (coordinate_error_2 reads the delta alone)
-    const PieceError error = coordinate_error_2(transform, own,
-                                                2.0 * abs_max, d_max);
+    const PieceError error = coordinate_error_2(transform, own, 2.0 * abs_max, d_max);
     // The vertices V_i - A0 were rounded: |fl(V - A0) - (V - A0)| <= u |V - A0|, per ||x||.
     // Every factor is >= 0: fixed-size products, no temporaries on the heap.
     const Eigen::Matrix2d P_abs = transform.S_inverse.cwiseAbs(), S_abs = transform.S.cwiseAbs();

@@ -165,10 +165,13 @@ void InputBounds::enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lowe
       // std::upper_bound's answer (the first sample after t), tried first where evenly spaced
       // samples would put it (the highway's inputs are sampled on the step grid).
       const std::size_t last = times.size() - 1;
-      const double position = (t - times.front()) / (times.back() - times.front()) * static_cast<double>(last);
-      std::size_t k = std::min(last, std::max<std::size_t>(1, static_cast<std::size_t>(position) + 1));
+      const double position =
+          (t - times.front()) / (times.back() - times.front()) * static_cast<double>(last);
+      std::size_t k =
+          std::min(last, std::max<std::size_t>(1, static_cast<std::size_t>(position) + 1));
       if (!(times[k - 1] <= t && t < times[k])) {
-        k = static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), t) - times.begin());
+        k = static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), t) -
+                                     times.begin());
       }
       at.k = static_cast<Eigen::Index>(k);
       at.w = (t - times[k - 1]) / (times[k] - times[k - 1]);
