@@ -317,18 +317,12 @@ TEST(GuaranteedIntegrator, TwoStateStepGivesTheBitsOfTheGeneralStep) {
         ++throwing_runs;
         break;
       }
-      ASSERT_EQ(bits_of(lower[0]), bits_of(lower[1])) << "trial " << trial << ", step " << k;
-      ASSERT_EQ(bits_of(upper[0]), bits_of(upper[1])) << "trial " << trial << ", step " << k;
-      ASSERT_EQ(bits_of(tube_lower[0]), bits_of(tube_lower[1]))
-          << "trial " << trial << ", step " << k;
-      ASSERT_EQ(bits_of(tube_upper[0]), bits_of(tube_upper[1]))
-          << "trial " << trial << ", step " << k;
-      ASSERT_EQ(bits_of(lower[0]), bits_of(lower[2])) << "trial " << trial << ", step " << k;
-      ASSERT_EQ(bits_of(upper[0]), bits_of(upper[2])) << "trial " << trial << ", step " << k;
-      ASSERT_EQ(bits_of(tube_lower[0]), bits_of(tube_lower[2]))
-          << "trial " << trial << ", step " << k;
-      ASSERT_EQ(bits_of(tube_upper[0]), bits_of(tube_upper[2]))
-          << "trial " << trial << ", step " << k;
+      for (int i = 1; i < 3; ++i) {  // the general step, the arrays' entry point
+        ASSERT_EQ(bits_of(lower[0]), bits_of(lower[i])) << trial << " " << k << " " << i;
+        ASSERT_EQ(bits_of(upper[0]), bits_of(upper[i])) << trial << " " << k << " " << i;
+        ASSERT_EQ(bits_of(tube_lower[0]), bits_of(tube_lower[i])) << trial << " " << k << " " << i;
+        ASSERT_EQ(bits_of(tube_upper[0]), bits_of(tube_upper[i])) << trial << " " << k << " " << i;
+      }
       ++compared_steps;
     }
   }
