@@ -305,7 +305,7 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
           transform = cache->prediction.metzler_transform(scratch.A0);
         }
         if (!runner[lane]) {
-          runner[lane].emplace(transform, A0, e, cache->prediction.integrator(options.integrator, 2),
+          runner[lane].emplace(transform, e, cache->prediction.integrator(options.integrator, 2),
                                options.integrator);
         }
         if (piece == nullptr) {

@@ -113,28 +113,35 @@ void multiply_2(const Eigen::MatrixXd& A, const Box& x, Eigen::Ref<Eigen::Vector
   lpvbox::detail::lemma1_product(plus.data(), minus.data(), 2, 2, x.lower.data(), x.upper.data(),
                                  lower, upper);
 }
+
+/// z0 = S^-1 x0 as predict() maps the initial box: eq. (Interval1), and with `outward`
+/// (guaranteed) widened by its rounding, gamma(2n + 2) |S^-1| 1 ||x0||_inf per row.
+void initial_z_box(const MetzlerTransform& transform, const Box& x0, bool outward,
+                   Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) {
+  multiply_2(transform.S_inverse, x0, lower, upper);
+  if (!outward) return;
+  const Eigen::Vector2d forward =
+      rounding::gamma(2 * 2 + 2) * transform.S_inverse.cwiseAbs().rowwise().sum();
+  const double norm = std::max(x0.lower.cwiseAbs().maxCoeff(), x0.upper.cwiseAbs().maxCoeff());
+  for (Eigen::Index i = 0; i < 2; ++i) {
+    const double pad = forward(i) * norm + rounding::underflow(8);
+    lower(i) = rounding::down(lower(i) - pad);
+    upper(i) = rounding::up(upper(i) + pad);
+  }
+}
 }  // namespace
 
-FixedBasisRunner::FixedBasisRunner(std::shared_ptr<const MetzlerTransform> transform,
-                                   const Eigen::Matrix2d& A0, const Box& x0, Integrator& integrator,
-                                   IntegratorKind kind)
+FixedBasisRunner::FixedBasisRunner(std::shared_ptr<const MetzlerTransform> transform, const Box& x0,
+                                   Integrator& integrator, IntegratorKind kind)
     : transform_(std::move(transform)),
       integrator_(&integrator),
       guaranteed_integrator_(dynamic_cast<GuaranteedIntegrator*>(&integrator)),
       guaranteed_(kind == IntegratorKind::guaranteed),
       S_plus_(positive_part(transform_->S)),
       S_minus_(negative_part(transform_->S)) {
-  LPVBOX_DEMAND(A0.rows() == 2 && A0.cols() == 2 && x0.size() == 2 && transform_->S.rows() == 2);
-  multiply_2(transform_->S_inverse, x0, z_lower_, z_upper_);
+  LPVBOX_DEMAND(x0.size() == 2 && transform_->S.rows() == 2 && transform_->S.cols() == 2);
+  initial_z_box(*transform_, x0, guaranteed_, z_lower_, z_upper_);
   if (guaranteed_) {
-    const Eigen::Vector2d forward = rounding::gamma(2 * static_cast<int>(A0.rows()) + 2) *
-                                    transform_->S_inverse.cwiseAbs().rowwise().sum();
-    const double norm = std::max(x0.lower.cwiseAbs().maxCoeff(), x0.upper.cwiseAbs().maxCoeff());
-    for (Eigen::Index i = 0; i < 2; ++i) {
-      const double pad = forward(i) * norm + rounding::underflow(8);
-      z_lower_(i) = rounding::down(z_lower_(i) - pad);
-      z_upper_(i) = rounding::up(z_upper_(i) + pad);
-    }
     // back_rows depends on S and S^-1 only (coordinate_error's other rows are the piece's):
     // remembered for the last few transforms, by the exact bits of S and S^-1.
     back_rows_ = remembered_rows(*transform_, lateral_hint).back_rows;
@@ -327,7 +334,7 @@ const ModelRun* AffineModelRunner::run(const Eigen::Matrix2d& A,
     predictor_->assign_vertices(centre_, predictor_vertices, B_, input, options.aggregation);
   }
   if (changes) {
-    multiply_2(transform->S_inverse, x0, z0.lower, z0.upper);
+    initial_z_box(*transform, x0, outward, z0.lower, z0.upper);
     if (outward) {
       // coordinate_error(transform, system): |A(theta)| bounded by the hull of the dynamics
       // and by |A0| + max_i |Delta A_i|, the largest |d| of the input samples.
@@ -352,14 +359,6 @@ const ModelRun* AffineModelRunner::run(const Eigen::Matrix2d& A,
         d_max = std::max(d_max, d_upper.col(k).cwiseAbs().maxCoeff());
       const PieceError error = coordinate_error_2(*transform, own, A_abs, d_max);
       predictor_->widen_for_model_error(error.state_rows, error.input_pad);
-      const Eigen::Vector2d forward =
-          rounding::gamma(2 * 2 + 2) * transform->S_inverse.cwiseAbs().rowwise().sum();
-      const double norm = std::max(x0.lower.cwiseAbs().maxCoeff(), x0.upper.cwiseAbs().maxCoeff());
-      for (Eigen::Index i = 0; i < 2; ++i) {
-        const double pad = forward(i) * norm + rounding::underflow(8);
-        z0.lower(i) = rounding::down(z0.lower(i) - pad);
-        z0.upper(i) = rounding::up(z0.upper(i) + pad);
-      }
       back_rows = own.back_rows;
     }
   }

@@ -148,10 +148,11 @@ class FixedBasisPiece {
 /// The lateral models are 2-state: the runner's vectors and matrices are fixed-size.
 class FixedBasisRunner {
  public:
-  /// `transform` is choose_metzler_transform(A0) of a 2x2 A0; `integrator` (of `kind`,
-  /// dimension 2) is borrowed and reset at every piece.
-  FixedBasisRunner(std::shared_ptr<const MetzlerTransform> transform, const Eigen::Matrix2d& A0,
-                   const Box& x0, Integrator& integrator, IntegratorKind kind);
+  /// `transform` is choose_metzler_transform(A0) of the runner's 2x2 centre A0 (the pieces'
+  /// FixedBasisPiece::build takes A0 itself); `integrator` (of `kind`, dimension 2) is borrowed
+  /// and reset at every piece.
+  FixedBasisRunner(std::shared_ptr<const MetzlerTransform> transform, const Box& x0,
+                   Integrator& integrator, IntegratorKind kind);
   /// Advances `steps` steps of `dt` with `piece` (FixedBasisPiece::build with this runner's
   /// transform and A0). Writes the x-boxes at the ends of the steps into rows 0..steps-1 of
   /// lower / upper.
