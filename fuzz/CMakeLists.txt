@@ -1,4 +1,5 @@
-# libFuzzer targets (LPVBOX_BUILD_FUZZERS=ON, clang only; see the `fuzz` preset).
+# libFuzzer targets (LPVBOX_BUILD_FUZZERS=ON, clang only; the `fuzz` preset builds them alone, the
+# `asan` preset with the sanitised tests, which CI runs).
 #
 # The fuzz target is compiled and linked with -fsanitize=fuzzer,address,undefined. The library it
 # exercises must be instrumented too (coverage for libFuzzer, ASan, UBSan): the `fuzz` preset puts
