@@ -29,19 +29,23 @@ constexpr double underflow(int m) { return m * 0x1p-960; }
 /// \f$x\f$ rounded towards \f$-\infty\f$ by one unit in the last place: a lower bound of any real
 /// number whose round-to-nearest image is x. The same as std::nextafter(x, -inf) (NaN and -inf
 /// unchanged, +-0 to -denorm_min), by stepping the bits: nextafter is a library call, and it was
-/// 8-21 % of the highway predictor's instructions.
+/// 8-21 % of the highway predictor's instructions. IEEE order is sign-magnitude: the bits step
+/// by -1 for x > 0 (and +inf), by +1 for x < 0 (and -0); the sign picks the step without a branch.
 inline double down(double x) {
-  if (!(x > -std::numeric_limits<double>::infinity())) return x;  // NaN or -inf
-  if (x == 0.0) return -std::numeric_limits<double>::denorm_min();
   const auto bits = std::bit_cast<std::uint64_t>(x);
-  return std::bit_cast<double>(x > 0.0 ? bits - 1 : bits + 1);  // IEEE order is sign-magnitude
+  if (!(x > -std::numeric_limits<double>::infinity()) || bits == 0) [[unlikely]] {
+    return bits == 0 ? -std::numeric_limits<double>::denorm_min() : x;  // +0; NaN or -inf
+  }
+  return std::bit_cast<double>(bits - 1 + ((bits >> 63) << 1));
 }
-/// The mirror of down(): std::nextafter(x, +inf).
+/// The mirror of down(): std::nextafter(x, +inf) (NaN and +inf unchanged, +-0 to denorm_min).
 inline double up(double x) {
-  if (!(x < std::numeric_limits<double>::infinity())) return x;  // NaN or +inf
-  if (x == 0.0) return std::numeric_limits<double>::denorm_min();
+  constexpr std::uint64_t minus_zero = std::uint64_t{1} << 63;
   const auto bits = std::bit_cast<std::uint64_t>(x);
-  return std::bit_cast<double>(x > 0.0 ? bits + 1 : bits - 1);
+  if (!(x < std::numeric_limits<double>::infinity()) || bits == minus_zero) [[unlikely]] {
+    return bits == minus_zero ? std::numeric_limits<double>::denorm_min() : x;  // -0; NaN or +inf
+  }
+  return std::bit_cast<double>(bits + 1 - ((bits >> 63) << 1));
 }
 
 }  // namespace lpvbox::rounding
