@@ -417,13 +417,15 @@ bool GuaranteedIntegrator::try_step_2(const IntervalPredictor& predictor, const 
   }
   Pair ll = Pair::Zero(), lu = Pair::Zero();
   {
-    const double* m = predictor.linear_metzler().data();
+    // The bound set's copies of the predictor's M and N (the same bits, checked by bind()):
+    // no virtual calls, around which the pairs would be spilled.
+    const double* m = current_->M.data();
     ll += In(m) * xl(0);
     lu += In(m) * xu(0);
     ll += In(m + 2) * xl(1);
     lu += In(m + 2) * xu(1);
     if (has_cross_) {
-      const double* c = predictor.linear_cross().data();
+      const double* c = current_->N.data();
       ll -= In(c) * xu(0);
       lu -= In(c) * xl(0);
       ll -= In(c + 2) * xu(1);
