@@ -2,6 +2,7 @@
 #include <lpvbox/integrator/guaranteed_integrator.hpp>
 #include <lpvbox/interval/rounding.hpp>
 
+#include "../predictor/pair_remainder.hpp"
 #include "../shared_memo.hpp"
 
 #include <algorithm>
@@ -179,6 +180,27 @@ void GuaranteedIntegrator::step_enclosed_2(const IntervalPredictor& predictor, d
                         ? try_step_2(predictor, here, t, lower, upper, tube_lower, tube_upper)
                         : try_step(predictor, here, t, lower, upper, tube_lower, tube_upper);
   if (!done) split(predictor, t, 0, lower, upper, tube_lower, tube_upper);
+}
+
+void GuaranteedIntegrator::step_enclosed_2(const PolytopicPredictor& predictor, double t,
+                                           double dt, double* lower, double* upper,
+                                           double* tube_lower, double* tube_upper) {
+  const IntervalPredictor& any = predictor;
+  if (!predictor.has_pair_remainder() || !known_size_steps_) {
+    return step_enclosed_2(any, t, dt, lower, upper, tube_lower, tube_upper);
+  }
+  LPVBOX_DEMAND(n_ == 2);
+  if (predictor_ != &any || dt_ != dt) bind(predictor, dt);
+  const std::vector<Level>& built = current_->levels;
+  const Level& here = !built.empty() ? built.front() : level(0);
+  const auto remainder = [&predictor](double t0, double t1, const double* guess_lower,
+                                      const double* guess_upper, double* remainder_lower,
+                                      double* remainder_upper) {
+    predictor.remainder_pair(t0, t1, guess_lower, guess_upper, remainder_lower, remainder_upper);
+  };
+  if (!try_pair_step(here, t, lower, upper, tube_lower, tube_upper, remainder)) {
+    split(predictor, t, 0, lower, upper, tube_lower, tube_upper);
+  }
 }
 
 void GuaranteedIntegrator::advance(const IntervalPredictor& predictor, double t0, int depth,
@@ -392,6 +414,19 @@ bool GuaranteedIntegrator::try_step_general(const IntervalPredictor& predictor, 
 bool GuaranteedIntegrator::try_step_2(const IntervalPredictor& predictor, const Level& level,
                                       double t0, double* lower, double* upper, double* tube_lower,
                                       double* tube_upper) {
+  const auto remainder = [&predictor](double t_begin, double t_end, const double* guess_lower,
+                                      const double* guess_upper, double* remainder_lower,
+                                      double* remainder_upper) {
+    predictor.remainder_bounds_2(t_begin, t_end, guess_lower, guess_upper, remainder_lower,
+                                 remainder_upper);
+  };
+  return try_pair_step(level, t0, lower, upper, tube_lower, tube_upper, remainder);
+}
+
+template <typename Remainder>
+bool GuaranteedIntegrator::try_pair_step(const Level& level, double t0, double* lower,
+                                         double* upper, double* tube_lower, double* tube_upper,
+                                         const Remainder& remainder) {
   // try_step_general's step, line for line (see there for the why), on pairs: component i in
   // lane i. Eigen's min/max of arrays are std::min/std::max per lane (the same argument order),
   // and the norms are reduced over the lanes in the scalar loops' order.
@@ -440,7 +475,7 @@ bool GuaranteedIntegrator::try_step_2(const IntervalPredictor& predictor, const 
   constexpr int attempts = 4;
   for (int attempt = 0; attempt < attempts; ++attempt) {
     double w_lower[2], w_upper[2];
-    predictor.remainder_bounds_2(t_begin, t_end, gl.data(), gu.data(), w_lower, w_upper);
+    remainder(t_begin, t_end, gl.data(), gu.data(), w_lower, w_upper);
     const Pair wl = In(w_lower), wu = In(w_upper);
     const Pair rl = ll + wl, ru = lu + wu;
     const Pair e = g * (linear_rows * state_norm + ll.abs() + lu.abs() + wl.abs() + wu.abs()) + eta;

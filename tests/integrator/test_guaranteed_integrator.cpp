@@ -236,7 +236,8 @@ TEST(GuaranteedIntegrator, TwoStateStepGivesTheBitsOfTheGeneralStep) {
   // vertices and every aggregation, Metzler centres and not (N = 0 and N != 0), constant and
   // time-varying inputs, with and without a model error, the naive predictor; step lengths
   // that need no split, retries, and splits. Both steps, and the 2-state step entered on arrays
-  // (step_enclosed_2), must give the same bits everywhere.
+  // (step_enclosed_2, for any predictor and for a PolytopicPredictor, whose remainder it
+  // inlines), must give the same bits everywhere.
   std::mt19937 rng(20261214);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const auto random_matrix = [&](Eigen::Index rows, Eigen::Index cols, double scale) {
@@ -271,6 +272,7 @@ TEST(GuaranteedIntegrator, TwoStateStepGivesTheBitsOfTheGeneralStep) {
                                                     std::move(upper));
     }
     std::unique_ptr<IntervalPredictor> predictor;
+    const PolytopicPredictor* polytope = nullptr;  // predictor, when it is one
     if (trial % 8 == 7) {
       const MatrixXd spread = random_matrix(2, 2, 0.1).cwiseAbs();
       predictor =
@@ -283,26 +285,31 @@ TEST(GuaranteedIntegrator, TwoStateStepGivesTheBitsOfTheGeneralStep) {
       if (trial % 5 == 0)
         polytopic->widen_for_model_error(Eigen::Vector2d(1e-12, 3e-12),
                                          Eigen::Vector2d(1e-14, 0.0));
+      polytope = polytopic.get();
       predictor = std::move(polytopic);
     }
     const double dt = step_lengths[(trial / 3) % 3];
-    GuaranteedIntegrator known_size(2), general(2), on_arrays(2);
+    GuaranteedIntegrator known_size(2), general(2), on_arrays(2), on_polytope(2);
     GuaranteedIntegratorTestAccess::use_general_steps(general);
-    VectorXd lower[3], upper[3], tube_lower[3], tube_upper[3];
+    const int ways = polytope != nullptr ? 4 : 3;
+    VectorXd lower[4], upper[4], tube_lower[4], tube_upper[4];
     const VectorXd x0 = random_matrix(2, 1, 2.0);
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < ways; ++i) {
       lower[i] = x0 - VectorXd::Constant(2, 0.1);
       upper[i] = x0 + VectorXd::Constant(2, 0.2);
       tube_lower[i] = tube_upper[i] = VectorXd::Zero(2);
     }
     for (int k = 0; k < 12; ++k) {
-      bool threw[3] = {false, false, false};
-      GuaranteedIntegrator* integrators[3] = {&known_size, &general, &on_arrays};
-      for (int i = 0; i < 3; ++i) {
+      bool threw[4] = {false, false, false, false};
+      GuaranteedIntegrator* integrators[2] = {&known_size, &general};
+      for (int i = 0; i < ways; ++i) {
         try {
-          if (i == 2) {  // the arrays' entry point (the highway runners')
+          if (i == 2) {  // the arrays' entry point
             on_arrays.step_enclosed_2(*predictor, k * dt, dt, lower[i].data(), upper[i].data(),
                                       tube_lower[i].data(), tube_upper[i].data());
+          } else if (i == 3) {  // and a polytope's (the highway runners')
+            on_polytope.step_enclosed_2(*polytope, k * dt, dt, lower[i].data(), upper[i].data(),
+                                        tube_lower[i].data(), tube_upper[i].data());
           } else {
             integrators[i]->step_enclosed(*predictor, k * dt, dt, lower[i], upper[i], tube_lower[i],
                                           tube_upper[i]);
@@ -313,11 +320,14 @@ TEST(GuaranteedIntegrator, TwoStateStepGivesTheBitsOfTheGeneralStep) {
       }
       ASSERT_EQ(threw[0], threw[1]) << "trial " << trial << ", step " << k;
       ASSERT_EQ(threw[0], threw[2]) << "trial " << trial << ", step " << k;
+      if (ways == 4) {
+        ASSERT_EQ(threw[0], threw[3]) << "trial " << trial << ", step " << k;
+      }
       if (threw[0]) {
         ++throwing_runs;
         break;
       }
-      for (int i = 1; i < 3; ++i) {  // the general step, the arrays' entry point
+      for (int i = 1; i < ways; ++i) {  // the general step, the arrays' entry points
         ASSERT_EQ(bits_of(lower[0]), bits_of(lower[i])) << trial << " " << k << " " << i;
         ASSERT_EQ(bits_of(upper[0]), bits_of(upper[i])) << trial << " " << k << " " << i;
         ASSERT_EQ(bits_of(tube_lower[0]), bits_of(tube_lower[i])) << trial << " " << k << " " << i;

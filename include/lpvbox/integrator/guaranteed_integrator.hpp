@@ -13,6 +13,8 @@
 
 namespace lpvbox {
 
+class PolytopicPredictor;
+
 /// One step of the predictor in its cooperative form \f$\dot{y} = J y + \varphi(t, y)\f$,
 /// \f$y = (\underline{x}, -\overline{x})\f$ (IntervalPredictor, docs/soundness.md).
 ///
@@ -54,6 +56,10 @@ class GuaranteedIntegrator final : public Integrator {
   /// the same values, without the dynamic views and their size checks.
   void step_enclosed_2(const IntervalPredictor& predictor, double t, double dt, double* lower,
                        double* upper, double* tube_lower, double* tube_upper);
+  /// step_enclosed_2() of a PolytopicPredictor: its remainder runs inside the step, without a
+  /// virtual call (the same values).
+  void step_enclosed_2(const PolytopicPredictor& predictor, double t, double dt, double* lower,
+                       double* upper, double* tube_lower, double* tube_upper);
 
  private:
   /// \f$\Phi(h)\f$'s enclosure for one (M, N, h), as the integrator uses it (immutable: shared
@@ -91,6 +97,11 @@ class GuaranteedIntegrator final : public Integrator {
   /// one SSE2 register: each lane does the general step's operations in its order.
   bool try_step_2(const IntervalPredictor& predictor, const Level& level, double t0, double* lower,
                   double* upper, double* tube_lower, double* tube_upper);
+  /// try_step_2 with the remainder bounds of a guess from `remainder(t0, t1, guess_lower,
+  /// guess_upper, remainder_lower, remainder_upper)`.
+  template <typename Remainder>
+  bool try_pair_step(const Level& level, double t0, double* lower, double* upper,
+                     double* tube_lower, double* tube_upper, const Remainder& remainder);
   void advance(const IntervalPredictor& predictor, double t0, int depth, double* lower,
                double* upper, double* tube_lower, double* tube_upper);
   /// The step at `depth` whose try failed, in two halves at depth + 1.

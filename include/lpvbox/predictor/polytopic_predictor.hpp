@@ -107,7 +107,17 @@ class PolytopicPredictor final : public IntervalPredictor {
                    Eigen::Ref<Eigen::VectorXd> w_upper) const;
 
   /// vertex_term() for 2 states and a polytope (the max aggregations), on raw arrays.
-  void vertex_term_2(const double* lower, const double* upper, double* w_lower, double* w_upper) const;
+  inline void vertex_term_2(const double* lower, const double* upper, double* w_lower,
+                            double* w_upper) const;
+  /// Whether remainder_pair() is remainder_bounds_2() (2 states, a polytope, a max aggregation).
+  bool has_pair_remainder() const {
+    return !per_entry_ && aggregation_ != Aggregation::sum && split_.metzler_part.rows() == 2;
+  }
+  /// remainder_bounds_2() when has_pair_remainder(): inline (src/predictor/pair_remainder.hpp),
+  /// so that GuaranteedIntegrator's 2-state step runs it without a call.
+  inline void remainder_pair(double t0, double t1, const double* lower, const double* upper,
+                             double* remainder_lower, double* remainder_upper) const;
+  friend class GuaranteedIntegrator;
 
   MetzlerSplit split_;
   Eigen::MatrixXd delta_plus_, delta_minus_;  // sum aggregation, and the interval form's ranges
