@@ -7,19 +7,24 @@
 
 namespace lpvbox::highway {
 
-std::vector<int> followed_lanes(int target_lane, LaneModel model, int lanes) {
+LaneSet followed_lane_set(int target_lane, LaneModel model, int lanes) {
   if (target_lane < 0 || target_lane >= lanes) {
     throw InputError("target_lane: expected a lane in [0, " + std::to_string(lanes - 1) +
                      "], got " + std::to_string(target_lane));
   }
-  std::vector<int> out;
+  LaneSet out;
   const auto push = [&](int lane) {
-    if (lane >= 0 && lane < lanes) out.push_back(lane);
+    if (lane >= 0 && lane < lanes) out.lanes[out.count++] = lane;
   };
   if (model == LaneModel::all) push(target_lane - 1);
   push(target_lane);
   if (model == LaneModel::right || model == LaneModel::all) push(target_lane + 1);
   return out;
+}
+
+std::vector<int> followed_lanes(int target_lane, LaneModel model, int lanes) {
+  const LaneSet set = followed_lane_set(target_lane, model, lanes);
+  return {set.begin(), set.end()};
 }
 
 std::vector<double> decision_steps(double t0, double horizon_steps, double dt, double period) {

@@ -132,12 +132,13 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   const auto count = static_cast<std::size_t>(steps + 1);
   const auto n_lanes = static_cast<std::size_t>(lanes);
   // Per lane: the box of e = [y - y_L, psi - psi_L] of the trajectories that track lane L now.
-  std::vector<std::optional<Box>> box(n_lanes);
+  std::vector<std::optional<Box>>& box = cache->lateral_scratch.boxes;
+  box.assign(n_lanes, std::nullopt);
   const VehicleState& err = vehicle.observation_error;
   // In the rate form the second state is w = v (psi - psi_L) (lateral_rate_system).
   const Bounds heading0{vehicle.state.heading - err.heading, vehicle.state.heading + err.heading};
   const Bounds second0 = rate_form ? detail::multiply(own.v.front(), heading0) : heading0;
-  for (const int lane : followed_lanes(vehicle.target_lane, options.lane_model, lanes)) {
+  for (const int lane : followed_lane_set(vehicle.target_lane, options.lane_model, lanes)) {
     const double yl = lane_center(lane, lane_width);
     const Bounds ey = add(Bounds{vehicle.state.y - err.y, vehicle.state.y + err.y}, -yl);
     box[static_cast<std::size_t>(lane)] =
@@ -181,7 +182,9 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   };
   // Novel method: one fixed basis per lane for the whole horizon (no wrapping at refreshes), with
   // the centre A0 at the middle of the parameter box over the whole horizon.
-  std::vector<std::optional<detail::FixedBasisRunner>> runner(n_lanes);
+  std::vector<std::optional<detail::FixedBasisRunner>>& runner = scratch.runners;
+  runner.clear();
+  runner.resize(n_lanes);
   std::shared_ptr<const MetzlerTransform> transform;  // of A0, shared by every lane's runner
   Eigen::Matrix2d A0;
   {

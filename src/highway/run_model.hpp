@@ -250,6 +250,9 @@ struct LateralScratch {
   FixedSizePolytope set;  // a piece's admissible set
   Box rate_box;           // e with w = v psi
   Eigen::MatrixXd A0;     // the runners' centre, for the transform lookup
+  // Per lane, for one form at a time (their storage kept between vehicles):
+  std::vector<std::optional<Box>> boxes;                 // e of the trajectories tracking it
+  std::vector<std::optional<FixedBasisRunner>> runners;  // its novel run
 };
 
 /// Everything predict_traffic's models can share within one options set: changes of coordinates,

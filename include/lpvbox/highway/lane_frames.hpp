@@ -18,6 +18,18 @@ inline double lane_center(int lane, double lane_width) { return static_cast<doub
 /// @throws InputError when the target lane is not a lane of the road.
 std::vector<int> followed_lanes(int target_lane, LaneModel model, int lanes);
 
+/// At most three lanes, in order (followed_lane_set()).
+struct LaneSet {
+  int lanes[3] = {0, 0, 0};
+  int count = 0;
+  const int* begin() const { return lanes; }
+  const int* end() const { return lanes + count; }
+};
+/// followed_lanes() in place, without an allocation (the per-vehicle predictors ask for every
+/// vehicle).
+/// @throws InputError when the target lane is not a lane of the road.
+LaneSet followed_lane_set(int target_lane, LaneModel model, int lanes);
+
 /// The lane-change decision instants inside the horizon, in units of steps from t0 (not
 /// necessarily integers): \f$\tau = (m P - t_0)/dt \in [0, K)\f$ for the integers m, with P the
 /// decision period. Values within 1e-6 of an integer are snapped to it.
