@@ -182,9 +182,9 @@ void GuaranteedIntegrator::step_enclosed_2(const IntervalPredictor& predictor, d
   if (!done) split(predictor, t, 0, lower, upper, tube_lower, tube_upper);
 }
 
-void GuaranteedIntegrator::step_enclosed_2(const PolytopicPredictor& predictor, double t,
-                                           double dt, double* lower, double* upper,
-                                           double* tube_lower, double* tube_upper) {
+void GuaranteedIntegrator::step_enclosed_2(const PolytopicPredictor& predictor, double t, double dt,
+                                           double* lower, double* upper, double* tube_lower,
+                                           double* tube_upper) {
   const IntervalPredictor& any = predictor;
   if (!predictor.has_pair_remainder() || !known_size_steps_) {
     return step_enclosed_2(any, t, dt, lower, upper, tube_lower, tube_upper);
