@@ -168,39 +168,56 @@ void GuaranteedIntegrator::step_enclosed(const IntervalPredictor& predictor, dou
   advance(predictor, t, 0, lower.data(), upper.data(), tube_lower.data(), tube_upper.data());
 }
 
+namespace {
+
+/// A predictor's 2-state remainder through its virtual interface.
+struct VirtualRemainder {
+  const IntervalPredictor& predictor;
+  void operator()(double t0, double t1, const double* guess_lower, const double* guess_upper,
+                  double* remainder_lower, double* remainder_upper) const {
+    predictor.remainder_bounds_2(t0, t1, guess_lower, guess_upper, remainder_lower,
+                                 remainder_upper);
+  }
+};
+
+}  // namespace
+
 void GuaranteedIntegrator::step_enclosed_2(const IntervalPredictor& predictor, double t, double dt,
                                            double* lower, double* upper, double* tube_lower,
                                            double* tube_upper) {
-  LPVBOX_DEMAND(n_ == 2);
-  if (predictor_ != &predictor || dt_ != dt) bind(predictor, dt);  // (bind's own first check)
-  // advance() at depth 0, its first try without the dispatch.
-  const std::vector<Level>& built = current_->levels;
-  const Level& here = !built.empty() ? built.front() : level(0);
-  const bool done = known_size_steps_
-                        ? try_step_2(predictor, here, t, lower, upper, tube_lower, tube_upper)
-                        : try_step(predictor, here, t, lower, upper, tube_lower, tube_upper);
-  if (!done) split(predictor, t, 0, lower, upper, tube_lower, tube_upper);
+  enter_pair_step(predictor, t, dt, lower, upper, tube_lower, tube_upper,
+                  VirtualRemainder{predictor});
 }
 
 void GuaranteedIntegrator::step_enclosed_2(const PolytopicPredictor& predictor, double t, double dt,
                                            double* lower, double* upper, double* tube_lower,
                                            double* tube_upper) {
-  const IntervalPredictor& any = predictor;
-  if (!predictor.has_pair_remainder() || !known_size_steps_) {
+  if (!predictor.is_two_state_polytope()) {
+    const IntervalPredictor& any = predictor;
     return step_enclosed_2(any, t, dt, lower, upper, tube_lower, tube_upper);
   }
-  LPVBOX_DEMAND(n_ == 2);
-  if (predictor_ != &any || dt_ != dt) bind(predictor, dt);
-  const std::vector<Level>& built = current_->levels;
-  const Level& here = !built.empty() ? built.front() : level(0);
   const auto remainder = [&predictor](double t0, double t1, const double* guess_lower,
                                       const double* guess_upper, double* remainder_lower,
                                       double* remainder_upper) {
     predictor.remainder_pair(t0, t1, guess_lower, guess_upper, remainder_lower, remainder_upper);
   };
-  if (!try_pair_step(here, t, lower, upper, tube_lower, tube_upper, remainder)) {
-    split(predictor, t, 0, lower, upper, tube_lower, tube_upper);
-  }
+  enter_pair_step(predictor, t, dt, lower, upper, tube_lower, tube_upper, remainder);
+}
+
+template <typename Remainder>
+void GuaranteedIntegrator::enter_pair_step(const IntervalPredictor& predictor, double t, double dt,
+                                           double* lower, double* upper, double* tube_lower,
+                                           double* tube_upper, const Remainder& remainder) {
+  LPVBOX_DEMAND(n_ == 2);
+  if (predictor_ != &predictor || dt_ != dt) bind(predictor, dt);  // (bind's own first check)
+  // advance() at depth 0, its first try without the dispatch.
+  const std::vector<Level>& built = current_->levels;
+  const Level& here = !built.empty() ? built.front() : level(0);
+  const bool done =
+      known_size_steps_
+          ? try_pair_step(here, t, lower, upper, tube_lower, tube_upper, remainder)
+          : try_step(predictor, here, t, lower, upper, tube_lower, tube_upper);
+  if (!done) split(predictor, t, 0, lower, upper, tube_lower, tube_upper);
 }
 
 void GuaranteedIntegrator::advance(const IntervalPredictor& predictor, double t0, int depth,
@@ -414,13 +431,8 @@ bool GuaranteedIntegrator::try_step_general(const IntervalPredictor& predictor, 
 bool GuaranteedIntegrator::try_step_2(const IntervalPredictor& predictor, const Level& level,
                                       double t0, double* lower, double* upper, double* tube_lower,
                                       double* tube_upper) {
-  const auto remainder = [&predictor](double t_begin, double t_end, const double* guess_lower,
-                                      const double* guess_upper, double* remainder_lower,
-                                      double* remainder_upper) {
-    predictor.remainder_bounds_2(t_begin, t_end, guess_lower, guess_upper, remainder_lower,
-                                 remainder_upper);
-  };
-  return try_pair_step(level, t0, lower, upper, tube_lower, tube_upper, remainder);
+  return try_pair_step(level, t0, lower, upper, tube_lower, tube_upper,
+                       VirtualRemainder{predictor});
 }
 
 template <typename Remainder>

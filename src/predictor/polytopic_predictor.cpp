@@ -76,7 +76,7 @@ template <typename Vertex>
 void PolytopicPredictor::set_vertices(const std::vector<Vertex>& vertices) {
   const Eigen::Index n = split_.metzler_part.rows();
   if constexpr (std::is_same_v<Vertex, Eigen::Matrix2d>) {
-    if (n == 2 && !per_entry_ && aggregation_ != Aggregation::sum) {
+    if (is_two_state_polytope()) {
       // The sums, maxima and copies below and in finish(), in the same order, on fixed-size
       // values (the highway's lateral pieces: thousands per prediction).
       const auto count = static_cast<Eigen::Index>(vertices.size());
@@ -303,7 +303,7 @@ void PolytopicPredictor::remainder_bounds(double t0, double t1,
   double local_lower[2], local_upper[2];
   const double* w_lower = scratch_lower_.data();
   const double* w_upper = scratch_upper_.data();
-  if (n == 2 && !per_entry_ && aggregation_ != Aggregation::sum) {
+  if (is_two_state_polytope()) {
     vertex_term_2(lower.data(), upper.data(), local_lower, local_upper);
     w_lower = local_lower;
     w_upper = local_upper;
@@ -331,7 +331,7 @@ void PolytopicPredictor::remainder_bounds(double t0, double t1,
 void PolytopicPredictor::remainder_bounds_2(double t0, double t1, const double* lower,
                                             const double* upper, double* remainder_lower,
                                             double* remainder_upper) const {
-  if (!has_pair_remainder()) {
+  if (!is_two_state_polytope()) {
     IntervalPredictor::remainder_bounds_2(t0, t1, lower, upper, remainder_lower, remainder_upper);
     return;
   }

@@ -102,6 +102,11 @@ class GuaranteedIntegrator final : public Integrator {
   template <typename Remainder>
   bool try_pair_step(const Level& level, double t0, double* lower, double* upper,
                      double* tube_lower, double* tube_upper, const Remainder& remainder);
+  /// The step_enclosed_2() entry points: advance() at depth 0 with its first try on pairs.
+  template <typename Remainder>
+  void enter_pair_step(const IntervalPredictor& predictor, double t, double dt, double* lower,
+                       double* upper, double* tube_lower, double* tube_upper,
+                       const Remainder& remainder);
   void advance(const IntervalPredictor& predictor, double t0, int depth, double* lower,
                double* upper, double* tube_lower, double* tube_upper);
   /// The step at `depth` whose try failed, in two halves at depth + 1.

@@ -109,11 +109,12 @@ class PolytopicPredictor final : public IntervalPredictor {
   /// vertex_term() for 2 states and a polytope (the max aggregations), on raw arrays.
   inline void vertex_term_2(const double* lower, const double* upper, double* w_lower,
                             double* w_upper) const;
-  /// Whether remainder_pair() is remainder_bounds_2() (2 states, a polytope, a max aggregation).
-  bool has_pair_remainder() const {
+  /// 2 states, a polytope and a max aggregation: the vertices are kept and their term computed
+  /// on fixed-size pairs (set_vertices(), vertex_term_2(), remainder_pair()).
+  bool is_two_state_polytope() const {
     return !per_entry_ && aggregation_ != Aggregation::sum && split_.metzler_part.rows() == 2;
   }
-  /// remainder_bounds_2() when has_pair_remainder(): inline (src/predictor/pair_remainder.hpp),
+  /// remainder_bounds_2() when is_two_state_polytope(): inline (src/predictor/pair_remainder.hpp),
   /// so that GuaranteedIntegrator's 2-state step runs it without a call.
   inline void remainder_pair(double t0, double t1, const double* lower, const double* upper,
                              double* remainder_lower, double* remainder_upper) const;
