@@ -10,6 +10,6 @@ add_executable(lpvbox_cli
   lpvbox/prediction_flags.cpp
 )
 set_target_properties(lpvbox_cli PROPERTIES OUTPUT_NAME lpvbox)
-target_link_libraries(lpvbox_cli PRIVATE lpvbox::lpvbox CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(lpvbox_cli PRIVATE lpvbox::lpvbox lpvbox::highway CLI11::CLI11 nlohmann_json::nlohmann_json)
 lpvbox_set_warnings(lpvbox_cli)
 install(TARGETS lpvbox_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -40,16 +40,16 @@ lpvbox_set_warnings(measure_aggregation)
 
 # Issue 5: the highway application's per-vehicle predictor, 10 vehicles over 2 s (target < 0.2 ms).
 add_executable(bench_highway_prediction bench_highway_prediction.cpp)
-target_link_libraries(bench_highway_prediction PRIVATE lpvbox::lpvbox benchmark::benchmark)
+target_link_libraries(bench_highway_prediction PRIVATE lpvbox::highway benchmark::benchmark)
 lpvbox_set_warnings(bench_highway_prediction)
 
 # Issue 6: the robust planner's decision latency, 10 vehicles, depth-3 search (target median < 10 ms).
 add_executable(bench_robust_planner bench_robust_planner.cpp)
-target_link_libraries(bench_robust_planner PRIVATE lpvbox::lpvbox benchmark::benchmark)
+target_link_libraries(bench_robust_planner PRIVATE lpvbox::highway benchmark::benchmark)
 lpvbox_set_warnings(bench_robust_planner)
 
 # Issue 5: containment of the nonlinear bicycle truth by the highway predictor over many seeds
 # (rate and largest miss per scenario). Prints a table; see docs/highway.md.
 add_executable(measure_highway_containment measure_highway_containment.cpp)
-target_link_libraries(measure_highway_containment PRIVATE lpvbox::lpvbox)
+target_link_libraries(measure_highway_containment PRIVATE lpvbox::highway)
 lpvbox_set_warnings(measure_highway_containment)

@@ -11,8 +11,8 @@
 /// front of the vehicles behind), against predict_traffic for the same plan and the one-off
 /// construction; and a decision's worth of 21 distinct plans after one construction.
 
-#include <lpvbox/highway/traffic_predictor.hpp>
-#include <lpvbox/highway/vehicle_predictor.hpp>
+#include <lpvbox/highway/prediction/traffic_predictor.hpp>
+#include <lpvbox/highway/prediction/vehicle_predictor.hpp>
 
 #include <benchmark/benchmark.h>
 

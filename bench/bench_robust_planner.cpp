@@ -12,9 +12,9 @@
 /// one thread (`_OneThread`; the default is PlannerOptions::threads = 2). Times are wall-clock.
 /// Counters: `plans` (distinct plans), `predicted` (plans whose prediction was computed).
 
-#include <lpvbox/highway/robust_planner.hpp>
-#include <lpvbox/highway/scenarios.hpp>
-#include <lpvbox/highway/simulation.hpp>
+#include <lpvbox/highway/planning/robust_planner.hpp>
+#include <lpvbox/highway/traffic/scenarios.hpp>
+#include <lpvbox/highway/episode/simulation.hpp>
 
 #include <benchmark/benchmark.h>
 

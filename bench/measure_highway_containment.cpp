@@ -25,15 +25,15 @@
 /// Progress goes to stderr only when stderr is a terminal.
 
 #include <lpvbox/errors.hpp>
-#include <lpvbox/highway/containment.hpp>
-#include <lpvbox/highway/driver.hpp>
-#include <lpvbox/highway/neighbours.hpp>
-#include <lpvbox/highway/prediction_callback.hpp>
-#include <lpvbox/highway/road.hpp>
-#include <lpvbox/highway/scenarios.hpp>
-#include <lpvbox/highway/simulation.hpp>
-#include <lpvbox/highway/vehicle_model.hpp>
-#include <lpvbox/highway/vehicle_predictor.hpp>
+#include <lpvbox/highway/episode/containment.hpp>
+#include <lpvbox/highway/traffic/driver.hpp>
+#include <lpvbox/highway/traffic/neighbours.hpp>
+#include <lpvbox/highway/episode/prediction_callback.hpp>
+#include <lpvbox/highway/traffic/road.hpp>
+#include <lpvbox/highway/traffic/scenarios.hpp>
+#include <lpvbox/highway/episode/simulation.hpp>
+#include <lpvbox/highway/traffic/vehicle_model.hpp>
+#include <lpvbox/highway/prediction/vehicle_predictor.hpp>
 
 #include <unistd.h>
 

@@ -1,8 +1,16 @@
-# Installs the library with an exported target so that consumers can write
-#   find_package(lpvbox REQUIRED)  and  target_link_libraries(app PRIVATE lpvbox::lpvbox)
+# Installs the two libraries with exported targets so that consumers can write
+#   find_package(lpvbox REQUIRED)                     target_link_libraries(app PRIVATE lpvbox::lpvbox)
+#   find_package(lpvbox REQUIRED COMPONENTS highway)  target_link_libraries(app PRIVATE lpvbox::highway)
+# Each has its own export set, so that a core consumer needs none of the highway's dependencies
+# (libpng).
 include(CMakePackageConfigHelpers)
 
 install(TARGETS lpvbox EXPORT lpvboxTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS lpvbox_highway EXPORT lpvboxHighwayTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
@@ -14,6 +22,7 @@ install(FILES ${PROJECT_BINARY_DIR}/include/lpvbox/version.hpp
 
 set(LPVBOX_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/lpvbox)
 install(EXPORT lpvboxTargets NAMESPACE lpvbox:: DESTINATION ${LPVBOX_CMAKE_DIR})
+install(EXPORT lpvboxHighwayTargets NAMESPACE lpvbox:: DESTINATION ${LPVBOX_CMAKE_DIR})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/lpvboxConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/lpvboxConfig.cmake
                               INSTALL_DESTINATION ${LPVBOX_CMAKE_DIR})

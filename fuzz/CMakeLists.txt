@@ -30,15 +30,19 @@ if(NOT LPVBOX_HAVE_LIBFUZZER)
 endif()
 
 if(NOT CMAKE_CXX_FLAGS MATCHES "fuzzer-no-link")
-  target_compile_options(lpvbox PRIVATE -fsanitize=fuzzer-no-link,${LPVBOX_FUZZ_SANITIZERS}
-                                        ${LPVBOX_FUZZ_COMPILE_FLAGS})
+  foreach(library lpvbox lpvbox_highway)
+    target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link,${LPVBOX_FUZZ_SANITIZERS}
+                                              ${LPVBOX_FUZZ_COMPILE_FLAGS})
+  endforeach()
 endif()
 
 # One target per reader: fuzz_model_reader (spec/model-format.md), fuzz_scenario_reader
 # (spec/highway.md scenario files).
+set(lpvbox_fuzz_model_reader_library lpvbox::lpvbox)
+set(lpvbox_fuzz_scenario_reader_library lpvbox::highway)
 foreach(reader model_reader scenario_reader)
   add_executable(fuzz_${reader} fuzz_${reader}.cpp)
-  target_link_libraries(fuzz_${reader} PRIVATE lpvbox::lpvbox)
+  target_link_libraries(fuzz_${reader} PRIVATE ${lpvbox_fuzz_${reader}_library})
   target_compile_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer,${LPVBOX_FUZZ_SANITIZERS}
                                                 ${LPVBOX_FUZZ_COMPILE_FLAGS})
   target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer,${LPVBOX_FUZZ_SANITIZERS})

@@ -5,8 +5,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <lpvbox/errors.hpp>
-#include <lpvbox/highway/scenario.hpp>
-#include <lpvbox/highway/simulation.hpp>
+#include <lpvbox/highway/traffic/scenario.hpp>
+#include <lpvbox/highway/episode/simulation.hpp>
 #include <string_view>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -30,22 +30,6 @@ add_executable(lpvbox_tests
   validation/test_exact_trajectory.cpp
   validation/test_random_systems.cpp
   validation/test_validate.cpp
-  highway/test_vehicle_model.cpp
-  highway/test_driver.cpp
-  highway/test_lane_change.cpp
-  highway/test_scenario_reader.cpp
-  highway/test_simulation.cpp
-  highway/test_prediction_callback.cpp
-  highway/test_lateral_lyapunov.cpp
-  highway/test_run_model.cpp
-  highway/test_vehicle_predictor.cpp
-  highway/test_scene_picture.cpp
-  highway/test_traffic_predictor.cpp
-  highway/test_bicycle_containment.cpp
-  highway/test_robust_planner.cpp
-  highway/test_planner_scenarios.cpp
-  highway/test_episode_metrics.cpp
-  highway/test_trajectories_writer.cpp
 )
 target_link_libraries(lpvbox_tests PRIVATE lpvbox::lpvbox GTest::gtest_main GTest::gmock
                                            rapidcheck rapidcheck_gtest nlohmann_json::nlohmann_json)
@@ -53,13 +37,40 @@ target_compile_definitions(lpvbox_tests PRIVATE LPVBOX_SOURCE_DIR="${PROJECT_SOU
 target_include_directories(lpvbox_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # internal headers under test
 lpvbox_set_warnings(lpvbox_tests)
 gtest_discover_tests(lpvbox_tests DISCOVERY_TIMEOUT 60)
-target_link_libraries(lpvbox_tests PRIVATE PNG::PNG)  # decodes scene.png (test_scene_picture)
+
+# The highway application (src/highway/), its parts in the same sub-folders.
+add_executable(lpvbox_highway_tests
+  highway/traffic/test_vehicle_model.cpp
+  highway/traffic/test_driver.cpp
+  highway/traffic/test_lane_change.cpp
+  highway/traffic/test_scenario_reader.cpp
+  highway/prediction/test_lateral_lyapunov.cpp
+  highway/prediction/test_run_model.cpp
+  highway/prediction/test_vehicle_predictor.cpp
+  highway/prediction/test_traffic_predictor.cpp
+  highway/planning/test_robust_planner.cpp
+  highway/planning/test_planner_scenarios.cpp
+  highway/episode/test_simulation.cpp
+  highway/episode/test_prediction_callback.cpp
+  highway/episode/test_bicycle_containment.cpp
+  highway/episode/test_episode_metrics.cpp
+  highway/output/test_scene_picture.cpp
+  highway/output/test_trajectories_writer.cpp
+)
+target_link_libraries(lpvbox_highway_tests PRIVATE lpvbox::highway GTest::gtest_main GTest::gmock
+                                                   rapidcheck rapidcheck_gtest
+                                                   nlohmann_json::nlohmann_json)
+target_link_libraries(lpvbox_highway_tests PRIVATE PNG::PNG)  # decodes scene.png (test_scene_picture)
+target_compile_definitions(lpvbox_highway_tests PRIVATE LPVBOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(lpvbox_highway_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+lpvbox_set_warnings(lpvbox_highway_tests)
+gtest_discover_tests(lpvbox_highway_tests DISCOVERY_TIMEOUT 60)
 
 # viewer.html of `lpvbox highway` in headless Chromium (skipped only when /usr/bin/chromium is absent).
-add_executable(lpvbox_render_scene highway/render_scene.cpp)
-target_link_libraries(lpvbox_render_scene PRIVATE lpvbox::lpvbox nlohmann_json::nlohmann_json)
+add_executable(lpvbox_render_scene highway/output/render_scene.cpp)
+target_link_libraries(lpvbox_render_scene PRIVATE lpvbox::highway nlohmann_json::nlohmann_json)
 lpvbox_set_warnings(lpvbox_render_scene)
-add_test(NAME viewer_chromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/highway/test_viewer_chromium.sh
+add_test(NAME viewer_chromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/highway/output/test_viewer_chromium.sh
          $<TARGET_FILE:lpvbox_render_scene> ${CMAKE_CURRENT_SOURCE_DIR}/highway/data/scene_fixture.json
          ${CMAKE_CURRENT_BINARY_DIR}/viewer-chromium-work)
 set_tests_properties(viewer_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
@@ -87,6 +98,6 @@ endif()
 # find_package(lpvbox) from an installed copy, by a consumer project configured, built and run.
 if(NOT LPVBOX_SANITIZE)
   add_test(NAME packaging_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/test_consumer.sh
-           ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/packaging/consumer
+           ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/packaging
            ${CMAKE_CURRENT_BINARY_DIR}/packaging-work)
 endif()

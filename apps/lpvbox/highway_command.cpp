@@ -5,14 +5,14 @@
 #include "commands.hpp"
 
 #include <lpvbox/errors.hpp>
-#include <lpvbox/highway/containment.hpp>
-#include <lpvbox/highway/episode_metrics.hpp>
-#include <lpvbox/highway/prediction_callback.hpp>
-#include <lpvbox/highway/robust_planner.hpp>
-#include <lpvbox/highway/scenario.hpp>
-#include <lpvbox/highway/scene_picture.hpp>
-#include <lpvbox/highway/simulation.hpp>
-#include <lpvbox/highway/trajectories_writer.hpp>
+#include <lpvbox/highway/episode/containment.hpp>
+#include <lpvbox/highway/episode/episode_metrics.hpp>
+#include <lpvbox/highway/episode/prediction_callback.hpp>
+#include <lpvbox/highway/planning/robust_planner.hpp>
+#include <lpvbox/highway/traffic/scenario.hpp>
+#include <lpvbox/highway/output/scene_picture.hpp>
+#include <lpvbox/highway/episode/simulation.hpp>
+#include <lpvbox/highway/output/trajectories_writer.hpp>
 #include <lpvbox/io/atomic_file.hpp>
 
 #include <nlohmann/json.hpp>

@@ -5,8 +5,8 @@
 // its own admissible theta(t) (constant or switching), admissible disturbances, lane changes at
 // the decision instants, and the ego on an exact constant-acceleration path.
 
-#include <lpvbox/highway/prediction_options.hpp>
-#include <lpvbox/highway/traffic_snapshot.hpp>
+#include <lpvbox/highway/prediction/prediction_options.hpp>
+#include <lpvbox/highway/traffic/traffic_snapshot.hpp>
 
 #include <algorithm>
 #include <array>

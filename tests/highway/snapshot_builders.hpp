@@ -2,7 +2,7 @@
 // Builders of observed vehicles for the highway tests (the predictor, the traffic predictor, the
 // planner, the lateral model): a vehicle on a lane's centre, heading along the road.
 
-#include <lpvbox/highway/traffic_snapshot.hpp>
+#include <lpvbox/highway/traffic/traffic_snapshot.hpp>
 
 namespace lpvbox::highway::testing {
 

@@ -1,0 +1,365 @@
+#include <lpvbox/errors.hpp>
+#include <lpvbox/highway/episode/prediction_callback.hpp>
+#include <lpvbox/highway/planning/robust_planner.hpp>
+#include <lpvbox/highway/prediction/traffic_predictor.hpp>
+#include <lpvbox/highway/traffic/vehicle_model.hpp>
+#include <lpvbox/prediction.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <exception>
+#include <iterator>
+#include <numbers>
+#include <numeric>
+#include <optional>
+#include <span>
+#include <string>
+#include <system_error>
+#include <thread>
+#include <utility>
+
+namespace lpvbox::highway {
+
+namespace {
+
+/// Ties go to the earliest action of this order (along the sequence, lexicographically).
+constexpr std::array<MetaAction, 5> kPreference{MetaAction::idle, MetaAction::lane_left,
+                                                MetaAction::lane_right, MetaAction::faster,
+                                                MetaAction::slower};
+
+/// Outward slack of the footprint extents: covers the rounding of cos, sin and the sums.
+constexpr double kExtentSlack = 1e-9;
+
+std::size_t index_of(MetaAction action) { return static_cast<std::size_t>(action); }
+
+/// max over psi in [lo, hi] of c |cos psi| + s |sin psi| (c, s >= 0). The function has period
+/// pi, is even, and on [0, pi/2] equals hypot(c, s) cos(psi - atan2(s, c)): its maxima are at
+/// +-atan2(s, c) + m pi, its other extrema (minima, kinks) at multiples of pi/2.
+double max_extent(double c, double s, double lo, double hi) {
+  const double peak = std::hypot(c, s);
+  if (!(hi - lo < std::numbers::pi)) return peak;  // a whole period, or not a number
+  const auto at = [c, s](double psi) {
+    return c * std::abs(std::cos(psi)) + s * std::abs(std::sin(psi));
+  };
+  double best = std::max(at(lo), at(hi));
+  const double phi = std::atan2(s, c);
+  for (const double base : {phi, -phi}) {
+    const double m = std::ceil((lo - base) / std::numbers::pi);
+    if (base + m * std::numbers::pi <= hi) best = peak;
+  }
+  return best;
+}
+
+void validate(const PlannerOptions& o) {
+  const auto fail = [](const std::string& field, const std::string& expected, double got) {
+    throw InputError("planner." + field + ": expected " + expected + ", got " +
+                     std::to_string(got));
+  };
+  if (o.depth < 1 || o.depth > 6) fail("depth", "an integer in [1, 6]", o.depth);
+  if (!(o.discount >= 0.0 && o.discount <= 1.0)) fail("discount", "a number in [0, 1]", o.discount);
+  if (o.substeps < 1) fail("substeps", "an integer >= 1", o.substeps);
+  if (o.threads < 1 || o.threads > 64) fail("threads", "an integer in [1, 64]", o.threads);
+  if (!(o.margin >= 0.0) || !std::isfinite(o.margin)) fail("margin", "a number >= 0", o.margin);
+  if (!(o.high_speed_reward >= 0.0 && o.right_lane_reward >= 0.0 &&
+        o.high_speed_reward + o.right_lane_reward > 0.0))
+    fail("high_speed_reward", "rewards >= 0 with a positive sum", o.high_speed_reward);
+  if (!(o.reward_speed_range[1] > o.reward_speed_range[0]))
+    fail("reward_speed_range[1]", "a speed above reward_speed_range[0]", o.reward_speed_range[1]);
+  if (!std::isfinite(o.collision_reward)) fail("collision_reward", "a number", o.collision_reward);
+  if (!whole_steps(o.prediction.decision_period, o.prediction.dt))
+    fail("prediction.decision_period", "a whole number of steps of dt",
+         o.prediction.decision_period);
+}
+
+/// One distinct ego plan (a leaf of the search tree) and, once predicted, its worst case.
+struct Candidate {
+  std::vector<MetaAction> sequence;  ///< the first sequence (preference order) giving it
+  EgoPlan plan;
+  std::vector<double> rewards;  ///< r_j, j = 1..depth, on the plan's own states
+  double safe_value = 0.0;      ///< V when no step is unsafe
+  bool evaluated = false;
+  int crash_level = 0;  ///< j_c in 1..depth, depth + 1 when safe
+  long long crash_step = 0;  ///< k_c in 1..K, the first step that may overlap; K + 1 when safe
+  double value = 0.0;
+  std::optional<ConstrainingBox> constraint;
+  TrafficPrediction prediction;
+};
+
+/// (k_c, V) lexicographically; a tie is no improvement (the earlier candidate stays).
+bool better(const Candidate& a, const Candidate& b) {
+  if (a.crash_step != b.crash_step) return a.crash_step > b.crash_step;
+  return a.value > b.value;
+}
+
+/// The distinct plans, depth first in preference order, sharing the prefixes' integration.
+class TreeBuilder {
+ public:
+  TreeBuilder(const PlannerOptions& options, const Road& road, int ego_id, long long per_decision)
+      : options_(options), road_(road), ego_id_(ego_id), per_decision_(per_decision) {}
+
+  /// The leaves below the first action `first` from the ego at `state` with targets `ego`.
+  void expand_first(MetaAction first, const EgoController& ego, const VehicleState& state,
+                    std::vector<Candidate>& out) {
+    states_ = {state};
+    lanes_ = {ego.target_lane()};
+    const std::array<MetaAction, 1> only{first};
+    expand(0, only, ego, state, out);
+  }
+
+ private:
+  /// Expands the decision number `level` (at plan step level * D) over `actions`, from the ego at
+  /// `state` with targets `ego` (before the action); appends the leaves to `out`.
+  void expand(int level, std::span<const MetaAction> actions, const EgoController& ego,
+              const VehicleState& state, std::vector<Candidate>& out) {
+    std::vector<EgoController> seen;
+    for (const MetaAction action : actions) {
+      EgoController next = ego;
+      next.apply(action, road_);
+      if (std::find(seen.begin(), seen.end(), next) != seen.end()) continue;  // same plans
+      seen.push_back(next);
+      const std::size_t mark = states_.size();
+      sequence_.push_back(action);
+      lanes_.back() = next.target_lane();  // in force from this decision's step
+      VehicleState z = state;
+      for (long long k = 0; k < per_decision_; ++k) {
+        step_ego(next, z, options_.prediction.dt, options_.substeps);
+        states_.push_back(z);
+        lanes_.push_back(next.target_lane());
+      }
+      rewards_.push_back(step_reward(z, road_.lanes, options_));
+      if (level + 1 < options_.depth) {
+        expand(level + 1, kPreference, next, z, out);
+      } else {
+        Candidate leaf;
+        leaf.sequence = sequence_;
+        leaf.plan.id = ego_id_;
+        leaf.plan.states = states_;
+        leaf.plan.target_lanes = lanes_;
+        leaf.rewards = rewards_;
+        double weight = 1.0;
+        for (const double r : rewards_) {
+          leaf.safe_value += weight * r;
+          weight *= options_.discount;
+        }
+        out.push_back(std::move(leaf));
+      }
+      rewards_.pop_back();
+      sequence_.pop_back();
+      states_.resize(mark);
+      lanes_.resize(mark);
+    }
+  }
+
+  const PlannerOptions& options_;
+  const Road& road_;
+  int ego_id_;
+  long long per_decision_;
+  std::vector<MetaAction> sequence_;
+  std::vector<VehicleState> states_;
+  std::vector<int> lanes_;
+  std::vector<double> rewards_;
+};
+
+}  // namespace
+
+HalfExtents footprint_half_extents(const Bounds& heading) {
+  const double half_length = kVehicleLength / 2.0;
+  const double half_width = kVehicleWidth / 2.0;
+  return HalfExtents{max_extent(half_length, half_width, heading[0], heading[1]) + kExtentSlack,
+                     max_extent(half_width, half_length, heading[0], heading[1]) + kExtentSlack};
+}
+
+bool may_overlap(const VehicleState& ego, const StateBox& other, double margin) {
+  const HalfExtents e = footprint_half_extents({ego.heading, ego.heading});
+  const HalfExtents o = footprint_half_extents(other.heading);
+  const double ex = e.x + margin;
+  const double ey = e.y + margin;
+  // Separated when one interval lies strictly beyond the other; NaN compares false: overlap.
+  const bool apart_x = ego.x + ex < other.x[0] - o.x || other.x[1] + o.x < ego.x - ex;
+  const bool apart_y = ego.y + ey < other.y[0] - o.y || other.y[1] + o.y < ego.y - ey;
+  return !(apart_x || apart_y);
+}
+
+double step_reward(const VehicleState& state, int lanes, const PlannerOptions& options) {
+  const auto& [low, high] = options.reward_speed_range;
+  const double speed = std::clamp((state.v - low) / (high - low), 0.0, 1.0);
+  const Road road{lanes};
+  const double lane =
+      static_cast<double>(road.lane_of(state.y)) / static_cast<double>(std::max(lanes - 1, 1));
+  return (options.high_speed_reward * speed + options.right_lane_reward * lane) /
+         (options.high_speed_reward + options.right_lane_reward);
+}
+
+RobustPlanner::RobustPlanner(PlannerOptions options) : options_(std::move(options)) {
+  validate(options_);
+}
+
+PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoController& ego,
+                                   const VehicleState& ego_state) const {
+  const auto started = std::chrono::steady_clock::now();
+  const PlannerOptions& o = options_;
+  validate(o);
+  const long long per_decision = *whole_steps(o.prediction.decision_period, o.prediction.dt);
+  const long long steps = per_decision * o.depth;
+  HighwayPredictionOptions prediction_options = o.prediction;
+  prediction_options.horizon = static_cast<double>(steps) * o.prediction.dt;
+  LPVBOX_DEMAND(step_count(prediction_options.horizon, prediction_options.dt) == steps);
+  const Road road{snapshot.lanes};
+
+  TrafficSnapshot known = snapshot;
+  known.ego = EgoPlan{snapshot.ego.id, {ego_state}, {ego.target_lane()}};
+  const TrafficPredictor predictor(std::move(known), prediction_options);
+
+  // The distinct plans, and for each first action the range of its plans (depth first, so
+  // contiguous); an action that leaves the targets as an earlier one shares its range.
+  std::vector<Candidate> candidates;
+  std::array<std::pair<std::size_t, std::size_t>, 5> range{};
+  {
+    // The distinct first actions, then their subtrees, which are independent: integrated on up
+    // to o.threads threads (each with its own builder), concatenated in preference order, so the
+    // candidates are the same whatever the number of threads.
+    std::vector<EgoController> firsts;
+    std::vector<MetaAction> first_actions;
+    std::array<std::size_t, 5> subtree_of{};
+    for (const MetaAction action : kPreference) {
+      EgoController first = ego;
+      first.apply(action, road);
+      const auto same = std::find(firsts.begin(), firsts.end(), first);
+      subtree_of[index_of(action)] = static_cast<std::size_t>(same - firsts.begin());
+      if (same != firsts.end()) continue;
+      firsts.push_back(first);
+      first_actions.push_back(action);
+    }
+    std::vector<std::vector<Candidate>> subtrees(first_actions.size());
+    std::vector<std::exception_ptr> errors(first_actions.size());
+    const auto build = [&](std::size_t worker, std::size_t workers) {
+      TreeBuilder tree(o, road, snapshot.ego.id, per_decision);
+      for (std::size_t f = worker; f < first_actions.size(); f += workers) {
+        try {
+          tree.expand_first(first_actions[f], ego, ego_state, subtrees[f]);
+        } catch (...) {
+          errors[f] = std::current_exception();
+        }
+      }
+    };
+    const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(o.threads), first_actions.size());
+    std::vector<std::thread> helpers;
+    std::vector<std::size_t> here;  // workers whose thread could not start: run on this one
+    for (std::size_t w = 1; w < workers; ++w) {
+      try {
+        helpers.emplace_back(build, w, workers);
+      } catch (const std::system_error&) {
+        here.push_back(w);
+      }
+    }
+    build(0, workers);  // build() catches everything: the joins are always reached
+    for (const std::size_t w : here) build(w, workers);
+    for (std::thread& helper : helpers) helper.join();
+    for (const std::exception_ptr& error : errors) {
+      if (error) std::rethrow_exception(error);
+    }
+    std::vector<std::pair<std::size_t, std::size_t>> first_ranges;
+    for (std::vector<Candidate>& subtree : subtrees) {
+      const std::size_t begin = candidates.size();
+      std::move(subtree.begin(), subtree.end(), std::back_inserter(candidates));
+      first_ranges.emplace_back(begin, candidates.size());
+    }
+    for (const MetaAction action : kPreference) range[index_of(action)] = first_ranges[subtree_of[index_of(action)]];
+  }
+
+  // The worst case of one plan: its prediction, the first step at which it may overlap.
+  long long predicted = 0;
+  const auto evaluate = [&](Candidate& c) {
+    if (c.evaluated) return;
+    c.evaluated = true;
+    ++predicted;
+    c.prediction = predictor.predict(c.plan);
+    c.crash_level = o.depth + 1;
+    c.crash_step = steps + 1;
+    for (long long k = 1; k <= steps && !c.constraint; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      for (std::size_t i = 0; i < c.prediction.boxes.size(); ++i) {
+        const StateBox& box = c.prediction.boxes[i][ku];
+        if (!may_overlap(c.plan.states[ku], box, o.margin)) continue;
+        c.constraint = ConstrainingBox{c.sequence, c.prediction.ids[i], k, box};
+        c.crash_level = static_cast<int>((k + per_decision - 1) / per_decision);
+        c.crash_step = k;
+        break;
+      }
+    }
+    c.value = 0.0;
+    double weight = 1.0;
+    for (int j = 1; j < c.crash_level && j <= o.depth; ++j) {
+      c.value += weight * c.rewards[static_cast<std::size_t>(j - 1)];
+      weight *= o.discount;
+    }
+    if (c.crash_level <= o.depth) c.value += weight * o.collision_reward;
+  };
+
+  // Each first action's best plan: in decreasing safe value (stable: ties keep the preference
+  // order), the first safe one; when none is safe, the best of all.
+  std::array<std::size_t, 5> best_of{};
+  for (const MetaAction action : kPreference) {
+    const auto [begin, end] = range[index_of(action)];
+    LPVBOX_DEMAND(begin < end);
+    std::vector<std::size_t> order(end - begin);
+    std::iota(order.begin(), order.end(), begin);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return candidates[a].safe_value > candidates[b].safe_value;
+    });
+    std::optional<std::size_t> best;
+    for (const std::size_t c : order) {
+      evaluate(candidates[c]);
+      // Ties: the earlier plan (depth first in preference order).
+      if (!best || better(candidates[c], candidates[*best]) ||
+          (!better(candidates[*best], candidates[c]) && c < *best))
+        best = c;
+      if (!o.exhaustive && candidates[c].crash_level > o.depth) break;
+    }
+    best_of[index_of(action)] = *best;
+  }
+  if (o.exhaustive) {
+    for (Candidate& c : candidates) evaluate(c);
+  }
+
+  PlanDecision decision;
+  decision.t0 = snapshot.t0;
+  std::optional<MetaAction> chosen;
+  for (const MetaAction action : kPreference) {
+    if (!chosen ||
+        better(candidates[best_of[index_of(action)]], candidates[best_of[index_of(*chosen)]]))
+      chosen = action;
+  }
+  for (std::size_t a = 0; a < decision.action_values.size(); ++a) {
+    const Candidate& best = candidates[best_of[a]];
+    decision.action_values[a] = best.value;
+    if (best.constraint) {
+      ConstrainingBox constraint = *best.constraint;
+      constraint.sequence.front() = static_cast<MetaAction>(a);  // the action, not its twin
+      decision.constraints.push_back(std::move(constraint));
+    }
+  }
+  Candidate& best = candidates[best_of[index_of(*chosen)]];
+  decision.action = best.sequence.front();
+  decision.sequence = best.sequence;
+  decision.value = best.value;
+  decision.safe = best.crash_level > o.depth;
+  decision.plan = std::move(best.plan);
+  decision.prediction = std::move(best.prediction);
+  decision.sequences = predicted;
+  decision.distinct_plans = static_cast<long long>(candidates.size());
+  decision.latency =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return decision;
+}
+
+PlannerOptions planner_options(const Scenario& scenario) {
+  PlannerOptions options;
+  options.prediction = prediction_options(scenario);
+  options.prediction.horizon = options.depth * options.prediction.decision_period;
+  return options;
+}
+
+}  // namespace lpvbox::highway

@@ -1,0 +1,403 @@
+#include <lpvbox/errors.hpp>
+#include <lpvbox/highway/prediction/lane_frames.hpp>
+#include <lpvbox/highway/prediction/lateral_lyapunov.hpp>
+#include <lpvbox/highway/prediction/lateral_model.hpp>
+#include <lpvbox/interval/rounding.hpp>
+
+#include "../../model/affine_vertices.hpp"
+#include "run_model.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <optional>
+
+namespace lpvbox::highway {
+
+using detail::add;
+using detail::hull;
+
+namespace {
+
+/// One parameter of a lateral form: p in [lower, upper] multiplies `matrix`.
+struct LateralTerm {
+  const char* name;
+  double lower, upper;
+  Eigen::Matrix2d matrix;
+};
+
+/// A lateral form: e' = (A + sum_j p_j M_j) e + [omega_y, 0], B = I.
+struct LateralForm {
+  Eigen::Matrix2d A;
+  std::array<LateralTerm, 3> terms;
+  int count;
+  const char* name;
+  const char* second_state;
+};
+
+/// The bound of |rho| = |v'/v| over a piece with this speed interval: 0 when the speed is one
+/// value (then v' = 0), otherwise a_max / v_lo.
+double rate_bound(const Bounds& speed, const HighwayPredictionOptions& options) {
+  return speed[0] == speed[1] ? 0.0 : rounding::up(options.max_acceleration / speed[0]);
+}
+
+/// The interval of c = theta5 - rho in the rate form.
+Bounds damping_interval(const Bounds& speed, const HighwayPredictionOptions& options) {
+  const double rho = rate_bound(speed, options);
+  return {rounding::down(options.theta.theta5[0] - rho), rounding::up(options.theta.theta5[1] + rho)};
+}
+
+/// The spec's form (lateral_system) or the rate form (lateral_rate_system) over `speed`.
+LateralForm lateral_form(const Bounds& speed, const HighwayPredictionOptions& options, bool rate_form) {
+  LPVBOX_DEMAND(speed[0] > 0.0 && speed[0] <= speed[1]);
+  const ThetaBox& th = options.theta;
+  Eigen::Matrix2d lower_left, lower_right;
+  lower_left << 0.0, 0.0, -1.0, 0.0;
+  lower_right << 0.0, 0.0, 0.0, -1.0;
+  LateralForm form;
+  if (rate_form) {
+    const Bounds c = damping_interval(speed, options);
+    form.A << 0.0, 1.0, 0.0, 0.0;
+    form.terms[0] = {"theta4*theta5", th.theta4_theta5[0], th.theta4_theta5[1], lower_left};
+    form.terms[1] = {"theta5-rho", c[0], c[1], lower_right};
+    form.count = 2;
+    form.name = "lateral-rate";
+    form.second_state = "v (psi - psi_L)";
+    return form;
+  }
+  Eigen::Matrix2d upper_right;
+  upper_right << 0.0, 1.0, 0.0, 0.0;
+  // q = theta4 theta5 / v over the box, rounded outward.
+  const double q_lo = rounding::down(th.theta4_theta5[0] / speed[1]);
+  const double q_hi = rounding::up(th.theta4_theta5[1] / speed[0]);
+  form.A = Eigen::Matrix2d::Zero();
+  form.terms[0] = {"v", speed[0], speed[1], upper_right};
+  form.terms[1] = {"theta4*theta5/v", q_lo, q_hi, lower_left};
+  form.terms[2] = {"theta5", th.theta5[0], th.theta5[1], lower_right};
+  form.count = 3;
+  form.name = "lateral";
+  form.second_state = "psi - psi_L";
+  return form;
+}
+
+/// The LpvSystem of a form, from e0.
+LpvSystem lateral_lpv(const LateralForm& form, const Box& e0, const HighwayPredictionOptions& options) {
+  std::vector<AffineTerm> terms;
+  for (int j = 0; j < form.count; ++j) {
+    const LateralTerm& t = form.terms[static_cast<std::size_t>(j)];
+    terms.push_back({t.name, t.lower, t.upper, t.matrix});
+  }
+  LpvSystem system(UncertainDynamics::affine(form.A, terms), Eigen::Matrix2d::Identity(),
+                   InputBounds::constant(Eigen::Vector2d(-options.omega_y, 0.0),
+                                         Eigen::Vector2d(options.omega_y, 0.0)),
+                   e0);
+  system.name = form.name;
+  system.state_names = {"y - y_L", form.second_state};
+  return system;
+}
+
+/// The polytope of UncertainDynamics::affine(form.A, terms) (its centre, the mean, and its
+/// vertices minus the centre) in fixed size: the same values. Written into `out`.
+const detail::FixedSizePolytope& lateral_polytope(const LateralForm& form,
+                                                  detail::FixedSizePolytope& out) {
+  const auto count = static_cast<std::size_t>(form.count);
+  const auto lower = [&](std::size_t j) { return form.terms[j].lower; };
+  const auto upper = [&](std::size_t j) { return form.terms[j].upper; };
+  const auto matrix = [&](std::size_t j) -> const Eigen::Matrix2d& { return form.terms[j].matrix; };
+  out.centre = lpvbox::detail::affine_mean(form.A, count, lower, upper, matrix);
+  lpvbox::detail::affine_vertices(form.A, out.centre, count, lower, upper, matrix, out.vertices);
+  return out;
+}
+
+}  // namespace
+
+LpvSystem lateral_system(const Bounds& speed, const Box& e0, const HighwayPredictionOptions& options) {
+  return lateral_lpv(lateral_form(speed, options, false), e0, options);
+}
+
+LpvSystem lateral_rate_system(const Bounds& speed, const Box& e0, const HighwayPredictionOptions& options) {
+  LPVBOX_DEMAND(std::isfinite(options.max_acceleration));
+  return lateral_lpv(lateral_form(speed, options, true), e0, options);
+}
+
+namespace {
+
+/// predict_lateral() in one of the two forms (the spec's, or the rate form).
+LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const LongitudinalTrack& own, int lanes,
+                                double lane_width, const std::vector<double>& decisions,
+                                const HighwayPredictionOptions& options, detail::HighwayCache* cache,
+                                bool rate_form, std::vector<double>& decays) {
+  const Eigen::Index steps = static_cast<Eigen::Index>(own.x_tube.size());
+  const auto count = static_cast<std::size_t>(steps + 1);
+  const auto n_lanes = static_cast<std::size_t>(lanes);
+  // Per lane: the box of e = [y - y_L, psi - psi_L] of the trajectories that track lane L now.
+  std::vector<std::optional<Box>>& box = cache->lateral_scratch.boxes;
+  box.assign(n_lanes, std::nullopt);
+  const VehicleState& err = vehicle.observation_error;
+  // In the rate form the second state is w = v (psi - psi_L) (lateral_rate_system).
+  const Bounds heading0{vehicle.state.heading - err.heading, vehicle.state.heading + err.heading};
+  const Bounds second0 = rate_form ? detail::multiply(own.v.front(), heading0) : heading0;
+  for (const int lane : followed_lane_set(vehicle.target_lane, options.lane_model, lanes)) {
+    const double yl = lane_center(lane, lane_width);
+    const Bounds ey = add(Bounds{vehicle.state.y - err.y, vehicle.state.y + err.y}, -yl);
+    box[static_cast<std::size_t>(lane)] =
+        Box(Eigen::Vector2d(ey[0], second0[0]), Eigen::Vector2d(ey[1], second0[1]));
+  }
+  detail::LateralScratch& scratch = cache->lateral_scratch;
+  // Sub-horizon breakpoints (in steps): every lateral_refresh_steps, and the decision instants.
+  std::vector<double>& breaks = scratch.breaks;
+  breaks.clear();
+  for (Eigen::Index k = 0; k <= steps; k += options.lateral_refresh_steps) breaks.push_back(static_cast<double>(k));
+  breaks.push_back(static_cast<double>(steps));
+  const bool switches = vehicle.lane_changes;
+  if (switches) {
+    for (const double d : decisions) {  // a fractional instant gets its own pieces of its step
+      breaks.insert(breaks.end(), {std::floor(d), d, std::ceil(d)});
+    }
+  }
+  std::sort(breaks.begin(), breaks.end());
+  breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
+  const auto is_decision = [&](double at) {
+    return switches && std::find(decisions.begin(), decisions.end(), at) != decisions.end();
+  };
+
+  LateralTrack out;
+  out.y.assign(count, Bounds{INFINITY, -INFINITY});
+  out.heading.assign(count, Bounds{INFINITY, -INFINITY});
+  // The heading of the model's second state at grid step k: w / v in the rate form. The model
+  // runs only while the speed tube is >= lateral_min_speed (else the kinematic bound takes
+  // over), so v(t_k) >= lateral_min_speed > 0 there.
+  const auto heading_of = [&](std::size_t k, const Bounds& second) {
+    if (!rate_form) return second;
+    const Bounds v{std::max(own.v[k][0], options.lateral_min_speed),
+                   std::max(own.v[k][1], options.lateral_min_speed)};
+    const double lo = std::min(second[0] / v[0], second[0] / v[1]);
+    const double hi = std::max(second[1] / v[0], second[1] / v[1]);
+    return Bounds{rounding::down(lo), rounding::up(hi)};
+  };
+  const auto record = [&](std::size_t k, std::size_t lane, const Bounds& ey, const Bounds& heading) {
+    out.y[k] = hull(out.y[k], add(ey, lane_center(static_cast<int>(lane), lane_width)));
+    out.heading[k] = hull(out.heading[k], heading);  // straight road: psi_L = 0
+  };
+  // Novel method: one fixed basis per lane for the whole horizon (no wrapping at refreshes), with
+  // the centre A0 at the middle of the parameter box over the whole horizon.
+  std::vector<std::optional<detail::FixedBasisRunner>>& runner = scratch.runners;
+  runner.clear();
+  runner.resize(n_lanes);
+  std::shared_ptr<const MetzlerTransform> transform;  // of A0, shared by every lane's runner
+  Eigen::Matrix2d A0;
+  {
+    Bounds all{INFINITY, -INFINITY};
+    for (const Bounds& v : own.v_tube) all = hull(all, v);
+    all = {std::max(all[0], options.lateral_min_speed), std::max(all[1], options.lateral_min_speed)};
+    const double v_mid = 0.5 * (all[0] + all[1]);
+    const double q_mid = 0.5 * (options.theta.theta4_theta5[0] / all[1] + options.theta.theta4_theta5[1] / all[0]);
+    const double t5_mid = 0.5 * (options.theta.theta5[0] + options.theta.theta5[1]);
+    A0 << 0.0, v_mid, -q_mid, -t5_mid;
+    if (rate_form) {
+      A0 << 0.0, 1.0, -0.5 * (options.theta.theta4_theta5[0] + options.theta.theta4_theta5[1]), -t5_mid;
+    }
+  }
+  const auto system_of = [&](const Bounds& speed, const Box& e) {
+    return rate_form ? lateral_rate_system(speed, e, options) : lateral_system(speed, e, options);
+  };
+  const InputBounds& input = cache->lateral_input(options.omega_y);
+  // The Lyapunov bound of the rate form (lateral_lyapunov.hpp; not for the naive baseline), in
+  // either form (the spec's second state psi is w / v): per lane, level[lane] bounds
+  // W = sqrt(e^T P e), e = [y - y_L, w], at the start of the current piece. P is chosen for the
+  // largest |rho| of the horizon (rounded up to a multiple of 0.5, at most 4, beyond which no
+  // common P decays); each piece certifies its own rate for its own rho.
+  const LateralLyapunov* form = nullptr;
+  std::vector<double>& level = scratch.level;
+  level.assign(n_lanes, INFINITY);
+  if (options.method != Method::naive && std::isfinite(options.max_acceleration)) {
+    double v_lo = INFINITY;
+    for (const Bounds& v : own.v_tube) v_lo = std::min(v_lo, v[0]);
+    double v_hi = -INFINITY;
+    for (const Bounds& v : own.v_tube) v_hi = std::max(v_hi, v[1]);
+    // rate_bound() of the whole horizon: 0 when the speed is one value throughout.
+    const double rho = v_lo == v_hi ? 0.0 : options.max_acceleration / std::max(v_lo, options.lateral_min_speed);
+    form = &lateral_lyapunov(options.theta, std::min(4.0, std::ceil(2.0 * rho) / 2.0));
+  }
+  const double gain = form != nullptr ? rounding::up(form->input_gain * options.omega_y) : 0.0;
+  const auto reanchor = [&]() {
+    // A switch to a neighbouring lane: e in the new frame is e + (y_old - y_new, 0).
+    std::vector<std::optional<Box>> next = box;
+    for (std::size_t lane = 0; lane < n_lanes; ++lane) {
+      for (const int delta : {-1, 1}) {
+        const int from = static_cast<int>(lane) + delta;
+        if (from < 0 || from >= lanes || !box[static_cast<std::size_t>(from)]) continue;
+        const Box& b = *box[static_cast<std::size_t>(from)];
+        const double shift = lane_center(from, lane_width) - lane_center(static_cast<int>(lane), lane_width);
+        const Bounds ey = add(Bounds{b.lower(0), b.upper(0)}, shift);
+        Box moved(Eigen::Vector2d(ey[0], b.lower(1)), Eigen::Vector2d(ey[1], b.upper(1)));
+        if (!next[lane]) {
+          next[lane] = moved;
+        } else {
+          next[lane]->lower = next[lane]->lower.cwiseMin(moved.lower);
+          next[lane]->upper = next[lane]->upper.cwiseMax(moved.upper);
+        }
+      }
+    }
+    box = std::move(next);
+    for (auto& r : runner) r.reset();  // the boxes changed: new runs from them
+    std::fill(level.begin(), level.end(), INFINITY);  // and new levels, from the boxes
+  };
+  if (is_decision(0.0)) reanchor();
+  for (std::size_t lane = 0; lane < n_lanes; ++lane) {
+    if (box[lane]) record(0, lane, {box[lane]->lower(0), box[lane]->upper(0)}, heading0);
+  }
+  bool kinematic = false;
+  TimeSeries& lo = scratch.lo;  // one piece's rows
+  TimeSeries& hi = scratch.hi;
+  detail::FixedSizePolytope& set = scratch.set;  // a piece's admissible set
+  Box& rate_box = scratch.rate_box;              // e with w = v psi
+  rate_box.lower.resize(2);
+  rate_box.upper.resize(2);
+  for (std::size_t b = 0; b + 1 < breaks.size(); ++b) {
+    const double a = breaks[b], z = breaks[b + 1];
+    if (b > 0 && is_decision(a)) reanchor();
+    const auto first = static_cast<std::size_t>(std::floor(a));
+    const auto last = static_cast<std::size_t>(std::ceil(z));  // steps first..last-1 cover [a, z]
+    Bounds speed{INFINITY, -INFINITY};
+    for (std::size_t k = first; k < last; ++k) speed = hull(speed, own.v_tube[k]);
+    const bool integer_chunk = a == std::floor(a) && z == std::floor(z);
+    // Whether the end of step j of the chunk is a grid point: every one of an integer chunk
+    // (a + j, a integral), else the chunk's one step ends at z.
+    const bool ends_on_grid = integer_chunk || z == std::floor(z);
+    const Eigen::Index chunk_steps = integer_chunk ? static_cast<Eigen::Index>(z - a) : 1;
+    const double chunk_dt = integer_chunk ? options.dt : (z - a) * options.dt;
+    kinematic = kinematic || !(speed[0] >= options.lateral_min_speed);
+    // The piece's certified rate depends on its speed interval only: both forms share it
+    // (`decays`, filled by the first form that runs, one entry per piece).
+    if (decays.size() == b) {
+      decays.push_back(form != nullptr && !kinematic ? certified_decay(*form, options.theta.theta4_theta5,
+                                                                       damping_interval(speed, options))
+                                                     : -INFINITY);
+    }
+    const double decay = decays[b];
+    // The piece depends on the speed interval only (A0 and the options fixed): the lanes share
+    // it, looked up at the first lane that needs it (and vehicles with the same interval).
+    const PolytopicPredictor* piece = nullptr;
+    for (std::size_t lane = 0; lane < n_lanes; ++lane) {
+      if (!box[lane]) continue;
+      Box& e = *box[lane];
+      if (kinematic) {
+        runner[lane].reset();
+        level[lane] = INFINITY;
+        // |dy/dt| <= |v| + omega_y whatever the heading; the heading is only known to be an angle.
+        const double rate = std::max(std::abs(speed[0]), std::abs(speed[1])) + options.omega_y;
+        for (Eigen::Index j = 1; j <= chunk_steps; ++j) {
+          const double grow = rounding::up(rate * chunk_dt * static_cast<double>(j) * (1.0 + 1e-12));
+          const Bounds ey{rounding::down(e.lower(0) - grow), rounding::up(e.upper(0) + grow)};
+          const double at = integer_chunk ? a + static_cast<double>(j) : z;
+          if (ends_on_grid)
+            record(static_cast<std::size_t>(at), lane, ey, {-std::numbers::pi, std::numbers::pi});
+          if (j == chunk_steps) {
+            e.lower = Eigen::Vector2d(ey[0], -std::numbers::pi);
+            e.upper = Eigen::Vector2d(ey[1], std::numbers::pi);
+          }
+        }
+        continue;
+      }
+      const bool invariant = options.theta_constant && speed[0] == speed[1];
+      if (options.method == Method::novel || (options.method == Method::subdivision && !invariant)) {
+        if (!transform) {
+          scratch.A0 = A0;  // no reallocation after the first run
+          transform = cache->prediction.metzler_transform(scratch.A0);
+        }
+        if (!runner[lane]) {
+          runner[lane].emplace(transform, e, cache->prediction.integrator(options.integrator, 2),
+                               options.integrator);
+        }
+        if (piece == nullptr) {
+          piece = &cache->lateral.get(
+              A0, speed, rate_form,
+              [&](detail::FixedBasisPiece& storage) -> const PolytopicPredictor& {
+                return storage.build(
+                    transform, A0, lateral_polytope(lateral_form(speed, options, rate_form), set),
+                    input, options.aggregation, options.integrator == IntegratorKind::guaranteed);
+              });
+        }
+        // Rows 0..chunk_steps-1 of lo / hi: the ends of the steps (the start is e).
+        lo.resize(chunk_steps, 2);
+        hi.resize(chunk_steps, 2);
+        runner[lane]->advance(*piece, chunk_dt, chunk_steps, lo, hi);
+      } else {
+        runner[lane].reset();
+        const LpvSystem system = system_of(speed, e);
+        detail::ModelRun run = detail::run_model(system, options, invariant, chunk_dt, chunk_steps, &cache->prediction);
+        lo = run.lower.bottomRows(chunk_steps);
+        hi = run.upper.bottomRows(chunk_steps);
+      }
+      if (form != nullptr) {
+        // W moves monotonically from its start towards its limit on the piece: the larger of
+        // its two end bounds holds at every step of the piece.
+        // In the spec's form, w = v psi with v in the piece's speed interval (at its start too).
+        rate_box.lower = e.lower;
+        rate_box.upper = e.upper;
+        if (!rate_form) {
+          const Bounds w = detail::multiply(speed, {e.lower(1), e.upper(1)});
+          rate_box.lower(1) = w[0];
+          rate_box.upper(1) = w[1];
+        }
+        const double start = std::min(level[lane], level_of(*form, rate_box));
+        const double elapsed = static_cast<double>(chunk_steps) * chunk_dt;
+        level[lane] = level_after(start, decay, gain, {rounding::down(elapsed), rounding::up(elapsed)});
+        const double w = std::max(start, level[lane]);
+        // |e_j| <= W sqrt((P^-1)_jj); in the spec's form |psi| = |w| / v <= that / v_lo.
+        const double r0 = rounding::up(w * form->radius(0));
+        const double r1 = rate_form ? rounding::up(w * form->radius(1))
+                                    : rounding::up(rounding::up(w * form->radius(1)) / speed[0]);
+        for (Eigen::Index j = 0; j < chunk_steps; ++j) {  // (cwiseMax is std::max per entry)
+          lo(j, 0) = std::max(lo(j, 0), -r0);
+          hi(j, 0) = std::min(hi(j, 0), r0);
+          lo(j, 1) = std::max(lo(j, 1), -r1);
+          hi(j, 1) = std::min(hi(j, 1), r1);
+        }
+      }
+      for (Eigen::Index j = 1; j <= chunk_steps; ++j) {
+        const double at = integer_chunk ? a + static_cast<double>(j) : z;
+        if (ends_on_grid) {
+          const auto k = static_cast<std::size_t>(at);
+          record(k, lane, {lo(j - 1, 0), hi(j - 1, 0)}, heading_of(k, {lo(j - 1, 1), hi(j - 1, 1)}));
+        }
+      }
+      e.lower = lo.row(chunk_steps - 1).transpose();
+      e.upper = hi.row(chunk_steps - 1).transpose();
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalTrack& own, int lanes,
+                             double lane_width, const std::vector<double>& decisions,
+                             const HighwayPredictionOptions& options, detail::HighwayCache* cache) {
+  std::optional<detail::HighwayCache> local;
+  if (cache == nullptr) cache = &local.emplace();
+  std::vector<double>& decays = cache->lateral_scratch.decays;
+  decays.clear();
+  LateralTrack spec_form =
+      predict_lateral_in(vehicle, own, lanes, lane_width, decisions, options, cache, false, decays);
+  // The rate form needs the acceleration bound; it only helps when the speed is not known
+  // exactly (a single speed value makes the spec's form exact in v). Both forms bound the same
+  // trajectories, so their intersection does.
+  Bounds speed{INFINITY, -INFINITY};
+  for (const Bounds& v : own.v_tube) speed = hull(speed, v);
+  if (!std::isfinite(options.max_acceleration) || !(speed[0] < speed[1])) return spec_form;
+  const LateralTrack rate =
+      predict_lateral_in(vehicle, own, lanes, lane_width, decisions, options, cache, true, decays);
+  for (std::size_t k = 0; k < spec_form.y.size(); ++k) {
+    for (auto [out, other] : {std::pair{&spec_form.y[k], &rate.y[k]},
+                              std::pair{&spec_form.heading[k], &rate.heading[k]}}) {
+      (*out)[0] = std::max((*out)[0], (*other)[0]);
+      (*out)[1] = std::min((*out)[1], (*other)[1]);
+    }
+  }
+  return spec_form;
+}
+
+}  // namespace lpvbox::highway

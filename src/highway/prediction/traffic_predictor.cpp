@@ -1,0 +1,122 @@
+#include <lpvbox/errors.hpp>
+#include <lpvbox/highway/prediction/traffic_predictor.hpp>
+#include <lpvbox/highway/prediction/vehicle_predictor.hpp>
+
+#include "run_model.hpp"
+
+#include <mutex>
+#include <optional>
+#include <string>
+#include <utility>
+
+namespace lpvbox::highway {
+
+// At construction every vehicle is predicted as if the ego were nobody's front vehicle (the
+// "base" prediction). For a plan, predict_traffic's choice of candidate fronts is replayed: a
+// vehicle whose candidates include neither the ego nor a vehicle that depends on the plan gets
+// exactly the candidates, and so the inputs, of the base run, so its base boxes are what
+// predict_traffic returns for it; only the others are predicted again. A vehicle the ego may
+// overtake (behind it at t0, in one of its lanes) runs predict_traffic's fixed point
+// (detail::overtaking_fixed_point) from the base track: it depends on the plan only when the
+// plan's x tube reaches the base lower bound at some step, and is then predicted again too.
+struct TrafficPredictor::State {
+  TrafficSnapshot snapshot;
+  HighwayPredictionOptions options;
+  detail::TrafficSetup setup;
+  std::vector<LongitudinalTrack> base_tracks;
+  std::vector<std::vector<StateBox>> base_boxes;
+  // Set-ups shared by the calls (Phi, changes of coordinates, lateral pieces): pure
+  // memoisation, so a call that finds it busy (another thread) uses a cache of its own.
+  std::mutex cache_mutex;
+  detail::HighwayCache cache{true};  // the plans of a decision see the same lateral pieces again
+};
+
+TrafficPredictor::TrafficPredictor(TrafficSnapshot snapshot, HighwayPredictionOptions options)
+    : state_(std::make_unique<State>()) {
+  State& s = *state_;
+  s.snapshot = std::move(snapshot);
+  s.options = options;
+  s.setup = detail::traffic_setup(s.snapshot, s.options);
+  if (s.snapshot.ego.states.empty()) {
+    throw InputError("ego.states: expected the ego's state at t0, got no state");
+  }
+  const std::size_t n = s.snapshot.vehicles.size();
+  s.base_tracks.resize(n);
+  s.base_boxes.resize(n);
+  for (std::size_t rank = 0; rank < n; ++rank) {
+    const std::size_t i = s.setup.order[rank];
+    std::vector<const LongitudinalTrack*> fronts;
+    for (const std::size_t j : detail::candidate_fronts(s.snapshot, s.setup, rank, nullptr)) {
+      fronts.push_back(&s.base_tracks[j]);
+    }
+    s.base_tracks[i] = detail::predict_track(s.snapshot, s.setup, i, std::move(fronts), s.options, s.cache);
+    s.base_boxes[i] = detail::vehicle_boxes(s.snapshot, s.setup, i, s.base_tracks[i], s.options, s.cache);
+  }
+}
+
+TrafficPredictor::~TrafficPredictor() = default;
+TrafficPredictor::TrafficPredictor(TrafficPredictor&&) noexcept = default;
+TrafficPredictor& TrafficPredictor::operator=(TrafficPredictor&&) noexcept = default;
+
+TrafficPrediction TrafficPredictor::predict(const EgoPlan& plan) const {
+  const State& s = *state_;
+  const VehicleState& start = s.snapshot.ego.states.front();
+  if (plan.states.empty() || plan.states.front().x != start.x || plan.states.front().y != start.y ||
+      plan.states.front().v != start.v || plan.states.front().heading != start.heading) {
+    throw InputError("plan.states[0]: expected the snapshot's ego state at t0 (x " + std::to_string(start.x) +
+                     ", y " + std::to_string(start.y) + ", v " + std::to_string(start.v) + "), got " +
+                     (plan.states.empty() ? std::string("no state") : "x " + std::to_string(plan.states.front().x) +
+                      ", y " + std::to_string(plan.states.front().y) + ", v " + std::to_string(plan.states.front().v)));
+  }
+  const detail::EgoFront ego = detail::ego_front(s.snapshot, plan, s.setup.steps, s.options);
+  std::unique_lock<std::mutex> lock(state_->cache_mutex, std::try_to_lock);
+  std::optional<detail::HighwayCache> own;
+  detail::HighwayCache& cache = lock.owns_lock() ? state_->cache : own.emplace();
+
+  const std::size_t n = s.snapshot.vehicles.size();
+  std::vector<std::optional<LongitudinalTrack>> replanned(n);  // tracks of the plan-dependent vehicles
+  TrafficPrediction out;
+  out.t0 = s.snapshot.t0;
+  out.dt = s.options.dt;
+  out.ids.resize(n);
+  out.boxes.resize(n);
+  for (std::size_t rank = 0; rank < n; ++rank) {
+    const std::size_t i = s.setup.order[rank];
+    out.ids[i] = s.snapshot.vehicles[i].id;
+    const std::vector<std::size_t> candidates = detail::candidate_fronts(s.snapshot, s.setup, rank, &ego);
+    bool depends = false;
+    std::vector<const LongitudinalTrack*> fronts;
+    for (const std::size_t j : candidates) {
+      if (j == n) {
+        fronts.push_back(&ego.track);
+        depends = true;
+      } else if (replanned[j]) {
+        fronts.push_back(&*replanned[j]);
+        depends = true;
+      } else {
+        fronts.push_back(&s.base_tracks[j]);
+      }
+    }
+    const bool may_overtake = detail::ego_may_overtake(s.snapshot, s.setup, i, ego);
+    if (!depends) {
+      std::vector<char> probe(static_cast<std::size_t>(s.setup.steps), 0);
+      if (may_overtake && detail::grow_ego_presence(ego, s.setup.lanes[i], s.base_tracks[i], probe)) {
+        LongitudinalTrack& track = replanned[i].emplace(s.base_tracks[i]);
+        detail::overtaking_fixed_point(s.snapshot, s.setup, i, fronts, ego, s.options, cache, track);
+        out.boxes[i] = detail::vehicle_boxes(s.snapshot, s.setup, i, track, s.options, cache);
+      } else {
+        out.boxes[i] = s.base_boxes[i];
+      }
+      continue;
+    }
+    LongitudinalTrack& track = replanned[i].emplace(detail::predict_track(s.snapshot, s.setup, i, fronts, s.options, cache));
+    if (may_overtake) detail::overtaking_fixed_point(s.snapshot, s.setup, i, fronts, ego, s.options, cache, track);
+    out.boxes[i] = detail::vehicle_boxes(s.snapshot, s.setup, i, track, s.options, cache);
+  }
+  return out;
+}
+
+const TrafficSnapshot& TrafficPredictor::snapshot() const { return state_->snapshot; }
+const HighwayPredictionOptions& TrafficPredictor::options() const { return state_->options; }
+
+}  // namespace lpvbox::highway
