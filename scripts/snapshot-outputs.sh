@@ -19,6 +19,11 @@ run() {  # run NAME ARGS...: stdout, stderr and the exit status of one command
   shift
   "$lpvbox" "$@" >"$out/$name.out" 2>"$out/$name.err"
   echo $? >"$out/$name.status"
+  neutral "$out/$name.out" "$out/$name.err"
+}
+
+neutral() {  # the paths of the checkout and of DIR, which differ between two snapshots
+  sed -i -e "s|$root|ROOT|g" -e "s|$out|OUT|g" "$@"
 }
 
 for model in "$root"/examples/models/*.json; do
@@ -63,6 +68,7 @@ highway() {  # highway NAME ARGS...
   echo $? >"$out/$name.status"
   # The summary lines carry timings too.
   sed -i -E 's/[0-9.]+ ms/N ms/g' "$out/$name.out"
+  neutral "$out/$name.out" "$out/$name.err"
   if [[ -f $dir/trajectories.json ]]; then
     strip_timings "$dir/trajectories.json"
     mv "$dir/trajectories.json" "$out/$name.trajectories.json"
@@ -72,7 +78,9 @@ highway() {  # highway NAME ARGS...
 
 for scenario in "$root"/examples/scenarios/*.json; do
   s=$(basename "$scenario" .json)
-  for seed in 0 1 2 3; do
+  seeds="0 1 2 3"
+  [[ $s == D ]] && seeds="0 1 2 3 4 5 6 7 8 9 10 11"  # random traffic: more draws
+  for seed in $seeds; do
     for predictor in novel naive; do
       highway "highway-$s-$predictor-script-$seed" "$scenario" --predictor "$predictor" --seed "$seed"
       highway "highway-$s-$predictor-robust-$seed" "$scenario" --predictor "$predictor" \
@@ -84,6 +92,6 @@ for scenario in "$root"/examples/scenarios/*.json; do
     highway "highway-$s-lanes-$lane_model" "$scenario" --lane-model "$lane_model" --seed 5
   done
   highway "highway-$s-horizon-3" "$scenario" --horizon 3 --seed 6
-  highway "highway-$s-horizon-1.3" "$scenario" --horizon 1.3 --seed 7 --planner robust
+  highway "highway-$s-horizon-1.4" "$scenario" --horizon 1.4 --seed 7 --planner robust
 done
 echo "snapshot-outputs: $(ls "$out" | wc -l) files in $out"
