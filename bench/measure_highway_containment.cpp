@@ -1,6 +1,6 @@
 /// @file
-/// Issue 5, part 6: how often the per-vehicle interval predictor (highway/vehicle_predictor.hpp)
-/// contains the *nonlinear* bicycle truth (highway/simulation.hpp), and why it misses where it
+/// Issue 5, part 6: how often the per-vehicle interval predictor (highway/prediction/vehicle_predictor.hpp)
+/// contains the *nonlinear* bicycle truth (highway/episode/simulation.hpp), and why it misses where it
 /// does. Not a Google Benchmark program and not run in CI: it prints tables (docs/highway.md,
 /// "Containment of the nonlinear bicycle truth").
 ///

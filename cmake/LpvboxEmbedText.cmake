@@ -1,7 +1,7 @@
 # lpvbox_embed_text(TARGET INPUT NAMESPACE SYMBOL): compiles the text file INPUT (relative to the
 # current source directory) into TARGET as `extern const char SYMBOL[]` in NAMESPACE, through a
 # C++ raw string literal generated at build time, so that a resource (the viewer page of
-# `lpvbox highway`, src/highway/viewer_template.html) stays a readable file of its own and the
+# `lpvbox highway`, src/highway/output/viewer_template.html) stays a readable file of its own and the
 # library needs no file at run time. Editing INPUT regenerates the source.
 #
 # The same file run as a script (cmake -P) does the generation: -DINPUT, -DOUTPUT, -DNAMESPACE,

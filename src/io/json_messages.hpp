@@ -1,7 +1,7 @@
 #pragma once
 // Internal to the library: the pieces of the file readers' messages, "SOURCE: PATH: expected
 // ..., got ...", and the common base of the readers (JsonReader), shared by io/model_reader.cpp
-// and highway/scenario_reader.cpp. Not installed.
+// and highway/traffic/scenario_reader.cpp. Not installed.
 
 #include <nlohmann/json.hpp>
 

@@ -1,4 +1,4 @@
-// viewer.html: src/highway/viewer_template.html (embedded at build time by
+// viewer.html: src/highway/output/viewer_template.html (embedded at build time by
 // cmake/LpvboxEmbedText.cmake) with the trajectories.json document spliced in; and
 // write_scene_pictures, the three picture files of `lpvbox highway`.
 #include <lpvbox/errors.hpp>

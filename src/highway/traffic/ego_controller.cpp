@@ -81,7 +81,7 @@ void step_ego(const EgoController& ego, VehicleState& state, double dt, int subs
   LPVBOX_DEMAND(substeps >= 1);
   // runge_kutta_step() for one vehicle, written out without its allocations and indirect calls
   // (the planner integrates about a hundred plan segments per decision): the same operations
-  // in the same order, so the same bits (tests/highway/test_simulation.cpp checks it against
+  // in the same order, so the same bits (tests/highway/episode/test_simulation.cpp checks it against
   // the coupled simulation, which uses runge_kutta_step).
   const auto f = [&ego](const VehicleState& z) { return bicycle_derivative(z, ego.control(z)); };
   const double h = dt / substeps;

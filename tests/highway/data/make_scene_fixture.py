@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes scene_fixture.json, a small trajectories.json document (spec/highway.md "Output") for
-the picture tests (tests/highway/test_scene_picture.cpp, test_viewer_chromium.sh), and
+the picture tests (tests/highway/output/test_scene_picture.cpp, test_viewer_chromium.sh), and
 planner_fixture.json, the same episode as a robust planner's (docs/planner.md: "planner",
 "metrics", "plans") for test_viewer_chromium.sh.
 

@@ -114,7 +114,7 @@ struct RgbImage {
 /// the slider by script and records whether the picture changed. The page writes its state on
 /// `<body>`: `data-errors`, `data-time`, `data-prediction-t0`, `data-vehicles-drawn`,
 /// `data-boxes-drawn`, `data-canvas-hash` and, in self-test mode, `data-selftest` ("pass" or
-/// "fail"). Source: src/highway/viewer_template.html.
+/// "fail"). Source: src/highway/output/viewer_template.html.
 /// @throws InputError when the document has no "truth" with "t" and "states".
 [[nodiscard]] std::string viewer_html(const nlohmann::json& trajectories);
 
