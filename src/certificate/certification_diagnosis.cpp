@@ -1,6 +1,7 @@
 #include <lpvbox/certificate/certification_diagnosis.hpp>
 
-#include <Eigen/Eigenvalues>
+#include "../numerics/spectral_abscissa.hpp"
+
 #include <Eigen/SVD>
 
 #include <cmath>
@@ -26,11 +27,7 @@ std::string vector_text(const Eigen::VectorXd& v) {
 
 }  // namespace
 
-double spectral_abscissa(const Eigen::MatrixXd& A) {
-  if (A.size() == 0) return -INFINITY;
-  const Eigen::EigenSolver<Eigen::MatrixXd> eigen(A, false);
-  return eigen.eigenvalues().real().maxCoeff();
-}
+double spectral_abscissa(const Eigen::MatrixXd& A) { return detail::spectral_abscissa(A); }
 
 std::optional<Eigen::VectorXd> common_null_vector(const UncertainDynamics& dynamics,
                                                   double tolerance) {

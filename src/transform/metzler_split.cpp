@@ -29,6 +29,13 @@ void MetzlerSplit::assign(const Eigen::MatrixXd& A) {
       }
 }
 
-bool is_metzler(const Eigen::MatrixXd& A) { return MetzlerSplit(A).is_exact(); }
+bool is_metzler(const Eigen::MatrixXd& A) {
+  // MetzlerSplit(A).is_exact() without building N: N(i, j) = -A(i, j) > 0 exactly where an
+  // off-diagonal entry is negative (NaN and -0 are not), so the two agree on every matrix.
+  for (Eigen::Index j = 0; j < A.cols(); ++j)
+    for (Eigen::Index i = 0; i < A.rows(); ++i)
+      if (i != j && A(i, j) < 0.0) return false;
+  return true;
+}
 
 }  // namespace lpvbox

@@ -2,6 +2,9 @@
 #include <lpvbox/transform/metzler_split.hpp>
 #include <lpvbox/transform/metzler_transform.hpp>
 
+#include "../numerics/condition_number.hpp"
+#include "../numerics/spectral_abscissa.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -25,18 +28,6 @@ struct Candidate {
   std::string reason;
 };
 
-double condition_number(const Eigen::MatrixXd& S) {
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(S);
-  const auto& sigma = svd.singularValues();
-  const double smallest = sigma(sigma.size() - 1);
-  return smallest > 0.0 ? sigma(0) / smallest : std::numeric_limits<double>::infinity();
-}
-
-double spectral_abscissa(const Eigen::MatrixXd& M) {
-  const Eigen::EigenSolver<Eigen::MatrixXd> solver(M, /*computeEigenvectors=*/false);
-  return solver.eigenvalues().real().maxCoeff();
-}
-
 std::string format_number(double value) {
   std::ostringstream out;
   out.precision(4);
@@ -58,8 +49,8 @@ MetzlerTransform finish(TransformMethod method, Eigen::MatrixXd S, Eigen::Matrix
   t.metzler_part = std::move(split.metzler_part);
   t.remainder = std::move(split.remainder);
   // cond(I) = 1: no SVD when the coordinates are kept (keeps predict() cheap for Metzler A0).
-  t.condition_number = t.S.isIdentity(0.0) ? 1.0 : condition_number(t.S);
-  t.symmetric_mode_abscissa = spectral_abscissa(t.metzler_part + t.remainder);
+  t.condition_number = t.S.isIdentity(0.0) ? 1.0 : detail::condition_number(t.S);
+  t.symmetric_mode_abscissa = detail::spectral_abscissa(t.metzler_part + t.remainder);
   return t;
 }
 
@@ -110,7 +101,7 @@ Candidate spectral_candidate(const Eigen::MatrixXd& A0, TransformMethod method,
     }
   }
   if (column != n) return {std::nullopt, "the eigenvalues of A0 are not in conjugate pairs"};
-  const double cond = condition_number(S);
+  const double cond = detail::condition_number(S);
   if (!(cond <= options.max_condition_number)) {
     return {std::nullopt, "its basis S is ill-conditioned (cond(S) = " + format_number(cond) +
                               " > " + format_number(options.max_condition_number) +
