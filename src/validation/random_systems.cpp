@@ -1,10 +1,13 @@
 #include <lpvbox/errors.hpp>
 #include <lpvbox/transform/metzler_transform.hpp>
+#include <lpvbox/transform/metzler_split.hpp>
 #include <lpvbox/validation/random_systems.hpp>
 
-#include <Eigen/Eigenvalues>
+#include "../numerics/condition_number.hpp"
+#include "../numerics/portable_uniform.hpp"
+#include "../numerics/spectral_abscissa.hpp"
+
 #include <Eigen/LU>
-#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
@@ -20,8 +23,7 @@ using Rng = std::mt19937_64;
 // Portable draws: std::uniform_real_distribution differs between standard libraries, so a
 // seed would not give the same system everywhere.
 double uniform(Rng& rng, double lo, double hi) {
-  const double unit = static_cast<double>(rng() >> 11) * 0x1.0p-53;  // [0, 1)
-  return lo + (hi - lo) * unit;
+  return lo + (hi - lo) * detail::uniform_unit(rng);
 }
 int integer(Rng& rng, int lo, int hi) {  // [lo, hi]
   return lo + static_cast<int>(rng() % static_cast<std::uint64_t>(hi - lo + 1));
@@ -38,29 +40,13 @@ Eigen::MatrixXd sparse_random(Rng& rng, Eigen::Index rows, Eigen::Index cols, do
   return M;
 }
 
-double spectral_abscissa(const Eigen::MatrixXd& M) {
-  return Eigen::EigenSolver<Eigen::MatrixXd>(M, false).eigenvalues().real().maxCoeff();
-}
-
-double condition_number(const Eigen::MatrixXd& M) {
-  const Eigen::VectorXd s = Eigen::JacobiSVD<Eigen::MatrixXd>(M).singularValues();
-  return s(0) / s(s.size() - 1);
-}
-
-bool is_metzler(const Eigen::MatrixXd& M) {
-  for (Eigen::Index j = 0; j < M.cols(); ++j)
-    for (Eigen::Index i = 0; i < M.rows(); ++i)
-      if (i != j && M(i, j) < 0.0) return false;
-  return true;
-}
-
 /// A well-conditioned basis, close enough to I that A0 keeps a usable transformation.
 Eigen::MatrixXd random_basis(Rng& rng, Eigen::Index n) {
   for (;;) {
     const double spread = 0.6 / std::sqrt(static_cast<double>(n));
     const Eigen::MatrixXd V =
         Eigen::MatrixXd::Identity(n, n) + sparse_random(rng, n, n, 1.0, -spread, spread);
-    if (condition_number(V) <= 20.0) return V;
+    if (detail::condition_number(V) <= 20.0) return V;
   }
 }
 
@@ -170,7 +156,7 @@ UncertaintyShape random_uncertainty(Rng& rng, DynamicsForm form, Eigen::Index n)
 double symmetric_mode_abscissa(const UncertainDynamics& dynamics,
                                const MetzlerTransform& transform) {
   const UncertainDynamics moved = transform.apply(dynamics);
-  return spectral_abscissa(transform.metzler_part + transform.remainder + moved.delta_plus() +
+  return detail::spectral_abscissa(transform.metzler_part + transform.remainder + moved.delta_plus() +
                            moved.delta_minus());
 }
 

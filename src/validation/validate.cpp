@@ -2,6 +2,8 @@
 #include <lpvbox/validation/exact_trajectory.hpp>
 #include <lpvbox/validation/validate.hpp>
 
+#include "../numerics/portable_uniform.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -19,10 +21,10 @@ namespace {
 using Rng = std::mt19937_64;
 
 // Portable draws (std::uniform_real_distribution differs between standard libraries).
-double unit(Rng& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }  // [0, 1)
+using detail::uniform_unit;  // [0, 1)
 std::uint64_t below(Rng& rng, std::uint64_t count) { return rng() % count; }    // [0, count)
 bool coin(Rng& rng) { return (rng() >> 63) != 0; }
-bool chance(Rng& rng, double p) { return unit(rng) < p; }
+bool chance(Rng& rng, double p) { return uniform_unit(rng) < p; }
 
 /// Indices i with lower(i) < upper(i): the coordinates where a corner has a choice.
 std::vector<Eigen::Index> uncertain_coordinates(const Eigen::VectorXd& lower,
@@ -85,7 +87,7 @@ class AdmissibleSet {
       const auto& vertices = dynamics_.vertices();
       std::vector<double> weight(vertices.size());
       double total = 0.0;
-      for (double& w : weight) total += (w = -std::log1p(-unit(rng)));
+      for (double& w : weight) total += (w = -std::log1p(-uniform_unit(rng)));
       Eigen::MatrixXd A = dynamics_.A0();
       if (total <= 0.0) return A + vertices.front();
       for (std::size_t i = 0; i < vertices.size(); ++i) A += (weight[i] / total) * vertices[i];
@@ -94,7 +96,7 @@ class AdmissibleSet {
     Eigen::MatrixXd A = dynamics_.hull().lower;
     for (const auto& [i, j] : uncertain_entries_) {
       const double lo = dynamics_.hull().lower(i, j), hi = dynamics_.hull().upper(i, j);
-      A(i, j) = std::clamp(lo + unit(rng) * (hi - lo), lo, hi);
+      A(i, j) = std::clamp(lo + uniform_unit(rng) * (hi - lo), lo, hi);
     }
     return A;
   }

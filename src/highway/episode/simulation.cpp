@@ -6,6 +6,8 @@
 #include <lpvbox/highway/episode/simulation.hpp>
 #include <lpvbox/highway/traffic/vehicle_model.hpp>
 
+#include "../../numerics/portable_uniform.hpp"
+
 #include <algorithm>
 #include <random>
 #include <span>
@@ -172,8 +174,8 @@ std::vector<TrafficVehicle> build_traffic(const Scenario& scenario) {
       const auto lane = static_cast<int>(rng() % static_cast<std::uint64_t>(scenario.lanes));
       auto& far = cursor[static_cast<std::size_t>(lane)];
       far += scenario.traffic->spacing *
-             (kTrafficGapLow + (kTrafficGapHigh - kTrafficGapLow) * unit_draw(rng));
-      const double v0 = kTrafficSpeedLow + (kTrafficSpeedHigh - kTrafficSpeedLow) * unit_draw(rng);
+             (kTrafficGapLow + (kTrafficGapHigh - kTrafficGapLow) * lpvbox::detail::uniform_unit(rng));
+      const double v0 = kTrafficSpeedLow + (kTrafficSpeedHigh - kTrafficSpeedLow) * lpvbox::detail::uniform_unit(rng);
       vehicle.initial = on_lane(lane, far, v0);
       vehicle.lane = lane;
       vehicle.desired_speed = v0;

@@ -1,5 +1,7 @@
 #include <lpvbox/highway/traffic/driver.hpp>
 
+#include "../../numerics/portable_uniform.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -10,8 +12,6 @@ namespace {
 bool within(double value, double low, double high) { return low <= value && value <= high; }
 
 }  // namespace
-
-double unit_draw(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 bool ParameterBox::contains(const DriverParameters& theta) {
   for (std::size_t i = 0; i < 3; ++i)
@@ -26,11 +26,11 @@ bool ParameterBox::contains(const DriverParameters& theta) {
 DriverParameters ParameterBox::draw(std::mt19937_64& rng) {
   DriverParameters theta{};
   for (std::size_t i = 0; i < 3; ++i) {
-    const double u = unit_draw(rng);
+    const double u = lpvbox::detail::uniform_unit(rng);
     theta[i] = kLow[i] + (kHigh[i] - kLow[i]) * u;
   }
-  theta[4] = kTheta5Low + (kTheta5High - kTheta5Low) * unit_draw(rng);
-  const double product = kProductLow + (kProductHigh - kProductLow) * unit_draw(rng);
+  theta[4] = kTheta5Low + (kTheta5High - kTheta5Low) * lpvbox::detail::uniform_unit(rng);
+  const double product = kProductLow + (kProductHigh - kProductLow) * lpvbox::detail::uniform_unit(rng);
   theta[3] = product / theta[4];
   return theta;
 }

@@ -56,9 +56,6 @@ struct ParameterBox {
   [[nodiscard]] static DriverParameters draw(std::mt19937_64& rng);
 };
 
-/// A uniform draw in [0, 1) from the top 53 bits (portable, unlike std::uniform_real_distribution).
-[[nodiscard]] double unit_draw(std::mt19937_64& rng);
-
 /// The longitudinal command a of the linear controller before saturation, for a vehicle with
 /// parameters theta and desired speed v0 behind `front` (nullptr: no front vehicle, so the
 /// theta2 and theta3 terms are off).
