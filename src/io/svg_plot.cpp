@@ -3,6 +3,8 @@
 
 #include "lpvbox/io/svg_plot.hpp"
 
+#include "xml_escape.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -57,34 +59,7 @@ struct Rect {
 
 // ---- text and number formatting ---------------------------------------------------------------
 
-/// Escapes XML special characters and drops control characters that XML 1.0 forbids.
-std::string escape_xml(std::string_view s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n') break;
-        out += c;
-    }
-  }
-  return out;
-}
+using detail::escape_xml;
 
 /// %g-style formatting with `precision` significant digits, locale independent, with a compact
 /// exponent ("1e+05" -> "1e5", "2.5e-07" -> "2.5e-7").

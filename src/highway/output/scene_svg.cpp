@@ -1,6 +1,8 @@
 // scene.svg: the primitives of scene_layout.hpp as SVG elements.
 #include "scene_layout.hpp"
 
+#include "../../io/xml_escape.hpp"
+
 #include <lpvbox/highway/output/scene_picture.hpp>
 
 #include <cstdio>
@@ -14,20 +16,6 @@ std::string num(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.2f", value);
   return text;
-}
-
-std::string escape(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
 }
 
 std::string points(const std::vector<scene::Point>& list) {
@@ -90,7 +78,7 @@ std::string scene_svg(const nlohmann::json& trajectories, const ScenePictureOpti
                                                                  : "end";
         out += "<text class=\"" + t.kind + "\" x=\"" + num(t.at.x) + "\" y=\"" + num(t.at.y) +
                "\" font-size=\"" + num(t.size) + "\" text-anchor=\"" + anchor + "\" fill=\"" +
-               scene::hex(t.colour) + "\">" + escape(t.text) + "</text>\n";
+               scene::hex(t.colour) + "\">" + lpvbox::detail::escape_xml(t.text) + "</text>\n";
         break;
       }
     }
