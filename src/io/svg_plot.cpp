@@ -3,6 +3,7 @@
 
 #include "lpvbox/io/svg_plot.hpp"
 
+#include "axis_ticks.hpp"
 #include "xml_escape.hpp"
 
 #include <algorithm>
@@ -144,34 +145,6 @@ struct Axis {
   std::vector<std::string> labels;
 };
 
-/// Rounds `raw` to the nearest 1-2-5 step.
-double nice_step(double raw) {
-  const double e = std::floor(std::log10(raw));
-  const double base = std::pow(10.0, e);
-  const double f = raw / base;
-  const double nf = f < 1.5 ? 1.0 : (f < 3.0 ? 2.0 : (f < 7.0 ? 5.0 : 10.0));
-  return nf * base;
-}
-
-/// Next smaller 1-2-5 step.
-double smaller_step(double step) {
-  const double e = std::floor(std::log10(step) + 1e-9);
-  const double base = std::pow(10.0, e);
-  const double f = std::round(step / base);
-  if (f >= 5.0) return 2.0 * base;
-  if (f >= 2.0) return base;
-  return 0.5 * base;
-}
-
-std::vector<double> ticks_for_step(double lo, double hi, double step) {
-  std::vector<double> out;
-  const double kmin = std::ceil(lo / step - 1e-9);
-  const double kmax = std::floor(hi / step + 1e-9);
-  if (!(kmax - kmin < 200.0)) return out;  // also rejects NaN
-  for (double k = kmin; k <= kmax; k += 1.0) out.push_back(k == 0.0 ? 0.0 : k * step);
-  return out;
-}
-
 /// Shortest labels (at least 4 significant digits) that tell the ticks apart and round-trip them.
 std::vector<std::string> tick_labels(const std::vector<double>& ticks, double step) {
   std::vector<std::string> labels;
@@ -188,16 +161,17 @@ std::vector<std::string> tick_labels(const std::vector<double>& ticks, double st
   return labels;
 }
 
-/// Axis over [lo, hi] with about `target` intervals between ticks, ticks inside the range.
+/// Axis over [lo, hi] with at most `target` intervals between ticks (more when that leaves fewer
+/// than 3 ticks), ticks inside the range.
 Axis make_axis(double lo, double hi, double target) {
   Axis a;
   a.lo = lo;
   a.hi = hi;
-  double step = nice_step((hi - lo) / target);
-  a.ticks = ticks_for_step(lo, hi, step);
+  double step = detail::nice_step_at_least((hi - lo) / target);
+  a.ticks = detail::ticks_at_multiples(lo, hi, step);
   for (int i = 0; i < 4 && a.ticks.size() < 3; ++i) {
-    step = smaller_step(step);
-    a.ticks = ticks_for_step(lo, hi, step);
+    step = detail::next_smaller_nice_step(step);
+    a.ticks = detail::ticks_at_multiples(lo, hi, step);
   }
   a.labels = tick_labels(a.ticks, step);
   return a;

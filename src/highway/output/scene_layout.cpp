@@ -1,5 +1,7 @@
 #include "scene_layout.hpp"
 
+#include "../../io/axis_ticks.hpp"
+
 #include <lpvbox/errors.hpp>
 #include <lpvbox/highway/traffic/road.hpp>
 
@@ -235,15 +237,6 @@ std::pair<std::size_t, std::size_t> horizon_indices(const Document& doc) {
   const double end = doc.t0 + doc.horizon + 1e-6 * doc.dt;
   while (last + 1 < doc.t.size() && doc.t[last + 1] <= end) ++last;
   return {first, last};
-}
-
-/// 1, 2 or 5 times a power of ten, the smallest at least `step`.
-double nice_step(double step) {
-  const double power = std::pow(10.0, std::floor(std::log10(step)));
-  for (const double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (m * power >= step * (1.0 - 1e-9)) return m * power;
-  }
-  return 10.0 * power;
 }
 
 double nice_stretch(double needed) {
@@ -493,9 +486,9 @@ Picture build_picture(const json& trajectories, const ScenePictureOptions& optio
   }
 
   // Axes: x ticks below the road, y ticks at the lane centres.
-  const double x_step = nice_step(80.0 / frame.scale_x);
+  const double x_step = lpvbox::detail::nice_step_at_least(80.0 / frame.scale_x);
   const int x_decimals = x_step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(x_step)));
-  for (double x = std::ceil(x_lo / x_step) * x_step; x <= x_hi + 1e-9 * x_step; x += x_step) {
+  for (const double x : lpvbox::detail::ticks_at_multiples(x_lo, x_hi, x_step)) {
     const double px = frame.column(x);
     draw.line({{px, bottom}, {px, bottom + 5.0}}, kInk, 1.0, "x-tick");
     draw.text(px, bottom + 18.0, format(x, x_decimals), 12.0, Anchor::middle, "x-tick-label");
@@ -534,9 +527,9 @@ Picture build_picture(const json& trajectories, const ScenePictureOptions& optio
     const double b = bar_left + bar_width * (i + 1) / kSlices;
     draw.rect(a, bar_top, b + 0.5, bar_top + 12.0, plasma((i + 0.5) / kSlices), 1.0, "colorbar");
   }
-  const double t_step = nice_step(doc.horizon / 5.0);
+  const double t_step = lpvbox::detail::nice_step_at_least(doc.horizon / 5.0);
   const int t_decimals = t_step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(t_step) - 1e-9));
-  for (double t = 0.0; t <= doc.horizon + 1e-9; t += t_step) {
+  for (const double t : lpvbox::detail::ticks_at_multiples(0.0, doc.horizon, t_step)) {
     const double px = bar_left + bar_width * t / doc.horizon;
     draw.line({{px, bar_top + 12.0}, {px, bar_top + 16.0}}, kInk, 1.0, "colorbar-tick");
     draw.text(px, bar_top + 29.0, format(t, t_decimals), 12.0, Anchor::middle, "colorbar-tick-label");
