@@ -13,6 +13,7 @@
 ///     parameter box, dt = 1/15 s, horizon 2 s: position widths at 2 s for each aggregation, with
 ///     predict()'s own choice of coordinates and with the direct split A0 = M - N forced.
 
+#include <lpvbox/certificate/certification_diagnosis.hpp>
 #include <lpvbox/errors.hpp>
 #include <lpvbox/examples.hpp>
 #include <lpvbox/integrator/euler_integrator.hpp>
@@ -42,6 +43,7 @@
 namespace {
 
 using lpvbox::Aggregation;
+using lpvbox::spectral_abscissa;  // the library's (certification_diagnosis.hpp)
 using lpvbox::IntegratorKind;
 
 constexpr Aggregation kAggregations[] = {Aggregation::sum, Aggregation::max,
@@ -58,10 +60,6 @@ double max_width(const lpvbox::Prediction& p, Eigen::Index k) {
   double w = 0.0;
   for (Eigen::Index i = 0; i < p.lower.cols(); ++i) w = std::max(w, width(p, k, i));
   return w;
-}
-
-double spectral_abscissa(const Eigen::MatrixXd& A) {
-  return Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues().real().maxCoeff();
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -54,6 +54,7 @@
 namespace {
 
 using namespace lpvbox::highway;
+using lpvbox::Method;
 
 constexpr double kTolerance = 1e-9;  // check_containment's default
 constexpr std::array<std::string_view, 4> kComponents{"x", "y", "v", "heading"};
@@ -337,7 +338,7 @@ struct Arguments {
   int seeds = 100;
   std::uint64_t first_seed = 0;
   std::vector<std::string> scenarios{"A", "B", "C", "D", "D40"};
-  std::vector<PredictorKind> predictors{PredictorKind::novel, PredictorKind::naive};
+  std::vector<Method> predictors{Method::novel, Method::naive};
   std::vector<bool> lane_changes{true};
   std::optional<double> omega_x, omega_y;  ///< overrides of the predictor's disturbance bounds
   int list_misses = 5;
@@ -384,8 +385,8 @@ Arguments parse(int argc, char** argv) {
       args.scenarios = {value};
     } else if (key == "--predictor") {
       if (value == "both") continue;
-      const auto kind = predictor_kind_from_string(value);
-      if (!kind || *kind == PredictorKind::subdivision)
+      const auto kind = method_from_string(value);
+      if (!kind || *kind == Method::subdivision)
         usage("--predictor: expected novel, naive or both, got " + value);
       args.predictors = {*kind};
     } else if (key == "--lane-changes") {
@@ -450,12 +451,12 @@ PredictionCallback callback_for(const Scenario& scenario, const Arguments& args)
   return [options](const TrafficSnapshot& snapshot) { return predict_traffic(snapshot, options); };
 }
 
-std::string label_of(const std::string& scenario, PredictorKind predictor, bool lane_changes) {
+std::string label_of(const std::string& scenario, Method predictor, bool lane_changes) {
   return scenario + " " + std::string(to_string(predictor)) +
          (lane_changes ? "" : " (lane changes off)");
 }
 
-void print_row(const std::string& scenario, PredictorKind predictor, bool lane_changes, int seeds,
+void print_row(const std::string& scenario, Method predictor, bool lane_changes, int seeds,
                const Tally& tally) {
   const double rate =
       tally.checked ? 1.0 - static_cast<double>(tally.outside) / static_cast<double>(tally.checked)
@@ -576,7 +577,7 @@ int main(int argc, char** argv) {
         "heading |\n");
     std::printf("|:---|:---|:---|---:|---:|---:|---:|---:|:---|---:|---:|---:|---:|\n");
     for (const std::string& name : args.scenarios) {
-      for (const PredictorKind predictor : args.predictors) {
+      for (const Method predictor : args.predictors) {
         for (const bool lane_changes : args.lane_changes) {
           Tally tally;
           for (int n = 0; n < args.seeds; ++n) {

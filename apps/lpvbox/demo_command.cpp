@@ -77,9 +77,9 @@ void run_highway_demo(const std::filesystem::path& directory, std::vector<std::s
     highway::Scenario scenario;
   };
   highway::Scenario a_novel = highway::scenario_lone_target();
-  a_novel.predictor = highway::PredictorKind::novel;
+  a_novel.predictor = Method::novel;
   highway::Scenario a_naive = a_novel;
-  a_naive.predictor = highway::PredictorKind::naive;
+  a_naive.predictor = Method::naive;
   const std::vector<Run> runs{{"highway-A-novel", a_novel},
                               {"highway-A-naive", a_naive},
                               {"highway-B-novel", highway::scenario_cut_in()}};

@@ -56,7 +56,7 @@ highway::Scenario scenario_with_overrides(const HighwayArguments& args) {
   highway::Scenario scenario = highway::read_scenario_file(args.scenario);
   if (args.given("--predictor")) {
     // CLI::IsMember has checked the spelling.
-    scenario.predictor = *highway::predictor_kind_from_string(args.predictor);
+    scenario.predictor = *highway::method_from_string(args.predictor);
   }
   if (args.given("--lane-model")) scenario.lane_model = *highway::lane_model_from_string(args.lane_model);
   if (args.given("--seed")) scenario.seed = args.seed;
@@ -71,7 +71,7 @@ highway::Scenario scenario_with_overrides(const HighwayArguments& args) {
     }
     scenario.horizon = args.horizon;
   }
-  if (scenario.predictor == highway::PredictorKind::subdivision && !scenario.theta_constant) {
+  if (scenario.predictor == Method::subdivision && !scenario.theta_constant) {
     throw InputError("--predictor: expected novel or naive for " + args.scenario +
                      " (theta_constant is false; subdivision assumes theta constant in time), "
                      "got subdivision");
@@ -139,7 +139,7 @@ void print_summary(const highway::Episode& episode, const highway::ContainmentRe
             << " steps of " << number_text(episode.dt) << " s ("
             << number_text(static_cast<double>(steps) * episode.dt) << " s)\n";
   std::cout << episode.decision_indices.size() << " decisions, predictor "
-            << highway::to_string(episode.predictor) << ", lane model "
+            << to_string(episode.predictor) << ", lane model "
             << highway::to_string(episode.lane_model) << ", horizon "
             << number_text(episode.horizon) << " s, planner "
             << (episode.plans.empty() ? "script" : "robust") << "\n";

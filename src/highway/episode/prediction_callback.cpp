@@ -6,26 +6,9 @@
 
 namespace lpvbox::highway {
 
-namespace {
-
-Method method_of(PredictorKind kind) {
-  switch (kind) {
-    case PredictorKind::novel:
-      return Method::novel;
-    case PredictorKind::naive:
-      return Method::naive;
-    case PredictorKind::subdivision:
-      return Method::subdivision;
-  }
-  LPVBOX_DEMAND(false);
-  return Method::novel;
-}
-
-}  // namespace
-
 HighwayPredictionOptions prediction_options(const Scenario& scenario) {
   HighwayPredictionOptions options;
-  options.method = method_of(scenario.predictor);
+  options.method = scenario.predictor;
   options.horizon = scenario.horizon;
   options.dt = scenario.dt;
   options.lane_model = scenario.lane_model;

@@ -97,7 +97,7 @@ std::string trajectories_to_json(const Episode& episode, const EpisodeMetrics& m
   root["scenario"] = episode.scenario;
   root["dt"] = episode.dt;
   root["horizon"] = episode.horizon;
-  root["predictor"] = std::string(to_string(episode.predictor));
+  root["predictor"] = std::string(lpvbox::to_string(episode.predictor));
   // simulate() makes one PlanDecision per decision with a planner and none without, and every
   // episode has a decision at t = 0.
   // A scripted episode's file has exactly the spec's keys; the planner's keys are additions.

@@ -26,19 +26,6 @@
 
 namespace lpvbox::highway {
 
-std::string_view to_string(PredictorKind kind) {
-  switch (kind) {
-    case PredictorKind::novel:
-      return "novel";
-    case PredictorKind::naive:
-      return "naive";
-    case PredictorKind::subdivision:
-      return "subdivision";
-  }
-  LPVBOX_DEMAND(false);
-  return {};
-}
-
 std::string_view to_string(LaneModel model) {
   switch (model) {
     case LaneModel::model:
@@ -52,9 +39,9 @@ std::string_view to_string(LaneModel model) {
   return {};
 }
 
-std::optional<PredictorKind> predictor_kind_from_string(std::string_view name) {
-  for (const auto kind : {PredictorKind::novel, PredictorKind::naive, PredictorKind::subdivision})
-    if (to_string(kind) == name) return kind;
+std::optional<Method> method_from_string(std::string_view name) {
+  for (const auto method : {Method::novel, Method::naive, Method::subdivision})
+    if (lpvbox::to_string(method) == name) return method;
   return std::nullopt;
 }
 
@@ -306,7 +293,7 @@ Scenario Reader::scenario(const json& root) {
          std::to_string(*whole_steps(scenario.horizon, scenario.dt)));
   if (const auto found = root.find("predictor"); found != root.end()) {
     const auto kind = found->is_string()
-                          ? predictor_kind_from_string(found->get_ref<const std::string&>())
+                          ? method_from_string(found->get_ref<const std::string&>())
                           : std::nullopt;
     if (!kind) fail(top.key("predictor"), "\"novel\", \"naive\" or \"subdivision\"", describe(*found));
     scenario.predictor = *kind;
@@ -340,7 +327,7 @@ Scenario Reader::scenario(const json& root) {
   }
   if (const auto found = root.find("traffic"); found != root.end())
     scenario.traffic = read_traffic(*found, top.key("traffic"));
-  if (scenario.predictor == PredictorKind::subdivision && !scenario.theta_constant)
+  if (scenario.predictor == Method::subdivision && !scenario.theta_constant)
     fail(top.key("predictor"),
          "\"novel\" or \"naive\" when theta_constant is false (subdivision assumes theta "
          "constant in time)",

@@ -37,7 +37,7 @@ constexpr double kTolerance = 1e-9;  // check_containment's default
 /// lane and speeds build_traffic draws from the seed, so the same traffic without lane changes.
 /// At 40 m gaps (D's default is 80 m): every driver starts inside its desired gap and brakes at
 /// the clip, the hardest case for the predictor (the measured bounds below are from it).
-Scenario dense_traffic(std::uint64_t seed, PredictorKind predictor, bool lane_changes) {
+Scenario dense_traffic(std::uint64_t seed, Method predictor, bool lane_changes) {
   Scenario scenario = scenario_dense_traffic();
   scenario.traffic->spacing = 40.0;
   scenario.seed = seed;
@@ -199,7 +199,7 @@ TEST(BicycleContainment, ScenarioAHasNoMissForEverySeed) {
   // lane centre with heading 0 at v = v0: a = theta1 (v0 - v) = 0 and psi' = theta5 (asin(0) -
   // 0) = 0, so the bicycle truth is the straight line x = 100 + 23 t, y = 8, exactly the LPV
   // form's, whatever theta the seed draws. Every box must then contain it.
-  for (const PredictorKind predictor : {PredictorKind::novel, PredictorKind::naive}) {
+  for (const Method predictor : {Method::novel, Method::naive}) {
     for (std::uint64_t seed = 0; seed < 6; ++seed) {
       Scenario scenario = scenario_lone_target();
       scenario.seed = seed;
@@ -230,7 +230,7 @@ TEST(BicycleContainment, DenseTrafficMissesOnlyOffTheLpvFormAndRarely) {
   Counts total;
   long long lane_change_boxes = 0;
   for (std::uint64_t seed = 0; seed < 8; ++seed) {
-    const Episode episode = run(dense_traffic(seed, PredictorKind::novel, true));
+    const Episode episode = run(dense_traffic(seed, Method::novel, true));
     const Counts counts = check_episode(episode, "D seed " + std::to_string(seed));
     total.boxes += counts.boxes;
     total.outside += counts.outside;
@@ -260,7 +260,7 @@ TEST(BicycleContainment, WithoutDisturbanceBoundsTheCosLagExplainsEveryMiss) {
   for (std::uint64_t seed = 32; seed < 36; ++seed) {
     const std::string label = "D omega 0 seed " + std::to_string(seed);
     const Episode episode =
-        run_without_disturbance_bounds(dense_traffic(seed, PredictorKind::novel, true));
+        run_without_disturbance_bounds(dense_traffic(seed, Method::novel, true));
     check_episode(episode, label, [&](const BoxCheck& box) {
       ++misses;
       EXPECT_FALSE(box.window.on_lane_centre) << label;
@@ -284,7 +284,7 @@ TEST(BicycleContainment, WithoutLaneChangesNothingMissesEvenWhenTheEgoOvertakes)
   // for nobody - drives through and which then brakes behind it), and 0 since.
   long long order_misses = 0;
   for (std::uint64_t seed = 286; seed < 290; ++seed) {
-    const Scenario scenario = dense_traffic(seed, PredictorKind::novel, false);
+    const Scenario scenario = dense_traffic(seed, Method::novel, false);
     for (const bool zero_omega : {false, true}) {
       const std::string label =
           "D lane changes off seed " + std::to_string(seed) + (zero_omega ? " omega 0" : "");

@@ -13,7 +13,7 @@ namespace {
 
 TEST(PredictionCallback, OptionsFollowTheScenario) {
   Scenario scenario = scenario_right_hand_traffic();
-  scenario.predictor = PredictorKind::naive;
+  scenario.predictor = Method::naive;
   scenario.horizon = 1.0;
   scenario.theta_constant = false;
   const HighwayPredictionOptions options = prediction_options(scenario);
@@ -26,7 +26,7 @@ TEST(PredictionCallback, OptionsFollowTheScenario) {
   EXPECT_EQ(options.time_gap, 2.5);
   EXPECT_EQ(options.decision_period, 1.0);
   EXPECT_EQ(prediction_options(scenario_lone_target()).method, Method::novel);
-  scenario.predictor = PredictorKind::subdivision;
+  scenario.predictor = Method::subdivision;
   scenario.theta_constant = true;
   EXPECT_EQ(prediction_options(scenario).method, Method::subdivision);
   EXPECT_TRUE(prediction_options(scenario).theta_constant);

@@ -83,7 +83,7 @@ TEST(PlannerScenarios, ANaiveDoesNotOvertake) {
   // the target is never provably safe: the ego stays behind.
   for (int seed = 0; seed < seeds(10, 2); ++seed) {
     Scenario a = scenario_lone_target();
-    a.predictor = PredictorKind::naive;
+    a.predictor = Method::naive;
     a.seed = static_cast<std::uint64_t>(seed);
     const Outcome o = run_planned(a);
     SCOPED_TRACE(describe(a.seed, o.metrics));

@@ -411,7 +411,7 @@ TEST(RobustPlanner, RejectsBadOptions) {
 
 TEST(RobustPlanner, OptionsOfAScenario) {
   Scenario c = scenario_right_hand_traffic();
-  c.predictor = PredictorKind::naive;
+  c.predictor = Method::naive;
   const PlannerOptions options = planner_options(c);
   EXPECT_EQ(options.prediction.method, Method::naive);
   EXPECT_EQ(options.prediction.lane_model, LaneModel::right);

@@ -72,7 +72,7 @@ TEST(ScenarioReader, DefaultsOfTheSpec) {
   EXPECT_DOUBLE_EQ(s.duration, 20.0);
   EXPECT_DOUBLE_EQ(s.horizon, 2.0);
   EXPECT_DOUBLE_EQ(s.dt, 1.0 / 15.0);
-  EXPECT_EQ(s.predictor, PredictorKind::novel);
+  EXPECT_EQ(s.predictor, Method::novel);
   EXPECT_EQ(s.lane_model, LaneModel::model);
   EXPECT_TRUE(s.vehicles.empty());
   EXPECT_FALSE(s.traffic.has_value());

@@ -88,7 +88,7 @@ struct Episode {
   long long horizon_steps = 0;   ///< K = horizon / dt
   long long decision_steps = 0;  ///< steps between two decisions (1 s / dt)
   int lanes = 0;
-  PredictorKind predictor = PredictorKind::novel;
+  Method predictor = Method::novel;
   LaneModel lane_model = LaneModel::model;
   std::vector<TrafficVehicle> vehicles;
   std::vector<double> t;                          ///< t_s = s dt, s = 0..N

@@ -8,6 +8,7 @@
 #include <lpvbox/highway/traffic/driver.hpp>
 #include <lpvbox/highway/traffic/ego_controller.hpp>
 #include <lpvbox/highway/traffic/traffic_snapshot.hpp>
+#include <lpvbox/prediction.hpp>
 
 #include <cstdint>
 #include <filesystem>
@@ -18,18 +19,11 @@
 
 namespace lpvbox::highway {
 
-/// Which interval predictor the ego runs (spec/highway.md "predictor").
-enum class PredictorKind {
-  novel,        ///< eq. (IP_main) after the change of coordinates
-  naive,        ///< eq. (IP_direct)
-  subdivision,  ///< the naive predictor on cells of Pi (theta constant in time only)
-};
-
-/// "novel", "naive", "subdivision".
-[[nodiscard]] std::string_view to_string(PredictorKind kind);
 /// "model", "right", "all".
 [[nodiscard]] std::string_view to_string(LaneModel model);
-[[nodiscard]] std::optional<PredictorKind> predictor_kind_from_string(std::string_view name);
+/// The scenario's "predictor" (spec/highway.md): the core's Method named as lpvbox::to_string
+/// names it ("novel", "naive", "subdivision"); nothing for any other name.
+[[nodiscard]] std::optional<Method> method_from_string(std::string_view name);
 [[nodiscard]] std::optional<LaneModel> lane_model_from_string(std::string_view name);
 
 /// The ego vehicle: where it starts and its script. actions[k] is taken at the decision time
@@ -70,7 +64,7 @@ struct Scenario {
   double duration = 20.0;    ///< [s], a whole number of steps
   double horizon = 2.0;      ///< prediction horizon [s], a whole number of steps
   double dt = 1.0 / 15.0;    ///< simulation step [s]; 1 s is a whole number of steps
-  PredictorKind predictor = PredictorKind::novel;
+  Method predictor = Method::novel;  ///< the interval predictor the ego runs
   LaneModel lane_model = LaneModel::model;
   std::uint64_t seed = 0;  ///< std::mt19937_64 seed of every random draw
   /// The drivers' theta is constant in time. lpvbox's true drivers always keep theta constant;
