@@ -12,12 +12,13 @@ add_library(lpvbox
   predictor/input_term.cpp
   predictor/naive_predictor.cpp
   predictor/polytopic_predictor.cpp
+  predictor/subdivision.cpp
   integrator/integrator.cpp
   integrator/euler_integrator.cpp
   integrator/metzler_exponential.cpp
   integrator/guaranteed_integrator.cpp
-  subdivision.cpp
   prediction.cpp
+  prediction_subdivision.cpp
   examples.cpp
   io/json_messages.cpp
   io/model_reader.cpp

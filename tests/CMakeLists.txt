@@ -13,11 +13,12 @@ add_executable(lpvbox_tests
   predictor/test_input_term.cpp
   predictor/test_naive_predictor.cpp
   predictor/test_polytopic_predictor.cpp
+  predictor/test_subdivision.cpp
   integrator/test_euler_integrator.cpp
   integrator/test_metzler_exponential.cpp
   integrator/test_guaranteed_integrator.cpp
   test_prediction.cpp
-  test_subdivision.cpp
+  test_prediction_subdivision.cpp
   test_shared_memo.cpp  # src/shared_memo.hpp (internal)
   io/test_model_reader.cpp
   io/test_prediction_writer.cpp

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Cells of the parameter set for the subdivision method (`--method subdivision`): the approach
+/// Cells of the parameter set for the subdivision method (Method::subdivision): the approach
 /// the paper compares with (its reference Leurent 2018, after Adrot 2003). The naive predictor,
 /// eq. (IP_direct), runs on the interval hull of \f$A\f$ over each cell and on each sub-box of
 /// the initial box; the prediction is the hull of the runs. Sound only when \f$\theta\f$ is
@@ -19,7 +19,7 @@ namespace lpvbox {
 
 /// The most naive-predictor runs one subdivision prediction may make:
 /// (cells of the parameter set) x split^(uncertain initial states). Above it, predict() throws
-/// InputError naming `--split`. 10^5 runs of a 1000-step horizon are about 10^8 predictor steps.
+/// InputError naming PredictionOptions::split. 10^5 runs of a 1000-step horizon are about 10^8 predictor steps.
 inline constexpr double max_subdivision_runs = 1e5;
 
 /// One cell \f$C\f$ of the parameter set and the interval hull of \f$A\f$ over it.
@@ -63,7 +63,7 @@ struct ParameterCell {
 /// allocation per cell once the first has been written.
 class ParameterSubdivision {
  public:
-  /// @throws InputError naming `--split` when split < 1 or there are more than
+  /// @throws InputError naming `split` when split < 1 or there are more than
   /// max_subdivision_runs cells.
   ParameterSubdivision(const UncertainDynamics& dynamics, int split);
 
