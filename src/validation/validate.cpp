@@ -169,7 +169,7 @@ class RunSampler {
             ? 1 + static_cast<int>(below(rng_, static_cast<std::uint64_t>(options_.max_switches)))
             : 0;
     std::vector<double> times;
-    for (int s = 0; s < switches; ++s) times.push_back(unit(rng_) * final_time_);
+    for (int s = 0; s < switches; ++s) times.push_back(uniform_unit(rng_) * final_time_);
     std::sort(times.begin(), times.end());
     times.erase(std::unique(times.begin(), times.end()), times.end());
     times.erase(std::remove(times.begin(), times.end(), 0.0), times.end());  // must be > 0
@@ -188,7 +188,7 @@ class RunSampler {
       const Box& box = system_.x0();
       run.x0 = box.lower;
       for (const Eigen::Index i : uncertain_states_) {
-        run.x0(i) = std::clamp(box.lower(i) + unit(rng_) * (box.upper(i) - box.lower(i)),
+        run.x0(i) = std::clamp(box.lower(i) + uniform_unit(rng_) * (box.upper(i) - box.lower(i)),
                                box.lower(i), box.upper(i));
       }
     }
@@ -203,7 +203,7 @@ class RunSampler {
   Eigen::VectorXd draw_input_weight() {
     Eigen::VectorXd w = Eigen::VectorXd::Zero(system_.input_dimension());
     for (const Eigen::Index i : uncertain_inputs_) {
-      w(i) = chance(rng_, 0.8) ? (coin(rng_) ? 1.0 : 0.0) : unit(rng_);
+      w(i) = chance(rng_, 0.8) ? (coin(rng_) ? 1.0 : 0.0) : uniform_unit(rng_);
     }
     return w;
   }
