@@ -3,6 +3,8 @@
 
 #include "lpvbox/io/svg_plot.hpp"
 
+#include "lpvbox/errors.hpp"
+
 #include "axis_ticks.hpp"
 #include "xml_escape.hpp"
 
@@ -13,7 +15,6 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <tuple>
@@ -364,34 +365,34 @@ class PathBuilder {
 
 void validate(const PlotSpec& spec) {
   const std::string fn = "render_interval_plot_svg: ";
-  if (spec.series.empty()) throw std::invalid_argument(fn + "no series to plot (series is empty)");
+  if (spec.series.empty()) throw InputError(fn + "no series to plot (series is empty)");
   if (spec.state_names.empty()) {
-    throw std::invalid_argument(fn + "state_names is empty (need one name per state)");
+    throw InputError(fn + "state_names is empty (need one name per state)");
   }
   const auto n = static_cast<Eigen::Index>(spec.state_names.size());
   for (const BoundSeries& s : spec.series) {
     const std::string name = "series '" + s.label + "'";
     if (s.lower.rows() != s.upper.rows() || s.lower.cols() != s.upper.cols()) {
-      throw std::invalid_argument(fn + name + " has lower " + std::to_string(s.lower.rows()) + "x" +
+      throw InputError(fn + name + " has lower " + std::to_string(s.lower.rows()) + "x" +
                                   std::to_string(s.lower.cols()) + " but upper " +
                                   std::to_string(s.upper.rows()) + "x" +
                                   std::to_string(s.upper.cols()) + " (shapes must match)");
     }
     if (s.lower.cols() != n) {
-      throw std::invalid_argument(fn + name + " has " + std::to_string(s.lower.cols()) +
+      throw InputError(fn + name + " has " + std::to_string(s.lower.cols()) +
                                   " columns, expected " + std::to_string(n) + " (one per state)");
     }
     if (s.t.size() != s.lower.rows()) {
-      throw std::invalid_argument(fn + name + " has " + std::to_string(s.t.size()) +
+      throw InputError(fn + name + " has " + std::to_string(s.t.size()) +
                                   " time points but " + std::to_string(s.lower.rows()) +
                                   " rows in lower/upper (t length must equal rows)");
     }
-    if (s.t.size() == 0) throw std::invalid_argument(fn + name + " has no time points");
+    if (s.t.size() == 0) throw InputError(fn + name + " has no time points");
   }
   if (spec.y_range) {
     const auto [a, b] = *spec.y_range;
     if (!std::isfinite(a) || !std::isfinite(b) || !(a < b)) {
-      throw std::invalid_argument(fn + "y_range [" + format_number(a) + ", " + format_number(b) +
+      throw InputError(fn + "y_range [" + format_number(a) + ", " + format_number(b) +
                                   "] must be finite with lower < upper");
     }
   }

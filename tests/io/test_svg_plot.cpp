@@ -11,6 +11,7 @@
 #include <string>
 #include <utility>
 
+#include "lpvbox/errors.hpp"
 #include "lpvbox/io/svg_plot.hpp"
 
 namespace lpvbox::io {
@@ -19,6 +20,8 @@ namespace {
 using testing::ContainsRegex;
 using testing::HasSubstr;
 using testing::Not;
+using testing::StartsWith;
+using testing::StrEq;
 using testing::ThrowsMessage;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -222,14 +225,15 @@ TEST(SvgPlot, RejectsEmptySeries) {
   PlotSpec spec = make_spec();
   spec.series.clear();
   EXPECT_THAT([&] { (void)render_interval_plot_svg(spec); },
-              ThrowsMessage<std::invalid_argument>(ContainsRegex("series is empty")));
+              ThrowsMessage<InputError>(StrEq("render_interval_plot_svg: no series to plot (series is empty)")));
 }
 
 TEST(SvgPlot, RejectsEmptyStateNames) {
   PlotSpec spec = make_spec();
   spec.state_names.clear();
   EXPECT_THAT([&] { (void)render_interval_plot_svg(spec); },
-              ThrowsMessage<std::invalid_argument>(ContainsRegex("state_names is empty")));
+              ThrowsMessage<InputError>(
+                  StrEq("render_interval_plot_svg: state_names is empty (need one name per state)")));
 }
 
 TEST(SvgPlot, RejectsTimeLengthMismatch) {
@@ -237,8 +241,9 @@ TEST(SvgPlot, RejectsTimeLengthMismatch) {
   spec.series.push_back(make_series("naive", 11, 1));
   spec.series[1].t = Eigen::VectorXd::LinSpaced(5, 0.0, 1.0);
   EXPECT_THAT([&] { (void)render_interval_plot_svg(spec); },
-              ThrowsMessage<std::invalid_argument>(
-                  ContainsRegex("series 'naive' has 5 time points but 11 rows")));
+              ThrowsMessage<InputError>(StrEq(
+                  "render_interval_plot_svg: series 'naive' has 5 time points but 11 rows in "
+                  "lower/upper (t length must equal rows)")));
 }
 
 TEST(SvgPlot, RejectsLowerUpperShapeMismatch) {
@@ -246,16 +251,30 @@ TEST(SvgPlot, RejectsLowerUpperShapeMismatch) {
   spec.series[0].label = "naive";
   spec.series[0].upper.conservativeResize(4, 1);
   EXPECT_THAT([&] { (void)render_interval_plot_svg(spec); },
-              ThrowsMessage<std::invalid_argument>(
-                  ContainsRegex("series 'naive' has lower 11x1 but upper 4x1")));
+              ThrowsMessage<InputError>(StrEq("render_interval_plot_svg: series 'naive' has lower 11x1 "
+                                              "but upper 4x1 (shapes must match)")));
 }
 
 TEST(SvgPlot, RejectsColumnCountMismatch) {
   PlotSpec spec = make_spec();
   spec.series.push_back(make_series("naive", 11, 3));
   EXPECT_THAT([&] { (void)render_interval_plot_svg(spec); },
-              ThrowsMessage<std::invalid_argument>(
-                  ContainsRegex("series 'naive' has 3 columns, expected 1 \\(one per state\\)")));
+              ThrowsMessage<InputError>(StrEq("render_interval_plot_svg: series 'naive' has 3 columns, "
+                                              "expected 1 (one per state)")));
+}
+
+// Bad arguments are the caller's input (InputError: exit 2 on the command line), not an
+// internal error: the type itself, not only std::invalid_argument, which it derives from.
+TEST(SvgPlot, BadArgumentsThrowInputError) {
+  PlotSpec spec = make_spec();
+  spec.y_range = std::make_pair(3.0, -3.0);
+  try {
+    (void)render_interval_plot_svg(spec);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& error) {
+    EXPECT_STREQ(error.what(),
+                 "render_interval_plot_svg: y_range [3, -3] must be finite with lower < upper");
+  }
 }
 
 TEST(SvgPlot, RejectsInvalidYRange) {
@@ -264,7 +283,7 @@ TEST(SvgPlot, RejectsInvalidYRange) {
                             std::make_pair(kNaN, 1.0), std::make_pair(0.0, kInf)}) {
     spec.y_range = range;
     EXPECT_THAT([&] { (void)render_interval_plot_svg(spec); },
-                ThrowsMessage<std::invalid_argument>(ContainsRegex("y_range")));
+                ThrowsMessage<InputError>(StartsWith("render_interval_plot_svg: y_range [")));
   }
 }
 

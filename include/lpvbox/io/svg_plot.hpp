@@ -35,7 +35,7 @@ struct PlotSpec {
 /// a legend naming each series, lower and upper bounds drawn as lines with the band between
 /// them lightly filled). Non-finite values (NaN, +-inf) are skipped and break the lines; an empty
 /// `color` picks one from a default palette. All text is XML-escaped.
-/// @throws std::invalid_argument when the series or state names are empty, a series' shapes
+/// @throws InputError when the series or state names are empty, a series' shapes
 ///         disagree (t length vs rows, lower vs upper, columns vs state_names.size()), or
 ///         y_range is not finite with lower < upper.
 std::string render_interval_plot_svg(const PlotSpec& spec);
