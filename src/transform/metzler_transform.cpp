@@ -234,7 +234,7 @@ MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
       format_number(split_alpha) +
       "). What to try: give \"A0\" explicitly (beside \"affine\" or \"interval\") as a "
       "diagonalisable matrix with distinct eigenvalues inside the admissible set, or use "
-      "--method naive");
+      "PredictionOptions::method naive");
 }
 
 }  // namespace lpvbox

@@ -208,7 +208,7 @@ LpvSystem random_system(const RandomSystemSpec& spec, std::uint64_t seed) {
   const Eigen::Index n = spec.dimension;
   const Eigen::Index min_n = spec.family == SystemFamily::metzler ? 1 : 2;
   if (n < min_n || n > 8) {
-    throw InputError("dimension: expected " + std::to_string(min_n) + " to 8 for the " +
+    throw InputError("RandomSystemSpec::dimension: expected " + std::to_string(min_n) + " to 8 for the " +
                      std::string(to_string(spec.family)) + " family, got " + std::to_string(n));
   }
   Rng rng(seed);

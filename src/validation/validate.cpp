@@ -237,18 +237,18 @@ class RunSampler {
 
 void check_options(const ValidationOptions& options) {
   if (options.runs < 1) {
-    throw InputError("runs: expected an integer >= 1, got " + std::to_string(options.runs));
+    throw InputError("ValidationOptions::runs: expected an integer >= 1, got " + std::to_string(options.runs));
   }
   if (options.interior_points < 0) {
-    throw InputError("interior_points: expected an integer >= 0, got " +
+    throw InputError("ValidationOptions::interior_points: expected an integer >= 0, got " +
                      std::to_string(options.interior_points));
   }
   if (options.max_switches < 0) {
-    throw InputError("max_switches: expected an integer >= 0, got " +
+    throw InputError("ValidationOptions::max_switches: expected an integer >= 0, got " +
                      std::to_string(options.max_switches));
   }
   if (!(options.tolerance >= 0.0) || !std::isfinite(options.tolerance)) {
-    throw InputError("tolerance: expected a finite number >= 0, got " +
+    throw InputError("ValidationOptions::tolerance: expected a finite number >= 0, got " +
                      std::to_string(options.tolerance));
   }
 }

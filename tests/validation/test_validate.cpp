@@ -8,6 +8,7 @@
 #include <lpvbox/validation/random_systems.hpp>
 #include <lpvbox/validation/validate.hpp>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -190,13 +191,20 @@ TEST(Validate, NoHullWidthGivesNoWidthRatio) {
 TEST(Validate, RejectsBadOptionsAndMismatchedPredictions) {
   const LpvSystem system = decay_system();
   const Prediction p = hand_made(system, 4, 0.25, false);
-  EXPECT_THROW(check_prediction(system, p, runs(0)), InputError);
+  // The messages name the options' fields (the command line maps them to its flags).
+  EXPECT_THAT([&] { (void)check_prediction(system, p, runs(0)); },
+              testing::ThrowsMessage<InputError>(
+                  testing::StrEq("ValidationOptions::runs: expected an integer >= 1, got 0")));
   ValidationOptions bad = runs(3);
   bad.interior_points = -1;
-  EXPECT_THROW(check_prediction(system, p, bad), InputError);
+  EXPECT_THAT([&] { (void)check_prediction(system, p, bad); },
+              testing::ThrowsMessage<InputError>(testing::StrEq(
+                  "ValidationOptions::interior_points: expected an integer >= 0, got -1")));
   bad = runs(3);
   bad.tolerance = std::nan("");
-  EXPECT_THROW(check_prediction(system, p, bad), InputError);
+  EXPECT_THAT([&] { (void)check_prediction(system, p, bad); },
+              testing::ThrowsMessage<InputError>(
+                  testing::StartsWith("ValidationOptions::tolerance: expected a finite number >= 0")));
   Prediction wrong = p;
   wrong.lower.resize(5, 2);
   EXPECT_THROW(check_prediction(system, wrong, runs(3)), InputError);
