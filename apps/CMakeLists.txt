@@ -8,6 +8,7 @@ add_executable(lpvbox_cli
   lpvbox/highway_command.cpp
   lpvbox/plots.cpp
   lpvbox/prediction_flags.cpp
+  lpvbox/flag_names.cpp
 )
 set_target_properties(lpvbox_cli PROPERTIES OUTPUT_NAME lpvbox)
 target_link_libraries(lpvbox_cli PRIVATE lpvbox::lpvbox lpvbox::highway CLI11::CLI11 nlohmann_json::nlohmann_json)

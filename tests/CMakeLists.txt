@@ -20,6 +20,7 @@ add_executable(lpvbox_tests
   test_prediction.cpp
   test_prediction_subdivision.cpp
   test_shared_memo.cpp  # src/shared_memo.hpp (internal)
+  test_message_names.cpp
   io/test_model_reader.cpp
   io/test_prediction_writer.cpp
   io/test_svg_plot.cpp

@@ -4,6 +4,7 @@
 // 3 a numerical failure the user must act on; 4 an internal error (a bug: please report it).
 
 #include "commands.hpp"
+#include "flag_names.hpp"
 
 #include <lpvbox/errors.hpp>
 #include <lpvbox/version.hpp>
@@ -42,10 +43,11 @@ int main(int argc, char** argv) {
     }
     return 2;
   } catch (const lpvbox::InputError& e) {
-    std::cerr << "lpvbox: error: " << e.what() << "\n";
+    // The library names its options' fields; the user typed flags.
+    std::cerr << "lpvbox: error: " << lpvbox::cli::with_flag_names(e.what()) << "\n";
     return 2;
   } catch (const lpvbox::NumericalError& e) {
-    std::cerr << "lpvbox: numerical failure: " << e.what() << "\n";
+    std::cerr << "lpvbox: numerical failure: " << lpvbox::cli::with_flag_names(e.what()) << "\n";
     return 3;
   } catch (const std::exception& e) {
     std::cerr << "lpvbox: internal error: " << e.what() << "\n";

@@ -8,6 +8,7 @@
 #include <lpvbox/certificate/theorem1_certificate.hpp>
 #include <lpvbox/errors.hpp>
 #include <lpvbox/examples.hpp>
+#include <lpvbox/message_names.hpp>
 #include <lpvbox/io/model_reader.hpp>
 #include <lpvbox/model/input_bounds.hpp>
 #include <lpvbox/model/lpv_system.hpp>
@@ -26,6 +27,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <array>
 #include <exception>
 #include <filesystem>
 #include <optional>
@@ -103,16 +105,27 @@ lpvbox::LpvSystem make_system(lpvbox::UncertainDynamics dynamics, SystemArgs arg
   return system;
 }
 
+/// The keyword argument of predict() for each option field that messages name.
+constexpr std::array<lpvbox::FrontEndName, 6> kKeywordNames{{
+    {"PredictionOptions::method", "method"},
+    {"PredictionOptions::integrator", "integrator"},
+    {"PredictionOptions::aggregation", "aggregation"},
+    {"PredictionOptions::dt", "dt"},
+    {"PredictionOptions::horizon", "horizon"},
+    {"PredictionOptions::split", "split"},
+}};
+
 lpvbox::PredictionOptions make_options(const std::string& method, const std::string& integrator,
                                        const std::string& aggregation, int split,
                                        std::optional<double> dt, std::optional<double> horizon) {
-  // The same parsers and messages as the command line's --method, --integrator, --aggregation.
+  // The library's parsers; their messages name the fields, which the exception translator
+  // renames to the keyword arguments (kKeywordNames).
   lpvbox::PredictionOptions options;
-  options.method = lpvbox::parse_method(method, "--method");
-  options.integrator = lpvbox::parse_integrator(integrator, "--integrator");
-  options.aggregation = lpvbox::parse_aggregation(aggregation, "--aggregation");
+  options.method = lpvbox::parse_method(method, "PredictionOptions::method");
+  options.integrator = lpvbox::parse_integrator(integrator, "PredictionOptions::integrator");
+  options.aggregation = lpvbox::parse_aggregation(aggregation, "PredictionOptions::aggregation");
   if (split < 1) {
-    throw lpvbox::InputError("--split: expected a number >= 1, got " + std::to_string(split));
+    throw lpvbox::InputError("split: expected a number >= 1, got " + std::to_string(split));
   }
   options.split = split;
   options.dt = dt;
@@ -245,13 +258,17 @@ PYBIND11_MODULE(_lpvbox, m) {
   static py::exception<lpvbox::NumericalError> numerical_error(m, "NumericalError",
                                                                PyExc_RuntimeError);
   numerical_error.doc() = lpvbox_docs::numerical_error;
+  // The messages name the library's fields (PredictionOptions::split); Python users read the
+  // keyword arguments of predict() instead.
   py::register_exception_translator([](std::exception_ptr pointer) {
     try {
       if (pointer) std::rethrow_exception(pointer);
     } catch (const lpvbox::InputError& error) {
-      PyErr_SetString(PyExc_ValueError, error.what());
+      PyErr_SetString(PyExc_ValueError,
+                      lpvbox::rename_in_message(error.what(), kKeywordNames).c_str());
     } catch (const lpvbox::NumericalError& error) {
-      PyErr_SetString(numerical_error.ptr(), error.what());
+      PyErr_SetString(numerical_error.ptr(),
+                      lpvbox::rename_in_message(error.what(), kKeywordNames).c_str());
     }
   });
 

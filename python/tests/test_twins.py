@@ -98,11 +98,11 @@ def test_bad_input_message():
     system = lpvbox.motivating_example()
     with pytest.raises(ValueError) as error:
         lpvbox.predict(system, method="magic")
-    assert str(error.value) == ("--method: expected one of novel, naive, subdivision, got "
+    assert str(error.value) == ("method: expected one of novel, naive, subdivision, got "
                                 "'magic'")
     with pytest.raises(ValueError) as error:
         lpvbox.predict(system, aggregation="mean")
-    assert str(error.value) == ("--aggregation: expected one of sum, max, max-lemma1, got "
+    assert str(error.value) == ("aggregation: expected one of sum, max, max-lemma1, got "
                                 "'mean'")
 
 

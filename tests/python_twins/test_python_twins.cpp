@@ -135,10 +135,11 @@ TEST(PythonTwins, test_vehicle_size_system) {
 TEST(PythonTwins, test_bad_input_message) {
   EXPECT_EQ(input_error_message([] { io::parse_model(R"({"format": "lpvbox/2"})", "bad.json"); }),
             R"(bad.json: format: expected "lpvbox/1", got "lpvbox/2")");
-  EXPECT_EQ(input_error_message([] { parse_method("magic", "--method"); }),
-            "--method: expected one of novel, naive, subdivision, got 'magic'");
-  EXPECT_EQ(input_error_message([] { parse_aggregation("mean", "--aggregation"); }),
-            "--aggregation: expected one of sum, max, max-lemma1, got 'mean'");
+  // The library names the field; Python renames it to the keyword argument (module.cpp).
+  EXPECT_EQ(input_error_message([] { parse_method("magic", "PredictionOptions::method"); }),
+            "PredictionOptions::method: expected one of novel, naive, subdivision, got 'magic'");
+  EXPECT_EQ(input_error_message([] { parse_aggregation("mean", "PredictionOptions::aggregation"); }),
+            "PredictionOptions::aggregation: expected one of sum, max, max-lemma1, got 'mean'");
 }
 
 }  // namespace
