@@ -43,8 +43,8 @@
 namespace {
 
 using lpvbox::Aggregation;
-using lpvbox::spectral_abscissa;  // the library's (certification_diagnosis.hpp)
 using lpvbox::IntegratorKind;
+using lpvbox::spectral_abscissa;  // the library's (certification_diagnosis.hpp)
 
 constexpr Aggregation kAggregations[] = {Aggregation::sum, Aggregation::max,
                                          Aggregation::max_lemma1};

@@ -6,8 +6,8 @@
 #include <lpvbox/predictor/naive_predictor.hpp>
 #include <lpvbox/predictor/subdivision.hpp>
 
-#include "predictor/count_text.hpp"
 #include "prediction_detail.hpp"
+#include "predictor/count_text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -41,8 +41,9 @@ void predict_subdivision(const LpvSystem& system, const PredictionOptions& optio
     throw InputError(
         "PredictionOptions::split: expected at most " + count_text(max_subdivision_runs) +
         " naive-predictor runs (cells of the parameter set x split^(uncertain initial states)), "
-        "got " + count_text(runs) + " = " + count_text(cells) + " x " + std::to_string(split) +
-        "^" + std::to_string(states.size()) + " for split " + std::to_string(split) + " with " +
+        "got " +
+        count_text(runs) + " = " + count_text(cells) + " x " + std::to_string(split) + "^" +
+        std::to_string(states.size()) + " for split " + std::to_string(split) + " with " +
         std::to_string(params) + " uncertain parameter coordinates and " +
         std::to_string(states.size()) +
         " uncertain initial states; lower PredictionOptions::split (the cost grows like "

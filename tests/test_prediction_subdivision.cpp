@@ -179,18 +179,20 @@ TEST(Subdivision, NoSplitBeatsTheNaivePredictorAtAPointTheta) {
 TEST(Subdivision, RejectsSplitBelowOneAndTooManyRuns) {
   const LpvSystem system = examples::motivating_example();
   EXPECT_THAT([&] { predict(system, subdivision(0, IntegratorKind::euler, 1.0)); },
-              ThrowsMessage<InputError>(ContainsRegex("^PredictionOptions::split: expected an integer >= 1, got 0$")));
+              ThrowsMessage<InputError>(
+                  ContainsRegex("^PredictionOptions::split: expected an integer >= 1, got 0$")));
   EXPECT_THAT([&] { predict(system, subdivision(-3, IntegratorKind::euler, 1.0)); },
-              ThrowsMessage<InputError>(ContainsRegex("^PredictionOptions::split: expected an integer >= 1, got -3$")));
+              ThrowsMessage<InputError>(
+                  ContainsRegex("^PredictionOptions::split: expected an integer >= 1, got -3$")));
   // 3 x 3 interval matrix, all uncertain, and 3 uncertain states: 4^9 x 4^3 runs.
   LpvSystem big(UncertainDynamics::interval(MatrixXd::Constant(3, 3, -1.0), MatrixXd::Zero(3, 3)),
                 MatrixXd{}, InputBounds::constant(VectorXd::Zero(3), VectorXd::Zero(3)),
                 Box(VectorXd::Zero(3), VectorXd::Ones(3)));
   EXPECT_THAT([&] { predict(big, subdivision(4, IntegratorKind::euler, 1.0)); },
               ThrowsMessage<InputError>(ContainsRegex(
-                  "^PredictionOptions::split: expected at most 100000 naive-predictor runs .*got 16777216 = 262144 "
-                  "x 4\\^3 for split 4 with 9 uncertain parameter coordinates and 3 uncertain "
-                  "initial states; lower PredictionOptions::split")));
+                  "^PredictionOptions::split: expected at most 100000 naive-predictor runs .*got "
+                  "16777216 = 262144 x 4\\^3 for split 4 with 9 uncertain parameter coordinates "
+                  "and 3 uncertain initial states; lower PredictionOptions::split")));
   // split 2 is 2^12 = 4096 runs: allowed.
   EXPECT_NO_THROW(predict(big, subdivision(2, IntegratorKind::euler, 0.05)));
 }

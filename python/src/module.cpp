@@ -8,8 +8,8 @@
 #include <lpvbox/certificate/theorem1_certificate.hpp>
 #include <lpvbox/errors.hpp>
 #include <lpvbox/examples.hpp>
-#include <lpvbox/message_names.hpp>
 #include <lpvbox/io/model_reader.hpp>
+#include <lpvbox/message_names.hpp>
 #include <lpvbox/model/input_bounds.hpp>
 #include <lpvbox/model/lpv_system.hpp>
 #include <lpvbox/model/uncertain_dynamics.hpp>
@@ -25,9 +25,9 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <chrono>
 #include <cstddef>
-#include <array>
 #include <exception>
 #include <filesystem>
 #include <optional>

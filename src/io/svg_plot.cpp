@@ -374,18 +374,18 @@ void validate(const PlotSpec& spec) {
     const std::string name = "series '" + s.label + "'";
     if (s.lower.rows() != s.upper.rows() || s.lower.cols() != s.upper.cols()) {
       throw InputError(fn + name + " has lower " + std::to_string(s.lower.rows()) + "x" +
-                                  std::to_string(s.lower.cols()) + " but upper " +
-                                  std::to_string(s.upper.rows()) + "x" +
-                                  std::to_string(s.upper.cols()) + " (shapes must match)");
+                       std::to_string(s.lower.cols()) + " but upper " +
+                       std::to_string(s.upper.rows()) + "x" + std::to_string(s.upper.cols()) +
+                       " (shapes must match)");
     }
     if (s.lower.cols() != n) {
       throw InputError(fn + name + " has " + std::to_string(s.lower.cols()) +
-                                  " columns, expected " + std::to_string(n) + " (one per state)");
+                       " columns, expected " + std::to_string(n) + " (one per state)");
     }
     if (s.t.size() != s.lower.rows()) {
-      throw InputError(fn + name + " has " + std::to_string(s.t.size()) +
-                                  " time points but " + std::to_string(s.lower.rows()) +
-                                  " rows in lower/upper (t length must equal rows)");
+      throw InputError(fn + name + " has " + std::to_string(s.t.size()) + " time points but " +
+                       std::to_string(s.lower.rows()) +
+                       " rows in lower/upper (t length must equal rows)");
     }
     if (s.t.size() == 0) throw InputError(fn + name + " has no time points");
   }
@@ -393,7 +393,7 @@ void validate(const PlotSpec& spec) {
     const auto [a, b] = *spec.y_range;
     if (!std::isfinite(a) || !std::isfinite(b) || !(a < b)) {
       throw InputError(fn + "y_range [" + format_number(a) + ", " + format_number(b) +
-                                  "] must be finite with lower < upper");
+                       "] must be finite with lower < upper");
     }
   }
 }

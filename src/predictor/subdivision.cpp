@@ -70,8 +70,8 @@ ParameterSubdivision::ParameterSubdivision(const UncertainDynamics& dynamics, in
   if (count_ > max_subdivision_runs) {
     throw InputError("split: expected at most " + detail::count_text(max_subdivision_runs) +
                      " cells of the parameter set, got " + detail::count_text(count_) +
-                     " for split " + std::to_string(split) + " over " +
-                     std::to_string(dimension_) + " uncertain coordinates (lower the split)");
+                     " for split " + std::to_string(split) + " over " + std::to_string(dimension_) +
+                     " uncertain coordinates (lower the split)");
   }
   k_.assign(static_cast<std::size_t>(dimension_), 0);
   box_ = dynamics.hull();

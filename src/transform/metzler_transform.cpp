@@ -230,7 +230,8 @@ MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
   const double split_alpha = applicable.front().symmetric_mode_abscissa;
   throw NumericalError(
       "no change of coordinates makes A0 usable by the polytopic predictor: A0 is not Metzler" +
-      why_not + "; and the direct split A0 = M - N is unstable (largest real eigenvalue of M + N = " +
+      why_not +
+      "; and the direct split A0 = M - N is unstable (largest real eigenvalue of M + N = " +
       format_number(split_alpha) +
       "). What to try: give \"A0\" explicitly (beside \"affine\" or \"interval\") as a "
       "diagonalisable matrix with distinct eigenvalues inside the admissible set, or use "

@@ -1,6 +1,6 @@
 #include <lpvbox/errors.hpp>
-#include <lpvbox/transform/metzler_transform.hpp>
 #include <lpvbox/transform/metzler_split.hpp>
+#include <lpvbox/transform/metzler_transform.hpp>
 #include <lpvbox/validation/random_systems.hpp>
 
 #include "../numerics/condition_number.hpp"
@@ -156,8 +156,8 @@ UncertaintyShape random_uncertainty(Rng& rng, DynamicsForm form, Eigen::Index n)
 double symmetric_mode_abscissa(const UncertainDynamics& dynamics,
                                const MetzlerTransform& transform) {
   const UncertainDynamics moved = transform.apply(dynamics);
-  return detail::spectral_abscissa(transform.metzler_part + transform.remainder + moved.delta_plus() +
-                           moved.delta_minus());
+  return detail::spectral_abscissa(transform.metzler_part + transform.remainder +
+                                   moved.delta_plus() + moved.delta_minus());
 }
 
 /// Constant or piecewise-linear input bounds; a component is known exactly (lower == upper
@@ -208,8 +208,9 @@ LpvSystem random_system(const RandomSystemSpec& spec, std::uint64_t seed) {
   const Eigen::Index n = spec.dimension;
   const Eigen::Index min_n = spec.family == SystemFamily::metzler ? 1 : 2;
   if (n < min_n || n > 8) {
-    throw InputError("RandomSystemSpec::dimension: expected " + std::to_string(min_n) + " to 8 for the " +
-                     std::string(to_string(spec.family)) + " family, got " + std::to_string(n));
+    throw InputError("RandomSystemSpec::dimension: expected " + std::to_string(min_n) +
+                     " to 8 for the " + std::string(to_string(spec.family)) + " family, got " +
+                     std::to_string(n));
   }
   Rng rng(seed);
 

@@ -21,7 +21,7 @@ namespace {
 using Rng = std::mt19937_64;
 
 // Portable draws (std::uniform_real_distribution differs between standard libraries).
-using detail::uniform_unit;  // [0, 1)
+using detail::uniform_unit;                                                     // [0, 1)
 std::uint64_t below(Rng& rng, std::uint64_t count) { return rng() % count; }    // [0, count)
 bool coin(Rng& rng) { return (rng() >> 63) != 0; }
 bool chance(Rng& rng, double p) { return uniform_unit(rng) < p; }
@@ -237,7 +237,8 @@ class RunSampler {
 
 void check_options(const ValidationOptions& options) {
   if (options.runs < 1) {
-    throw InputError("ValidationOptions::runs: expected an integer >= 1, got " + std::to_string(options.runs));
+    throw InputError("ValidationOptions::runs: expected an integer >= 1, got " +
+                     std::to_string(options.runs));
   }
   if (options.interior_points < 0) {
     throw InputError("ValidationOptions::interior_points: expected an integer >= 0, got " +

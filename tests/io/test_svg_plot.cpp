@@ -225,15 +225,16 @@ TEST(SvgPlot, RejectsEmptySeries) {
   PlotSpec spec = make_spec();
   spec.series.clear();
   EXPECT_THAT([&] { (void)render_interval_plot_svg(spec); },
-              ThrowsMessage<InputError>(StrEq("render_interval_plot_svg: no series to plot (series is empty)")));
+              ThrowsMessage<InputError>(
+                  StrEq("render_interval_plot_svg: no series to plot (series is empty)")));
 }
 
 TEST(SvgPlot, RejectsEmptyStateNames) {
   PlotSpec spec = make_spec();
   spec.state_names.clear();
   EXPECT_THAT([&] { (void)render_interval_plot_svg(spec); },
-              ThrowsMessage<InputError>(
-                  StrEq("render_interval_plot_svg: state_names is empty (need one name per state)")));
+              ThrowsMessage<InputError>(StrEq(
+                  "render_interval_plot_svg: state_names is empty (need one name per state)")));
 }
 
 TEST(SvgPlot, RejectsTimeLengthMismatch) {
@@ -241,26 +242,28 @@ TEST(SvgPlot, RejectsTimeLengthMismatch) {
   spec.series.push_back(make_series("naive", 11, 1));
   spec.series[1].t = Eigen::VectorXd::LinSpaced(5, 0.0, 1.0);
   EXPECT_THAT([&] { (void)render_interval_plot_svg(spec); },
-              ThrowsMessage<InputError>(StrEq(
-                  "render_interval_plot_svg: series 'naive' has 5 time points but 11 rows in "
-                  "lower/upper (t length must equal rows)")));
+              ThrowsMessage<InputError>(
+                  StrEq("render_interval_plot_svg: series 'naive' has 5 time points but 11 rows in "
+                        "lower/upper (t length must equal rows)")));
 }
 
 TEST(SvgPlot, RejectsLowerUpperShapeMismatch) {
   PlotSpec spec = make_spec();
   spec.series[0].label = "naive";
   spec.series[0].upper.conservativeResize(4, 1);
-  EXPECT_THAT([&] { (void)render_interval_plot_svg(spec); },
-              ThrowsMessage<InputError>(StrEq("render_interval_plot_svg: series 'naive' has lower 11x1 "
-                                              "but upper 4x1 (shapes must match)")));
+  EXPECT_THAT(
+      [&] { (void)render_interval_plot_svg(spec); },
+      ThrowsMessage<InputError>(StrEq("render_interval_plot_svg: series 'naive' has lower 11x1 "
+                                      "but upper 4x1 (shapes must match)")));
 }
 
 TEST(SvgPlot, RejectsColumnCountMismatch) {
   PlotSpec spec = make_spec();
   spec.series.push_back(make_series("naive", 11, 3));
-  EXPECT_THAT([&] { (void)render_interval_plot_svg(spec); },
-              ThrowsMessage<InputError>(StrEq("render_interval_plot_svg: series 'naive' has 3 columns, "
-                                              "expected 1 (one per state)")));
+  EXPECT_THAT(
+      [&] { (void)render_interval_plot_svg(spec); },
+      ThrowsMessage<InputError>(StrEq("render_interval_plot_svg: series 'naive' has 3 columns, "
+                                      "expected 1 (one per state)")));
 }
 
 // Bad arguments are the caller's input (InputError: exit 2 on the command line), not an

@@ -81,11 +81,13 @@ TEST(ParameterSubdivision, RejectsSplitBelowOneAndTooManyCells) {
   EXPECT_THAT([&] { ParameterSubdivision(dynamics, 0); },
               ThrowsMessage<InputError>(ContainsRegex("^split: expected an integer >= 1, got 0$")));
   // 16 uncertain entries: 4^16 cells.
-  const auto box = UncertainDynamics::interval(MatrixXd::Constant(4, 4, -1.0), MatrixXd::Zero(4, 4));
-  EXPECT_THAT([&] { ParameterSubdivision(box, 4); },
-              ThrowsMessage<InputError>(ContainsRegex(
-                  "^split: expected at most 100000 cells of the parameter set, got 4294967296 for split 4 over 16 "
-                  "uncertain coordinates \\(lower the split\\)$")));
+  const auto box =
+      UncertainDynamics::interval(MatrixXd::Constant(4, 4, -1.0), MatrixXd::Zero(4, 4));
+  EXPECT_THAT(
+      [&] { ParameterSubdivision(box, 4); },
+      ThrowsMessage<InputError>(ContainsRegex("^split: expected at most 100000 cells of the "
+                                              "parameter set, got 4294967296 for split 4 over 16 "
+                                              "uncertain coordinates \\(lower the split\\)$")));
 }
 
 /// Random lambda in the simplex of N vertices: a vertex, a point of a rational grid (cell

@@ -138,8 +138,9 @@ TEST(PythonTwins, test_bad_input_message) {
   // The library names the field; Python renames it to the keyword argument (module.cpp).
   EXPECT_EQ(input_error_message([] { parse_method("magic", "PredictionOptions::method"); }),
             "PredictionOptions::method: expected one of novel, naive, subdivision, got 'magic'");
-  EXPECT_EQ(input_error_message([] { parse_aggregation("mean", "PredictionOptions::aggregation"); }),
-            "PredictionOptions::aggregation: expected one of sum, max, max-lemma1, got 'mean'");
+  EXPECT_EQ(
+      input_error_message([] { parse_aggregation("mean", "PredictionOptions::aggregation"); }),
+      "PredictionOptions::aggregation: expected one of sum, max, max-lemma1, got 'mean'");
 }
 
 }  // namespace

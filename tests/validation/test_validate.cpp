@@ -203,8 +203,8 @@ TEST(Validate, RejectsBadOptionsAndMismatchedPredictions) {
   bad = runs(3);
   bad.tolerance = std::nan("");
   EXPECT_THAT([&] { (void)check_prediction(system, p, bad); },
-              testing::ThrowsMessage<InputError>(
-                  testing::StartsWith("ValidationOptions::tolerance: expected a finite number >= 0")));
+              testing::ThrowsMessage<InputError>(testing::StartsWith(
+                  "ValidationOptions::tolerance: expected a finite number >= 0")));
   Prediction wrong = p;
   wrong.lower.resize(5, 2);
   EXPECT_THROW(check_prediction(system, wrong, runs(3)), InputError);

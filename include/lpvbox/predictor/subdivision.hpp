@@ -19,7 +19,8 @@ namespace lpvbox {
 
 /// The most naive-predictor runs one subdivision prediction may make:
 /// (cells of the parameter set) x split^(uncertain initial states). Above it, predict() throws
-/// InputError naming PredictionOptions::split. 10^5 runs of a 1000-step horizon are about 10^8 predictor steps.
+/// InputError naming PredictionOptions::split. 10^5 runs of a 1000-step horizon are about 10^8
+/// predictor steps.
 inline constexpr double max_subdivision_runs = 1e5;
 
 /// One cell \f$C\f$ of the parameter set and the interval hull of \f$A\f$ over it.

@@ -173,9 +173,10 @@ std::vector<TrafficVehicle> build_traffic(const Scenario& scenario) {
       vehicle.role = vehicles.size() == 1 ? VehicleRole::target : VehicleRole::other;
       const auto lane = static_cast<int>(rng() % static_cast<std::uint64_t>(scenario.lanes));
       auto& far = cursor[static_cast<std::size_t>(lane)];
-      far += scenario.traffic->spacing *
-             (kTrafficGapLow + (kTrafficGapHigh - kTrafficGapLow) * lpvbox::detail::uniform_unit(rng));
-      const double v0 = kTrafficSpeedLow + (kTrafficSpeedHigh - kTrafficSpeedLow) * lpvbox::detail::uniform_unit(rng);
+      far += scenario.traffic->spacing * (kTrafficGapLow + (kTrafficGapHigh - kTrafficGapLow) *
+                                                               lpvbox::detail::uniform_unit(rng));
+      const double v0 = kTrafficSpeedLow +
+                        (kTrafficSpeedHigh - kTrafficSpeedLow) * lpvbox::detail::uniform_unit(rng);
       vehicle.initial = on_lane(lane, far, v0);
       vehicle.lane = lane;
       vehicle.desired_speed = v0;

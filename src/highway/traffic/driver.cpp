@@ -30,7 +30,8 @@ DriverParameters ParameterBox::draw(std::mt19937_64& rng) {
     theta[i] = kLow[i] + (kHigh[i] - kLow[i]) * u;
   }
   theta[4] = kTheta5Low + (kTheta5High - kTheta5Low) * lpvbox::detail::uniform_unit(rng);
-  const double product = kProductLow + (kProductHigh - kProductLow) * lpvbox::detail::uniform_unit(rng);
+  const double product =
+      kProductLow + (kProductHigh - kProductLow) * lpvbox::detail::uniform_unit(rng);
   theta[3] = product / theta[4];
   return theta;
 }

@@ -292,9 +292,8 @@ Scenario Reader::scenario(const json& root) {
     fail(top.key("horizon"), "at most " + std::to_string(kMaxHorizonSteps) + " steps",
          std::to_string(*whole_steps(scenario.horizon, scenario.dt)));
   if (const auto found = root.find("predictor"); found != root.end()) {
-    const auto kind = found->is_string()
-                          ? method_from_string(found->get_ref<const std::string&>())
-                          : std::nullopt;
+    const auto kind = found->is_string() ? method_from_string(found->get_ref<const std::string&>())
+                                         : std::nullopt;
     if (!kind) fail(top.key("predictor"), "\"novel\", \"naive\" or \"subdivision\"", describe(*found));
     scenario.predictor = *kind;
   }
