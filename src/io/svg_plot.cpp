@@ -3,6 +3,11 @@
 
 #include "lpvbox/io/svg_plot.hpp"
 
+#include "lpvbox/errors.hpp"
+
+#include "axis_ticks.hpp"
+#include "xml_escape.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -10,7 +15,6 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <tuple>
@@ -57,34 +61,7 @@ struct Rect {
 
 // ---- text and number formatting ---------------------------------------------------------------
 
-/// Escapes XML special characters and drops control characters that XML 1.0 forbids.
-std::string escape_xml(std::string_view s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n') break;
-        out += c;
-    }
-  }
-  return out;
-}
+using detail::escape_xml;
 
 /// %g-style formatting with `precision` significant digits, locale independent, with a compact
 /// exponent ("1e+05" -> "1e5", "2.5e-07" -> "2.5e-7").
@@ -169,34 +146,6 @@ struct Axis {
   std::vector<std::string> labels;
 };
 
-/// Rounds `raw` to the nearest 1-2-5 step.
-double nice_step(double raw) {
-  const double e = std::floor(std::log10(raw));
-  const double base = std::pow(10.0, e);
-  const double f = raw / base;
-  const double nf = f < 1.5 ? 1.0 : (f < 3.0 ? 2.0 : (f < 7.0 ? 5.0 : 10.0));
-  return nf * base;
-}
-
-/// Next smaller 1-2-5 step.
-double smaller_step(double step) {
-  const double e = std::floor(std::log10(step) + 1e-9);
-  const double base = std::pow(10.0, e);
-  const double f = std::round(step / base);
-  if (f >= 5.0) return 2.0 * base;
-  if (f >= 2.0) return base;
-  return 0.5 * base;
-}
-
-std::vector<double> ticks_for_step(double lo, double hi, double step) {
-  std::vector<double> out;
-  const double kmin = std::ceil(lo / step - 1e-9);
-  const double kmax = std::floor(hi / step + 1e-9);
-  if (!(kmax - kmin < 200.0)) return out;  // also rejects NaN
-  for (double k = kmin; k <= kmax; k += 1.0) out.push_back(k == 0.0 ? 0.0 : k * step);
-  return out;
-}
-
 /// Shortest labels (at least 4 significant digits) that tell the ticks apart and round-trip them.
 std::vector<std::string> tick_labels(const std::vector<double>& ticks, double step) {
   std::vector<std::string> labels;
@@ -213,16 +162,17 @@ std::vector<std::string> tick_labels(const std::vector<double>& ticks, double st
   return labels;
 }
 
-/// Axis over [lo, hi] with about `target` intervals between ticks, ticks inside the range.
+/// Axis over [lo, hi] with at most `target` intervals between ticks (more when that leaves fewer
+/// than 3 ticks), ticks inside the range.
 Axis make_axis(double lo, double hi, double target) {
   Axis a;
   a.lo = lo;
   a.hi = hi;
-  double step = nice_step((hi - lo) / target);
-  a.ticks = ticks_for_step(lo, hi, step);
+  double step = detail::nice_step_at_least((hi - lo) / target);
+  a.ticks = detail::ticks_at_multiples(lo, hi, step);
   for (int i = 0; i < 4 && a.ticks.size() < 3; ++i) {
-    step = smaller_step(step);
-    a.ticks = ticks_for_step(lo, hi, step);
+    step = detail::next_smaller_nice_step(step);
+    a.ticks = detail::ticks_at_multiples(lo, hi, step);
   }
   a.labels = tick_labels(a.ticks, step);
   return a;
@@ -415,35 +365,35 @@ class PathBuilder {
 
 void validate(const PlotSpec& spec) {
   const std::string fn = "render_interval_plot_svg: ";
-  if (spec.series.empty()) throw std::invalid_argument(fn + "no series to plot (series is empty)");
+  if (spec.series.empty()) throw InputError(fn + "no series to plot (series is empty)");
   if (spec.state_names.empty()) {
-    throw std::invalid_argument(fn + "state_names is empty (need one name per state)");
+    throw InputError(fn + "state_names is empty (need one name per state)");
   }
   const auto n = static_cast<Eigen::Index>(spec.state_names.size());
   for (const BoundSeries& s : spec.series) {
     const std::string name = "series '" + s.label + "'";
     if (s.lower.rows() != s.upper.rows() || s.lower.cols() != s.upper.cols()) {
-      throw std::invalid_argument(fn + name + " has lower " + std::to_string(s.lower.rows()) + "x" +
-                                  std::to_string(s.lower.cols()) + " but upper " +
-                                  std::to_string(s.upper.rows()) + "x" +
-                                  std::to_string(s.upper.cols()) + " (shapes must match)");
+      throw InputError(fn + name + " has lower " + std::to_string(s.lower.rows()) + "x" +
+                       std::to_string(s.lower.cols()) + " but upper " +
+                       std::to_string(s.upper.rows()) + "x" + std::to_string(s.upper.cols()) +
+                       " (shapes must match)");
     }
     if (s.lower.cols() != n) {
-      throw std::invalid_argument(fn + name + " has " + std::to_string(s.lower.cols()) +
-                                  " columns, expected " + std::to_string(n) + " (one per state)");
+      throw InputError(fn + name + " has " + std::to_string(s.lower.cols()) +
+                       " columns, expected " + std::to_string(n) + " (one per state)");
     }
     if (s.t.size() != s.lower.rows()) {
-      throw std::invalid_argument(fn + name + " has " + std::to_string(s.t.size()) +
-                                  " time points but " + std::to_string(s.lower.rows()) +
-                                  " rows in lower/upper (t length must equal rows)");
+      throw InputError(fn + name + " has " + std::to_string(s.t.size()) + " time points but " +
+                       std::to_string(s.lower.rows()) +
+                       " rows in lower/upper (t length must equal rows)");
     }
-    if (s.t.size() == 0) throw std::invalid_argument(fn + name + " has no time points");
+    if (s.t.size() == 0) throw InputError(fn + name + " has no time points");
   }
   if (spec.y_range) {
     const auto [a, b] = *spec.y_range;
     if (!std::isfinite(a) || !std::isfinite(b) || !(a < b)) {
-      throw std::invalid_argument(fn + "y_range [" + format_number(a) + ", " + format_number(b) +
-                                  "] must be finite with lower < upper");
+      throw InputError(fn + "y_range [" + format_number(a) + ", " + format_number(b) +
+                       "] must be finite with lower < upper");
     }
   }
 }

@@ -2,6 +2,8 @@
 #include <lpvbox/validation/exact_trajectory.hpp>
 #include <lpvbox/validation/validate.hpp>
 
+#include "../numerics/portable_uniform.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -19,10 +21,10 @@ namespace {
 using Rng = std::mt19937_64;
 
 // Portable draws (std::uniform_real_distribution differs between standard libraries).
-double unit(Rng& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }  // [0, 1)
+using detail::uniform_unit;                                                     // [0, 1)
 std::uint64_t below(Rng& rng, std::uint64_t count) { return rng() % count; }    // [0, count)
 bool coin(Rng& rng) { return (rng() >> 63) != 0; }
-bool chance(Rng& rng, double p) { return unit(rng) < p; }
+bool chance(Rng& rng, double p) { return uniform_unit(rng) < p; }
 
 /// Indices i with lower(i) < upper(i): the coordinates where a corner has a choice.
 std::vector<Eigen::Index> uncertain_coordinates(const Eigen::VectorXd& lower,
@@ -85,7 +87,7 @@ class AdmissibleSet {
       const auto& vertices = dynamics_.vertices();
       std::vector<double> weight(vertices.size());
       double total = 0.0;
-      for (double& w : weight) total += (w = -std::log1p(-unit(rng)));
+      for (double& w : weight) total += (w = -std::log1p(-uniform_unit(rng)));
       Eigen::MatrixXd A = dynamics_.A0();
       if (total <= 0.0) return A + vertices.front();
       for (std::size_t i = 0; i < vertices.size(); ++i) A += (weight[i] / total) * vertices[i];
@@ -94,7 +96,7 @@ class AdmissibleSet {
     Eigen::MatrixXd A = dynamics_.hull().lower;
     for (const auto& [i, j] : uncertain_entries_) {
       const double lo = dynamics_.hull().lower(i, j), hi = dynamics_.hull().upper(i, j);
-      A(i, j) = std::clamp(lo + unit(rng) * (hi - lo), lo, hi);
+      A(i, j) = std::clamp(lo + uniform_unit(rng) * (hi - lo), lo, hi);
     }
     return A;
   }
@@ -167,7 +169,7 @@ class RunSampler {
             ? 1 + static_cast<int>(below(rng_, static_cast<std::uint64_t>(options_.max_switches)))
             : 0;
     std::vector<double> times;
-    for (int s = 0; s < switches; ++s) times.push_back(unit(rng_) * final_time_);
+    for (int s = 0; s < switches; ++s) times.push_back(uniform_unit(rng_) * final_time_);
     std::sort(times.begin(), times.end());
     times.erase(std::unique(times.begin(), times.end()), times.end());
     times.erase(std::remove(times.begin(), times.end(), 0.0), times.end());  // must be > 0
@@ -186,7 +188,7 @@ class RunSampler {
       const Box& box = system_.x0();
       run.x0 = box.lower;
       for (const Eigen::Index i : uncertain_states_) {
-        run.x0(i) = std::clamp(box.lower(i) + unit(rng_) * (box.upper(i) - box.lower(i)),
+        run.x0(i) = std::clamp(box.lower(i) + uniform_unit(rng_) * (box.upper(i) - box.lower(i)),
                                box.lower(i), box.upper(i));
       }
     }
@@ -201,7 +203,7 @@ class RunSampler {
   Eigen::VectorXd draw_input_weight() {
     Eigen::VectorXd w = Eigen::VectorXd::Zero(system_.input_dimension());
     for (const Eigen::Index i : uncertain_inputs_) {
-      w(i) = chance(rng_, 0.8) ? (coin(rng_) ? 1.0 : 0.0) : unit(rng_);
+      w(i) = chance(rng_, 0.8) ? (coin(rng_) ? 1.0 : 0.0) : uniform_unit(rng_);
     }
     return w;
   }
@@ -235,18 +237,19 @@ class RunSampler {
 
 void check_options(const ValidationOptions& options) {
   if (options.runs < 1) {
-    throw InputError("runs: expected an integer >= 1, got " + std::to_string(options.runs));
+    throw InputError("ValidationOptions::runs: expected an integer >= 1, got " +
+                     std::to_string(options.runs));
   }
   if (options.interior_points < 0) {
-    throw InputError("interior_points: expected an integer >= 0, got " +
+    throw InputError("ValidationOptions::interior_points: expected an integer >= 0, got " +
                      std::to_string(options.interior_points));
   }
   if (options.max_switches < 0) {
-    throw InputError("max_switches: expected an integer >= 0, got " +
+    throw InputError("ValidationOptions::max_switches: expected an integer >= 0, got " +
                      std::to_string(options.max_switches));
   }
   if (!(options.tolerance >= 0.0) || !std::isfinite(options.tolerance)) {
-    throw InputError("tolerance: expected a finite number >= 0, got " +
+    throw InputError("ValidationOptions::tolerance: expected a finite number >= 0, got " +
                      std::to_string(options.tolerance));
   }
 }
