@@ -7,6 +7,7 @@
 #include <lpvbox/predictor/naive_predictor.hpp>
 #include <lpvbox/predictor/polytopic_predictor.hpp>
 
+#include "novel_path.hpp"
 #include "prediction_detail.hpp"
 #include "shared_memo.hpp"
 
@@ -39,7 +40,7 @@ Enum parse_enum(std::string_view text, std::string_view field, const Enum (&valu
 detail::CoordinateError coordinate_error(const MetzlerTransform& transform, const LpvSystem& system) {
   const Eigen::Index n = transform.S.rows();
   const detail::TransformError own =
-      detail::transform_error(transform, "; use --integrator euler or another model");
+      detail::transform_error(transform, detail::ill_conditioned_hint);
   const UncertainDynamics& d = system.dynamics();
   Eigen::MatrixXd A_abs = d.hull().lower.cwiseAbs().cwiseMax(d.hull().upper.cwiseAbs());
   if (!d.vertices().empty()) {
@@ -340,30 +341,14 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
       if (outward) {
         error = coordinate_error(transform, system);
         predictor.widen_for_model_error(error->state_rows, error->input_pad);
-        const double norm = std::max(shifted_x0.lower.cwiseAbs().maxCoeff(),
-                                     shifted_x0.upper.cwiseAbs().maxCoeff());
-        for (Eigen::Index i = 0; i < n; ++i) {
-          const double pad = error->forward_rows(i) * norm + rounding::underflow(8);
-          z0.lower(i) = rounding::down(z0.lower(i) - pad);
-          z0.upper(i) = rounding::up(z0.upper(i) + pad);
-        }
+        detail::pad_initial_z_box(error->forward_rows, shifted_x0, z0.lower, z0.upper);
       }
       run = detail::integrate(predictor, *integrator, z0, p.dt, steps);
       // Back to x - x_c by eq. (Interval1), all rows at once: x = S z.
       TimeSeries lower, upper;
       const auto back = [&](TimeSeries& lo, TimeSeries& hi) {
-        detail::map_rows(transform.S, lo, hi, lower, upper);
-        if (error) {
-          // The pad uses the norm of z, so it is computed before the rows are replaced.
-          for (Eigen::Index k = 0; k < lo.rows(); ++k) {
-            const double norm = std::max(lo.row(k).cwiseAbs().maxCoeff(), hi.row(k).cwiseAbs().maxCoeff());
-            for (Eigen::Index i = 0; i < n; ++i) {
-              const double pad = error->back_rows(i) * norm + rounding::underflow(8);
-              lower(k, i) = rounding::down(lower(k, i) - pad);
-              upper(k, i) = rounding::up(upper(k, i) + pad);
-            }
-          }
-        }
+        // (The pad uses the norm of z: the rows are replaced after.)
+        detail::map_back(transform.S, error ? &error->back_rows : nullptr, lo, hi, lower, upper);
         lo = std::move(lower);
         hi = std::move(upper);
       };
@@ -384,11 +369,7 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
     p.tube_lower = std::move(run.tube_lower);
     p.tube_upper = std::move(run.tube_upper);
   }
-  if (!p.lower.allFinite() || !p.upper.allFinite()) {
-    throw NumericalError("the bounds overflowed to infinity (the " +
-                         std::string(to_string(options.method)) +
-                         " predictor diverges); shorten --horizon or use --method novel");
-  }
+  detail::require_finite_bounds(p.lower, p.upper, options.method);
   return p;
 }
 
