@@ -18,6 +18,9 @@ add_library(lpvbox
   integrator/guaranteed_integrator.cpp
   subdivision.cpp
   prediction.cpp
+  two_state/coordinate_error_2.cpp
+  two_state/fixed_basis_runner.cpp
+  two_state/affine_model_runner.cpp
   examples.cpp
   io/json_messages.cpp
   io/model_reader.cpp

@@ -29,7 +29,8 @@ inline constexpr const char* ill_conditioned_hint =
 /// outward (CoordinateError::forward_rows). `Rows` and the outputs are any Eigen vectors of the
 /// same size (dynamic or fixed: the same operations).
 template <typename Rows, typename Lower, typename Upper>
-inline void pad_initial_z_box(const Rows& forward_rows, const Box& x0, Lower&& lower, Upper&& upper) {
+inline void pad_initial_z_box(const Rows& forward_rows, const Box& x0, Lower&& lower,
+                              Upper&& upper) {
   const double norm = std::max(x0.lower.cwiseAbs().maxCoeff(), x0.upper.cwiseAbs().maxCoeff());
   for (Eigen::Index i = 0; i < forward_rows.size(); ++i) {
     const double pad = forward_rows(i) * norm + rounding::underflow(8);
@@ -47,11 +48,12 @@ inline void map_back(const Eigen::MatrixXd& S, const Rows* back_rows, const Time
                      const TimeSeries& z_upper, TimeSeries& lower, TimeSeries& upper) {
   map_rows(S, z_lower, z_upper, lower, upper);
   if (back_rows == nullptr) return;
+  const Rows& rows = *back_rows;
   for (Eigen::Index k = 0; k < lower.rows(); ++k) {
     const double norm =
         std::max(z_lower.row(k).cwiseAbs().maxCoeff(), z_upper.row(k).cwiseAbs().maxCoeff());
-    for (Eigen::Index i = 0; i < back_rows->size(); ++i) {
-      const double pad = (*back_rows)(i) * norm + rounding::underflow(8);
+    for (Eigen::Index i = 0; i < rows.size(); ++i) {
+      const double pad = rows(i) * norm + rounding::underflow(8);
       lower(k, i) = rounding::down(lower(k, i) - pad);
       upper(k, i) = rounding::up(upper(k, i) + pad);
     }
@@ -69,7 +71,8 @@ inline void add_zero_centre(TimeSeries& lower, TimeSeries& upper) {
 /// infinity: the predictor of `method` diverges.
 inline void require_finite_bounds(const TimeSeries& lower, const TimeSeries& upper, Method method) {
   if (!lower.allFinite() || !upper.allFinite()) {
-    throw NumericalError("the bounds overflowed to infinity (the " + std::string(to_string(method)) +
+    throw NumericalError("the bounds overflowed to infinity (the " +
+                         std::string(to_string(method)) +
                          " predictor diverges); shorten PredictionOptions::horizon or use "
                          "PredictionOptions::method novel");
   }

@@ -45,7 +45,8 @@ add_executable(lpvbox_highway_tests
   highway/traffic/test_lane_change.cpp
   highway/traffic/test_scenario_reader.cpp
   highway/prediction/test_lateral_lyapunov.cpp
-  highway/prediction/test_run_model.cpp
+  highway/prediction/test_model_run.cpp
+  highway/prediction/test_prediction_workspace.cpp
   highway/prediction/test_vehicle_predictor.cpp
   highway/prediction/test_traffic_predictor.cpp
   highway/planning/test_robust_planner.cpp

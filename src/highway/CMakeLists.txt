@@ -11,10 +11,13 @@ add_library(lpvbox_highway
   traffic/scenario_reader.cpp
   traffic/scenarios.cpp
   prediction/lane_frames.cpp
-  prediction/run_model.cpp
+  prediction/model_run.cpp
+  prediction/lateral_piece_cache.cpp
+  prediction/prediction_workspace.cpp
   prediction/longitudinal_model.cpp
   prediction/lateral_lyapunov.cpp
   prediction/lateral_model.cpp
+  prediction/traffic_setup.cpp
   prediction/vehicle_predictor.cpp
   prediction/traffic_predictor.cpp
   planning/robust_planner.cpp

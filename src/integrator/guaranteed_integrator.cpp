@@ -4,6 +4,7 @@
 
 #include "../predictor/pair_remainder.hpp"
 #include "../shared_memo.hpp"
+#include "pair_step.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -175,8 +176,8 @@ struct VirtualRemainder {
   const IntervalPredictor& predictor;
   void operator()(double t0, double t1, const double* guess_lower, const double* guess_upper,
                   double* remainder_lower, double* remainder_upper) const {
-    predictor.remainder_bounds_2(t0, t1, guess_lower, guess_upper, remainder_lower,
-                                 remainder_upper);
+    detail::PairStepAccess::remainder_bounds_2(predictor, t0, t1, guess_lower, guess_upper,
+                                               remainder_lower, remainder_upper);
   }
 };
 

@@ -5,6 +5,8 @@
 #include <lpvbox/predictor/naive_predictor.hpp>
 #include <lpvbox/predictor/polytopic_predictor.hpp>
 
+#include "integrator/pair_step.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -236,8 +238,8 @@ TEST(GuaranteedIntegrator, TwoStateStepGivesTheBitsOfTheGeneralStep) {
   // vertices and every aggregation, Metzler centres and not (N = 0 and N != 0), constant and
   // time-varying inputs, with and without a model error, the naive predictor; step lengths
   // that need no split, retries, and splits. Both steps, and the 2-state step entered on arrays
-  // (step_enclosed_2, for any predictor and for a PolytopicPredictor, whose remainder it
-  // inlines), must give the same bits everywhere.
+  // (detail::PairStepAccess::step_enclosed_2, for any predictor and for a PolytopicPredictor, whose
+  // remainder it inlines), must give the same bits everywhere.
   std::mt19937 rng(20261214);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const auto random_matrix = [&](Eigen::Index rows, Eigen::Index cols, double scale) {
@@ -305,11 +307,13 @@ TEST(GuaranteedIntegrator, TwoStateStepGivesTheBitsOfTheGeneralStep) {
       for (int i = 0; i < ways; ++i) {
         try {
           if (i == 2) {  // the arrays' entry point
-            on_arrays.step_enclosed_2(*predictor, k * dt, dt, lower[i].data(), upper[i].data(),
-                                      tube_lower[i].data(), tube_upper[i].data());
+            detail::PairStepAccess::step_enclosed_2(on_arrays, *predictor, k * dt, dt,
+                                                    lower[i].data(), upper[i].data(),
+                                                    tube_lower[i].data(), tube_upper[i].data());
           } else if (i == 3) {  // and a polytope's (the highway runners')
-            on_polytope.step_enclosed_2(*polytope, k * dt, dt, lower[i].data(), upper[i].data(),
-                                        tube_lower[i].data(), tube_upper[i].data());
+            detail::PairStepAccess::step_enclosed_2(on_polytope, *polytope, k * dt, dt,
+                                                    lower[i].data(), upper[i].data(),
+                                                    tube_lower[i].data(), tube_upper[i].data());
           } else {
             integrators[i]->step_enclosed(*predictor, k * dt, dt, lower[i], upper[i], tube_lower[i],
                                           tube_upper[i]);

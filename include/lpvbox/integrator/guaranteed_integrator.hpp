@@ -15,6 +15,10 @@ namespace lpvbox {
 
 class PolytopicPredictor;
 
+namespace detail {
+struct PairStepAccess;  // src/integrator/pair_step.hpp: the 2-state steps (internal)
+}  // namespace detail
+
 /// One step of the predictor in its cooperative form \f$\dot{y} = J y + \varphi(t, y)\f$,
 /// \f$y = (\underline{x}, -\overline{x})\f$ (IntervalPredictor, docs/soundness.md).
 ///
@@ -52,8 +56,12 @@ class GuaranteedIntegrator final : public Integrator {
                      Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper,
                      Eigen::Ref<Eigen::VectorXd> tube_lower,
                      Eigen::Ref<Eigen::VectorXd> tube_upper) override;
+
+ private:
+  friend struct detail::PairStepAccess;
   /// step_enclosed() of a 2-state predictor on arrays of 2 values (the highway models' runs):
-  /// the same values, without the dynamic views and their size checks.
+  /// the same values, without the dynamic views and their size checks. Internal: through
+  /// detail::PairStepAccess (src/integrator/pair_step.hpp).
   void step_enclosed_2(const IntervalPredictor& predictor, double t, double dt, double* lower,
                        double* upper, double* tube_lower, double* tube_upper);
   /// step_enclosed_2() of a PolytopicPredictor: its remainder runs inside the step, without a
@@ -61,7 +69,6 @@ class GuaranteedIntegrator final : public Integrator {
   void step_enclosed_2(const PolytopicPredictor& predictor, double t, double dt, double* lower,
                        double* upper, double* tube_lower, double* tube_upper);
 
- private:
   /// \f$\Phi(h)\f$'s enclosure for one (M, N, h), as the integrator uses it (immutable: shared
   /// by the integrators of the process).
   struct Phi {

@@ -8,6 +8,10 @@
 
 namespace lpvbox {
 
+namespace detail {
+struct PairStepAccess;  // src/integrator/pair_step.hpp: the 2-state steps (internal)
+}  // namespace detail
+
 /// The right-hand side \f$(\dot{\underline{x}}, \dot{\overline{x}}) =
 /// F(t, \underline{x}, \overline{x})\f$ of an interval predictor. An integrator (integrator.hpp)
 /// advances it in time; predictors never know which integrator runs them.
@@ -50,16 +54,22 @@ class IntervalPredictor {
                                 const Eigen::Ref<const Eigen::VectorXd>& upper,
                                 Eigen::Ref<Eigen::VectorXd> remainder_lower,
                                 Eigen::Ref<Eigen::VectorXd> remainder_upper) const = 0;
+  /// @}
+
+ protected:
   /// remainder_bounds() of a 2-state predictor on arrays of 2 values (GuaranteedIntegrator's
   /// known-size step; the highway models), with the same values. The default wraps the arrays
-  /// for remainder_bounds(); a predictor overrides it to skip the dynamic-size views.
+  /// for remainder_bounds(); a predictor overrides it to skip the dynamic-size views. Internal:
+  /// called through detail::PairStepAccess (src/integrator/pair_step.hpp).
   virtual void remainder_bounds_2(double t0, double t1, const double* lower, const double* upper,
                                   double* remainder_lower, double* remainder_upper) const {
     const Eigen::Map<const Eigen::VectorXd> l(lower, 2), u(upper, 2);
     Eigen::Map<Eigen::VectorXd> rl(remainder_lower, 2), ru(remainder_upper, 2);
     remainder_bounds(t0, t1, l, u, rl, ru);
   }
-  /// @}
+
+ private:
+  friend struct detail::PairStepAccess;
 };
 
 }  // namespace lpvbox

@@ -74,9 +74,6 @@ class PolytopicPredictor final : public IntervalPredictor {
                         const Eigen::Ref<const Eigen::VectorXd>& upper,
                         Eigen::Ref<Eigen::VectorXd> remainder_lower,
                         Eigen::Ref<Eigen::VectorXd> remainder_upper) const override;
-  /// remainder_bounds() on arrays, for 2 states: the same operations in the same order.
-  void remainder_bounds_2(double t0, double t1, const double* lower, const double* upper,
-                          double* remainder_lower, double* remainder_upper) const override;
 
   /// Widens remainder_bounds by `state_rows`\f$_i \|x\|_\infty\f$ + `input_pad`\f$_i\f$: the
   /// error of the dynamics themselves when they were computed in floating point (a change of
@@ -90,6 +87,10 @@ class PolytopicPredictor final : public IntervalPredictor {
   Aggregation aggregation() const { return aggregation_; }
 
  private:
+  /// remainder_bounds() on arrays, for 2 states: the same operations in the same order
+  /// (internal: detail::PairStepAccess, src/integrator/pair_step.hpp).
+  void remainder_bounds_2(double t0, double t1, const double* lower, const double* upper,
+                          double* remainder_lower, double* remainder_upper) const override;
   /// from_vertices(): the centre split and the input; finish() does the rest.
   PolytopicPredictor(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& B, InputBounds input, Aggregation aggregation);
   /// from_vertices() and assign_vertices(): \f$\Delta A_\pm\f$ summed over the vertices, then

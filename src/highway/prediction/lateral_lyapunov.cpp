@@ -2,7 +2,7 @@
 #include <lpvbox/highway/prediction/lateral_lyapunov.hpp>
 #include <lpvbox/interval/rounding.hpp>
 
-#include "run_model.hpp"
+#include "rounded_intervals.hpp"
 
 #include <array>
 #include <cmath>

@@ -5,7 +5,10 @@
 #include <lpvbox/interval/rounding.hpp>
 
 #include "../../model/affine_vertices.hpp"
-#include "run_model.hpp"
+#include "highway_cache.hpp"
+#include "model_run.hpp"
+#include "predictions_on_cache.hpp"
+#include "rounded_intervals.hpp"
 
 #include <algorithm>
 #include <array>
@@ -99,8 +102,8 @@ LpvSystem lateral_lpv(const LateralForm& form, const Box& e0, const HighwayPredi
 
 /// The polytope of UncertainDynamics::affine(form.A, terms) (its centre, the mean, and its
 /// vertices minus the centre) in fixed size: the same values. Written into `out`.
-const detail::FixedSizePolytope& lateral_polytope(const LateralForm& form,
-                                                  detail::FixedSizePolytope& out) {
+const lpvbox::detail::FixedSizePolytope& lateral_polytope(const LateralForm& form,
+                                                          lpvbox::detail::FixedSizePolytope& out) {
   const auto count = static_cast<std::size_t>(form.count);
   const auto lower = [&](std::size_t j) { return form.terms[j].lower; };
   const auto upper = [&](std::size_t j) { return form.terms[j].upper; };
@@ -122,6 +125,9 @@ LpvSystem lateral_rate_system(const Bounds& speed, const Box& e0, const HighwayP
 }
 
 namespace {
+
+/// The end of the NumericalError of coordinates too ill-conditioned for guaranteed bounds.
+constexpr const char* lateral_hint = " (highway lateral model)";
 
 /// predict_lateral() in one of the two forms (the spec's, or the rate form).
 LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const LongitudinalTrack& own, int lanes,
@@ -182,7 +188,7 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   };
   // Novel method: one fixed basis per lane for the whole horizon (no wrapping at refreshes), with
   // the centre A0 at the middle of the parameter box over the whole horizon.
-  std::vector<std::optional<detail::FixedBasisRunner>>& runner = scratch.runners;
+  std::vector<std::optional<lpvbox::detail::FixedBasisRunner>>& runner = scratch.runners;
   runner.clear();
   runner.resize(n_lanes);
   std::shared_ptr<const MetzlerTransform> transform;  // of A0, shared by every lane's runner
@@ -251,7 +257,7 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   bool kinematic = false;
   TimeSeries& lo = scratch.lo;  // one piece's rows
   TimeSeries& hi = scratch.hi;
-  detail::FixedSizePolytope& set = scratch.set;  // a piece's admissible set
+  lpvbox::detail::FixedSizePolytope& set = scratch.set;  // a piece's admissible set
   Box& rate_box = scratch.rate_box;              // e with w = v psi
   rate_box.lower.resize(2);
   rate_box.upper.resize(2);
@@ -309,21 +315,23 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
         }
         if (!runner[lane]) {
           runner[lane].emplace(transform, e, cache->prediction.integrator(options.integrator, 2),
-                               options.integrator);
+                               options.integrator, lateral_hint);
         }
         if (piece == nullptr) {
           piece = &cache->lateral.get(
               A0, speed, rate_form,
-              [&](detail::FixedBasisPiece& storage) -> const PolytopicPredictor& {
-                return storage.build(
-                    transform, A0, lateral_polytope(lateral_form(speed, options, rate_form), set),
-                    input, options.aggregation, options.integrator == IntegratorKind::guaranteed);
+              [&](lpvbox::detail::FixedBasisPiece& storage) -> const PolytopicPredictor& {
+                return storage.build(transform, A0,
+                                     lateral_polytope(lateral_form(speed, options, rate_form), set),
+                                     input, options.aggregation, options.integrator, lateral_hint);
               });
         }
         // Rows 0..chunk_steps-1 of lo / hi: the ends of the steps (the start is e).
         lo.resize(chunk_steps, 2);
         hi.resize(chunk_steps, 2);
-        runner[lane]->advance(*piece, chunk_dt, chunk_steps, lo, hi);
+        if (!runner[lane]->advance(*piece, chunk_dt, chunk_steps, lo, hi)) {
+          throw NumericalError("the lateral bounds overflowed to infinity");
+        }
       } else {
         runner[lane].reset();
         const LpvSystem system = system_of(speed, e);
@@ -373,9 +381,20 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
 
 }  // namespace
 
-LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalTrack& own, int lanes,
-                             double lane_width, const std::vector<double>& decisions,
-                             const HighwayPredictionOptions& options, detail::HighwayCache* cache) {
+LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalTrack& own,
+                             int lanes, double lane_width, const std::vector<double>& decisions,
+                             const HighwayPredictionOptions& options,
+                             PredictionWorkspace* workspace) {
+  return detail::predict_lateral_on(
+      vehicle, own, lanes, lane_width, decisions, options,
+      workspace != nullptr ? &PredictionWorkspaceAccess::cache(*workspace) : nullptr);
+}
+
+LateralTrack detail::predict_lateral_on(const ObservedVehicle& vehicle,
+                                        const LongitudinalTrack& own, int lanes, double lane_width,
+                                        const std::vector<double>& decisions,
+                                        const HighwayPredictionOptions& options,
+                                        HighwayCache* cache) {
   std::optional<detail::HighwayCache> local;
   if (cache == nullptr) cache = &local.emplace();
   std::vector<double>& decays = cache->lateral_scratch.decays;

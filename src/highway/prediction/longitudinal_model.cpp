@@ -2,7 +2,10 @@
 #include <lpvbox/highway/prediction/longitudinal_model.hpp>
 #include <lpvbox/interval/rounding.hpp>
 
-#include "run_model.hpp"
+#include "highway_cache.hpp"
+#include "model_run.hpp"
+#include "predictions_on_cache.hpp"
+#include "rounded_intervals.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -45,7 +48,7 @@ namespace {
 /// input and the initial box (B = I), and the frame.
 struct LongitudinalParts {
   Eigen::Matrix2d A;
-  std::vector<detail::AffineTerm2> affine;
+  std::vector<lpvbox::detail::AffineTerm2> affine;
   std::optional<InputBounds> input;  // always set
   Box x0;
   double p0 = 0.0, p_rate = 0.0, v0 = 0.0;
@@ -213,7 +216,7 @@ LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
 LpvSystem lpv_system(const LongitudinalParts& parts, const ObservedVehicle& vehicle,
                      Eigen::Index steps, double dt) {
   std::vector<AffineTerm> affine;
-  for (const detail::AffineTerm2& term : parts.affine) {
+  for (const lpvbox::detail::AffineTerm2& term : parts.affine) {
     affine.push_back({term.name, term.lower, term.upper, term.matrix});
   }
   LpvSystem system(UncertainDynamics::affine(parts.A, affine), Eigen::Matrix2d::Identity(),
@@ -243,8 +246,17 @@ LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
 LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
                                        const std::vector<const LongitudinalTrack*>& fronts,
                                        Eigen::Index steps, const HighwayPredictionOptions& options,
-                                       detail::HighwayCache* cache,
+                                       PredictionWorkspace* workspace,
                                        const std::vector<std::vector<char>>& present) {
+  return detail::predict_longitudinal_on(
+      vehicle, fronts, steps, options,
+      workspace != nullptr ? &PredictionWorkspaceAccess::cache(*workspace) : nullptr, present);
+}
+
+LongitudinalTrack detail::predict_longitudinal_on(
+    const ObservedVehicle& vehicle, const std::vector<const LongitudinalTrack*>& fronts,
+    Eigen::Index steps, const HighwayPredictionOptions& options, HighwayCache* cache,
+    const std::vector<std::vector<char>>& present) {
   const LongitudinalParts model = longitudinal_parts(vehicle, fronts, steps, options, present);
   // The clip's gamma(t) varies in time: subdivision is only sound where it cannot act.
   const bool invariant = options.theta_constant && !model.terms.speed && !model.terms.distance && !model.saturation;
@@ -253,8 +265,9 @@ LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
       options.method == Method::novel || (options.method == Method::subdivision && !invariant);
   const detail::ModelRun* kept = nullptr;
   if (novel && cache != nullptr) {
-    kept = cache->longitudinal.run(model.A, model.affine, *model.input, model.x0, options,
-                                   options.dt, steps, cache->prediction);
+    kept =
+        cache->longitudinal.run(model.A, model.affine, *model.input, model.x0, options.aggregation,
+                                options.integrator, options.dt, steps, cache->prediction);
   }
   detail::ModelRun general;
   if (kept == nullptr) {

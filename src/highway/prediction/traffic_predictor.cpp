@@ -2,7 +2,7 @@
 #include <lpvbox/highway/prediction/traffic_predictor.hpp>
 #include <lpvbox/highway/prediction/vehicle_predictor.hpp>
 
-#include "run_model.hpp"
+#include "traffic_setup.hpp"
 
 #include <mutex>
 #include <optional>

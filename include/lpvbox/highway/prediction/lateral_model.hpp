@@ -5,6 +5,7 @@
 
 #include <lpvbox/highway/prediction/longitudinal_model.hpp>
 #include <lpvbox/highway/prediction/prediction_options.hpp>
+#include <lpvbox/highway/prediction/prediction_workspace.hpp>
 #include <lpvbox/interval/box.hpp>
 #include <lpvbox/model/lpv_system.hpp>
 
@@ -41,12 +42,11 @@ struct LateralTrack {
 /// Predicts y and heading: per lane a box in that lane's frame, run piecewise over sub-horizons
 /// (speed bounds refreshed from `own`, the vehicle's longitudinal track), re-anchored at every
 /// lane-change decision instant into the neighbouring lanes when the vehicle may change lanes;
-/// the output is the hull over the lanes. `cache` (internal; made for these options) shares the
-/// set-up of the models across calls; the result is the same without it.
-LateralTrack predict_lateral(const ObservedVehicle& vehicle,
-                             const LongitudinalTrack& own, int lanes, double lane_width,
-                             const std::vector<double>& decisions,
+/// the output is the hull over the lanes. `workspace` (made for these options) shares the set-up
+/// of the models across calls; the result is the same without it.
+LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalTrack& own,
+                             int lanes, double lane_width, const std::vector<double>& decisions,
                              const HighwayPredictionOptions& options,
-                             detail::HighwayCache* cache = nullptr);
+                             PredictionWorkspace* workspace = nullptr);
 
 }  // namespace lpvbox::highway

@@ -5,6 +5,7 @@
 /// docs/highway.md "Longitudinal").
 
 #include <lpvbox/highway/prediction/prediction_options.hpp>
+#include <lpvbox/highway/prediction/prediction_workspace.hpp>
 #include <lpvbox/highway/traffic/traffic_snapshot.hpp>
 #include <lpvbox/model/lpv_system.hpp>
 
@@ -13,10 +14,6 @@
 #include <vector>
 
 namespace lpvbox::highway {
-
-namespace detail {
-class HighwayCache;  // src/highway/run_model.hpp: set-ups shared across models (internal)
-}  // namespace detail
 
 /// A vehicle's predicted (or known) longitudinal motion: bounds at the grid times
 /// \f$t_k = k\,dt\f$ (k = 0..K, relative to t0) and on every step \f$[t_k, t_{k+1}]\f$.
@@ -75,12 +72,12 @@ LongitudinalSystem longitudinal_system(const ObservedVehicle& vehicle,
 /// \f$v \in [\underline v(0) - a t, \overline v(0) + a t]\f$,
 /// \f$x \in [\underline x(0) + (\underline v(0) - \omega_x) t - a t^2/2,
 /// \overline x(0) + (\overline v(0) + \omega_x) t + a t^2/2]\f$. `present` as in
-/// longitudinal_system(). `cache` (internal; made for these options) shares the set-up of the
-/// models across calls; the result is the same without it.
+/// longitudinal_system(). `workspace` (made for these options) shares the set-up of the models
+/// across calls; the result is the same without it.
 LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
                                        const std::vector<const LongitudinalTrack*>& fronts,
                                        Eigen::Index steps, const HighwayPredictionOptions& options,
-                                       detail::HighwayCache* cache = nullptr,
+                                       PredictionWorkspace* workspace = nullptr,
                                        const std::vector<std::vector<char>>& present = {});
 
 }  // namespace lpvbox::highway

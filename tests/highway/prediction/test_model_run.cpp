@@ -1,8 +1,12 @@
-// The highway's model runs (src/highway/run_model.hpp, internal). The lateral model's pieces,
-// built in place, are the predictors that the general path builds for the same dynamics in the
-// runner's coordinates; the longitudinal model's runner gives run_model()'s rows.
-#include "highway/prediction/run_model.hpp"
+// The highway's model runs (src/highway/prediction/model_run.hpp) and the core's fixed-size
+// 2-state runs they use (src/two_state/, internal). The lateral model's pieces, built in place,
+// are the predictors that the general path builds for the same dynamics in the runner's
+// coordinates; the longitudinal model's runner gives run_model()'s rows.
+#include "highway/prediction/model_run.hpp"
+#include "highway/prediction/rounded_intervals.hpp"
 #include "prediction_detail.hpp"
+#include "two_state/affine_model_runner.hpp"
+#include "two_state/fixed_basis_runner.hpp"
 
 #include <lpvbox/interval/interval_arithmetic.hpp>
 #include <lpvbox/interval/rounding.hpp>
@@ -23,6 +27,10 @@ namespace {
 using Eigen::Matrix2d;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
+using lpvbox::detail::AffineModelRunner;
+using lpvbox::detail::AffineTerm2;
+using lpvbox::detail::FixedBasisPiece;
+using lpvbox::detail::FixedSizePolytope;
 
 /// A lateral-like centre [[0, v], [-q, -c]] and a set of `count` vertices around `centre`.
 FixedSizePolytope random_set(const Matrix2d& centre, int count) {
@@ -97,7 +105,8 @@ TEST(FixedBasisPiece, BuiltInPlaceIsThePieceOfTheGeneralPath) {
     for (const int count : {8, 4}) {
       const FixedSizePolytope set = random_set(A0 + 0.1 * Matrix2d::Random(), count);
       FixedBasisPiece& storage = count == 8 ? eight : four;
-      const PolytopicPredictor& built = storage.build(kept, A0, set, input, aggregation, true);
+      const PolytopicPredictor& built =
+          storage.build(kept, A0, set, input, aggregation, IntegratorKind::guaranteed, "");
       EXPECT_EQ(outputs(built), outputs(general_piece(transform, A0, set, input, aggregation)))
           << trial << " " << count;
     }
@@ -190,7 +199,8 @@ TEST(AffineModelRunner, GivesTheRowsOfTheGeneralPath) {
     HighwayPredictionOptions options;
     options.aggregation = aggregations[trial % 3];
     options.integrator = trial % 8 == 7 ? IntegratorKind::euler : IntegratorKind::guaranteed;
-    const ModelRun* run = runner.run(A, terms, input, x0, options, dt, steps, runner_cache);
+    const ModelRun* run = runner.run(A, terms, input, x0, options.aggregation, options.integrator,
+                                     dt, steps, runner_cache);
     ASSERT_NE(run, nullptr);
 
     std::vector<AffineTerm> general_terms;
@@ -218,13 +228,19 @@ TEST(AffineModelRunner, LeavesANonFiniteModelToTheGeneralPath) {
   const Box x0(Eigen::Vector2d(-1.0, -1.0), Eigen::Vector2d(1.0, 1.0));
   const HighwayPredictionOptions options;
   const std::vector<AffineTerm2> infinite_range{{"c", 0.0, INFINITY, Matrix2d::Identity()}};
-  EXPECT_EQ(runner.run(A, infinite_range, input, x0, options, 0.1, 5, cache), nullptr);
+  EXPECT_EQ(runner.run(A, infinite_range, input, x0, options.aggregation, options.integrator, 0.1,
+                       5, cache),
+            nullptr);
   Matrix2d nan_matrix = Matrix2d::Identity();
   nan_matrix(1, 0) = NAN;
   const std::vector<AffineTerm2> nan_term{{"c", 0.0, 1.0, nan_matrix}};
-  EXPECT_EQ(runner.run(A, nan_term, input, x0, options, 0.1, 5, cache), nullptr);
+  EXPECT_EQ(
+      runner.run(A, nan_term, input, x0, options.aggregation, options.integrator, 0.1, 5, cache),
+      nullptr);
   const std::vector<AffineTerm2> finite{{"c", 0.0, 1.0, -Matrix2d::Identity()}};
-  EXPECT_NE(runner.run(A, finite, input, x0, options, 0.1, 5, cache), nullptr);
+  EXPECT_NE(
+      runner.run(A, finite, input, x0, options.aggregation, options.integrator, 0.1, 5, cache),
+      nullptr);
 }
 
 }  // namespace

@@ -1,0 +1,215 @@
+#include "traffic_setup.hpp"
+
+#include <lpvbox/errors.hpp>
+
+#include "predictions_on_cache.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+namespace lpvbox::highway::detail {
+namespace {
+
+bool contains(const std::vector<int>& lanes, int lane) {
+  return std::find(lanes.begin(), lanes.end(), lane) != lanes.end();
+}
+
+}  // namespace
+
+TrafficSetup traffic_setup(const TrafficSnapshot& snapshot,
+                           const HighwayPredictionOptions& options) {
+  validate(options);
+  if (snapshot.lanes < 1)
+    throw InputError("lanes: expected >= 1, got " + std::to_string(snapshot.lanes));
+  if (!(std::isfinite(snapshot.lane_width) && snapshot.lane_width > 0.0)) {
+    throw InputError("lane_width: expected a number > 0, got " +
+                     std::to_string(snapshot.lane_width));
+  }
+  TrafficSetup setup;
+  setup.steps = step_count(options.horizon, options.dt);
+  setup.decisions = decision_steps(snapshot.t0, static_cast<double>(setup.steps), options.dt,
+                                   options.decision_period);
+  const int decision_count = static_cast<int>(setup.decisions.size());
+  const std::size_t n = snapshot.vehicles.size();
+  // Lanes each vehicle may target during the horizon.
+  setup.lanes.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const ObservedVehicle& v = snapshot.vehicles[i];
+    const VehicleState& e = v.observation_error;
+    if (!(e.x >= 0.0 && e.y >= 0.0 && e.v >= 0.0 && e.heading >= 0.0)) {
+      throw InputError("vehicles[" + std::to_string(i) +
+                       "].observation_error: expected every entry >= 0");
+    }
+    setup.lanes[i] = reachable_lanes(v, options.lane_model, snapshot.lanes, decision_count);
+  }
+  // Front to back: a vehicle's front vehicles are ahead, hence predicted before it.
+  setup.order.resize(n);
+  std::iota(setup.order.begin(), setup.order.end(), std::size_t{0});
+  std::stable_sort(setup.order.begin(), setup.order.end(), [&](std::size_t a, std::size_t b) {
+    return snapshot.vehicles[a].state.x > snapshot.vehicles[b].state.x;
+  });
+  return setup;
+}
+
+EgoFront ego_front(const TrafficSnapshot& snapshot, const EgoPlan& plan, Eigen::Index steps,
+                   const HighwayPredictionOptions& options) {
+  EgoFront ego;
+  ego.x0 = plan.states.empty() ? 0.0 : plan.states.front().x;
+  ego.track = ego_track(plan, steps, options.dt, options.ego_max_acceleration);
+  ego.lanes.reserve(2 * static_cast<std::size_t>(steps + 1));
+  for (Eigen::Index k = 0; k <= steps; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    ego.lanes.push_back(lane_of(plan.states[ku].y, snapshot.lane_width, snapshot.lanes));
+    if (ku < plan.target_lanes.size()) ego.lanes.push_back(plan.target_lanes[ku]);
+  }
+  std::sort(ego.lanes.begin(), ego.lanes.end());
+  ego.lanes.erase(std::unique(ego.lanes.begin(), ego.lanes.end()), ego.lanes.end());
+  // Per step [t_k, t_k+1]: the target lanes of the step and every lane the ego's y crosses
+  // between the two samples (y moves by far less than a lane within a step, so the lanes
+  // between the two samples' lanes are all it can be in).
+  const auto step_count = static_cast<std::size_t>(steps);
+  ego.step_lane_starts.reserve(step_count + 1);
+  ego.step_lane_values.reserve(4 * step_count);
+  ego.step_lane_starts.push_back(0);
+  for (std::size_t k = 0; k < step_count; ++k) {
+    const int a = lane_of(plan.states[k].y, snapshot.lane_width, snapshot.lanes);
+    const int b = lane_of(plan.states[k + 1].y, snapshot.lane_width, snapshot.lanes);
+    for (int lane = std::min(a, b); lane <= std::max(a, b); ++lane)
+      ego.step_lane_values.push_back(lane);
+    // The target may change within the step (a decision instant off the grid): both samples'.
+    for (std::size_t j = k; j <= k + 1 && j < plan.target_lanes.size(); ++j) {
+      ego.step_lane_values.push_back(plan.target_lanes[j]);
+    }
+    ego.step_lane_starts.push_back(ego.step_lane_values.size());
+  }
+  return ego;
+}
+
+std::vector<std::size_t> candidate_fronts(const TrafficSnapshot& snapshot,
+                                          const TrafficSetup& setup, std::size_t rank,
+                                          const EgoFront* ego) {
+  const std::size_t n = snapshot.vehicles.size();
+  const std::size_t i = setup.order[rank];
+  const double x = snapshot.vehicles[i].state.x;
+  // Candidates ahead, nearest first: the processed vehicles and the ego (index n).
+  struct Ahead {
+    double x;
+    std::size_t index;
+    const std::vector<int>* lanes;
+  };
+  std::vector<Ahead> ahead;
+  for (std::size_t r = 0; r < rank; ++r) {
+    const std::size_t j = setup.order[r];
+    if (snapshot.vehicles[j].state.x > x)
+      ahead.push_back({snapshot.vehicles[j].state.x, j, &setup.lanes[j]});
+  }
+  if (ego != nullptr && ego->x0 > x) ahead.push_back({ego->x0, n, &ego->lanes});
+  std::sort(ahead.begin(), ahead.end(), [](const Ahead& a, const Ahead& b) { return a.x < b.x; });
+  // Per lane it may follow: every vehicle ahead that may be in that lane, up to and including
+  // the first one that surely stays in it (no vehicle behind that one can be the front).
+  std::vector<std::size_t> fronts;
+  for (const int lane : setup.lanes[i]) {
+    for (const Ahead& a : ahead) {
+      if (!contains(*a.lanes, lane)) continue;
+      if (std::find(fronts.begin(), fronts.end(), a.index) == fronts.end())
+        fronts.push_back(a.index);
+      if (a.lanes->size() == 1) break;
+    }
+  }
+  return fronts;
+}
+
+LongitudinalTrack predict_track(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                                std::size_t vehicle_index,
+                                std::vector<const LongitudinalTrack*> fronts,
+                                const HighwayPredictionOptions& options, HighwayCache& cache,
+                                std::vector<std::vector<char>> present) {
+  const ObservedVehicle& vehicle = snapshot.vehicles[vehicle_index];
+  LPVBOX_DEMAND(present.empty() || present.size() == fronts.size());
+  // Nearest first (by the lower bound at t0), each front with its presence mask.
+  std::vector<std::size_t> by_x(fronts.size());
+  std::iota(by_x.begin(), by_x.end(), std::size_t{0});
+  std::stable_sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) {
+    return fronts[a]->x.front()[0] < fronts[b]->x.front()[0];
+  });
+  std::vector<const LongitudinalTrack*> sorted(fronts.size());
+  std::vector<std::vector<char>> sorted_present(present.empty() ? 0 : fronts.size());
+  for (std::size_t r = 0; r < by_x.size(); ++r) {
+    sorted[r] = fronts[by_x[r]];
+    if (!present.empty()) sorted_present[r] = std::move(present[by_x[r]]);
+  }
+  return predict_longitudinal_on(vehicle, sorted, setup.steps, options, &cache, sorted_present);
+}
+
+std::vector<StateBox> vehicle_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                                    std::size_t vehicle_index, const LongitudinalTrack& track,
+                                    const HighwayPredictionOptions& options, HighwayCache& cache) {
+  const LateralTrack lateral =
+      predict_lateral_on(snapshot.vehicles[vehicle_index], track, snapshot.lanes,
+                         snapshot.lane_width, setup.decisions, options, &cache);
+  std::vector<StateBox> boxes(static_cast<std::size_t>(setup.steps + 1));
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    boxes[k].x = track.x[k];
+    boxes[k].v = track.v[k];
+    boxes[k].y = lateral.y[k];
+    boxes[k].heading = lateral.heading[k];
+  }
+  return boxes;
+}
+
+bool ego_may_overtake(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                      std::size_t vehicle_index, const EgoFront& ego) {
+  if (ego.x0 > snapshot.vehicles[vehicle_index].state.x)
+    return false;  // ahead: a candidate already
+  const std::vector<int>& lanes = setup.lanes[vehicle_index];
+  return std::any_of(ego.lanes.begin(), ego.lanes.end(),
+                     [&](int lane) { return contains(lanes, lane); });
+}
+
+bool grow_ego_presence(const EgoFront& ego, const std::vector<int>& lanes,
+                       const LongitudinalTrack& track, std::vector<char>& present) {
+  bool grew = false;
+  for (std::size_t k = 0; k < present.size(); ++k) {
+    if (present[k] == 0 && ego.track.x_tube[k][1] >= track.x_tube[k][0] && [&] {
+          const std::span<const int> step = ego.step_lanes(k);
+          return std::any_of(step.begin(), step.end(),
+                             [&](int lane) { return contains(lanes, lane); });
+        }()) {
+      present[k] = 1;
+      grew = true;
+    }
+  }
+  return grew;
+}
+
+void overtaking_fixed_point(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                            std::size_t vehicle_index,
+                            const std::vector<const LongitudinalTrack*>& fronts,
+                            const EgoFront& ego, const HighwayPredictionOptions& options,
+                            HighwayCache& cache, LongitudinalTrack& track) {
+  // Fixed point (docs/highway.md, "What is guaranteed"): M = the steps where the ego's x tube
+  // reaches the vehicle's lower bound; predict with the ego as a candidate on M only; repeat
+  // until M stops growing (at most K times: M only grows). At the end every step outside M has
+  // ego_x_tube upper < the vehicle's x_tube lower, for the prediction made with M.
+  // Soundness, by induction over time: if the truth is in the boxes up to t_k and k is not in
+  // M, let tau be the last time of [t_k, t_k+1] up to which the ego has not been the front.
+  // Until tau the truth's input is inside the model's bounds, and the prediction encloses every
+  // trajectory with such inputs up to tau (causality: extend the input admissibly after tau), so
+  // x_i(tau) >= x_tube lower > ego upper >= x_ego(tau); by continuity the ego stays behind a
+  // while after tau, so tau = t_k+1: the ego is not the front on step k, whose bounds then hold.
+  // On the steps of M the ego is a candidate and its terms are in the bounds.
+  std::vector<char> present(static_cast<std::size_t>(setup.steps), 0);
+  if (!grow_ego_presence(ego, setup.lanes[vehicle_index], track, present)) return;
+  std::vector<const LongitudinalTrack*> with_ego = fronts;
+  with_ego.push_back(&ego.track);
+  do {
+    std::vector<std::vector<char>> masks(with_ego.size());
+    masks.back() = present;
+    track =
+        predict_track(snapshot, setup, vehicle_index, with_ego, options, cache, std::move(masks));
+  } while (grow_ego_presence(ego, setup.lanes[vehicle_index], track, present));
+}
+
+}  // namespace lpvbox::highway::detail

@@ -1,0 +1,97 @@
+#pragma once
+// Internal to predict_traffic and TrafficPredictor (vehicle_predictor.cpp, traffic_predictor.cpp):
+// the traffic's set-up independent of the ego's plan, the ego as a candidate front vehicle, and
+// the per-vehicle steps of the prediction (its track, its boxes, the overtaking fixed point).
+// Not installed.
+
+#include <lpvbox/highway/prediction/longitudinal_model.hpp>
+#include <lpvbox/highway/prediction/prediction_options.hpp>
+#include <lpvbox/highway/prediction/vehicle_predictor.hpp>
+#include <lpvbox/highway/traffic/traffic_snapshot.hpp>
+
+#include "highway_cache.hpp"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+namespace lpvbox::highway::detail {
+
+/// What predict_traffic decides before it predicts, independent of the ego's plan: the horizon
+/// in steps, the lane-change decision instants, the lanes each vehicle may target, and the
+/// order of the vehicles front to back.
+struct TrafficSetup {
+  Eigen::Index steps = 0;
+  std::vector<double> decisions;
+  std::vector<std::vector<int>> lanes;
+  std::vector<std::size_t> order;
+};
+
+/// Validates the options and the snapshot (not the ego) and builds the set-up.
+/// @throws InputError as predict_traffic.
+TrafficSetup traffic_setup(const TrafficSnapshot& snapshot,
+                           const HighwayPredictionOptions& options);
+
+/// The ego as a candidate front vehicle: its initial x, its track and the lanes it may target.
+struct EgoFront {
+  double x0 = 0.0;
+  LongitudinalTrack track;
+  std::vector<int> lanes;  ///< over the horizon
+  /// The lanes on step [t_k, t_k+1] (target and position), k < K.
+  std::span<const int> step_lanes(std::size_t k) const {
+    return {step_lane_values.data() + step_lane_starts[k],
+            step_lane_starts[k + 1] - step_lane_starts[k]};
+  }
+  std::vector<int> step_lane_values;          ///< every step's lanes, one after the other
+  std::vector<std::size_t> step_lane_starts;  ///< K + 1 offsets into step_lane_values
+};
+
+/// @throws InputError when the plan is shorter than the horizon (ego_track).
+EgoFront ego_front(const TrafficSnapshot& snapshot, const EgoPlan& plan, Eigen::Index steps,
+                   const HighwayPredictionOptions& options);
+
+/// The candidate front vehicles of the vehicle of rank `rank` in setup.order, as indices into
+/// snapshot.vehicles (snapshot.vehicles.size() stands for the ego), nearest first per lane.
+std::vector<std::size_t> candidate_fronts(const TrafficSnapshot& snapshot,
+                                          const TrafficSetup& setup, std::size_t rank,
+                                          const EgoFront* ego);
+
+/// One vehicle's longitudinal track from its candidate fronts' tracks (it feeds the vehicles
+/// behind). `present`: empty, or one mask per front (longitudinal_system()).
+LongitudinalTrack predict_track(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                                std::size_t vehicle_index,
+                                std::vector<const LongitudinalTrack*> fronts,
+                                const HighwayPredictionOptions& options, HighwayCache& cache,
+                                std::vector<std::vector<char>> present = {});
+
+/// One vehicle's boxes (k = 0..K) from its final longitudinal track: its lateral prediction
+/// (bounded by the track's speeds) with the track's x and v.
+std::vector<StateBox> vehicle_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                                    std::size_t vehicle_index, const LongitudinalTrack& track,
+                                    const HighwayPredictionOptions& options, HighwayCache& cache);
+
+/// Whether the ego, behind the vehicle at t0 (so not among candidate_fronts()), may become its
+/// front vehicle by overtaking it: it may target one of the vehicle's lanes within the horizon.
+bool ego_may_overtake(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                      std::size_t vehicle_index, const EgoFront& ego);
+
+/// Adds to `present` (one entry per step) the steps k where the ego may be ahead of the
+/// vehicle of `track` in one of its `lanes`: ego x_tube[k] upper >= track.x_tube[k] lower and
+/// ego.step_lanes(k) meets `lanes`. Returns whether any was added.
+bool grow_ego_presence(const EgoFront& ego, const std::vector<int>& lanes,
+                       const LongitudinalTrack& track, std::vector<char>& present);
+
+/// The fixed point for an ego that may overtake the vehicle (ego_may_overtake()): `track` holds
+/// the vehicle's track from `fronts` without the ego; it is replaced by the track predicted with
+/// the ego as a candidate front on the steps where it may be ahead, until those steps stop
+/// growing (docs/highway.md, "What is guaranteed"); unchanged when the ego cannot get ahead of
+/// the first track's lower bound. The caller then computes the vehicle's boxes from the final
+/// track (vehicle_boxes()).
+void overtaking_fixed_point(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                            std::size_t vehicle_index,
+                            const std::vector<const LongitudinalTrack*>& fronts,
+                            const EgoFront& ego, const HighwayPredictionOptions& options,
+                            HighwayCache& cache, LongitudinalTrack& track);
+}  // namespace lpvbox::highway::detail
