@@ -146,6 +146,22 @@ TEST(Prediction, RejectsBadOptions) {
   EXPECT_EQ(step_count(1.05, 0.1), 11);  // a partial last step is completed
 }
 
+TEST(Prediction, DivergingBoundsNameTheLibraryParameters) {
+  // An unstable model over a long horizon: the bounds overflow, and the message names the
+  // options of the library (the command line maps them to its flags).
+  const MatrixXd A0 = MatrixXd::Constant(1, 1, 20.0);
+  const LpvSystem s(UncertainDynamics::polytope(A0, {MatrixXd::Constant(1, 1, 1.0)}),
+                    MatrixXd::Identity(1, 1), InputBounds::zero(1),
+                    Box(VectorXd::Constant(1, 1.0), VectorXd::Constant(1, 2.0)));
+  for (const Method method : {Method::naive, Method::novel}) {
+    EXPECT_THAT([&] { predict(s, euler(method, 0.1, 400.0)); },
+                ThrowsMessage<NumericalError>(
+                    testing::AllOf(testing::HasSubstr("shorten PredictionOptions::horizon or use "
+                                                      "PredictionOptions::method novel"),
+                                   testing::Not(testing::HasSubstr("--")))));
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Containment of exact trajectories: piecewise-constant admissible theta (polytope vertices)
 // and d (box corners or inside), each piece stepped with the matrix exponential.
