@@ -63,7 +63,7 @@ CoordinateError coordinate_error(const MetzlerTransform& transform, const Transf
 Trajectory integrate(const IntervalPredictor& predictor, Integrator& integrator, const Box& z0,
                      double dt, Eigen::Index steps);
 
-/// The subdivision method (src/subdivision.cpp): the fields `lower`, `upper`, `tube_*` of `p`,
+/// The subdivision method (src/prediction_subdivision.cpp): the fields `lower`, `upper`, `tube_*` of `p`,
 /// in the model's coordinates with the centre added.
 void predict_subdivision(const LpvSystem& system, const PredictionOptions& options,
                          Eigen::Index steps, Prediction& p);

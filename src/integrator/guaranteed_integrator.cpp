@@ -4,6 +4,7 @@
 
 #include "../predictor/pair_remainder.hpp"
 #include "../shared_memo.hpp"
+#include "pair_step.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -175,8 +176,8 @@ struct VirtualRemainder {
   const IntervalPredictor& predictor;
   void operator()(double t0, double t1, const double* guess_lower, const double* guess_upper,
                   double* remainder_lower, double* remainder_upper) const {
-    predictor.remainder_bounds_2(t0, t1, guess_lower, guess_upper, remainder_lower,
-                                 remainder_upper);
+    detail::PairStepAccess::remainder_bounds_2(predictor, t0, t1, guess_lower, guess_upper,
+                                               remainder_lower, remainder_upper);
   }
 };
 
@@ -238,8 +239,8 @@ void GuaranteedIntegrator::split(const IntervalPredictor& predictor, double t0, 
     std::ostringstream message;
     message << "guaranteed integrator: no enclosure of the step at t = " << t0 << " s even split into "
             << (1 << max_depth) << " pieces (the bounds grow too fast: the predictor diverges, or "
-            << "the system is too stiff for dt = " << dt_ << " s); use a smaller --dt or a "
-            << "shorter --horizon";
+            << "the system is too stiff for dt = " << dt_ << " s); use a smaller PredictionOptions::dt "
+            << "or a shorter PredictionOptions::horizon";
     throw NumericalError(message.str());
   }
   // Two halves; the tube of the step is the hull of theirs. The next level's scratch is used
