@@ -69,6 +69,11 @@ target_include_directories(lpvbox_highway_tests PRIVATE ${PROJECT_SOURCE_DIR}/sr
 lpvbox_set_warnings(lpvbox_highway_tests)
 gtest_discover_tests(lpvbox_highway_tests DISCOVERY_TIMEOUT 60)
 
+# The include arrows of docs/architecture.md (core never includes the highway; its parts point
+# downwards only).
+add_test(NAME highway_layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/highway/check_layering.sh
+         ${PROJECT_SOURCE_DIR})
+
 # viewer.html of `lpvbox highway` in headless Chromium (skipped only when /usr/bin/chromium is absent).
 add_executable(lpvbox_render_scene highway/output/render_scene.cpp)
 target_link_libraries(lpvbox_render_scene PRIVATE lpvbox::highway nlohmann_json::nlohmann_json)

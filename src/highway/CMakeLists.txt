@@ -20,6 +20,7 @@ add_library(lpvbox_highway
   prediction/traffic_setup.cpp
   prediction/vehicle_predictor.cpp
   prediction/traffic_predictor.cpp
+  prediction/scenario_prediction_options.cpp
   planning/robust_planner.cpp
   episode/simulation.cpp
   episode/prediction_callback.cpp

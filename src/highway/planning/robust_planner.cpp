@@ -1,5 +1,5 @@
 #include <lpvbox/errors.hpp>
-#include <lpvbox/highway/episode/prediction_callback.hpp>
+#include <lpvbox/highway/prediction/scenario_prediction_options.hpp>
 #include <lpvbox/highway/planning/robust_planner.hpp>
 #include <lpvbox/highway/prediction/traffic_predictor.hpp>
 #include <lpvbox/highway/traffic/vehicle_model.hpp>

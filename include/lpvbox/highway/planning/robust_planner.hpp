@@ -145,7 +145,7 @@ class RobustPlanner {
 };
 
 /// The planner options of `scenario`: its predictor (method), dt, lane model and
-/// theta_constant, as prediction_options(scenario) (prediction_callback.hpp), with the
+/// theta_constant, as prediction_options(scenario) (scenario_prediction_options.hpp), with the
 /// planner's defaults otherwise.
 [[nodiscard]] PlannerOptions planner_options(const Scenario& scenario);
 
