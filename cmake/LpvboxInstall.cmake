@@ -30,3 +30,7 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/lpvboxConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/lpvboxConfig.cmake ${PROJECT_BINARY_DIR}/lpvboxConfigVersion.cmake
         DESTINATION ${LPVBOX_CMAKE_DIR})
+
+# The license (BSD-3-Clause) and the third-party licenses, in share/doc/lpvbox (issue 22).
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/THIRD-PARTY.md
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})
