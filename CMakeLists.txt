@@ -50,6 +50,10 @@ endif()
 
 if(LPVBOX_BUILD_TESTS)
   add_subdirectory(tests)
+  # CITATION.cff (issue 22) in step with project()'s version.
+  add_test(NAME citation_metadata
+           COMMAND ${CMAKE_COMMAND} -DCITATION=${PROJECT_SOURCE_DIR}/CITATION.cff
+                   -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/LpvboxCheckCitation.cmake)
 endif()
 
 if(LPVBOX_BUILD_BENCHMARKS)

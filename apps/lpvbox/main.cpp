@@ -17,7 +17,15 @@
 int main(int argc, char** argv) {
   CLI::App app{"lpvbox: guaranteed interval predictions for uncertain linear parameter-varying "
                "systems\n(Leurent, Efimov, Raissi, Perruquetti, CDC 2019)"};
-  app.set_version_flag("--version", std::string("lpvbox ") + lpvbox::version);
+  // The first line, "lpvbox X.Y.Z", is what scripts read (tests/cli/test_cli.sh); then the
+  // license and how to cite (CITATION.cff, README "Citing lpvbox").
+  const char* how_to_cite =
+      "License: BSD-3-Clause (LICENSE; third-party licenses: THIRD-PARTY.md)\n"
+      "To cite lpvbox, cite the paper whose predictors it implements (CITATION.cff):\n"
+      "  E. Leurent, D. Efimov, T. Raissi and W. Perruquetti, \"Interval Prediction for\n"
+      "  Continuous-Time Systems with Parametric Uncertainties\", in Proc. 58th IEEE Conference\n"
+      "  on Decision and Control (CDC), Nice, France, 2019.";
+  app.set_version_flag("--version", std::string("lpvbox ") + lpvbox::version + "\n" + how_to_cite);
   app.require_subcommand(1);
   app.footer(
       "Exit status: 0 success, 1 check negative, 2 bad usage or input, 3 numerical failure, "
