@@ -14,15 +14,22 @@ option(LPVBOX_BUILD_EXAMPLES "Build the C++ examples" ON)
 option(LPVBOX_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(LPVBOX_WARNINGS_AS_ERRORS "Treat warnings as errors" OFF)
 option(LPVBOX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Set by setup.py (the Python wheel): dependency check naming scripts/setup-debian.sh.
+option(LPVBOX_WHEEL "Configure for the Python wheel (setup.py sets it)" OFF)
 
 include(GNUInstallDirs)
 include(cmake/LpvboxWarnings.cmake)
 include(cmake/LpvboxEmbedText.cmake)
 
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+if(LPVBOX_WHEEL)
+  include(cmake/LpvboxWheel.cmake)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
-# CSDP, the SDP solver of `certify` (issue 3): Debian's libsdp-dev has no CMake/pkg-config file.
-list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+# CSDP, the SDP solver of `certify` (issue 3): Debian's libsdp-dev has no CMake/pkg-config file
+# (cmake/FindCSDP.cmake, on CMAKE_MODULE_PATH above).
 find_package(CSDP REQUIRED)
 # libpng (Debian: libpng-dev) for scene.png of `lpvbox highway`.
 find_package(PNG REQUIRED)

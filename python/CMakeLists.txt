@@ -41,16 +41,41 @@ set_target_properties(lpvbox_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${lpvbox_python_package_dir})
 lpvbox_set_warnings(lpvbox_python)
 
-# The pure-Python part, copied next to the module (configure_file re-runs when it changes).
-configure_file(lpvbox/__init__.py ${lpvbox_python_package_dir}/__init__.py COPYONLY)
+# The pure-Python part, every file of python/lpvbox/ (present and future), copied next to the
+# module (configure_file re-runs when a file changes; CONFIGURE_DEPENDS notices a new file).
+file(GLOB_RECURSE lpvbox_python_package_files CONFIGURE_DEPENDS
+     RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/lpvbox ${CMAKE_CURRENT_SOURCE_DIR}/lpvbox/*)
+list(FILTER lpvbox_python_package_files EXCLUDE REGEX "(^|/)__pycache__/|\\.py[co]$")
+foreach(file IN LISTS lpvbox_python_package_files)
+  configure_file(lpvbox/${file} ${lpvbox_python_package_dir}/${file} COPYONLY)
+endforeach()
 
+# The component `python`: the package (module and python/lpvbox/) and the command line in bin/,
+# which is exactly what the wheel holds (setup.py installs this component, LPVBOX_WHEEL).
 install(TARGETS lpvbox_python LIBRARY DESTINATION ${LPVBOX_PYTHON_INSTALL_DIR}/lpvbox
         COMPONENT python EXCLUDE_FROM_ALL)
-install(FILES lpvbox/__init__.py DESTINATION ${LPVBOX_PYTHON_INSTALL_DIR}/lpvbox
-        COMPONENT python EXCLUDE_FROM_ALL)
+install(DIRECTORY lpvbox/ DESTINATION ${LPVBOX_PYTHON_INSTALL_DIR}/lpvbox
+        COMPONENT python EXCLUDE_FROM_ALL
+        PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE PATTERN "*.pyo" EXCLUDE)
+if(TARGET lpvbox_cli)
+  install(PROGRAMS $<TARGET_FILE:lpvbox_cli> DESTINATION ${CMAKE_INSTALL_BINDIR}
+          COMPONENT python EXCLUDE_FROM_ALL)
+endif()
+
+if(LPVBOX_WHEEL)
+  # scikit-build (setup.py) builds this target: `all` (here only the libraries, the command line
+  # and the module), then the component `python` into its install directory, whose manifest
+  # (install_manifest_python.txt) tells it what goes into the wheel.
+  add_custom_target(lpvbox_wheel_install
+    COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --component python
+    DEPENDS lpvbox_python lpvbox_cli
+    COMMENT "Installing the component python for the wheel"
+    VERBATIM)
+endif()
 
 if(LPVBOX_BUILD_TESTS)
-  # pytest on the build tree (CI also runs it on an installed copy: .ci/run). -p no:cacheprovider:
+  # pytest on the build tree (CI also runs it on the installed wheel: scripts/check-wheel.sh).
+  # -p no:cacheprovider:
   # nothing written to the source tree. pytest's exit code 5 (no tests collected) fails too.
   add_test(NAME python_pytest
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
@@ -61,6 +86,14 @@ if(LPVBOX_BUILD_TESTS)
     list(APPEND lpvbox_pytest_environment "LPVBOX_CLI=$<TARGET_FILE:lpvbox_cli>")
   endif()
   set_tests_properties(python_pytest PROPERTIES ENVIRONMENT "${lpvbox_pytest_environment}")
+
+  # The wheel's build refuses a machine without the Debian packages, naming
+  # scripts/setup-debian.sh (configure only, the absence faked; the wheel itself is built and
+  # checked by scripts/check-wheel.sh, in CI: too slow for ctest).
+  add_test(NAME wheel_missing_dependency
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_missing_dependency.sh
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/wheel-missing-work)
+  set_tests_properties(wheel_missing_dependency PROPERTIES TIMEOUT 300)
 
   # The motivating-example figure, written and checked non-empty.
   set(lpvbox_example_png ${CMAKE_CURRENT_BINARY_DIR}/example-work/motivating_example.png)

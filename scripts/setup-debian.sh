@@ -11,6 +11,9 @@ packages=(
   libsdp-dev                                        # semidefinite programming (LMIs of Theorem 1)
   pybind11-dev python3-numpy python3-pytest python3-matplotlib   # Python bindings and scripts
   python3-dev python3-venv                          # python/: headers; the venv of .ci/run
+  python3-skbuild python3-build python3-setuptools python3-wheel python3-pip   # the wheel (setup.py)
+  unzip                                             # scripts/check-wheel.sh lists the wheel
+  ccache                                            # .ci/run: the wheel reuses the release build's objects
   librsvg2-bin                                      # rsvg-convert: SVG plots to PNG
   libpng-dev                                        # scene.png of lpvbox highway
   chromium                                          # headless test of viewer.html (tests/highway)
