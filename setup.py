@@ -46,6 +46,7 @@ try:
     from setuptools import find_packages
     from distutils.command.build_scripts import build_scripts  # setuptools provides distutils
     from skbuild import setup
+    from skbuild.command.build_py import build_py
 except ImportError as error:
     fail(f"{error} (Debian packages python3-skbuild, python3-setuptools, python3-wheel)")
 
@@ -63,6 +64,17 @@ class build_verbatim_scripts(build_scripts):
             outfiles.append(outfile)
         self._change_modes(outfiles)
         return outfiles, outfiles
+
+
+class build_fresh_py(build_py):
+    """Empties setuptools' copy of the package first: a file removed from python/lpvbox/ must not
+    linger there from an earlier build and end up in the wheel."""
+
+    def run(self):
+        for package in self.packages or []:
+            if "." not in package:
+                shutil.rmtree(os.path.join(self.build_lib, package), ignore_errors=True)
+        super().run()
 
 
 VERSION, DESCRIPTION = project_metadata()
@@ -89,7 +101,7 @@ setup(
     package_dir={"": "python"},
     include_package_data=False,
     scripts=["bin/lpvbox"],  # installed there by CMake (component python), relative to its prefix
-    cmdclass={"build_scripts": build_verbatim_scripts},
+    cmdclass={"build_py": build_fresh_py, "build_scripts": build_verbatim_scripts},
     zip_safe=False,
     cmake_languages=("CXX",),
     cmake_install_target="lpvbox_wheel_install",

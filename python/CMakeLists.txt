@@ -66,7 +66,10 @@ if(LPVBOX_WHEEL)
   # scikit-build (setup.py) builds this target: `all` (here only the libraries, the command line
   # and the module), then the component `python` into its install directory, whose manifest
   # (install_manifest_python.txt) tells it what goes into the wheel.
+  # The package directory is emptied first: a file removed from python/lpvbox/ must not linger
+  # in scikit-build's install directory (CMAKE_INSTALL_PREFIX, set by setup.py) and the wheel.
   add_custom_target(lpvbox_wheel_install
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_INSTALL_PREFIX}/${LPVBOX_PYTHON_INSTALL_DIR}/lpvbox
     COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --component python
     DEPENDS lpvbox_python lpvbox_cli
     COMMENT "Installing the component python for the wheel"

@@ -86,7 +86,7 @@ CMAKE_ARGS="-DCMAKE_DISABLE_FIND_PACKAGE_pybind11=ON" \
 [[ $status -ne 0 ]] || fail "the wheel was built without pybind11"
 grep -q "pybind11-dev" "$work/no-pybind11/log" && grep -q "scripts/setup-debian.sh" "$work/no-pybind11/log" || {
   cat "$work/no-pybind11/log"; fail "the refusal does not name pybind11-dev and scripts/setup-debian.sh"; }
-grep -A3 "the Python wheel cannot be built" "$work/no-pybind11/log"
+grep -A6 "the Python wheel cannot be built" "$work/no-pybind11/log"
 
 step "done: the wheel, its contents, the installed copy and its tests pass"
 if [[ $# -eq 0 ]]; then rm -rf "$work"; fi

@@ -4,7 +4,8 @@
     check_wheel.py WHEEL SOURCE_DIR
 
 - the extension module lpvbox/_lpvbox*.so;
-- every file of SOURCE_DIR/python/lpvbox/ (bytecode caches aside), byte for byte, under lpvbox/;
+- every file of SOURCE_DIR/python/lpvbox/ (bytecode caches aside), byte for byte, under lpvbox/,
+  and nothing else there (no file left over from an earlier build);
 - the command line as an executable data script, lpvbox-V.data/scripts/lpvbox (pip installs it
   into the environment's bin/);
 - METADATA: Name lpvbox, Version = project(lpvbox VERSION ...) of CMakeLists.txt, Summary =
@@ -61,6 +62,13 @@ def main(argv):
             name = f"lpvbox/{relative}"
             check(name in names and wheel.read(name) == path.read_bytes(),
                   f"{name} is python/lpvbox/{relative}")
+
+        expected = {f"lpvbox/{p.relative_to(package_dir).as_posix()}"
+                    for p in package_dir.rglob("*") if p.is_file()
+                    and "__pycache__" not in p.parts and p.suffix not in (".pyc", ".pyo")}
+        extra = sorted(n for n in names if n.startswith("lpvbox/") and not n.endswith("/")
+                       and n not in expected and n not in modules)
+        check(not extra, f"nothing under lpvbox/ but the module and python/lpvbox/ (extra: {extra})")
 
         data = f"lpvbox-{version}.data"
         script = f"{data}/scripts/lpvbox"
