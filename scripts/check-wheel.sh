@@ -77,8 +77,12 @@ cd "$repo"
 step "a machine without pybind11-dev (faked through pip: CMAKE_DISABLE_FIND_PACKAGE_pybind11=ON)"
 rm -rf "$work/no-pybind11"
 mkdir -p "$work/no-pybind11/src"
-git ls-files -z --cached --others --exclude-standard |
-  xargs -0 cp --parents -t "$work/no-pybind11/src" 2>/dev/null || true
+if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then  # the sources, without build trees
+  git ls-files -z --cached --others --exclude-standard |
+    xargs -0 cp --parents -t "$work/no-pybind11/src" 2>/dev/null || true  # a deleted file: skipped
+else
+  tar --exclude=./build --exclude=./_skbuild --exclude=./dist -cf - . | tar -xf - -C "$work/no-pybind11/src"
+fi
 status=0
 CMAKE_ARGS="-DCMAKE_DISABLE_FIND_PACKAGE_pybind11=ON" \
   "$python" -m pip wheel --no-build-isolation --no-deps --no-index "$work/no-pybind11/src" \
