@@ -95,7 +95,7 @@ Case dense_start() {
   const Episode episode = simulate(d, {});
   Case c;
   c.snapshot = episode.snapshots.front();
-  c.ego = EgoController(d.ego.lane, d.ego.v);
+  c.ego = EgoController(d.ego.lane, d.ego.v, d.ego.target_speeds);
   c.state = c.snapshot.ego.states.front();
   return c;
 }

@@ -220,6 +220,10 @@ expect_file_absent out-unknown "bad scenario: no output directory"
 printf '{"lanes": 2, "ego": {"lane": 2, "x": 0, "v": 25}}' >bad-lane.json
 expect_exit 2 highway bad-lane.json --output out-lane
 expect_fixed_in_stderr "bad-lane.json: ego.lane: expected a lane index in [0, 1] (the road has 2 lanes), got 2"
+printf '{"ego": {"lane": 1, "x": 0, "v": 25, "target_speeds": [20, 30, 25]}}' >bad-speeds.json
+expect_exit 2 highway bad-speeds.json --output out-speeds
+expect_fixed_in_stderr "bad-speeds.json: ego.target_speeds[2]: expected a speed above ego.target_speeds[1] = 30 (the list ascends strictly), got 25"
+expect_file_absent out-speeds "bad target_speeds: no output directory"
 expect_exit 2 highway "$SCENARIOS/A.json" --output out-h --horizon 0.05
 expect_fixed_in_stderr "--horizon: expected a number of seconds in (0, 60] that is a whole number of steps"
 expect_file_absent out-h "bad --horizon: no output directory"

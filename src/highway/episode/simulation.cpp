@@ -47,7 +47,7 @@ class World {
       : scenario_(scenario),
         road_{scenario.lanes},
         vehicles_(std::move(vehicles)),
-        ego_(scenario.ego.lane, scenario.ego.v),
+        ego_(scenario.ego.lane, scenario.ego.v, scenario.ego.target_speeds),
         substeps_(substeps) {
     for (const auto& vehicle : vehicles_) {
       states_.push_back(vehicle.initial);
@@ -148,7 +148,8 @@ std::vector<TrafficVehicle> build_traffic(const Scenario& scenario) {
   ego.role = VehicleRole::ego;
   ego.initial = on_lane(scenario.ego.lane, scenario.ego.x, scenario.ego.v);
   ego.lane = scenario.ego.lane;
-  ego.desired_speed = EgoController(scenario.ego.lane, scenario.ego.v).target_speed();
+  ego.desired_speed =
+      EgoController(scenario.ego.lane, scenario.ego.v, scenario.ego.target_speeds).target_speed();
   vehicles.push_back(ego);
 
   // The farthest x per lane so far: where the random traffic of that lane starts.

@@ -2,10 +2,13 @@
 #include <lpvbox/highway/traffic/driver.hpp>
 #include <lpvbox/highway/traffic/ego_controller.hpp>
 
+#include "../../io/json_messages.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <span>
+#include <string>
 #include <utility>
 
 namespace lpvbox::highway {
@@ -19,8 +22,6 @@ constexpr std::array<std::pair<MetaAction, std::string_view>, 5> kNames{{
     {MetaAction::faster, "FASTER"},
     {MetaAction::slower, "SLOWER"},
 }};
-
-constexpr int kSpeedCount = static_cast<int>(kEgoTargetSpeeds.size());
 
 }  // namespace
 
@@ -37,17 +38,31 @@ std::optional<MetaAction> meta_action_from_string(std::string_view name) {
   return std::nullopt;
 }
 
-EgoController::EgoController(int lane, double speed) : target_lane_(lane), speed_index_(0) {
-  for (int i = 1; i < kSpeedCount; ++i) {
+EgoController::EgoController(int lane, double speed, std::span<const double> target_speeds)
+    : target_lane_(lane), speed_index_(0), speed_count_(static_cast<int>(target_speeds.size())) {
+  if (target_speeds.empty() || target_speeds.size() > kMaxEgoTargetSpeeds)
+    throw InputError("ego target speeds: expected 1 to " + std::to_string(kMaxEgoTargetSpeeds) +
+                     " speeds, got " + std::to_string(target_speeds.size()));
+  for (std::size_t k = 0; k < target_speeds.size(); ++k) {
+    const double v = target_speeds[k];
+    if (!std::isfinite(v) || !(v > 0.0))
+      throw InputError("ego target speeds[" + std::to_string(k) +
+                       "]: expected a finite speed > 0, got " + io::detail::format_number(v));
+    if (k > 0 && !(v > target_speeds[k - 1]))
+      throw InputError("ego target speeds[" + std::to_string(k) + "]: expected a speed above " +
+                       io::detail::format_number(target_speeds[k - 1]) +
+                       " (strictly ascending), got " + io::detail::format_number(v));
+    speeds_[k] = v;
+  }
+  for (int i = 1; i < speed_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const auto best = static_cast<std::size_t>(speed_index_);
-    if (std::abs(kEgoTargetSpeeds[k] - speed) < std::abs(kEgoTargetSpeeds[best] - speed))
-      speed_index_ = i;
+    if (std::abs(speeds_[k] - speed) < std::abs(speeds_[best] - speed)) speed_index_ = i;
   }
 }
 
 double EgoController::target_speed() const {
-  return kEgoTargetSpeeds[static_cast<std::size_t>(speed_index_)];
+  return speeds_[static_cast<std::size_t>(speed_index_)];
 }
 
 void EgoController::apply(MetaAction action, const Road& road) {
@@ -59,7 +74,7 @@ void EgoController::apply(MetaAction action, const Road& road) {
       if (road.has_lane(target_lane_ + 1)) ++target_lane_;
       break;
     case MetaAction::faster:
-      if (speed_index_ + 1 < kSpeedCount) ++speed_index_;
+      if (speed_index_ + 1 < speed_count_) ++speed_index_;
       break;
     case MetaAction::slower:
       if (speed_index_ > 0) --speed_index_;

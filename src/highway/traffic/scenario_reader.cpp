@@ -101,6 +101,7 @@ class Reader : public JsonReader {
   double steps_of(const json& value, const JsonPath& path, double high, double dt) const;
 
   EgoSpec read_ego(const json& root) const;
+  std::vector<double> read_target_speeds(const json& value, const JsonPath& path) const;
   VehicleSpec read_vehicle(const json& value, const JsonPath& path) const;
   DriverParameters read_theta(const json& value, const JsonPath& path) const;
   TrafficSpec read_traffic(const json& value, const JsonPath& path) const;
@@ -178,10 +179,10 @@ double Reader::steps_of(const json& value, const JsonPath& path, double high, do
 
 EgoSpec Reader::read_ego(const json& root) const {
   const JsonPath path = JsonPath{}.key("ego");
-  constexpr std::string_view what = "an object {lane, x, v[, actions]}";
+  constexpr std::string_view what = "an object {lane, x, v[, actions, target_speeds]}";
   const json& ego = require(root, JsonPath{}, "ego", what);
   expect_object(ego, path, what);
-  check_keys(ego, path, {"lane", "x", "v", "actions"});
+  check_keys(ego, path, {"lane", "x", "v", "actions", "target_speeds"});
   EgoSpec spec;
   spec.lane = lane(require(ego, path, "lane", "a lane index"), path.key("lane"));
   spec.x = position(require(ego, path, "x", "a position [m]"), path.key("x"));
@@ -200,7 +201,31 @@ EgoSpec Reader::read_ego(const json& root) const {
       spec.actions.push_back(*action);
     }
   }
+  if (const auto found = ego.find("target_speeds"); found != ego.end())
+    spec.target_speeds = read_target_speeds(*found, path.key("target_speeds"));
   return spec;
+}
+
+std::vector<double> Reader::read_target_speeds(const json& value, const JsonPath& path) const {
+  // spec/highway.md "Ego vehicle": ascending, m/s; FASTER/SLOWER move one step along the list.
+  // Speeds > 0 as every speed of a scenario (at 0 the lateral controller's l / v is undefined).
+  const std::string what = "a non-empty array of at most " +
+                           std::to_string(kMaxEgoTargetSpeeds) +
+                           " target speeds [m/s], strictly ascending";
+  if (!value.is_array() || value.empty()) fail(path, what, describe(value));
+  if (value.size() > kMaxEgoTargetSpeeds) fail(path, what, describe(value));
+  std::vector<double> speeds;
+  for (std::size_t k = 0; k < value.size(); ++k) {
+    const JsonPath item = path.index(k);
+    const double v = speed(value[k], item);
+    if (k > 0 && !(v > speeds.back()))
+      fail(item,
+           "a speed above " + path.index(k - 1).str() + " = " + format_number(speeds.back()) +
+               " (the list ascends strictly)",
+           format_number(v));
+    speeds.push_back(v);
+  }
+  return speeds;
 }
 
 DriverParameters Reader::read_theta(const json& value, const JsonPath& path) const {

@@ -174,6 +174,34 @@ TEST(Simulation, SnapshotDescribesTheOthers) {
   EXPECT_EQ(snap.ego.id, 0);
 }
 
+TEST(Simulation, TheEgoMovesAlongTheScenariosTargetSpeeds) {
+  // spec/highway.md "Ego vehicle": target speeds {12, 17, 22}; the start speed 19 snaps to 17
+  // (|19 - 17| = 2 < |19 - 22| = 3). SLOWER at t = 0 targets 12, SLOWER at t = 1 keeps the
+  // lowest; the ego brakes at 6 m/s^2 to 15.6 m/s (t = 0.57 s), then v = 12 + 3.6
+  // e^{-(t - 0.57)/0.6}: 12 within 1e-6 at t = 10. FASTER at t = 10, 11, 12: 17, 22, then the
+  // highest kept; at t = 20 the speed is 22 within 5 e^{-8/0.6} < 1e-5.
+  Scenario scenario;
+  scenario.lanes = 1;
+  scenario.ego = EgoSpec{0, 0.0, 19.0, {}};
+  scenario.ego.target_speeds = {12.0, 17.0, 22.0};
+  scenario.ego.actions.assign(13, MetaAction::idle);
+  scenario.ego.actions[0] = MetaAction::slower;
+  scenario.ego.actions[1] = MetaAction::slower;
+  scenario.ego.actions[10] = MetaAction::faster;
+  scenario.ego.actions[11] = MetaAction::faster;
+  scenario.ego.actions[12] = MetaAction::faster;
+  const Episode episode = simulate(scenario, {});
+  EXPECT_EQ(episode.vehicles[0].desired_speed, 17.0);
+  ASSERT_EQ(episode.states.size(), 301U);
+  EXPECT_NEAR(episode.states[1][0].v, 19.0 - 6.0 * kDt, 1e-9);  // saturated braking
+  EXPECT_NEAR(episode.states[150][0].v, 12.0, 1e-6);
+  EXPECT_NEAR(episode.states[300][0].v, 22.0, 1e-5);
+  // The snapshot at t = 10 plans FASTER at t = 11 and 12 along the list: its speed at t0 + 2 s
+  // (17 for 1 s from 12, then 22 for 1 s) is above 17.
+  EXPECT_GT(episode.snapshots[10].ego.states.back().v, 17.0);
+  EXPECT_EQ(episode.snapshots[10].ego.states.back().v, episode.states[180][0].v);
+}
+
 TEST(Simulation, LaneChangeAroundASlowVehicle) {
   // Vehicle 1 (v = 25, v0 = 30) behind the slow vehicle 2 (x = 40, v = v0 = 20) in lane 1,
   // lanes 0 and 2 free (the ego far behind in lane 2): at t = 0 it gains 1.5 + 65 on either side

@@ -15,6 +15,7 @@
 #include "../snapshot_builders.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -392,6 +393,48 @@ TEST(RobustPlanner, UnsafeEverywhereBrakesToDelayTheContact) {
   EXPECT_LE(idle, 12);
   EXPECT_GT(slower, idle);
   EXPECT_LE(slower, 15);  // within the first second
+}
+
+TEST(RobustPlanner, TargetSpeedsBelowTwentyLetTheEgoFollowSlowTraffic) {
+  // One lane, the ego at 20 m/s, a vehicle at v = v0 = 12 m/s 27 m ahead (22 m between the
+  // footprints); the rear of its box moves at no less than about 12 - 1 = 11 m/s (|omega_x| <=
+  // 1 m/s; a looser speed bound only helps the conclusions below by less than 3 m).
+  // - Default list {20, 25, 30}: the ego never targets less than 20 m/s, so over the 3 s search
+  //   it closes in by at least (20 - 11) 3 = 27 m > 22 m: every sequence is unsafe.
+  // - {10, 15, 20, 25, 30}: SLOWER, SLOWER brakes at 6 m/s^2 to 18.6 m/s (t = 0.23 s), then
+  //   v(1) = 15 + 3.6 e^{-0.767/0.6} = 16.0, v(2) = 10 + 3.6 e^{-0.6/0.6} = 11.3 (the same from
+  //   16 towards 10): the ego drives at most 20 + 16 + 11.3 = 47.3 m in 3 s, the box's rear at
+  //   least 33 m: it closes in by at most 14.3 m < 22 m. A safe sequence exists, below 20 m/s.
+  TrafficSnapshot snap = empty_road(1);
+  snap.vehicles.push_back(vehicle(1, 0, 27.0, 12.0));
+  const RobustPlanner planner(default_options());
+  const VehicleState start{0.0, 0.0, 20.0, 0.0};
+  const PlanDecision fixed = planner.decide(snap, EgoController(0, 20.0), start);
+  EXPECT_FALSE(fixed.safe);
+  for (const VehicleState& z : fixed.plan.states) EXPECT_GE(z.v, 20.0 - 1e-9);
+
+  const std::array<double, 5> speeds{10.0, 15.0, 20.0, 25.0, 30.0};
+  const PlanDecision slow = planner.decide(snap, EgoController(0, 20.0, speeds), start);
+  EXPECT_TRUE(slow.safe);
+  EXPECT_NE(std::find(slow.sequence.begin(), slow.sequence.end(), MetaAction::slower),
+            slow.sequence.end());
+  EXPECT_LT(slow.plan.states.back().v, 19.0);
+  // The plan is the controller's motion along the list: follow_actions with the same sequence.
+  EgoController first(0, 20.0, speeds);
+  first.apply(slow.sequence.front(), Road{1});
+  const EgoPlan expected =
+      follow_actions(0, first, start, std::span<const MetaAction>(slow.sequence).subspan(1), 45,
+                     15, kDt, 10, Road{1});
+  ASSERT_EQ(slow.plan.states.size(), expected.states.size());
+  for (std::size_t k = 0; k < expected.states.size(); ++k)
+    EXPECT_EQ(slow.plan.states[k].v, expected.states[k].v) << k;
+  // Distinct plans on one lane: the sequences of target-speed indices, each step -1, 0 or +1
+  // clamped to the list. From 20 m/s in {20, 25, 30} (index 0 of 0..2): after one decision
+  // {0, 1}, after two (0,0) (0,1) (1,0) (1,1) (1,2), after three 2 + 3 + 2 + 3 + 2 = 12. From
+  // index 2 of 0..4: after two decisions the end indices 0 and 4 once each, 1..3 seven times,
+  // after three 2 + 2 + 7 * 3 = 25.
+  EXPECT_EQ(fixed.distinct_plans, 12);
+  EXPECT_EQ(slow.distinct_plans, 25);
 }
 
 TEST(RobustPlanner, RejectsBadOptions) {

@@ -3,12 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include <lpvbox/errors.hpp>
 #include <lpvbox/highway/traffic/driver.hpp>
 #include <lpvbox/highway/traffic/ego_controller.hpp>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <vector>
 
 namespace lpvbox::highway {
 namespace {
@@ -124,6 +127,67 @@ TEST(EgoController, MetaActions) {
   ego.apply(MetaAction::idle, road);
   EXPECT_EQ(ego.target_lane(), 2);
   EXPECT_DOUBLE_EQ(EgoController(0, 22.5).target_speed(), 20.0);  // a tie: the lower one
+}
+
+TEST(EgoController, MetaActionsAlongACustomList) {
+  // spec/highway.md "Ego vehicle": FASTER/SLOWER move one step along the scenario's list, the
+  // start speed snaps to the nearest entry.
+  const Road road{3};
+  const std::array<double, 5> speeds{10.0, 15.0, 20.0, 25.0, 30.0};
+  EgoController ego(1, 20.0, speeds);
+  EXPECT_DOUBLE_EQ(ego.target_speed(), 20.0);
+  ego.apply(MetaAction::slower, road);
+  EXPECT_DOUBLE_EQ(ego.target_speed(), 15.0);
+  ego.apply(MetaAction::slower, road);
+  EXPECT_DOUBLE_EQ(ego.target_speed(), 10.0);
+  ego.apply(MetaAction::slower, road);  // already the lowest
+  EXPECT_DOUBLE_EQ(ego.target_speed(), 10.0);
+  for (int i = 0; i < 4; ++i) ego.apply(MetaAction::faster, road);
+  EXPECT_DOUBLE_EQ(ego.target_speed(), 30.0);
+  ego.apply(MetaAction::faster, road);  // already the highest
+  EXPECT_DOUBLE_EQ(ego.target_speed(), 30.0);
+  EXPECT_EQ(ego.target_speeds().size(), 5U);
+
+  // Snapping: |13 - 15| = 2 < |13 - 10| = 3; 12.5 is a tie of 10 and 15 (the lower one); below
+  // the list the lowest, above it the highest.
+  EXPECT_DOUBLE_EQ(EgoController(0, 13.0, speeds).target_speed(), 15.0);
+  EXPECT_DOUBLE_EQ(EgoController(0, 12.5, speeds).target_speed(), 10.0);
+  EXPECT_DOUBLE_EQ(EgoController(0, 3.0, speeds).target_speed(), 10.0);
+  EXPECT_DOUBLE_EQ(EgoController(0, 41.0, speeds).target_speed(), 30.0);
+  // Uneven steps: from 17 the nearest of {5, 16, 18.5} is 16 (1 < 1.5); FASTER gives 18.5.
+  const std::array<double, 3> uneven{5.0, 16.0, 18.5};
+  EgoController u(0, 17.0, uneven);
+  EXPECT_DOUBLE_EQ(u.target_speed(), 16.0);
+  u.apply(MetaAction::faster, road);
+  EXPECT_DOUBLE_EQ(u.target_speed(), 18.5);
+  // A single speed: FASTER and SLOWER keep it, so they leave the controller as IDLE does.
+  const std::array<double, 1> one{22.0};
+  EgoController single(1, 30.0, one);
+  const EgoController before = single;
+  single.apply(MetaAction::faster, road);
+  EXPECT_TRUE(single == before);
+  single.apply(MetaAction::slower, road);
+  EXPECT_TRUE(single == before);
+  EXPECT_DOUBLE_EQ(single.target_speed(), 22.0);
+  // a = (10 - 12) / 0.6 on the lowest entry of the list.
+  EXPECT_DOUBLE_EQ(EgoController(1, 9.0, speeds).control(VehicleState{0.0, 4.0, 12.0, 0.0})
+                       .acceleration,
+                   kEgoSpeedGain * (10.0 - 12.0));
+}
+
+TEST(EgoController, RefusesABadList) {
+  const std::vector<double> empty;
+  EXPECT_THROW(EgoController(0, 20.0, empty), InputError);
+  const std::array<double, 3> descending{30.0, 25.0, 20.0};
+  EXPECT_THROW(EgoController(0, 20.0, descending), InputError);
+  const std::array<double, 2> repeated{20.0, 20.0};
+  EXPECT_THROW(EgoController(0, 20.0, repeated), InputError);
+  const std::array<double, 2> zero{0.0, 20.0};
+  EXPECT_THROW(EgoController(0, 20.0, zero), InputError);
+  const std::array<double, 2> nan{10.0, std::nan("")};
+  EXPECT_THROW(EgoController(0, 20.0, nan), InputError);
+  const std::vector<double> many(kMaxEgoTargetSpeeds + 1, 1.0);
+  EXPECT_THROW(EgoController(0, 20.0, many), InputError);
 }
 
 TEST(EgoController, ProportionalSpeedAndCascadeLateral) {

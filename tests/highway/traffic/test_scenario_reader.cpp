@@ -13,6 +13,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #ifndef LPVBOX_SOURCE_DIR
 #error "LPVBOX_SOURCE_DIR must be defined (as a string literal) to find examples/scenarios/"
@@ -171,6 +172,48 @@ TEST(ScenarioReader, ThetaOutsidePi) {
                R"(^s\.json: vehicles\[0\]\.theta: expected an array of 5 numbers)");
 }
 
+TEST(ScenarioReader, TargetSpeeds) {
+  // spec/highway.md "Ego vehicle": default [20, 25, 30]; the ego's object takes its own list.
+  EXPECT_EQ(parse_scenario(kBase, "s.json").ego.target_speeds, (std::vector<double>{20, 25, 30}));
+  EXPECT_EQ(parse_scenario(patched(R"({"ego": {"target_speeds": [10, 12.5, 30]}})"), "s.json")
+                .ego.target_speeds,
+            (std::vector<double>{10, 12.5, 30}));
+  EXPECT_EQ(parse_scenario(patched(R"({"ego": {"target_speeds": [22]}})"), "s.json")
+                .ego.target_speeds,
+            (std::vector<double>{22}));
+  const std::string list = R"(expected a non-empty array of at most 16 target speeds \[m/s\], )"
+                           R"(strictly ascending, got )";
+  expect_error(patched(R"({"ego": {"target_speeds": 25}})"),
+               R"(^s\.json: ego\.target_speeds: )" + list + "25$");
+  expect_error(patched(R"({"ego": {"target_speeds": []}})"),
+               R"(^s\.json: ego\.target_speeds: )" + list + "an empty array$");
+  expect_error(patched(R"({"ego": {"target_speeds": {"low": 10}}})"),
+               R"(^s\.json: ego\.target_speeds: )" + list + "an object$");
+  json many = json::parse(kBase);
+  for (int i = 1; i <= 17; ++i) many["ego"]["target_speeds"].push_back(i);
+  expect_error(many.dump(), R"(^s\.json: ego\.target_speeds: )" + list + "an array of 17 elements$");
+  expect_error(patched(R"({"ego": {"target_speeds": [20, 25, 25]}})"),
+               R"(^s\.json: ego\.target_speeds\[2\]: expected a speed above )"
+               R"(ego\.target_speeds\[1\] = 25 \(the list ascends strictly\), got 25$)");
+  expect_error(patched(R"({"ego": {"target_speeds": [30, 20]}})"),
+               R"(^s\.json: ego\.target_speeds\[1\]: expected a speed above )"
+               R"(ego\.target_speeds\[0\] = 30 .*got 20$)");
+  expect_error(patched(R"({"ego": {"target_speeds": [10, 0, 20]}})"),
+               R"(^s\.json: ego\.target_speeds\[1\]: expected a number in \(0, 100\], got 0$)");
+  expect_error(patched(R"({"ego": {"target_speeds": [-5]}})"),
+               R"(^s\.json: ego\.target_speeds\[0\]: expected a number in \(0, 100\], got -5$)");
+  expect_error(patched(R"({"ego": {"target_speeds": [10, 20, 150]}})"),
+               R"(^s\.json: ego\.target_speeds\[2\]: expected a number in \(0, 100\], got 150$)");
+  expect_error(patched(R"({"ego": {"target_speeds": [10, "fast"]}})"),
+               R"(^s\.json: ego\.target_speeds\[1\]: expected a number in \(0, 100\], got "fast"$)");
+  expect_error(patched(R"({"ego": {"target_speeds": [10, null]}})"),
+               R"(^s\.json: ego\.target_speeds\[1\]: expected a number in \(0, 100\], got null$)");
+  // The message names the key a typo missed.
+  expect_error(patched(R"({"ego": {"target_speed": [10]}})"),
+               R"(^s\.json: ego\.target_speed: unknown field \(expected one of lane, x, v, )"
+               R"(actions, target_speeds\))");
+}
+
 TEST(ScenarioReader, FileErrorsNameTheFile) {
   EXPECT_THAT([] { static_cast<void>(read_scenario_file("no/such/scenario.json")); },
               ThrowsMessage<InputError>(ContainsRegex(
@@ -218,7 +261,9 @@ TEST(Scenarios, AsTheSpecListsThem) {
   const Scenario d = scenario_dense_traffic();
   ASSERT_TRUE(d.traffic.has_value());
   EXPECT_EQ(d.traffic->count, 10);
+  EXPECT_EQ(d.traffic->spacing, 80.0);
   EXPECT_EQ(d.lanes, 3);
+  EXPECT_EQ(d.ego.target_speeds, (std::vector<double>{20.0, 25.0, 30.0}));
 }
 
 }  // namespace

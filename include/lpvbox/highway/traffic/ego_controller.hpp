@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// The ego vehicle's low-level controller driven by meta-actions (spec/highway.md "Ego
-/// vehicle"): a target speed in {20, 25, 30} m/s tracked by a proportional controller of gain
-/// 1/0.6, and a target lane tracked by the cascade lateral controller of the drivers with
+/// vehicle"): a target speed from an ascending list (the scenario's `ego.target_speeds`, default
+/// {20, 25, 30} m/s, as highway-env's DiscreteMetaAction) tracked by a proportional controller of
+/// gain 1/0.6, and a target lane tracked by the cascade lateral controller of the drivers with
 /// \f$\theta_4 = 1/0.6\f$, \f$\theta_5 = 5\f$. It reacts to nobody, so its motion over a horizon
 /// follows from its state and its script alone.
 
@@ -11,6 +12,7 @@
 #include <lpvbox/highway/traffic/vehicle_model.hpp>
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <span>
 #include <string>
@@ -23,8 +25,8 @@ enum class MetaAction {
   lane_left,   ///< LANE_LEFT: target lane - 1 (kept when there is none)
   idle,        ///< IDLE: keep the targets
   lane_right,  ///< LANE_RIGHT: target lane + 1 (kept when there is none)
-  faster,      ///< FASTER: next target speed (kept at the highest)
-  slower,      ///< SLOWER: previous target speed (kept at the lowest)
+  faster,      ///< FASTER: next target speed of the list (kept at the highest)
+  slower,      ///< SLOWER: previous target speed of the list (kept at the lowest)
 };
 
 /// "LANE_LEFT", "IDLE", "LANE_RIGHT", "FASTER", "SLOWER".
@@ -33,8 +35,10 @@ enum class MetaAction {
 /// The action named `name` (the spellings of to_string()), or nothing.
 [[nodiscard]] std::optional<MetaAction> meta_action_from_string(std::string_view name);
 
-/// The ego's target speeds [m/s].
+/// The ego's default target speeds [m/s] (spec/highway.md; a scenario may give its own list).
 inline constexpr std::array<double, 3> kEgoTargetSpeeds{20.0, 25.0, 30.0};
+/// At most this many target speeds (the controller keeps them in place, without allocating).
+inline constexpr std::size_t kMaxEgoTargetSpeeds = 16;
 inline constexpr double kEgoSpeedGain = 1.0 / 0.6;  ///< [1/s]
 inline constexpr double kEgoTheta4 = 1.0 / 0.6;     ///< lateral position gain [1/s]
 inline constexpr double kEgoTheta5 = 5.0;           ///< heading gain [1/s]
@@ -42,14 +46,21 @@ inline constexpr double kEgoTheta5 = 5.0;           ///< heading gain [1/s]
 /// The ego's targets and its control law.
 class EgoController {
  public:
-  /// Targets the lane `lane` and the target speed nearest to `speed` (the lower one on a tie).
-  EgoController(int lane, double speed);
+  /// Targets the lane `lane` and the entry of `target_speeds` nearest to `speed` (the lower one
+  /// on a tie); FASTER and SLOWER then move one entry along the list.
+  /// @throws InputError unless `target_speeds` has 1 to kMaxEgoTargetSpeeds entries, each finite
+  ///   and > 0, strictly ascending (the scenario reader checks them with located messages).
+  EgoController(int lane, double speed, std::span<const double> target_speeds = kEgoTargetSpeeds);
 
   /// Applies one meta-action on `road`.
   void apply(MetaAction action, const Road& road);
 
   [[nodiscard]] int target_lane() const { return target_lane_; }
   [[nodiscard]] double target_speed() const;
+  /// The list FASTER and SLOWER move along.
+  [[nodiscard]] std::span<const double> target_speeds() const {
+    return std::span<const double>(speeds_).first(static_cast<std::size_t>(speed_count_));
+  }
 
   /// The saturated command: \f$a = (v_t - v)/0.6\f$ and the lateral cascade on the target lane.
   [[nodiscard]] Control control(const VehicleState& state) const;
@@ -60,6 +71,8 @@ class EgoController {
  private:
   int target_lane_;
   int speed_index_;
+  int speed_count_;
+  std::array<double, kMaxEgoTargetSpeeds> speeds_{};  ///< the list, then zeros
 };
 
 /// One simulation step of length dt of the ego alone: `substeps` classical Runge-Kutta steps

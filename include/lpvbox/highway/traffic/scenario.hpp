@@ -26,13 +26,17 @@ namespace lpvbox::highway {
 [[nodiscard]] std::optional<Method> method_from_string(std::string_view name);
 [[nodiscard]] std::optional<LaneModel> lane_model_from_string(std::string_view name);
 
-/// The ego vehicle: where it starts and its script. actions[k] is taken at the decision time
-/// t = k s (k = 0, 1, ...); after the script, IDLE.
+/// The ego vehicle: where it starts, its script and its target speeds. actions[k] is taken at
+/// the decision time t = k s (k = 0, 1, ...); after the script, IDLE.
 struct EgoSpec {
   int lane = 1;
   double x = 0.0;   ///< [m]
   double v = 25.0;  ///< [m/s], > 0
   std::vector<MetaAction> actions;
+  /// The speeds FASTER and SLOWER move along [m/s]: 1 to kMaxEgoTargetSpeeds entries, each in
+  /// (0, 100], strictly ascending; the start speed v snaps to the nearest (EgoController).
+  std::vector<double> target_speeds =
+      std::vector<double>(kEgoTargetSpeeds.begin(), kEgoTargetSpeeds.end());
 
   bool operator==(const EgoSpec&) const = default;
 };
@@ -84,7 +88,7 @@ struct Scenario {
 /// Parses a scenario from JSON text; `source` names the origin in messages.
 /// @throws InputError "SOURCE: PATH: expected ..., got ..." for every malformed scenario: not
 ///   JSON, unknown or missing fields, wrong types, a lane outside the road, a speed <= 0, a theta
-///   outside Pi, an action or predictor name that does not exist, a duration, horizon or dt that
+///   outside Pi, target speeds that are not an ascending list of 1 to kMaxEgoTargetSpeeds speeds, an action or predictor name that does not exist, a duration, horizon or dt that
 ///   is not a whole number of steps.
 [[nodiscard]] Scenario parse_scenario(std::string_view json_text, std::string_view source);
 
