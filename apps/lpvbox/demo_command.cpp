@@ -70,7 +70,8 @@ void write_highway_run(const std::filesystem::path& out, const highway::Episode&
 
 /// Scenarios A (novel and naive, the paper's Fig. 3a/3b) and B (Fig. 3c): one directory each
 /// with trajectories.json, scene.svg, scene.png and viewer.html, and A's two scenes side by side;
-/// then A with the robust planner (issue 6; about 0.3 s on a 2-core machine).
+/// then A (issue 6; about 0.3 s on a 2-core machine) and E (dense traffic, the ego's target
+/// speeds 10-30 m/s) with the robust planner.
 void run_highway_demo(const std::filesystem::path& directory, std::vector<std::string>& written) {
   struct Run {
     std::string name;
@@ -128,6 +129,21 @@ void run_highway_demo(const std::filesystem::path& directory, std::vector<std::s
   }
   std::printf("\n  highway-A-robust (lpvbox highway --planner robust, novel): the ego %s, %d %s\n",
               overtake, metrics.collisions, metrics.collisions == 1 ? "collision" : "collisions");
+
+  // Scenario E (dense traffic, the ego's target speeds 10-30 m/s) decided by the same planner:
+  // the ego can follow traffic that brakes below 20 m/s.
+  const highway::Scenario e = *highway::builtin_scenario("E");
+  const highway::RobustPlanner e_planner(highway::planner_options(e));
+  const highway::Episode dense =
+      highway::simulate(e, highway::make_prediction_callback(e), {}, &e_planner);
+  const highway::EpisodeMetrics e_metrics = highway::episode_metrics(dense);
+  write_highway_run(directory / "highway-E-robust", dense, e_metrics, written);
+  int safe = 0;
+  for (const highway::PlanDecision& plan : dense.plans) safe += plan.safe ? 1 : 0;
+  std::printf("  highway-E-robust (dense traffic, target speeds 10-30 m/s): %d %s, %d of %zu\n"
+              "    decisions safe against every box, average speed %.2f m/s\n",
+              e_metrics.collisions, e_metrics.collisions == 1 ? "collision" : "collisions", safe,
+              dense.plans.size(), e_metrics.average_speed);
 }
 
 int run_demo(const std::filesystem::path& directory) {
@@ -207,8 +223,8 @@ Command add_demo_command(CLI::App& app) {
   auto directory = std::make_shared<std::string>("lpvbox-demo");
   CLI::App* sub = app.add_subcommand(
       "demo", "Run the built-in examples (the paper's motivating example with both predictors; "
-              "highway scenarios A, with both and with the robust planner, and B) and write their "
-              "plots, CSV files and scenes");
+              "highway scenarios A, with both and with the robust planner, B, and E with the robust "
+              "planner) and write their plots, CSV files and scenes");
   sub->add_option("--output", *directory, "output directory")->capture_default_str();
   return [directory] { return run_demo(*directory); };
 }

@@ -437,12 +437,14 @@ for f in motivating-novel.csv motivating-naive.csv motivating-novel.svg motivati
   expect_file_exists "demo-out/$f" "demo writes $f"
 done
 expect_stdout_matches 'demo-out/motivating-comparison\.svg' "demo lists the files it wrote"
-for f in highway-A-novel highway-A-naive highway-B-novel; do
+for f in highway-A-novel highway-A-naive highway-B-novel highway-A-robust highway-E-robust; do
   for g in trajectories.json scene.svg scene.png viewer.html; do
     expect_file_exists "demo-out/$f/$g" "demo writes $f/$g"
   done
 done
 expect_file_exists demo-out/highway-A-comparison.html "demo writes scenario A side by side"
+expect_stdout_matches '^ +highway-E-robust \(dense traffic, target speeds 10-30 m/s\): [0-9]+ collisions?, [0-9]+ of 20$' \
+  "demo: E with the robust planner, its collisions and decisions"
 expect_stdout_matches '^ +highway-A-novel +[0-9.e+-]+ m +[0-9.e+-]+ m +0 of [0-9]+' "demo: A novel, truth inside every box"
 expect_python "demo: A's novel lateral box at 1 s is at least 5 times narrower than the naive one" "$OUT" '
 import re

@@ -66,13 +66,25 @@ Scenario scenario_dense_traffic() {
   return s;
 }
 
-std::vector<std::string_view> builtin_scenario_names() { return {"A", "B", "C", "D"}; }
+Scenario scenario_dense_traffic_slow_ego() {
+  Scenario s = scenario_dense_traffic();
+  s.name = "E";
+  // highway-env's density 2: every driver starts 20-40 m inside its desired gap and brakes, down
+  // to about 11 m/s (see D); with target speeds down to 10 m/s the ego can follow such traffic
+  // instead of having to change lanes or close in on it at 20 m/s.
+  s.traffic->spacing = 40.0;
+  s.ego.target_speeds = {10.0, 15.0, 20.0, 25.0, 30.0};
+  return s;
+}
+
+std::vector<std::string_view> builtin_scenario_names() { return {"A", "B", "C", "D", "E"}; }
 
 std::optional<Scenario> builtin_scenario(std::string_view name) {
   if (name == "A") return scenario_lone_target();
   if (name == "B") return scenario_cut_in();
   if (name == "C") return scenario_right_hand_traffic();
   if (name == "D") return scenario_dense_traffic();
+  if (name == "E") return scenario_dense_traffic_slow_ego();
   return std::nullopt;
 }
 

@@ -1,6 +1,6 @@
 // The scenario reader against spec/highway.md "Scenario file": defaults, every malformed
 // scenario an InputError naming the file, the JSON path and expected-versus-got, and the
-// example files equal to the built-in scenarios A-D.
+// example files equal to the built-in scenarios A-E.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -231,7 +231,9 @@ TEST(Scenarios, ExampleFilesEqualTheBuiltIns) {
     EXPECT_TRUE(file == builtin) << name;
     EXPECT_EQ(file.name, name);
   }
-  EXPECT_FALSE(builtin_scenario("E").has_value());
+  EXPECT_EQ(builtin_scenario_names().size(), 5U);
+  EXPECT_TRUE(builtin_scenario("E").has_value());
+  EXPECT_FALSE(builtin_scenario("F").has_value());
 }
 
 TEST(Scenarios, AsTheSpecListsThem) {
@@ -264,6 +266,18 @@ TEST(Scenarios, AsTheSpecListsThem) {
   EXPECT_EQ(d.traffic->spacing, 80.0);
   EXPECT_EQ(d.lanes, 3);
   EXPECT_EQ(d.ego.target_speeds, (std::vector<double>{20.0, 25.0, 30.0}));
+  // E: D at 40 m per lane, the ego with target speeds [10, 15, 20, 25, 30].
+  const Scenario e = *builtin_scenario("E");
+  EXPECT_EQ(e.name, "E");
+  ASSERT_TRUE(e.traffic.has_value());
+  EXPECT_EQ(e.traffic->count, 10);
+  EXPECT_EQ(e.traffic->spacing, 40.0);
+  EXPECT_EQ(e.ego.target_speeds, (std::vector<double>{10.0, 15.0, 20.0, 25.0, 30.0}));
+  Scenario e_as_d = e;
+  e_as_d.name = d.name;
+  e_as_d.traffic->spacing = d.traffic->spacing;
+  e_as_d.ego.target_speeds = d.ego.target_speeds;
+  EXPECT_TRUE(e_as_d == d);
 }
 
 }  // namespace

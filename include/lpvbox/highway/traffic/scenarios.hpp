@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The built-in scenarios A-D of spec/highway.md ("Scenarios"), also shipped as
-/// examples/scenarios/{A,B,C,D}.json (a test checks that the files read back to these).
+/// The built-in scenarios A-E of spec/highway.md ("Scenarios"), also shipped as
+/// examples/scenarios/{A,B,C,D,E}.json (a test checks that the files read back to these).
 
 #include <lpvbox/highway/traffic/scenario.hpp>
 
@@ -24,10 +24,16 @@ namespace lpvbox::highway {
 [[nodiscard]] Scenario scenario_right_hand_traffic();
 
 /// D, dense traffic: 3 lanes; the ego in lane 1 at x = 0, 20 m/s; 10 random vehicles ahead
-/// (traffic {count 10, spacing 40 m}), theta drawn in Pi, lane changes on; seed 7.
+/// (traffic {count 10, spacing 80 m}, highway-env's density 1), theta drawn in Pi, lane changes
+/// on; seed 7; the default target speeds {20, 25, 30} m/s.
 [[nodiscard]] Scenario scenario_dense_traffic();
 
-/// "A", "B", "C", "D".
+/// E, dense traffic with a slower ego: D at 40 m per lane (traffic {count 10, spacing 40 m},
+/// highway-env's density 2) and the ego's target speeds {10, 15, 20, 25, 30} m/s, so that it can
+/// follow traffic that brakes below 20 m/s.
+[[nodiscard]] Scenario scenario_dense_traffic_slow_ego();
+
+/// "A", "B", "C", "D", "E".
 [[nodiscard]] std::vector<std::string_view> builtin_scenario_names();
 
 /// The built-in scenario of that name, or nothing.
