@@ -18,6 +18,7 @@ add_library(lpvbox
   integrator/guaranteed_integrator.cpp
   subdivision.cpp
   prediction.cpp
+  numerical_checks.cpp
   examples.cpp
   io/json_messages.cpp
   io/model_reader.cpp

@@ -7,6 +7,7 @@
 #include <lpvbox/predictor/naive_predictor.hpp>
 #include <lpvbox/predictor/polytopic_predictor.hpp>
 
+#include "numerical_checks.hpp"
 #include "prediction_detail.hpp"
 #include "shared_memo.hpp"
 
@@ -315,6 +316,8 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
   const Eigen::VectorXd& c = system.center();
   const bool outward = options.integrator == IntegratorKind::guaranteed;  // rounding counts
   const Box shifted_x0 = detail::shifted_initial_box(system, outward);
+  detail::require_finite(shifted_x0, "the initial box x0 - center");
+  detail::require_finite_predictor_data(system.dynamics(), system.B(), shifted_x0, false);
   std::unique_ptr<Integrator> fresh;
   if (cache == nullptr) fresh = detail::make_integrator(options.integrator, n);
   Integrator* integrator = cache != nullptr ? &cache->integrator(options.integrator, n) : fresh.get();
@@ -334,8 +337,9 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
       // eq. (Interval1), which is exact for each coordinate (mapping two corners is not).
       const UncertainDynamics dynamics = transform.apply(system.dynamics());
       const Eigen::MatrixXd B = transform.S_inverse * system.B();
-      PolytopicPredictor predictor(dynamics, B, system.input(), options.aggregation);
       Box z0 = multiply(transform.S_inverse, shifted_x0);
+      detail::require_finite_predictor_data(dynamics, B, z0, /*transformed=*/true);
+      PolytopicPredictor predictor(dynamics, B, system.input(), options.aggregation);
       std::optional<detail::CoordinateError> error;
       if (outward) {
         error = coordinate_error(transform, system);
@@ -385,9 +389,20 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
     p.tube_upper = std::move(run.tube_upper);
   }
   if (!p.lower.allFinite() || !p.upper.allFinite()) {
-    throw NumericalError("the bounds overflowed to infinity (the " +
-                         std::string(to_string(options.method)) +
-                         " predictor diverges); shorten --horizon or use --method novel");
+    throw detail::ScaleError("the bounds overflowed to infinity (the " +
+                                 std::string(to_string(options.method)) + " predictor diverges)",
+                             options.method == Method::novel
+                                 ? "shorten PredictionOptions::horizon"
+                                 : "shorten PredictionOptions::horizon or use "
+                                   "PredictionOptions::method = Method::novel");
+  }
+  // Never an inverted box (issue 24): lower > upper would claim that no trajectory exists.
+  if (!detail::is_ordered(p.lower, p.upper) ||
+      (p.tube_lower && !detail::is_ordered(*p.tube_lower, *p.tube_upper))) {
+    throw detail::ScaleError(
+        "the bounds came out inverted (lower > upper): rounding at this "
+        "scale of the model's entries",
+        "rescale the model (units that bring its entries nearer 1)");
   }
   return p;
 }
@@ -395,11 +410,22 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
 }  // namespace
 
 Prediction predict(const LpvSystem& system, const PredictionOptions& options) {
-  return predict_with(system, options, nullptr);
+  try {
+    return predict_with(system, options, nullptr);
+  } catch (const detail::ScaleError& e) {
+    // An InputError or a NumericalError, as the size of the model's entries says (issue 24).
+    detail::rethrow_scale_error(e, system, options.dt.value_or(system.dt),
+                                options.horizon.value_or(system.horizon));
+  }
 }
 
 Prediction predict(const LpvSystem& system, const PredictionOptions& options, PredictionCache& cache) {
-  return predict_with(system, options, &cache);
+  try {
+    return predict_with(system, options, &cache);
+  } catch (const detail::ScaleError& e) {
+    detail::rethrow_scale_error(e, system, options.dt.value_or(system.dt),
+                                options.horizon.value_or(system.horizon));
+  }
 }
 
 }  // namespace lpvbox

@@ -3,7 +3,10 @@
 #include <lpvbox/certificate/theorem1_certificate.hpp>
 #include <lpvbox/transform/metzler_split.hpp>
 
+#include "../numerical_checks.hpp"
+
 #include <cstdio>
+#include <limits>
 #include <string>
 
 namespace lpvbox {
@@ -32,7 +35,22 @@ std::string status_text(const SdpResult& result) {
 
 }  // namespace
 
+namespace {
+CertificationResult certify_checked(const LpvSystem& system, const CertifyOptions& options);
+}  // namespace
+
 CertificationResult certify(const LpvSystem& system, const CertifyOptions& options) {
+  try {
+    return certify_checked(system, options);
+  } catch (const detail::ScaleError& e) {
+    // An InputError or a NumericalError, as the size of the model's entries says (issue 24).
+    detail::rethrow_scale_error(e, system, std::numeric_limits<double>::quiet_NaN(),
+                                std::numeric_limits<double>::quiet_NaN());
+  }
+}
+
+namespace {
+CertificationResult certify_checked(const LpvSystem& system, const CertifyOptions& options) {
   static const CsdpSolver default_solver;
   const SdpSolver& solver = options.solver ? *options.solver : default_solver;
 
@@ -41,6 +59,13 @@ CertificationResult certify(const LpvSystem& system, const CertifyOptions& optio
   // The coordinates of predict(): the dynamics move only for eigen and real_jordan.
   result.transform = choose_metzler_transform(system.dynamics().A0(), options.transform);
   const UncertainDynamics dynamics = result.transform.apply(system.dynamics());
+  // Issue 24: S^-1 A S of a model with extreme entries may overflow.
+  const std::string no_certificate = "no certificate can be computed for this model";
+  detail::require_finite(dynamics.A0(), "the change of coordinates S^-1 A0 S", no_certificate);
+  detail::require_finite(dynamics.delta_plus(), "the change of coordinates of Delta A_+",
+                         no_certificate);
+  detail::require_finite(dynamics.delta_minus(), "the change of coordinates of Delta A_-",
+                         no_certificate);
   // M and N of the dynamics the predictor actually runs on (PolytopicPredictor's split).
   MetzlerSplit split(dynamics.A0());
   result.transform.metzler_part = std::move(split.metzler_part);
@@ -48,6 +73,11 @@ CertificationResult certify(const LpvSystem& system, const CertifyOptions& optio
   result.matrices = theorem1_matrices(result.transform.metzler_part, result.transform.remainder,
                                       dynamics.delta_plus(), dynamics.delta_minus());
 
+  // The LMIs' data must be finite (issue 24): sums of large Delta A_i may overflow.
+  for (const Eigen::MatrixXd* m :
+       {&result.matrices.linear, &result.matrices.R_plus, &result.matrices.R_minus}) {
+    detail::require_finite(*m, "the matrices of Theorem 1's LMIs", no_certificate);
+  }
   const Theorem1Sdp sdp = theorem1_sdp(result.matrices);
   const SdpResult solved = solver.solve(sdp.problem);
   result.status = solved.status;
@@ -81,5 +111,6 @@ CertificationResult certify(const LpvSystem& system, const CertifyOptions& optio
   }
   return result;
 }
+}  // namespace
 
 }  // namespace lpvbox

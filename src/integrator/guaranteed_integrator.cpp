@@ -2,6 +2,7 @@
 #include <lpvbox/integrator/guaranteed_integrator.hpp>
 #include <lpvbox/interval/rounding.hpp>
 
+#include "../numerical_checks.hpp"
 #include "../predictor/pair_remainder.hpp"
 #include "../shared_memo.hpp"
 
@@ -240,7 +241,7 @@ void GuaranteedIntegrator::split(const IntervalPredictor& predictor, double t0, 
             << (1 << max_depth) << " pieces (the bounds grow too fast: the predictor diverges, or "
             << "the system is too stiff for dt = " << dt_ << " s); use a smaller --dt or a "
             << "shorter --horizon";
-    throw NumericalError(message.str());
+    throw detail::ScaleError(message.str());  // issue 24: may be the size of the model's entries
   }
   // Two halves; the tube of the step is the hull of theirs. The next level's scratch is used
   // only at that level, so the recursion does not overwrite it.

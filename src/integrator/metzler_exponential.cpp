@@ -3,6 +3,8 @@
 #include <lpvbox/interval/rounding.hpp>
 #include <lpvbox/transform/metzler_split.hpp>
 
+#include "../numerical_checks.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -85,9 +87,13 @@ MetzlerExponential enclose(const Eigen::MatrixXd& J, double h_lower, double h_up
 
   // Scale X = K' h / 2^s so that ||X||_inf <= 1/2 (powers of two scale exactly).
   const double norm = shifted.upper.rowwise().sum().maxCoeff() * h_upper * (1.0 + 4 * rounding::unit);
+  // A step with ||K'|| dt <= 500 neither overflows e^{K' dt} nor squares it more than ~10 times.
+  const double step_limit = 500.0 / shifted.upper.rowwise().sum().maxCoeff();
   if (!std::isfinite(norm)) {
-    throw NumericalError("guaranteed integrator: the step is too long for the dynamics (||J|| dt = " +
-                         std::to_string(norm) + "); use a smaller --dt");
+    throw detail::ScaleError(
+        "guaranteed integrator: the step is too long for the dynamics (||J|| dt = " +
+            std::to_string(norm) + ")",
+        "shorten PredictionOptions::horizon (at most 1e8 steps)", step_limit);
   }
   int s = 0;
   while (std::ldexp(norm, -s) > 0.5) ++s;
@@ -131,7 +137,8 @@ MetzlerExponential enclose(const Eigen::MatrixXd& J, double h_lower, double h_up
   widen(E, rounding::gamma(1), 0.0);
   for (int k = 0; k < s; ++k) E = multiply(E, E);
   if (!E.upper.allFinite()) {
-    throw NumericalError("guaranteed integrator: e^{J dt} overflows; use a smaller --dt");
+    throw detail::ScaleError("guaranteed integrator: e^{J dt} overflows",
+                             "shorten PredictionOptions::horizon (at most 1e8 steps)", step_limit);
   }
 
   MetzlerExponential out;

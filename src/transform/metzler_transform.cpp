@@ -2,6 +2,8 @@
 #include <lpvbox/transform/metzler_split.hpp>
 #include <lpvbox/transform/metzler_transform.hpp>
 
+#include "../numerical_checks.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -192,9 +194,14 @@ MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
   }
   std::vector<MetzlerTransform> applicable;
   std::string why_not;
+  bool overflowed = false;  // then the size of A0's entries is the likely cause (issue 24)
   for (const TransformMethod method :
        {TransformMethod::split, TransformMethod::eigen, TransformMethod::real_jordan}) {
     Candidate c = build(A0, method, options);
+    if (c.transform && !detail::is_finite(*c.transform)) {
+      c = {std::nullopt, "its computation overflows (infinity or NaN)"};  // issue 24
+      overflowed = true;
+    }
     if (c.transform) {
       applicable.push_back(*std::move(c.transform));
     } else {
@@ -236,14 +243,21 @@ MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
                   "), so the prediction may diverge";
     return t;
   }
+  if (applicable.empty()) {
+    throw detail::ScaleError("no change of coordinates of A0 can be computed" + why_not,
+                             "use PredictionOptions::method = Method::naive");
+  }
   const double split_alpha = applicable.front().symmetric_mode_abscissa;
-  throw NumericalError(
+  const std::string message =
       "no change of coordinates makes A0 usable by the polytopic predictor: A0 is not Metzler" +
-      why_not + "; and the direct split A0 = M - N is unstable (largest real eigenvalue of M + N = " +
+      why_not +
+      "; and the direct split A0 = M - N is unstable (largest real eigenvalue of M + N = " +
       format_number(split_alpha) +
       "). What to try: give \"A0\" explicitly (beside \"affine\" or \"interval\") as a "
       "diagonalisable matrix with distinct eigenvalues inside the admissible set, or use "
-      "--method naive");
+      "--method naive";
+  if (overflowed) throw detail::ScaleError(message);
+  throw NumericalError(message);
 }
 
 }  // namespace lpvbox
