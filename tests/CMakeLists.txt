@@ -17,6 +17,7 @@ add_executable(lpvbox_tests
   integrator/test_metzler_exponential.cpp
   integrator/test_guaranteed_integrator.cpp
   test_prediction.cpp
+  test_extreme_models.cpp  # issue 24 (tests/support/extreme_models.hpp)
   test_subdivision.cpp
   test_shared_memo.cpp  # src/shared_memo.hpp (internal)
   io/test_model_reader.cpp

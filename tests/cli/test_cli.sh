@@ -415,6 +415,28 @@ expect_exit 2 transform missing-model.json
 expect_fixed_in_stderr missing-model.json "transform of a missing file: stderr names the file"
 
 # ---------------------------------------------------------------------------------------------
+echo "# issue 24: extreme entries and unstable Euler steps end in exit 2 or 3, never 4"
+
+cp "$SOURCE_DIR/fuzz/corpus/predict/issue24-internal-error.json" issue24.json
+for integrator in guaranteed euler; do
+  expect_exit 2 predict issue24.json --integrator "$integrator" --output issue24-out.json
+  expect_fixed_in_stderr 'dynamics.A0[1][2]' "issue 24 model ($integrator): stderr names the field"
+  expect_file_absent issue24-out.json "issue 24 model ($integrator): nothing written to --output"
+done
+expect_exit 2 certify issue24.json
+expect_fixed_in_stderr 'dynamics.A0[1][2]' "issue 24 model (certify): stderr names the field"
+cat >euler-stiff.json <<'EOF'
+{"dynamics": {"A0": [[-100.0]], "vertices": [[[0.0]]]}, "x0": {"lower": [1.0], "upper": [2.0]},
+ "horizon": 2.0, "dt": 0.5}
+EOF
+expect_exit 3 predict euler-stiff.json --integrator euler --output euler-out.json
+expect_stderr_matches 'explicit Euler is unstable' "Euler at dt = 0.5 on -100: stderr says why"
+expect_stderr_matches 'dt <= 0\.005 s' "Euler at dt = 0.5 on -100: stderr gives a step that works"
+expect_file_absent euler-out.json "unstable Euler: nothing written to --output"
+expect_exit 0 predict euler-stiff.json --integrator euler --dt 0.005 --output euler-out.json
+expect_exit 0 predict euler-stiff.json --output euler-out.json
+
+# ---------------------------------------------------------------------------------------------
 echo "# demo"
 
 expect_exit 0 demo --output demo-out
