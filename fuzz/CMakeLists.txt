@@ -37,10 +37,12 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "fuzzer-no-link")
 endif()
 
 # One target per reader: fuzz_model_reader (spec/model-format.md), fuzz_scenario_reader
-# (spec/highway.md scenario files).
+# (spec/highway.md scenario files); and fuzz_predict, end to end: a model through predict and
+# certify (issue 24).
 set(lpvbox_fuzz_model_reader_library lpvbox::lpvbox)
 set(lpvbox_fuzz_scenario_reader_library lpvbox::highway)
-foreach(reader model_reader scenario_reader)
+set(lpvbox_fuzz_predict_library lpvbox::lpvbox)
+foreach(reader model_reader scenario_reader predict)
   add_executable(fuzz_${reader} fuzz_${reader}.cpp)
   target_link_libraries(fuzz_${reader} PRIVATE ${lpvbox_fuzz_${reader}_library})
   target_compile_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer,${LPVBOX_FUZZ_SANITIZERS}
