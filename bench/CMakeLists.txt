@@ -53,3 +53,10 @@ lpvbox_set_warnings(bench_robust_planner)
 add_executable(measure_highway_containment measure_highway_containment.cpp)
 target_link_libraries(measure_highway_containment PRIVATE lpvbox::highway)
 lpvbox_set_warnings(measure_highway_containment)
+
+# Issue 24: outcomes of predict and certify on 10 000 random models with extreme entries (target:
+# 0 inverted boxes, 0 internal errors). Prints a table; not a Google Benchmark program, not run
+# in CI.
+add_executable(measure_extreme_models measure_extreme_models.cpp)
+target_link_libraries(measure_extreme_models PRIVATE lpvbox::lpvbox)
+lpvbox_set_warnings(measure_extreme_models)
