@@ -63,8 +63,12 @@ ScaleError::ScaleError(std::string cause, std::string remedy, double needed_dt)
       remedy_(std::move(remedy)),
       needed_dt_(needed_dt) {}
 
-ScaleError::ScaleError(std::string message)
-    : NumericalError(message), cause_(std::move(message)), needed_dt_(std::nan("")) {}
+ScaleError::ScaleError(Whole, std::string message, std::string cause)
+    : NumericalError(message), cause_(std::move(cause)), needed_dt_(std::nan("")) {}
+
+ScaleError ScaleError::with_message(std::string message, std::string cause) {
+  return {Whole{}, std::move(message), std::move(cause)};
+}
 
 ModelEntry largest_entry(const LpvSystem& system) {
   Largest largest;
@@ -119,11 +123,11 @@ void rethrow_scale_error(const ScaleError& error, const LpvSystem& system, doubl
   if (std::abs(entry.value) >= extreme_magnitude) {
     throw InputError(entry.field + ": expected an entry of magnitude below " +
                      format_number(extreme_magnitude) + ", got " + format_number(entry.value) +
-                     " (" + error.cause() +
-                     "; no step fits in the step budget at this size); rescale the model: units "
-                     "of time and of the states that bring its entries nearer 1");
+                     " (at this size, " + error.cause() +
+                     "); rescale the model: units of time and of the states that bring its "
+                     "entries nearer 1");
   }
-  throw NumericalError(error.remedy().empty() ? error.cause()
+  throw NumericalError(error.remedy().empty() ? std::string(error.what())
                                               : error.cause() + "; " + error.remedy());
 }
 

@@ -29,13 +29,16 @@ class ScaleError : public NumericalError {
   /// step at which the computation would work (NaN when none is known).
   ScaleError(std::string cause, std::string remedy,
              double needed_dt = std::numeric_limits<double>::quiet_NaN());
-  /// A message that already says what to try (no other remedy, no step).
-  explicit ScaleError(std::string message);
+  /// `message` already says what to try (no other remedy, no step) and is the text when the
+  /// model's entries are not blamed; `cause` (the message without its remedy) when they are.
+  static ScaleError with_message(std::string message, std::string cause);
   const std::string& cause() const { return cause_; }
   const std::string& remedy() const { return remedy_; }
   double needed_dt() const { return needed_dt_; }
 
  private:
+  struct Whole {};
+  ScaleError(Whole, std::string message, std::string cause);
   std::string cause_, remedy_;
   double needed_dt_;
 };

@@ -239,9 +239,10 @@ void GuaranteedIntegrator::split(const IntervalPredictor& predictor, double t0, 
     std::ostringstream message;
     message << "guaranteed integrator: no enclosure of the step at t = " << t0 << " s even split into "
             << (1 << max_depth) << " pieces (the bounds grow too fast: the predictor diverges, or "
-            << "the system is too stiff for dt = " << dt_ << " s); use a smaller --dt or a "
-            << "shorter --horizon";
-    throw detail::ScaleError(message.str());  // issue 24: may be the size of the model's entries
+            << "the system is too stiff for dt = " << dt_ << " s)";
+    const std::string cause = message.str();  // issue 24: may be the size of the model's entries
+    message << "; use a smaller --dt or a shorter --horizon";
+    throw detail::ScaleError::with_message(message.str(), cause);
   }
   // Two halves; the tube of the step is the hull of theirs. The next level's scratch is used
   // only at that level, so the recursion does not overwrite it.

@@ -248,15 +248,16 @@ MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
                              "use PredictionOptions::method = Method::naive");
   }
   const double split_alpha = applicable.front().symmetric_mode_abscissa;
-  const std::string message =
+  const std::string cause =
       "no change of coordinates makes A0 usable by the polytopic predictor: A0 is not Metzler" +
-      why_not +
-      "; and the direct split A0 = M - N is unstable (largest real eigenvalue of M + N = " +
-      format_number(split_alpha) +
-      "). What to try: give \"A0\" explicitly (beside \"affine\" or \"interval\") as a "
+      why_not + "; and the direct split A0 = M - N is unstable (largest real eigenvalue of M + N = " +
+      format_number(split_alpha) + ")";
+  const std::string message =
+      cause +
+      ". What to try: give \"A0\" explicitly (beside \"affine\" or \"interval\") as a "
       "diagonalisable matrix with distinct eigenvalues inside the admissible set, or use "
       "--method naive";
-  if (overflowed) throw detail::ScaleError(message);
+  if (overflowed) throw detail::ScaleError::with_message(message, cause);
   throw NumericalError(message);
 }
 
