@@ -237,8 +237,9 @@ void GuaranteedIntegrator::split(const IntervalPredictor& predictor, double t0, 
                                  double* tube_upper) {
   if (depth == max_depth) {
     std::ostringstream message;
-    message << "guaranteed integrator: no enclosure of the step at t = " << t0 << " s even split into "
-            << (1 << max_depth) << " pieces (the bounds grow too fast: the predictor diverges, or "
+    message << "guaranteed integrator: no enclosure of the step at t = " << t0
+            << " s even split into " << (1 << max_depth)
+            << " pieces (the bounds grow too fast: the predictor diverges, or "
             << "the system is too stiff for dt = " << dt_ << " s)";
     const std::string cause = message.str();  // issue 24: may be the size of the model's entries
     message << "; use a smaller --dt or a shorter --horizon";

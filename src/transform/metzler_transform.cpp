@@ -250,7 +250,8 @@ MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
   const double split_alpha = applicable.front().symmetric_mode_abscissa;
   const std::string cause =
       "no change of coordinates makes A0 usable by the polytopic predictor: A0 is not Metzler" +
-      why_not + "; and the direct split A0 = M - N is unstable (largest real eigenvalue of M + N = " +
+      why_not +
+      "; and the direct split A0 = M - N is unstable (largest real eigenvalue of M + N = " +
       format_number(split_alpha) + ")";
   const std::string message =
       cause +
