@@ -22,6 +22,7 @@ add_library(lpvbox
   two_state/coordinate_error_2.cpp
   two_state/fixed_basis_runner.cpp
   two_state/affine_model_runner.cpp
+  numerical_checks.cpp
   examples.cpp
   io/json_messages.cpp
   io/model_reader.cpp

@@ -10,6 +10,7 @@
 #include <lpvbox/interval/rounding.hpp>
 #include <lpvbox/prediction.hpp>
 
+#include "numerical_checks.hpp"
 #include "prediction_detail.hpp"
 
 #include <Eigen/Core>
@@ -67,14 +68,16 @@ inline void add_zero_centre(TimeSeries& lower, TimeSeries& upper) {
   upper.array() += 0.0;
 }
 
-/// @throws NumericalError when a bound of the final rows (in x, the centre added) overflowed to
+/// @throws NumericalError (a ScaleError: predict() names the model's extreme entry when one is
+/// to blame, issue 24) when a bound of the final rows (in x, the centre added) overflowed to
 /// infinity: the predictor of `method` diverges.
 inline void require_finite_bounds(const TimeSeries& lower, const TimeSeries& upper, Method method) {
   if (!lower.allFinite() || !upper.allFinite()) {
-    throw NumericalError("the bounds overflowed to infinity (the " +
-                         std::string(to_string(method)) +
-                         " predictor diverges); shorten PredictionOptions::horizon or use "
-                         "PredictionOptions::method novel");
+    throw ScaleError("the bounds overflowed to infinity (the " + std::string(to_string(method)) +
+                         " predictor diverges)",
+                     method == Method::novel ? "shorten PredictionOptions::horizon"
+                                             : "shorten PredictionOptions::horizon or use "
+                                               "PredictionOptions::method novel");
   }
 }
 

@@ -19,6 +19,7 @@ add_executable(lpvbox_tests
   integrator/test_guaranteed_integrator.cpp
   test_prediction.cpp
   test_prediction_subdivision.cpp
+  test_extreme_models.cpp  # issue 24 (tests/support/extreme_models.hpp)
   test_shared_memo.cpp  # src/shared_memo.hpp (internal)
   test_message_names.cpp
   io/test_model_reader.cpp

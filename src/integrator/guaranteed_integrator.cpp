@@ -2,6 +2,7 @@
 #include <lpvbox/integrator/guaranteed_integrator.hpp>
 #include <lpvbox/interval/rounding.hpp>
 
+#include "../numerical_checks.hpp"
 #include "../predictor/pair_remainder.hpp"
 #include "../shared_memo.hpp"
 #include "pair_step.hpp"
@@ -237,11 +238,13 @@ void GuaranteedIntegrator::split(const IntervalPredictor& predictor, double t0, 
                                  double* tube_upper) {
   if (depth == max_depth) {
     std::ostringstream message;
-    message << "guaranteed integrator: no enclosure of the step at t = " << t0 << " s even split into "
-            << (1 << max_depth) << " pieces (the bounds grow too fast: the predictor diverges, or "
-            << "the system is too stiff for dt = " << dt_ << " s); use a smaller PredictionOptions::dt "
-            << "or a shorter PredictionOptions::horizon";
-    throw NumericalError(message.str());
+    message << "guaranteed integrator: no enclosure of the step at t = " << t0
+            << " s even split into " << (1 << max_depth)
+            << " pieces (the bounds grow too fast: the predictor diverges, or "
+            << "the system is too stiff for dt = " << dt_ << " s)";
+    const std::string cause = message.str();  // issue 24: may be the size of the model's entries
+    message << "; use a smaller PredictionOptions::dt or a shorter PredictionOptions::horizon";
+    throw detail::ScaleError::with_message(message.str(), cause);
   }
   // Two halves; the tube of the step is the hull of theirs. The next level's scratch is used
   // only at that level, so the recursion does not overwrite it.

@@ -4,6 +4,7 @@
 
 #include "../numerics/condition_number.hpp"
 #include "../numerics/spectral_abscissa.hpp"
+#include "../numerical_checks.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -183,9 +184,14 @@ MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
   }
   std::vector<MetzlerTransform> applicable;
   std::string why_not;
+  bool overflowed = false;  // then the size of A0's entries is the likely cause (issue 24)
   for (const TransformMethod method :
        {TransformMethod::split, TransformMethod::eigen, TransformMethod::real_jordan}) {
     Candidate c = build(A0, method, options);
+    if (c.transform && !detail::is_finite(*c.transform)) {
+      c = {std::nullopt, "its computation overflows (infinity or NaN)"};  // issue 24
+      overflowed = true;
+    }
     if (c.transform) {
       applicable.push_back(*std::move(c.transform));
     } else {
@@ -227,15 +233,23 @@ MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
                   "), so the prediction may diverge";
     return t;
   }
+  if (applicable.empty()) {
+    throw detail::ScaleError("no change of coordinates of A0 can be computed" + why_not,
+                             "use PredictionOptions::method naive");
+  }
   const double split_alpha = applicable.front().symmetric_mode_abscissa;
-  throw NumericalError(
+  const std::string cause =
       "no change of coordinates makes A0 usable by the polytopic predictor: A0 is not Metzler" +
       why_not +
       "; and the direct split A0 = M - N is unstable (largest real eigenvalue of M + N = " +
-      format_number(split_alpha) +
-      "). What to try: give \"A0\" explicitly (beside \"affine\" or \"interval\") as a "
+      format_number(split_alpha) + ")";
+  const std::string message =
+      cause +
+      ". What to try: give \"A0\" explicitly (beside \"affine\" or \"interval\") as a "
       "diagonalisable matrix with distinct eigenvalues inside the admissible set, or use "
-      "PredictionOptions::method naive");
+      "PredictionOptions::method naive";
+  if (overflowed) throw detail::ScaleError::with_message(message, cause);
+  throw NumericalError(message);
 }
 
 }  // namespace lpvbox
