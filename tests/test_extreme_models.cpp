@@ -89,7 +89,7 @@ TEST(ExtremeModels, EulerRefusesAnInvertedBox) {
       static_cast<void>(predict(system, options_for(Method::novel, IntegratorKind::euler)));
     });
     EXPECT_THAT(message, HasSubstr("explicit Euler is unstable at PredictionOptions::dt = 0.5 s"));
-    EXPECT_THAT(message, HasSubstr("IntegratorKind::guaranteed"));
+    EXPECT_THAT(message, HasSubstr("use PredictionOptions::integrator guaranteed"));
     // 2 s at dt = 5e-9 is more than 1e8 steps: no step is suggested.
     EXPECT_THAT(message, ::testing::Not(HasSubstr("use PredictionOptions::dt <=")));
   }

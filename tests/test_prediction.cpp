@@ -147,8 +147,9 @@ TEST(Prediction, RejectsBadOptions) {
 }
 
 TEST(Prediction, DivergingBoundsNameTheLibraryParameters) {
-  // An unstable model over a long horizon: the bounds overflow, and the message names the
-  // options of the library (the command line maps them to its flags).
+  // An unstable model over a long horizon: the bounds overflow (explicit Euler stops at the
+  // first non-finite box), and the message names the options of the library (the command line
+  // maps them to its flags).
   const MatrixXd A0 = MatrixXd::Constant(1, 1, 20.0);
   const LpvSystem s(UncertainDynamics::polytope(A0, {MatrixXd::Constant(1, 1, 1.0)}),
                     MatrixXd::Identity(1, 1), InputBounds::zero(1),
@@ -156,8 +157,8 @@ TEST(Prediction, DivergingBoundsNameTheLibraryParameters) {
   for (const Method method : {Method::naive, Method::novel}) {
     EXPECT_THAT([&] { predict(s, euler(method, 0.1, 400.0)); },
                 ThrowsMessage<NumericalError>(
-                    testing::AllOf(testing::HasSubstr("shorten PredictionOptions::horizon or use "
-                                                      "PredictionOptions::method novel"),
+                    testing::AllOf(testing::HasSubstr("overflowed to infinity"),
+                                   testing::HasSubstr("shorten PredictionOptions::horizon"),
                                    testing::Not(testing::HasSubstr("--")))));
   }
 }
