@@ -2,6 +2,7 @@
 // Internal to the highway predictor: what its models share within one options set (the body of
 // the public PredictionWorkspace). Not installed.
 
+#include <lpvbox/highway/prediction/prediction_options.hpp>
 #include <lpvbox/highway/prediction/prediction_workspace.hpp>
 #include <lpvbox/interval/box.hpp>
 #include <lpvbox/model/input_bounds.hpp>
@@ -15,6 +16,7 @@
 
 #include <cstring>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 namespace lpvbox::highway::detail {
@@ -61,16 +63,54 @@ class HighwayCache {
 
 namespace lpvbox::highway {
 
-/// The body of a PredictionWorkspace.
+/// The body of a PredictionWorkspace: the cache and the options it was filled with.
 struct PredictionWorkspace::Impl {
-  explicit Impl(bool keep_lateral_pieces) : cache(keep_lateral_pieces) {}
-  detail::HighwayCache cache;
+  explicit Impl(bool keep_lateral_pieces) : keep(keep_lateral_pieces) { cache.emplace(keep); }
+  bool keep;
+  std::optional<detail::HighwayCache> cache;
+  std::optional<HighwayPredictionOptions> options;  // of the predictions that filled the cache
 };
 
-/// The cache inside a PredictionWorkspace (the models' entry points, predictions_on_cache.hpp).
+/// The cache inside a PredictionWorkspace (the models' entry points, predictions_on_cache.hpp),
+/// for a prediction with `options`. The kept lateral pieces are keyed by what varies between
+/// calls of one options set (the speed interval, the centre), not by the options, so a call with
+/// other options starts from an empty cache: a piece built for other bounds of theta or of the
+/// input would not be sound for these.
 struct PredictionWorkspaceAccess {
-  static detail::HighwayCache& cache(PredictionWorkspace& workspace) {
-    return workspace.impl_->cache;
+  static detail::HighwayCache& cache(PredictionWorkspace& workspace,
+                                     const HighwayPredictionOptions& options) {
+    PredictionWorkspace::Impl& impl = *workspace.impl_;
+    if (!impl.options || !same_bits(*impl.options, options)) {
+      if (impl.options) impl.cache.emplace(impl.keep);
+      impl.options = options;
+    }
+    return *impl.cache;
+  }
+
+ private:
+  /// Every field by its exact bits.
+  static bool same_bits(const HighwayPredictionOptions& a, const HighwayPredictionOptions& b) {
+    static_assert(sizeof(HighwayPredictionOptions) == 200,
+                  "HighwayPredictionOptions changed: compare its new fields here");
+    const auto same = [](const auto& x, const auto& y) {
+      static_assert(std::is_trivially_copyable_v<std::decay_t<decltype(x)>>);
+      return std::memcmp(&x, &y, sizeof x) == 0;
+    };
+    const auto same_theta = [&](const ThetaBox& x, const ThetaBox& y) {
+      return same(x.theta1, y.theta1) && same(x.theta2, y.theta2) && same(x.theta3, y.theta3) &&
+             same(x.theta5, y.theta5) && same(x.theta4_theta5, y.theta4_theta5);
+    };
+    return same(a.method, b.method) && same(a.integrator, b.integrator) &&
+           same(a.aggregation, b.aggregation) && same(a.horizon, b.horizon) && same(a.dt, b.dt) &&
+           same(a.lane_model, b.lane_model) && same_theta(a.theta, b.theta) &&
+           same(a.omega_x, b.omega_x) && same(a.omega_y, b.omega_y) &&
+           same(a.theta_constant, b.theta_constant) && same(a.split, b.split) &&
+           same(a.jam_distance, b.jam_distance) && same(a.time_gap, b.time_gap) &&
+           same(a.decision_period, b.decision_period) &&
+           same(a.lateral_refresh_steps, b.lateral_refresh_steps) &&
+           same(a.ego_max_acceleration, b.ego_max_acceleration) &&
+           same(a.max_acceleration, b.max_acceleration) &&
+           same(a.lateral_min_speed, b.lateral_min_speed);
   }
 };
 

@@ -387,7 +387,7 @@ LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalT
                              PredictionWorkspace* workspace) {
   return detail::predict_lateral_on(
       vehicle, own, lanes, lane_width, decisions, options,
-      workspace != nullptr ? &PredictionWorkspaceAccess::cache(*workspace) : nullptr);
+      workspace != nullptr ? &PredictionWorkspaceAccess::cache(*workspace, options) : nullptr);
 }
 
 LateralTrack detail::predict_lateral_on(const ObservedVehicle& vehicle,

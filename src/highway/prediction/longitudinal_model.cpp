@@ -250,7 +250,7 @@ LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
                                        const std::vector<std::vector<char>>& present) {
   return detail::predict_longitudinal_on(
       vehicle, fronts, steps, options,
-      workspace != nullptr ? &PredictionWorkspaceAccess::cache(*workspace) : nullptr, present);
+      workspace != nullptr ? &PredictionWorkspaceAccess::cache(*workspace, options) : nullptr, present);
 }
 
 LongitudinalTrack detail::predict_longitudinal_on(

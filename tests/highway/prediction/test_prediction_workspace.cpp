@@ -1,6 +1,7 @@
 // PredictionWorkspace (include/lpvbox/highway/prediction/prediction_workspace.hpp): pure
 // memoisation, so the longitudinal and lateral predictions give the same bits with a workspace
-// (fresh or reused across vehicles, pieces kept or not, moved) as without one.
+// (fresh or reused across vehicles, pieces kept or not, moved) as without one, also when the
+// options change between calls.
 
 #include <lpvbox/highway/prediction/lane_frames.hpp>
 #include <lpvbox/highway/prediction/lateral_model.hpp>
@@ -79,6 +80,39 @@ TEST(PredictionWorkspace, GivesTheBitsOfPredictionsWithoutOne) {
     alone.desired_speed = 22.0;
     EXPECT_EQ(bits_of(predict_longitudinal(alone, {}, steps, options, &moved)),
               bits_of(predict_longitudinal(alone, {}, steps, options)));
+  }
+}
+
+TEST(PredictionWorkspace, OtherOptionsStartFromAnEmptyWorkspace) {
+  // The kept lateral pieces are keyed by the speed interval and the centre, not by the options:
+  // a workspace filled with one omega_y (the lateral input bound) and then used with a larger one
+  // must not hand back the pieces of the first, whose boxes would be too narrow for the second.
+  HighwayPredictionOptions narrow, wide;
+  wide.omega_y = 2.0 * narrow.omega_y;
+  const Eigen::Index steps = step_count(narrow.horizon, narrow.dt);
+  const std::vector<double> decisions =
+      decision_steps(0.0, static_cast<double>(steps), narrow.dt, narrow.decision_period);
+  ObservedVehicle vehicle;
+  vehicle.id = 2;
+  vehicle.target_lane = 1;
+  vehicle.state = {30.0, 4.3, 24.0, -0.02};
+  vehicle.desired_speed = 26.0;
+  for (const bool keep : {false, true}) {
+    PredictionWorkspace workspace(keep);
+    for (const HighwayPredictionOptions* options : {&narrow, &wide, &narrow, &wide}) {
+      const LongitudinalTrack track = predict_longitudinal(vehicle, {}, steps, *options);
+      const LateralTrack alone = predict_lateral(vehicle, track, 3, 4.0, decisions, *options);
+      ASSERT_EQ(bits_of(predict_longitudinal(vehicle, {}, steps, *options, &workspace)),
+                bits_of(track));
+      ASSERT_EQ(
+          bits_of(predict_lateral(vehicle, track, 3, 4.0, decisions, *options, &workspace)),
+          bits_of(alone))
+          << "omega_y = " << options->omega_y << ", keep = " << keep;
+    }
+    // The two options sets give different boxes (the test would not see a stale piece else).
+    const LongitudinalTrack track = predict_longitudinal(vehicle, {}, steps, narrow);
+    EXPECT_NE(bits_of(predict_lateral(vehicle, track, 3, 4.0, decisions, narrow)),
+              bits_of(predict_lateral(vehicle, track, 3, 4.0, decisions, wide)));
   }
 }
 

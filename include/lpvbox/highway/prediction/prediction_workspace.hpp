@@ -13,8 +13,9 @@ namespace lpvbox::highway {
 /// memoisation: a prediction gives the same bits with a workspace, with another one, or without
 /// one; a workspace only saves the work (and the allocations) of setting the models up again.
 ///
-/// Made for one options set: use a workspace only with the options of its first prediction
-/// (the kept lateral pieces are keyed by what varies between calls, not by the options).
+/// Made for one options set: a call with options other than those of the calls before it (any
+/// field, by its exact bits) empties the workspace first, so that nothing built for other
+/// options is reused; alternating between options sets works but saves nothing.
 /// Not thread-safe: one workspace per thread, or calls serialised by the caller. Movable (a
 /// moved-from workspace may only be assigned to or destroyed), not copyable.
 ///
