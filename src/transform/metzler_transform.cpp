@@ -248,7 +248,12 @@ MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
       ". What to try: give \"A0\" explicitly (beside \"affine\" or \"interval\") as a "
       "diagonalisable matrix with distinct eigenvalues inside the admissible set, or use "
       "PredictionOptions::method naive";
-  if (overflowed) throw detail::ScaleError::with_message(message, cause);
+  // The size of A0's entries is the likely cause when a candidate overflowed, and also when A0
+  // has an extreme entry: how the overflow shows (NaN eigenvectors, or an infinite cond(S))
+  // differs between compilers and optimisation levels (issue 24).
+  if (overflowed || !(A0.cwiseAbs().maxCoeff() < detail::extreme_magnitude)) {
+    throw detail::ScaleError::with_message(message, cause);
+  }
   throw NumericalError(message);
 }
 
