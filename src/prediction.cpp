@@ -387,23 +387,28 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
 
 }  // namespace
 
-Prediction predict(const LpvSystem& system, const PredictionOptions& options) {
+namespace {
+
+/// predict_with(), its scale errors turned into an InputError or a NumericalError, as the size
+/// of the model's entries says (issue 24).
+Prediction predict_checked(const LpvSystem& system, const PredictionOptions& options,
+                           PredictionCache* cache) {
   try {
-    return predict_with(system, options, nullptr);
+    return predict_with(system, options, cache);
   } catch (const detail::ScaleError& e) {
-    // An InputError or a NumericalError, as the size of the model's entries says (issue 24).
     detail::rethrow_scale_error(e, system, options.dt.value_or(system.dt),
                                 options.horizon.value_or(system.horizon));
   }
 }
 
+}  // namespace
+
+Prediction predict(const LpvSystem& system, const PredictionOptions& options) {
+  return predict_checked(system, options, nullptr);
+}
+
 Prediction predict(const LpvSystem& system, const PredictionOptions& options, PredictionCache& cache) {
-  try {
-    return predict_with(system, options, &cache);
-  } catch (const detail::ScaleError& e) {
-    detail::rethrow_scale_error(e, system, options.dt.value_or(system.dt),
-                                options.horizon.value_or(system.horizon));
-  }
+  return predict_checked(system, options, &cache);
 }
 
 }  // namespace lpvbox
