@@ -125,9 +125,10 @@ TEST(ExtremeModels, EulerStepLimitOfTheLinearPart) {
       Eigen::MatrixXd::Identity(1, 1),
       InputBounds::constant(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1)));
   EXPECT_DOUBLE_EQ(detail::euler_step_limit(predictor), 0.25);
-  // A rotation a +- ib (real Jordan form, Metzler after the split): 2 |a| / (a^2 + b^2) binds.
+  // A Metzler A0 with off-diagonal coupling, eigenvalues -1 (twice): the stability bound is
+  // 2 |-1| / 1 = 2, the ordering bound 1 / max(-J_ii) = 1 binds.
   Eigen::MatrixXd A0(2, 2);
-  A0 << -1.0, 3.0, 0.0, -1.0;  // Metzler, eigenvalues -1 (twice): diagonal limit 1
+  A0 << -1.0, 3.0, 0.0, -1.0;
   const PolytopicPredictor metzler(
       UncertainDynamics::polytope(A0, {Eigen::MatrixXd::Zero(2, 2)}),
       Eigen::MatrixXd::Identity(2, 2),
@@ -151,12 +152,11 @@ TEST(ExtremeModels, EulerIntegratorNeverWritesAnInvertedBox) {
 TEST(ExtremeModels, HugeEntriesNameTheFieldNotASmallerStep) {
   const LpvSystem system = scalar(-1e300, 0.01, 0.05);
   for (const Method method : {Method::novel, Method::naive}) {
-    try {
-      const Prediction p = predict(system, options_for(method, IntegratorKind::guaranteed));
-      EXPECT_TRUE((p.lower.array() <= p.upper.array()).all());
-    } catch (const InputError& e) {
-      EXPECT_THAT(std::string(e.what()), HasSubstr("dynamics.A0[0][0]"));
-    }
+    const std::string message = message_of<InputError>([&] {
+      static_cast<void>(predict(system, options_for(method, IntegratorKind::guaranteed)));
+    });
+    EXPECT_THAT(message, HasSubstr("dynamics.A0[0][0]"));
+    EXPECT_THAT(message, ::testing::Not(HasSubstr("PredictionOptions::dt <=")));
   }
 }
 
