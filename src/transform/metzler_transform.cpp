@@ -27,6 +27,7 @@ using Complex = std::complex<double>;
 struct Candidate {
   std::optional<MetzlerTransform> transform;
   std::string reason;
+  std::vector<Eigen::Index> block_sizes = {};  // spectral: 1 per real eigenvalue, 2 per pair
 };
 
 std::string format_number(double value) {
@@ -61,8 +62,11 @@ bool is_real(const Complex& lambda, double tolerance) {
 
 /// Columns of S from the eigenvectors of A0: a real eigenvector for each real eigenvalue, and
 /// (Re v, Im v) for each pair a +- ib (b > 0), which gives the real block [[a, b], [-b, a]].
+/// With `common_scale` (the rotating candidate) the two columns of a pair share one scale,
+/// (Re v, Im v) / |v|, which makes the block exactly [[a, b], [-b, a]]: scaled apart (the
+/// static real Jordan candidate) it is [[a, b beta], [-b / beta, a]], beta = |Im v| / |Re v|.
 Candidate spectral_candidate(const Eigen::MatrixXd& A0, TransformMethod method,
-                             const TransformOptions& options) {
+                             const TransformOptions& options, bool common_scale = false) {
   const Eigen::Index n = A0.rows();
   const Eigen::EigenSolver<Eigen::MatrixXd> solver(A0);
   if (solver.info() != Eigen::Success) return {std::nullopt, "the eigenvalue solver failed"};
@@ -88,17 +92,26 @@ Candidate spectral_candidate(const Eigen::MatrixXd& A0, TransformMethod method,
 
   Eigen::MatrixXd S(n, n);
   Eigen::Index column = 0;
+  std::vector<Eigen::Index> sizes;
   for (const Eigen::Index i : order) {
     if (is_real(lambda(i), options.tolerance)) {
       S.col(column++) = V.col(i).real().normalized();
+      sizes.push_back(1);
     } else if (lambda(i).imag() > 0.0) {
+      sizes.push_back(2);
       // Rotate v by a phase so that Re v is orthogonal to Im v (v^T v real): this leaves the
       // block unchanged and keeps S as well conditioned as the pair allows.
       Eigen::VectorXcd v = V.col(i);
       const Complex vv = v.transpose() * v;
       v *= std::polar(1.0, -0.5 * std::arg(vv));
-      S.col(column++) = v.real().normalized();
-      S.col(column++) = v.imag().normalized();
+      if (common_scale) {
+        const double scale = v.norm();
+        S.col(column++) = v.real() / scale;
+        S.col(column++) = v.imag() / scale;
+      } else {
+        S.col(column++) = v.real().normalized();
+        S.col(column++) = v.imag().normalized();
+      }
     }
   }
   if (column != n) return {std::nullopt, "the eigenvalues of A0 are not in conjugate pairs"};
@@ -109,7 +122,41 @@ Candidate spectral_candidate(const Eigen::MatrixXd& A0, TransformMethod method,
                               "): A0 is defective or nearly so"};
   }
   Eigen::MatrixXd S_inverse = S.partialPivLu().inverse();
-  return {finish(method, std::move(S), std::move(S_inverse), A0), {}};
+  return {finish(method, std::move(S), std::move(S_inverse), A0), {}, std::move(sizes)};
+}
+
+/// The rotating candidate from the real Jordan one: the frame read off S^-1 A0 S (the block
+/// [[a, b], [-b, a]] of each pair, up to rounding), its D as the linear part.
+Candidate rotating_candidate(const Eigen::MatrixXd& A0, const TransformOptions& options) {
+  Candidate c = spectral_candidate(A0, TransformMethod::real_jordan, options, /*common_scale=*/true);
+  if (!c.transform) return c;
+  MetzlerTransform& t = *c.transform;
+  const Eigen::MatrixXd& T = t.transformed_A0;
+  std::vector<RotatingBlock> blocks;
+  Eigen::Index first = 0;
+  for (const Eigen::Index size : c.block_sizes) {
+    RotatingBlock b;
+    b.first = first;
+    b.size = size;
+    if (size == 1) {
+      b.real_part = T(first, first);
+    } else {
+      b.real_part = 0.5 * (T(first, first) + T(first + 1, first + 1));
+      b.frequency = 0.5 * (T(first, first + 1) - T(first + 1, first));
+      if (!(b.frequency > 0.0) || !std::isfinite(b.frequency)) {
+        return {std::nullopt, "a pair's rotation frequency is not a positive number", {}};
+      }
+    }
+    if (!std::isfinite(b.real_part)) return {std::nullopt, "its computation overflows", {}};
+    blocks.push_back(b);
+    first += size;
+  }
+  t.method = TransformMethod::rotating;
+  t.frame = RotatingFrame(A0.rows(), std::move(blocks));
+  t.metzler_part = t.frame.real_parts();
+  t.remainder = Eigen::MatrixXd::Zero(A0.rows(), A0.rows());
+  t.symmetric_mode_abscissa = t.frame.abscissa();
+  return c;
 }
 
 Candidate build(const Eigen::MatrixXd& A0, TransformMethod method, const TransformOptions& options) {
@@ -124,6 +171,8 @@ Candidate build(const Eigen::MatrixXd& A0, TransformMethod method, const Transfo
     case TransformMethod::eigen:
     case TransformMethod::real_jordan:
       return spectral_candidate(A0, method, options);
+    case TransformMethod::rotating:
+      return rotating_candidate(A0, options);
   }
   LPVBOX_DEMAND(false);
 }
@@ -143,12 +192,14 @@ std::string_view to_string(TransformMethod method) {
     case TransformMethod::eigen: return "eigen";
     case TransformMethod::real_jordan: return "real-jordan";
     case TransformMethod::split: return "split";
+    case TransformMethod::rotating: return "rotating";
   }
   return "unknown";
 }
 
 bool MetzlerTransform::changes_coordinates() const {
-  return method == TransformMethod::eigen || method == TransformMethod::real_jordan;
+  return method == TransformMethod::eigen || method == TransformMethod::real_jordan ||
+         method == TransformMethod::rotating;
 }
 
 UncertainDynamics MetzlerTransform::apply(const UncertainDynamics& dynamics) const {
@@ -207,6 +258,26 @@ MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
       if (score < best_score) {
         best_score = score;
         best = &t;
+      }
+    }
+  }
+  // The rotating candidate: when no static one is Hurwitz, or when it is clearly more stable.
+  if (options.time_varying) {
+    Candidate rotating = build(A0, TransformMethod::rotating, options);
+    if (rotating.transform && detail::is_finite(*rotating.transform) &&
+        rotating.transform->symmetric_mode_abscissa < 0.0) {
+      MetzlerTransform& t = *rotating.transform;
+      const double score = t.condition_number / -t.symmetric_mode_abscissa;
+      if (best == nullptr || 4.0 * score < best_score) {
+        t.rationale =
+            std::string(best == nullptr ? "rotating: no static candidate has a Hurwitz symmetric mode"
+                                        : "rotating: clearly more stable than the best static "
+                                          "candidate (" + std::string(to_string(best->method)) +
+                                              ", cond(S) / |alpha| = " + format_number(best_score) + ")") +
+            "; the real Jordan basis turned with the pairs' frequencies has the centre D, "
+            "abscissa alpha = " + format_number(t.symmetric_mode_abscissa) +
+            " (cond(S) = " + format_number(t.condition_number) + ")";
+        return std::move(t);
       }
     }
   }

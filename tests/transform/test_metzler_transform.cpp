@@ -26,6 +26,13 @@ void expect_consistent(const MetzlerTransform& t, const MatrixXd& A0) {
   const auto n = A0.rows();
   EXPECT_TRUE((t.S * t.S_inverse).isApprox(MatrixXd::Identity(n, n), 1e-12));
   EXPECT_TRUE((t.S_inverse * A0 * t.S).isApprox(t.transformed_A0, 1e-12));
+  if (t.is_time_varying()) {
+    // The rotating frame: S^-1 A0 S = D + Omega up to rounding, D its linear part.
+    EXPECT_TRUE((t.frame.real_parts() + t.frame.generator()).isApprox(t.transformed_A0, 1e-9));
+    EXPECT_EQ(t.metzler_part, t.frame.real_parts());
+    EXPECT_TRUE((t.remainder.array() == 0.0).all());
+    return;
+  }
   EXPECT_TRUE((t.metzler_part - t.remainder).isApprox(t.transformed_A0, 1e-15));
   EXPECT_TRUE((t.remainder.array() >= 0.0).all());
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -95,12 +102,77 @@ TEST(MetzlerTransform, ComplexEigenvaluesUseTheRealJordanForm) {
 }
 
 TEST(MetzlerTransform, ComplexPairWithLargeRotationIsReportedUnstable) {
-  // a = -1, b = 3: a + |b| = 2 > 0 in any real Jordan basis; the split is no better.
+  // a = -1, b = 3: a + |b| = 2 > 0 in any real Jordan basis; the split is no better. With the
+  // static candidates only, the least unstable one.
   const MatrixXd A0 = mat2(-1, 3, -3, -1);
-  const auto t = choose_metzler_transform(A0);
+  const auto t = choose_metzler_transform(A0, {.time_varying = false});
   EXPECT_EQ(t.method, TransformMethod::real_jordan);
   EXPECT_NEAR(t.symmetric_mode_abscissa, 2.0, 1e-9);
   EXPECT_THAT(t.rationale, ContainsRegex("may diverge"));
+}
+
+TEST(MetzlerTransform, ComplexPairWithLargeRotationTurnsWithItsFrequency) {
+  // The same centre: no static candidate is stable, so the rotating one, with the frame read off
+  // the real Jordan block [[-1, 3], [-3, -1]] (eigenvalues -1 +- 3i, by hand): D = -I, b = 3.
+  const MatrixXd A0 = mat2(-1, 3, -3, -1);
+  const auto t = choose_metzler_transform(A0);
+  EXPECT_EQ(t.method, TransformMethod::rotating);
+  EXPECT_TRUE(t.is_time_varying());
+  EXPECT_TRUE(t.changes_coordinates());
+  ASSERT_EQ(t.frame.blocks().size(), 1u);
+  EXPECT_EQ(t.frame.blocks()[0].size, 2);
+  EXPECT_NEAR(t.frame.blocks()[0].real_part, -1.0, 1e-12);
+  EXPECT_NEAR(t.frame.blocks()[0].frequency, 3.0, 1e-12);
+  EXPECT_NEAR(t.symmetric_mode_abscissa, -1.0, 1e-12);
+  EXPECT_THAT(t.rationale, ContainsRegex("no static candidate"));
+  expect_consistent(t, A0);
+}
+
+TEST(MetzlerTransform, RotatingFrameOfAMixedSpectrum) {
+  // Eigenvalues -0.5 +- 4i and -2 (block diagonal by hand): one pair, one real block; the basis
+  // V mixes them. The pair's columns share one scale, so S^-1 A0 S is D + Omega exactly up to
+  // rounding (separately normalised columns would give [[a, b beta], [-b / beta, a]]).
+  MatrixXd J = MatrixXd::Zero(3, 3);
+  J << -0.5, 4, 0, -4, -0.5, 0, 0, 0, -2;
+  MatrixXd V(3, 3);
+  V << 1, 0.3, 0.2, -0.4, 2, 0.1, 0.3, 0.5, 1;
+  const MatrixXd A0 = V * J * V.inverse();
+  const auto t = choose_metzler_transform(A0);
+  ASSERT_EQ(t.method, TransformMethod::rotating);
+  expect_consistent(t, A0);
+  ASSERT_EQ(t.frame.blocks().size(), 2u);
+  EXPECT_EQ(t.frame.frequencies(), std::vector<double>{t.frame.blocks()[0].frequency});
+  EXPECT_NEAR(t.frame.blocks()[0].frequency, 4.0, 1e-9);
+  EXPECT_NEAR(t.frame.blocks()[1].real_part, -2.0, 1e-9);
+  EXPECT_NEAR(t.frame.abscissa(), -0.5, 1e-9);
+}
+
+TEST(MetzlerTransform, StaticCandidatesStayWhereTheyAreStable) {
+  // a = -2, b = 0.5: the split (here the real Jordan form itself, cond 1) has a + |b| = -1.5,
+  // stable, and the rotating predictor's |a| = 2 is not 4 times better: the static choice.
+  const auto t = choose_metzler_transform(mat2(-2, 0.5, -0.5, -2));
+  EXPECT_EQ(t.method, TransformMethod::split);
+  EXPECT_NEAR(t.symmetric_mode_abscissa, -1.5, 1e-12);
+}
+
+TEST(MetzlerTransform, AnUnstableOscillatoryCentreIsNotRotated) {
+  // a = 0.1 > 0: the rotating predictor would diverge as A0 does; the least unstable static one.
+  const auto t = choose_metzler_transform(mat2(0.1, 2, -2, 0.1));
+  EXPECT_EQ(t.method, TransformMethod::real_jordan);
+  EXPECT_THAT(t.rationale, ContainsRegex("may diverge"));
+}
+
+TEST(MetzlerTransform, DefectiveOscillatoryCentreIsStillANumericalFailure) {
+  // A repeated pair -0.1 +- 2i in one Jordan chain ([[J, I], [0, J]]): no basis diagonalises it
+  // (the rotating candidate needs the real Jordan one), and the split is unstable.
+  MatrixXd A0 = MatrixXd::Zero(4, 4);
+  A0.block(0, 0, 2, 2) = mat2(-0.1, 2, -2, -0.1);
+  A0.block(2, 2, 2, 2) = mat2(-0.1, 2, -2, -0.1);
+  A0.block(0, 2, 2, 2) = MatrixXd::Identity(2, 2);
+  EXPECT_THAT([&] { choose_metzler_transform(A0); },
+              ThrowsMessage<NumericalError>(ContainsRegex("What to try")));
+  EXPECT_THAT([&] { make_metzler_transform(A0, TransformMethod::rotating); },
+              ThrowsMessage<NumericalError>(ContainsRegex("rotating change of coordinates does not apply")));
 }
 
 TEST(MetzlerTransform, DefectiveCentreWithUnstableSplitIsANumericalFailure) {

@@ -4,6 +4,7 @@
 /// the polytopic predictor (eq. IP_main) can use.
 
 #include <lpvbox/model/uncertain_dynamics.hpp>
+#include <lpvbox/transform/rotating_frame.hpp>
 
 #include <Eigen/Core>
 
@@ -18,6 +19,9 @@ enum class TransformMethod {
   eigen,        ///< A0 diagonalisable with real eigenvalues: S from its eigenvectors, S^-1 A0 S diagonal.
   real_jordan,  ///< complex eigenvalues a +- ib: real block-diagonal form, blocks [[a, b], [-b, a]].
   split,        ///< no transformation: A0 = M - N split in the model's own coordinates.
+  /// The real Jordan basis S followed by the rotation R(t) of each pair (time-varying,
+  /// issue 18): \f$w = R(t)^T S^{-1} (x - x_c)\f$ has the centre D, the diagonal of real parts.
+  rotating,
 };
 
 std::string_view to_string(TransformMethod method);
@@ -46,8 +50,14 @@ struct MetzlerTransform {
   double symmetric_mode_abscissa = 0.0;
   /// Why this transformation was chosen, in a sentence.
   std::string rationale;
+  /// The rotation of `rotating` (empty otherwise). Then `metzler_part` is its D (the diagonal
+  /// of real parts), `remainder` is 0 and `symmetric_mode_abscissa` is the largest real part:
+  /// the linear part of the rotating predictor.
+  RotatingFrame frame;
 
-  /// True for eigen and real_jordan (S != I); identity and split keep the coordinates.
+  /// True when R(t) varies (method rotating).
+  bool is_time_varying() const { return method == TransformMethod::rotating; }
+  /// True for eigen, real_jordan and rotating (S != I); identity and split keep the coordinates.
   bool changes_coordinates() const;
   /// The admissible set in the predictor's coordinates: \f$S^{-1} A(\theta) S\f$ when the
   /// coordinates change, the set itself otherwise (no rounding from multiplying by I).
@@ -62,6 +72,9 @@ struct TransformOptions {
   double max_condition_number = 1e8;
   /// Relative tolerance for "an eigenvalue is real" and "A0 is defective".
   double tolerance = 1e-9;
+  /// Whether the time-varying `rotating` candidate may be chosen (callers with their own
+  /// treatment of oscillatory pieces, such as the highway's lateral model, turn it off).
+  bool time_varying = true;
 };
 
 /// Chooses the change of coordinates for \f$A_0\f$ (the rule is documented in
@@ -73,7 +86,12 @@ struct TransformOptions {
 ///    (abscissa \f$\alpha < 0\f$), the one with the smallest cond(S) / |\f$\alpha\f$| is chosen:
 ///    for a bounded input the steady-state width of a cooperative linear system scales like
 ///    1/|\f$\alpha\f$|, and mapping back with Lemma 1 widens it by up to cond(S).
-/// 3. When no candidate is Hurwitz but some S-based one applies, the one with the smallest
+/// 3. With `time_varying`, the `rotating` candidate (A0 has a complex pair, its real Jordan
+///    basis applies, and A0 is Hurwitz: abscissa max Re(lambda) < 0) is chosen instead when no
+///    static candidate is Hurwitz, or when its cond(S) / |alpha| is less than a quarter of the
+///    best static one's (clearly more stable: its width comes with wrapping factors of up to 2
+///    that the static candidates do not have).
+/// 4. When no candidate is Hurwitz but some S-based one applies, the one with the smallest
 ///    abscissa (the predictor may diverge; A0 itself may not be Hurwitz).
 /// @throws NumericalError when A0 is not Metzler, no S-based candidate applies (defective or
 ///   ill-conditioned A0) and the direct split is unstable; the message says what to try.
