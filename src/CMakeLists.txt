@@ -9,16 +9,20 @@ add_library(lpvbox
   model/lpv_system.cpp
   transform/metzler_split.cpp
   transform/metzler_transform.cpp
+  transform/rotating_frame.cpp
   predictor/input_term.cpp
   predictor/naive_predictor.cpp
   predictor/polytopic_predictor.cpp
   predictor/subdivision.cpp
+  predictor/rotating/rotating_predictor.cpp
+  predictor/rotating/block_norm_bound.cpp
   integrator/integrator.cpp
   integrator/euler_integrator.cpp
   integrator/metzler_exponential.cpp
   integrator/guaranteed_integrator.cpp
   prediction.cpp
   prediction_subdivision.cpp
+  prediction_rotating.cpp
   two_state/coordinate_error_2.cpp
   two_state/fixed_basis_runner.cpp
   two_state/affine_model_runner.cpp

@@ -200,7 +200,7 @@ std::shared_ptr<const MetzlerTransform> PredictionCache::metzler_transform(const
     return t.A0.rows() == A0.rows() && t.A0.cols() == A0.cols() &&
            std::memcmp(t.A0.data(), A0.data(), static_cast<std::size_t>(A0.size()) * sizeof(double)) == 0 &&
            t.options.max_condition_number == options.max_condition_number &&
-           t.options.tolerance == options.tolerance;
+           t.options.tolerance == options.tolerance && t.options.time_varying == options.time_varying;
   };
   for (const Impl::Transform& t : impl_->transforms) {
     if (same(t)) return t.transform;
@@ -210,7 +210,7 @@ std::shared_ptr<const MetzlerTransform> PredictionCache::metzler_transform(const
   // the exact bits.
   static detail::SharedMemo<MetzlerTransform> shared(4096);
   detail::BitsKey key;
-  key.add(options.max_condition_number).add(options.tolerance).add(A0);
+  key.add(options.max_condition_number).add(options.tolerance).add(options.time_varying ? 1.0 : 0.0).add(A0);
   std::shared_ptr<const MetzlerTransform> transform = shared.find(key);
   if (!transform) {
     transform = std::make_shared<const MetzlerTransform>(choose_metzler_transform(A0, options));
@@ -340,14 +340,20 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
       const Eigen::MatrixXd B = transform.S_inverse * system.B();
       Box z0 = multiply(transform.S_inverse, shifted_x0);
       detail::require_finite_predictor_data(dynamics, B, z0, /*transformed=*/true);
-      PolytopicPredictor predictor(dynamics, B, system.input(), options.aggregation);
       std::optional<detail::CoordinateError> error;
       if (outward) {
         error = coordinate_error(transform, system);
-        predictor.widen_for_model_error(error->state_rows, error->input_pad);
         detail::pad_initial_z_box(error->forward_rows, shifted_x0, z0.lower, z0.upper);
       }
-      run = detail::integrate(predictor, *integrator, z0, p.dt, steps);
+      if (transform.is_time_varying()) {
+        // w = R(t)^T z, mapped back to z by R(t) row by row (issue 18).
+        run = detail::integrate_rotating(transform, dynamics, B, system.input(), options.aggregation,
+                                         error ? &*error : nullptr, *integrator, z0, p.dt, steps);
+      } else {
+        PolytopicPredictor predictor(dynamics, B, system.input(), options.aggregation);
+        if (error) predictor.widen_for_model_error(error->state_rows, error->input_pad);
+        run = detail::integrate(predictor, *integrator, z0, p.dt, steps);
+      }
       // Back to x - x_c by eq. (Interval1), all rows at once: x = S z.
       TimeSeries lower, upper;
       const auto back = [&](TimeSeries& lo, TimeSeries& hi) {

@@ -63,6 +63,17 @@ CoordinateError coordinate_error(const MetzlerTransform& transform, const Transf
 Trajectory integrate(const IntervalPredictor& predictor, Integrator& integrator, const Box& z0,
                      double dt, Eigen::Index steps);
 
+/// The novel method in rotating coordinates (src/prediction_rotating.cpp, issue 18): the box
+/// of \f$w = R(t)^T z\f$ (RotatingPredictor) and the norms of the blocks (BlockNormBound),
+/// advanced together and intersected after every step; returns the boxes of \f$z = R(t) w\f$
+/// at the grid times (tubes: over each step), intersected with the norm bounds. `dynamics`, `B`
+/// and `z0` are in z; `error` (guaranteed only) is the coordinate error of z.
+Trajectory integrate_rotating(const MetzlerTransform& transform, const UncertainDynamics& dynamics,
+                              const Eigen::MatrixXd& B, const InputBounds& input,
+                              Aggregation aggregation, const CoordinateError* error,
+                              Integrator& box_integrator, const Box& z0,
+                              double dt, Eigen::Index steps);
+
 /// The subdivision method (src/prediction_subdivision.cpp): the fields `lower`, `upper`, `tube_*` of `p`,
 /// in the model's coordinates with the centre added.
 void predict_subdivision(const LpvSystem& system, const PredictionOptions& options,

@@ -10,15 +10,18 @@ add_executable(lpvbox_tests
   model/test_input_bounds.cpp
   model/test_lpv_system.cpp
   transform/test_metzler_transform.cpp
+  transform/test_rotating_frame.cpp
   predictor/test_input_term.cpp
   predictor/test_naive_predictor.cpp
   predictor/test_polytopic_predictor.cpp
   predictor/test_subdivision.cpp
+  predictor/test_rotating_predictor.cpp
   integrator/test_euler_integrator.cpp
   integrator/test_metzler_exponential.cpp
   integrator/test_guaranteed_integrator.cpp
   test_prediction.cpp
   test_prediction_subdivision.cpp
+  test_prediction_rotating.cpp
   test_extreme_models.cpp  # issue 24 (tests/support/extreme_models.hpp)
   test_shared_memo.cpp  # src/shared_memo.hpp (internal)
   test_message_names.cpp

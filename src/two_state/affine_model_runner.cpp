@@ -47,7 +47,7 @@ const RunRows* AffineModelRunner::run(const Eigen::Matrix2d& A,
   const bool outward = integrator_kind == IntegratorKind::guaranteed;
   centre_ = centre;  // no reallocation after the first run
   const std::shared_ptr<const MetzlerTransform> transform =
-      cache.metzler_transform(centre_, PredictionOptions{}.transform);
+      cache.metzler_transform(centre_, TransformOptions{.time_varying = false});  // static: 2-state path
   const bool changes = transform->changes_coordinates();
   Box z0 = x0;
   Eigen::Vector2d back_rows = Eigen::Vector2d::Zero();

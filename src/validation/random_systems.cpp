@@ -6,6 +6,7 @@
 #include "../numerics/condition_number.hpp"
 #include "../numerics/portable_uniform.hpp"
 #include "../numerics/spectral_abscissa.hpp"
+#include "../predictor/rotating/block_norm_bound.hpp"
 
 #include <Eigen/LU>
 
@@ -74,6 +75,22 @@ Eigen::MatrixXd random_centre(Rng& rng, SystemFamily family, Eigen::Index n) {
         // a + |b| < 0: the real-Jordan predictor's symmetric mode a +- |b| is Hurwitz.
         const double a = uniform(rng, -3.0, -0.8);
         const double b = uniform(rng, 0.15, 0.6) * -a * (chance(rng, 0.5) ? 1.0 : -1.0);
+        J(i, i) = a;
+        J(i + 1, i + 1) = a;
+        J(i, i + 1) = b;
+        J(i + 1, i) = -b;
+      }
+      if (i < n) J(i, i) = uniform(rng, -3.0, -0.5);
+      const Eigen::MatrixXd V = random_basis(rng, n);
+      return V * J * V.inverse();
+    }
+    case SystemFamily::oscillatory: {
+      Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
+      Eigen::Index i = 0;
+      for (; i + 1 < n; i += 2) {
+        // |b| / |a| in [2, 10]: the static predictors' symmetric mode a + |b| > 0.
+        const double a = uniform(rng, -1.5, -0.5);
+        const double b = uniform(rng, 2.0, 10.0) * -a * (chance(rng, 0.5) ? 1.0 : -1.0);
         J(i, i) = a;
         J(i + 1, i + 1) = a;
         J(i, i + 1) = b;
@@ -160,6 +177,16 @@ double symmetric_mode_abscissa(const UncertainDynamics& dynamics,
                                    moved.delta_plus() + moved.delta_minus());
 }
 
+/// Abscissa of the rotating predictor's block-norm system D_b + Gamma (issue 18): the margin
+/// that bounds it whatever the rotation's wrapping.
+double block_norm_abscissa(const UncertainDynamics& dynamics, const MetzlerTransform& transform) {
+  const UncertainDynamics moved = transform.apply(dynamics);
+  const Eigen::Index n = dynamics.dimension();
+  const detail::BlockNormBound norms(moved, Eigen::MatrixXd::Zero(n, 1), InputBounds::zero(1),
+                                     transform.frame);
+  return detail::spectral_abscissa(norms.linear());
+}
+
 /// Constant or piecewise-linear input bounds; a component is known exactly (lower == upper
 /// throughout) with probability 1/5.
 InputBounds random_input(Rng& rng, Eigen::Index m, bool time_varying, double horizon) {
@@ -200,6 +227,8 @@ std::string_view to_string(SystemFamily family) {
       return "real-eigenvalues";
     case SystemFamily::complex_eigenvalues:
       return "complex-eigenvalues";
+    case SystemFamily::oscillatory:
+      return "oscillatory";
   }
   return "unknown";
 }
@@ -213,6 +242,9 @@ LpvSystem random_system(const RandomSystemSpec& spec, std::uint64_t seed) {
                      std::to_string(n));
   }
   Rng rng(seed);
+  // The static families were drawn with the static candidates: the same systems, seed for seed.
+  const bool oscillatory = spec.family == SystemFamily::oscillatory;
+  const TransformOptions static_only{.time_varying = oscillatory};
 
   // The centre, until choose_metzler_transform accepts it with a Hurwitz symmetric mode (and,
   // for the non-Metzler families, until it is indeed not Metzler).
@@ -222,7 +254,8 @@ LpvSystem random_system(const RandomSystemSpec& spec, std::uint64_t seed) {
     A0 = random_centre(rng, spec.family, n);
     if (spec.family != SystemFamily::metzler && is_metzler(A0)) continue;
     try {
-      if (choose_metzler_transform(A0).symmetric_mode_abscissa < 0.0) break;
+      const MetzlerTransform t = choose_metzler_transform(A0, static_only);
+      if (t.symmetric_mode_abscissa < 0.0 && t.is_time_varying() == oscillatory) break;
     } catch (const NumericalError&) {
       // no usable change of coordinates for this draw: draw again
     }
@@ -234,9 +267,11 @@ LpvSystem random_system(const RandomSystemSpec& spec, std::uint64_t seed) {
   UncertainDynamics dynamics = shape.build(spec.form, A0, scale);
   for (int attempt = 0;; ++attempt) {
     LPVBOX_DEMAND(attempt < 60);
-    const MetzlerTransform transform = choose_metzler_transform(dynamics.A0());
+    const MetzlerTransform transform = choose_metzler_transform(dynamics.A0(), static_only);
     const double margin = -transform.symmetric_mode_abscissa;
-    if (margin > 0.0 && symmetric_mode_abscissa(dynamics, transform) <= -0.5 * margin) break;
+    const double abscissa = oscillatory ? block_norm_abscissa(dynamics, transform)
+                                        : symmetric_mode_abscissa(dynamics, transform);
+    if (margin > 0.0 && abscissa <= -0.5 * margin) break;
     scale *= 0.5;
     dynamics = shape.build(spec.form, A0, scale);
   }

@@ -61,6 +61,9 @@ TEST(RandomSystems, EachSpecGivesTheRequestedKind) {
         EXPECT_FALSE(is_metzler(A0));
         EXPECT_GT(lambda.imag().cwiseAbs().maxCoeff(), 1e-3);
         break;
+      case SystemFamily::oscillatory:
+        ADD_FAILURE() << "suite_spec never gives the oscillatory family";
+        break;
     }
     // The novel predictor runs: a change of coordinates with a Hurwitz symmetric mode.
     const MetzlerTransform transform = choose_metzler_transform(A0);

@@ -19,6 +19,11 @@ enum class SystemFamily {
   real_eigenvalues,     ///< \f$V D V^{-1}\f$, D negative diagonal, not Metzler (n >= 2)
   complex_eigenvalues,  ///< \f$V\,\mathrm{diag}([[a, b], [-b, a]], \dots)\,V^{-1}\f$ with
                         ///< \f$a + |b| < 0\f$ (the real-Jordan predictor is stable), n >= 2
+  /// Lightly damped (issue 18): the same form with \f$|b| / |a|\f$ in [2, 10], so that no
+  /// static change of coordinates is stable and the rotating one is chosen; n >= 2. The
+  /// uncertainty uses at most half of the margin of the rotating predictor's block norms.
+  /// Not in suite_spec (whose systems stay those of the static families).
+  oscillatory,
 };
 
 std::string_view to_string(SystemFamily family);
@@ -36,7 +41,7 @@ struct RandomSystemSpec {
 ///
 /// The centre \f$A_0\f$ has spectral abscissa at most -0.5; the uncertainty (vertices
 /// \f$\Delta A_i\f$, affine terms, or the interval box) is scaled down until, in the coordinates
-/// chosen by choose_metzler_transform, the symmetric mode
+/// chosen by choose_metzler_transform (static candidates only, except for `oscillatory`), the symmetric mode
 /// \f$M + N + \Delta A_+ + \Delta A_-\f$ of the predictor has abscissa at most half that of
 /// \f$M + N\f$: the uncertainty uses at most half of the stability margin. The input matrix B,
 /// the input bounds (some components known exactly), the initial box (some widths zero) and

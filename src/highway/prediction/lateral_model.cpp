@@ -311,7 +311,9 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
       if (options.method == Method::novel || (options.method == Method::subdivision && !invariant)) {
         if (!transform) {
           scratch.A0 = A0;  // no reallocation after the first run
-          transform = cache->prediction.metzler_transform(scratch.A0);
+          // The lateral model bounds its oscillatory pieces itself (docs/highway.md): static
+          // coordinates only.
+          transform = cache->prediction.metzler_transform(scratch.A0, {.time_varying = false});
         }
         if (!runner[lane]) {
           runner[lane].emplace(transform, e, cache->prediction.integrator(options.integrator, 2),

@@ -1,0 +1,355 @@
+#include <lpvbox/errors.hpp>
+#include <lpvbox/interval/interval_arithmetic.hpp>
+#include <lpvbox/interval/rounding.hpp>
+#include <lpvbox/predictor/rotating_predictor.hpp>
+
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <cmath>
+
+namespace lpvbox {
+namespace {
+
+constexpr double u = rounding::unit;
+
+/// R^T X, rows of each n-row slab of X (the stacked vertices: one slab per vertex), column by
+/// column (contiguous in memory).
+void turn_rows(const RotatingFrame& frame, const Eigen::MatrixXd& R, Eigen::MatrixXd& X) {
+  const Eigen::Index n = frame.dimension(), rows = X.rows();
+  for (Eigen::Index j = 0; j < X.cols(); ++j) {
+    double* __restrict column = X.col(j).data();
+    for (const RotatingBlock& b : frame.blocks()) {
+      if (b.size == 1) continue;
+      const double c = R(b.first, b.first), s = R(b.first, b.first + 1);
+      for (Eigen::Index i = b.first; i < rows; i += n) {
+        const double x0 = column[i], x1 = column[i + 1];
+        column[i] = c * x0 - s * x1;
+        column[i + 1] = s * x0 + c * x1;
+      }
+    }
+  }
+}
+
+/// y = A x for a small column-major A (no call into Eigen's general product: these are 4 x 4).
+void multiply(const Eigen::MatrixXd& A, const double* __restrict x, double* __restrict y) {
+  const Eigen::Index rows = A.rows(), cols = A.cols();
+  for (Eigen::Index i = 0; i < rows; ++i) y[i] = 0.0;
+  const double* __restrict a = A.data();
+  for (Eigen::Index j = 0; j < cols; ++j, a += rows) {
+    const double xj = x[j];
+    for (Eigen::Index i = 0; i < rows; ++i) y[i] += a[i] * xj;
+  }
+}
+
+}  // namespace
+
+RotatingPredictor::RotatingPredictor(const UncertainDynamics& dynamics, const Eigen::MatrixXd& B,
+                                     InputBounds input, RotatingFrame frame, Aggregation aggregation)
+    : frame_(std::move(frame)), aggregation_(aggregation), input_(std::move(input)) {
+  const Eigen::Index n = dynamics.dimension();
+  LPVBOX_DEMAND(frame_.dimension() == n && B.rows() == n && input_.dimension() == B.cols());
+  D_ = frame_.real_parts();
+  zero_ = Eigen::MatrixXd::Zero(n, n);
+  const Eigen::MatrixXd Omega = frame_.generator();
+  P_ = frame_.block_ones();
+  B_ = B;
+  B_abs_ = B.cwiseAbs();
+  PB_abs_ = P_ * B_abs_;
+  // E_0: what the computed centre has beyond D + Omega; the subtraction's rounding is covered
+  // by (1 + 4u) on its magnitude.
+  const Eigen::MatrixXd residue = (dynamics.A0() - D_ - Omega).cwiseAbs() * (1.0 + 4.0 * u);
+  const double grow = 1.0 + rounding::gamma(2 * static_cast<int>(n) + 2);
+  residue_turned_ = P_ * residue * P_ * grow;
+  residue_rows_ = residue_turned_.rowwise().sum() * grow;
+
+  std::vector<Eigen::MatrixXd> vertices;
+  if (dynamics.form() == DynamicsForm::interval) {
+    // Delta A in [-Delta A_-, Delta A_+] entrywise: its centre, and a radius that covers the
+    // centre's rounding.
+    const Eigen::MatrixXd centre = 0.5 * (dynamics.delta_plus() - dynamics.delta_minus());
+    radius_ = (0.5 * (dynamics.delta_plus() + dynamics.delta_minus()) + u * centre.cwiseAbs()) *
+              (1.0 + 4.0 * u);
+    vertices.push_back(centre);
+  } else {
+    vertices = dynamics.vertices();
+  }
+  vertex_count_ = static_cast<Eigen::Index>(vertices.size());
+  LPVBOX_DEMAND(vertex_count_ > 0);
+  stacked_vertices_.resize(vertex_count_ * n, n);
+  lipschitz_ = Eigen::MatrixXd::Zero(n, n);
+  Eigen::MatrixXd magnitude = Eigen::MatrixXd::Zero(n, n);
+  const Eigen::MatrixXd Omega_abs = Omega.cwiseAbs();
+  for (Eigen::Index v = 0; v < vertex_count_; ++v) {
+    const Eigen::MatrixXd& V = vertices[static_cast<std::size_t>(v)];
+    stacked_vertices_.middleRows(v * n, n) = V;
+    // d/dt R^T V R = R^T (V Omega - Omega V) R; each entry of the commutator is two products.
+    const Eigen::MatrixXd commutator =
+        (V * Omega - Omega * V).cwiseAbs() +
+        rounding::gamma(3) * (V.cwiseAbs() * Omega_abs + Omega_abs * V.cwiseAbs());
+    lipschitz_ = lipschitz_.cwiseMax(P_ * commutator * P_ * grow);
+    magnitude = magnitude.cwiseMax(P_ * V.cwiseAbs() * P_ * grow);
+  }
+  if (radius_.size() != 0) magnitude += P_ * radius_ * P_ * grow;
+  magnitude_rows_ = magnitude.rowwise().sum() * grow;
+  // Per pair of blocks and vertex, what the turn needs (prepare()).
+  for (const RotatingBlock& p : frame_.blocks()) {
+    for (const RotatingBlock& q : frame_.blocks()) {
+      for (Eigen::Index v = 0; v < vertex_count_; ++v) {
+        const auto X = stacked_vertices_.block(v * n + p.first, q.first, p.size, q.size);
+        if (p.size == 2 && q.size == 2) {
+          // X = C + A: C = [[alpha, beta], [-beta, alpha]], A = [[gamma, delta], [delta, -gamma]].
+          turn_coefficients_.push_back(0.5 * (X(0, 0) + X(1, 1)));
+          turn_coefficients_.push_back(0.5 * (X(0, 1) - X(1, 0)));
+          turn_coefficients_.push_back(0.5 * (X(0, 0) - X(1, 1)));
+          turn_coefficients_.push_back(0.5 * (X(0, 1) + X(1, 0)));
+        } else {
+          for (Eigen::Index col = 0; col < X.cols(); ++col)
+            for (Eigen::Index row = 0; row < X.rows(); ++row) turn_coefficients_.push_back(X(row, col));
+        }
+      }
+    }
+  }
+  stacked_G_.resize(vertex_count_ * n, n);
+  for (const RotatingBlock& b : frame_.blocks()) max_frequency_ = std::max(max_frequency_, b.frequency);
+  model_rows_ = Eigen::VectorXd::Zero(n);
+  model_input_ = Eigen::VectorXd::Zero(n);
+
+  const Eigen::Index m = B.cols();
+  R_mid_.resize(n, n);
+  R_radius_.resize(n, n);
+  d_lower_.resize(m);
+  d_upper_.resize(m);
+  d_abs_.resize(m);
+  centre_.resize(n);
+  half_.resize(n);
+  state_magnitude_.resize(n);
+  magnitude_.resize(n);
+  input_radius_.resize(n);
+  input_lower_.resize(n);
+  input_upper_.resize(n);
+  vertex_lower_.resize(vertex_count_ * n);
+  vertex_upper_.resize(vertex_count_ * n);
+}
+
+void RotatingPredictor::widen_for_model_error(const Eigen::Ref<const Eigen::VectorXd>& state_rows,
+                                              const Eigen::Ref<const Eigen::VectorXd>& input_pad) {
+  LPVBOX_DEMAND(state_rows.size() == dimension() && input_pad.size() == dimension());
+  LPVBOX_DEMAND((state_rows.array() >= 0.0).all() && (input_pad.array() >= 0.0).all());
+  // |(R^T e)_i| <= sum of |e_j| over i's block; ||z||_inf <= 2 ||w||_inf.
+  model_rows_ = 2.0 * (P_ * state_rows) * (1.0 + 4.0 * u);
+  model_input_ = (P_ * input_pad) * (1.0 + 4.0 * u);
+}
+
+Eigen::MatrixXd RotatingPredictor::vertex_magnitude() const {
+  const Eigen::Index n = dimension();
+  const auto& blocks = frame_.blocks();
+  const double grow = 1.0 + 16.0 * u;
+  Eigen::MatrixXd magnitude = Eigen::MatrixXd::Zero(n, n);
+  for (const RotatingBlock& p : blocks) {
+    for (const RotatingBlock& q : blocks) {
+      Eigen::MatrixXd largest = Eigen::MatrixXd::Zero(p.size, q.size);
+      for (Eigen::Index v = 0; v < vertex_count_; ++v) {
+        const Eigen::MatrixXd X = stacked_vertices_.block(v * n + p.first, q.first, p.size, q.size);
+        Eigen::MatrixXd bound;
+        if (p.size == 2 && q.size == 2) {
+          // X = C + A, C = [[a, b], [-b, a]] conformal, A = [[c, d], [d, -c]]: R_p^T C R_q = C
+          // R(phi_q - phi_p) and R_p^T A R_q = A R(phi_p + phi_q), so each entry is at most
+          // |(a, b)| + |(c, d)|, and C stays as it is when the two frequencies are equal.
+          const double a = 0.5 * (X(0, 0) + X(1, 1)), b = 0.5 * (X(0, 1) - X(1, 0));
+          const double c = 0.5 * (X(0, 0) - X(1, 1)), d = 0.5 * (X(0, 1) + X(1, 0));
+          const double turning = std::hypot(c, d);
+          if (p.frequency == q.frequency) {
+            bound = Eigen::MatrixXd::Constant(2, 2, turning);
+            bound(0, 0) += std::abs(a);
+            bound(1, 1) += std::abs(a);
+            bound(0, 1) += std::abs(b);
+            bound(1, 0) += std::abs(b);
+          } else {
+            bound = Eigen::MatrixXd::Constant(2, 2, std::hypot(a, b) + turning);
+          }
+        } else if (p.size == 1 && q.size == 1) {
+          bound = X.cwiseAbs();
+        } else {
+          bound = Eigen::MatrixXd::Constant(p.size, q.size, X.norm());  // a vector turned
+        }
+        largest = largest.cwiseMax(bound);
+      }
+      if (radius_.size() != 0) {
+        // |R_p|^T radius |R_q| <= ||radius_pq||_2 on the entries: (|cos|, |sin|) is a unit vector.
+        const Eigen::MatrixXd r = radius_.block(p.first, q.first, p.size, q.size);
+        if (p.size == 1 && q.size == 1) {
+          largest += r;
+        } else {
+          const Eigen::JacobiSVD<Eigen::MatrixXd> svd(r);
+          largest.array() += svd.singularValues()(0) * (1.0 + 1e-12);
+        }
+      }
+      magnitude.block(p.first, q.first, p.size, q.size) = largest * grow;
+    }
+  }
+  return magnitude + residue_turned_;
+}
+
+void RotatingPredictor::prepare(double t0, double t1) const {
+  const Eigen::Index n = dimension(), m = B_.cols();
+  frame_.enclose(t0, t1, R_mid_, R_radius_);
+  const double tm = 0.5 * (t0 + t1);  // the midpoint enclose() turned to
+  half_width_ = rounding::up(std::max(t1 - tm, tm - t0));
+  rotation_error_ = frame_.rounding_radius(tm);
+  // G_i(tm) = R^T Delta A_i R for every vertex at once, block pair by block pair: with
+  // R_p = R(phi_p), R_p^T C R_q = C R(phi_q - phi_p) and R_p^T A R_q = A R(phi_p + phi_q)
+  // (R(phi) = [[cos, sin], [-sin, cos]]), 8 products per 2 x 2 block and vertex.
+  {
+    const double* k = turn_coefficients_.data();
+    for (const RotatingBlock& p : frame_.blocks()) {
+      const double cp = R_mid_(p.first, p.first), sp = p.size == 2 ? R_mid_(p.first, p.first + 1) : 0.0;
+      for (const RotatingBlock& q : frame_.blocks()) {
+        const double cq = R_mid_(q.first, q.first), sq = q.size == 2 ? R_mid_(q.first, q.first + 1) : 0.0;
+        if (p.size == 2 && q.size == 2) {
+          const double c_diff = cq * cp + sq * sp, s_diff = sq * cp - cq * sp;  // phi_q - phi_p
+          const double c_sum = cp * cq - sp * sq, s_sum = sp * cq + cp * sq;    // phi_p + phi_q
+          for (Eigen::Index v = 0; v < vertex_count_; ++v, k += 4) {
+            const double alpha = k[0], beta = k[1], gamma = k[2], delta = k[3];
+            const double c0 = alpha * c_diff - beta * s_diff, c1 = alpha * s_diff + beta * c_diff;
+            const double a0 = gamma * c_sum - delta * s_sum, a1 = gamma * s_sum + delta * c_sum;
+            const Eigen::Index r = v * n + p.first, c = q.first;
+            stacked_G_(r, c) = c0 + a0;
+            stacked_G_(r, c + 1) = c1 + a1;
+            stacked_G_(r + 1, c) = a1 - c1;
+            stacked_G_(r + 1, c + 1) = c0 - a0;
+          }
+        } else if (p.size == 2) {  // R_p^T x = (cp x0 - sp x1, sp x0 + cp x1)
+          for (Eigen::Index v = 0; v < vertex_count_; ++v, k += 2) {
+            const Eigen::Index r = v * n + p.first;
+            stacked_G_(r, q.first) = cp * k[0] - sp * k[1];
+            stacked_G_(r + 1, q.first) = sp * k[0] + cp * k[1];
+          }
+        } else if (q.size == 2) {  // x^T R_q = (x0 cq - x1 sq, x0 sq + x1 cq)
+          for (Eigen::Index v = 0; v < vertex_count_; ++v, k += 2) {
+            const Eigen::Index r = v * n + p.first;
+            stacked_G_(r, q.first) = k[0] * cq - k[1] * sq;
+            stacked_G_(r, q.first + 1) = k[0] * sq + k[1] * cq;
+          }
+        } else {
+          for (Eigen::Index v = 0; v < vertex_count_; ++v, ++k) stacked_G_(v * n + p.first, q.first) = k[0];
+        }
+      }
+    }
+  }
+  // The input term over the step (the same for every guess of the step's tube): Lemma 1 of
+  // H(tm) d = R^T B d, and |H(t) - H(tm)| <= R_radius^T |B|.
+  H_ = B_;
+  turn_rows(frame_, R_mid_, H_);
+  H_plus_ = H_.cwiseMax(0.0);
+  H_minus_ = (-H_).cwiseMax(0.0);
+  input_.enclose(t0, t1, d_lower_, d_upper_);
+  detail::lemma1_product(H_plus_.data(), H_minus_.data(), n, m, d_lower_.data(), d_upper_.data(),
+                         input_lower_, input_upper_);
+  d_abs_ = d_lower_.cwiseAbs().cwiseMax(d_upper_.cwiseAbs());
+  // R_radius^T |B| |d| + gamma P |B| |d| (R_radius is block diagonal and symmetric per block).
+  multiply(B_abs_, d_abs_.data(), magnitude_.data());
+  multiply(R_radius_, magnitude_.data(), input_radius_.data());
+  multiply(PB_abs_, d_abs_.data(), magnitude_.data());
+  input_radius_ += rounding::gamma(2 * static_cast<int>(m) + 4) * magnitude_;
+  if (radius_.size() != 0) {
+    // |R(t)^T X R(t)| <= (|R_mid| + radius)^T |X| (|R_mid| + radius) for |X| <= radius_.
+    const Eigen::MatrixXd turned = R_mid_.cwiseAbs() + R_radius_;
+    interval_turned_ = turned.transpose() * radius_ * turned *
+                       (1.0 + rounding::gamma(2 * static_cast<int>(n) + 2));
+  }
+  prepared_t0_ = t0;
+  prepared_t1_ = t1;
+}
+
+void RotatingPredictor::remainder_bounds(double t0, double t1,
+                                         const Eigen::Ref<const Eigen::VectorXd>& lower,
+                                         const Eigen::Ref<const Eigen::VectorXd>& upper,
+                                         Eigen::Ref<Eigen::VectorXd> remainder_lower,
+                                         Eigen::Ref<Eigen::VectorXd> remainder_upper) const {
+  const Eigen::Index n = dimension();
+  if (t0 != prepared_t0_ || t1 != prepared_t1_) prepare(t0, t1);
+  remainder_lower = input_lower_;
+  remainder_upper = input_upper_;
+
+  // The box, as centre +- half (the box extended to 0 for `sum` and `max`, the paper's form).
+  const bool extend = aggregation_ != Aggregation::max_lemma1;
+  double x_norm = 0.0;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double lo = extend ? std::min(lower(j), 0.0) : lower(j);
+    const double hi = extend ? std::max(upper(j), 0.0) : upper(j);
+    centre_(j) = 0.5 * (lo + hi);
+    half_(j) = rounding::up(std::max(hi - centre_(j), centre_(j) - lo));
+    state_magnitude_(j) = std::max(std::abs(lower(j)), std::abs(upper(j)));  // |w_j| bound
+    x_norm = std::max(x_norm, state_magnitude_(j));
+  }
+  // Every vertex's Lemma 1 bound G_i(tm) w over the box: G_i c +- |G_i| h, one pass over the
+  // stacked columns (a loop long enough to vectorise).
+  {
+    const Eigen::Index rows = stacked_G_.rows();
+    double* __restrict y = vertex_lower_.data();
+    double* __restrict spread = vertex_upper_.data();
+    for (Eigen::Index i = 0; i < rows; ++i) y[i] = spread[i] = 0.0;
+    const double* __restrict g = stacked_G_.data();
+    for (Eigen::Index j = 0; j < n; ++j, g += rows) {
+      const double c = centre_(j), h = half_(j);
+      for (Eigen::Index i = 0; i < rows; ++i) {
+        y[i] += g[i] * c;
+        spread[i] += std::abs(g[i]) * h;
+      }
+    }
+  }
+  const bool sum = aggregation_ == Aggregation::sum;
+  Eigen::VectorXd& wl = centre_;  // (the centre and half are not needed past this point)
+  Eigen::VectorXd& wu = half_;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    wl(i) = vertex_lower_(i) - vertex_upper_(i);
+    wu(i) = vertex_lower_(i) + vertex_upper_(i);
+  }
+  for (Eigen::Index v = 1; v < vertex_count_; ++v) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double y = vertex_lower_(v * n + i), s = vertex_upper_(v * n + i);
+      wl(i) = sum ? wl(i) + (y - s) : std::min(wl(i), y - s);
+      wu(i) = sum ? wu(i) + (y + s) : std::max(wu(i), y + s);
+    }
+  }
+  // Pads: the time variation over the step (Lipschitz), the interval radius, the rotation's
+  // and the products' rounding, E_0 and the model error, the input's radius, and the sums.
+  const double count = sum ? static_cast<double>(vertex_count_) : 1.0;
+  const double e = rotation_error_;
+  const double rotation_pad = (2.0 * e + e * e + rounding::gamma(4 * static_cast<int>(n) + 8)) * count;
+  const Eigen::VectorXd& magnitude = state_magnitude_;  // |w_j| <= max(|lower_j|, |upper_j|)
+  Eigen::VectorXd& lip = magnitude_;  // (scratch)
+  multiply(lipschitz_, magnitude.data(), lip.data());
+  if (radius_.size() != 0) {
+    lip *= half_width_ * count;
+    lip.noalias() += interval_turned_ * magnitude;
+  } else {
+    lip *= half_width_ * count;
+  }
+  const double g = rounding::gamma(4), eta = rounding::underflow(4 * static_cast<int>(n) + 8);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double lo = remainder_lower(i) + wl(i);
+    const double hi = remainder_upper(i) + wu(i);
+    const double pad = lip(i) + (rotation_pad * magnitude_rows_(i) + residue_rows_(i) + model_rows_(i)) * x_norm +
+                       input_radius_(i) + model_input_(i) +
+                       g * (std::abs(remainder_lower(i)) + std::abs(remainder_upper(i)) +
+                            std::abs(wl(i)) + std::abs(wu(i))) + eta;
+    remainder_lower(i) = lo - pad * (1.0 + 8.0 * u);
+    remainder_upper(i) = hi + pad * (1.0 + 8.0 * u);
+  }
+}
+
+void RotatingPredictor::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                                   const Eigen::Ref<const Eigen::VectorXd>& upper,
+                                   Eigen::Ref<Eigen::VectorXd> lower_rate,
+                                   Eigen::Ref<Eigen::VectorXd> upper_rate) const {
+  // Euler evaluates at the grid time: the bounds at [t, t] (their pads are rounding-sized).
+  remainder_bounds(t, t, lower, upper, lower_rate, upper_rate);
+  for (Eigen::Index i = 0; i < dimension(); ++i) {
+    lower_rate(i) += D_(i, i) * lower(i);
+    upper_rate(i) += D_(i, i) * upper(i);
+  }
+}
+
+}  // namespace lpvbox
