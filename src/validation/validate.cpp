@@ -417,6 +417,15 @@ std::vector<ValidationReport> check_predictions(const LpvSystem& system,
     }
     report.width_ratio =
         count > 0 ? sum / static_cast<double>(count) : std::numeric_limits<double>::quiet_NaN();
+    report.final_width_ratio.resize(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double lo = hull_lower(steps, i), hi = hull_upper(steps, i);
+      const double scale = 1.0 + std::max(std::abs(lo), std::abs(hi));
+      report.final_width_ratio(i) =
+          hi - lo > 1e3 * options.tolerance * scale
+              ? (prediction.upper(steps, i) - prediction.lower(steps, i)) / (hi - lo)
+              : std::numeric_limits<double>::quiet_NaN();
+    }
     reports.push_back(std::move(report));
   }
   return reports;
@@ -443,6 +452,9 @@ std::string validation_to_json(const ValidationReport& report) {
   out["violations"] = report.violations;
   out["max_violation"] = number(report.max_violation);
   out["width_ratio"] = number(report.width_ratio);
+  out["final_width_ratio"] = nlohmann::ordered_json::array();
+  for (Eigen::Index i = 0; i < report.final_width_ratio.size(); ++i)
+    out["final_width_ratio"].push_back(number(report.final_width_ratio(i)));
   out["grid_violations"] = report.grid_violations;
   out["tube_violations"] = report.tube_violations;
   out["violating_runs"] = report.violating_runs;

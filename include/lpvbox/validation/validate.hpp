@@ -67,6 +67,9 @@ struct ValidationReport {
   /// trajectories), over the pairs where the hull's width is positive beyond rounding
   /// (> 1e3 `tolerance` (1 + |hull|)); NaN when there is none.
   double width_ratio = 0.0;
+  /// Per state, at the final time: (predicted width) / (width of the sampled hull); NaN where
+  /// the hull's width is not positive beyond rounding (as for width_ratio).
+  Eigen::VectorXd final_width_ratio;
   long long checked_points = 0;       ///< (run, grid time, state) checks
   long long checked_tube_points = 0;  ///< (run, point of a step, state) checks of the tube
   double tolerance = 0.0;             ///< ValidationOptions::tolerance (relative)
