@@ -1,6 +1,7 @@
 #include <lpvbox/certificate/certification_diagnosis.hpp>
 #include <lpvbox/certificate/csdp_solver.hpp>
 #include <lpvbox/certificate/theorem1_certificate.hpp>
+#include <lpvbox/predictor/rotating_predictor.hpp>
 #include <lpvbox/transform/metzler_split.hpp>
 
 #include "../numerical_checks.hpp"
@@ -17,6 +18,8 @@ std::string number(double value) {
   std::snprintf(buffer, sizeof buffer, "%.3g", value);
   return buffer;
 }
+
+std::string no_certificate_text() { return "no certificate can be computed for this model"; }
 
 std::string status_text(const SdpResult& result) {
   switch (result.status) {
@@ -56,11 +59,22 @@ CertificationResult certify_checked(const LpvSystem& system, const CertifyOption
 
   CertificationResult result;
   result.solver = solver.name();
-  // The coordinates of predict(): the dynamics move only for eigen and real_jordan.
+  // The coordinates of predict(): the dynamics move for eigen, real_jordan and rotating.
   result.transform = choose_metzler_transform(system.dynamics().A0(), options.transform);
-  const UncertainDynamics dynamics = result.transform.apply(system.dynamics());
+  UncertainDynamics dynamics = result.transform.apply(system.dynamics());
+  if (result.transform.is_time_varying()) {
+    // The rotating predictor is dominated by eq. (IP_main) with A0 = D and the constant bounds
+    // Delta A_+ = Delta A_- = K >= |G(t, theta)| (docs/soundness.md section 7): a certificate
+    // of that predictor is one for the rotating predictor (max aggregations).
+    detail::require_finite(dynamics.A0(), "the change of coordinates S^-1 A0 S", no_certificate_text());
+    const RotatingPredictor rotating(dynamics, result.transform.S_inverse * system.B(),
+                                     system.input(), result.transform.frame);
+    const Eigen::MatrixXd K = rotating.vertex_magnitude();
+    const Eigen::MatrixXd D = result.transform.frame.real_parts();
+    dynamics = UncertainDynamics::interval(D - K, D + K, D);
+  }
   // Issue 24: S^-1 A S of a model with extreme entries may overflow.
-  const std::string no_certificate = "no certificate can be computed for this model";
+  const std::string no_certificate = no_certificate_text();
   detail::require_finite(dynamics.A0(), "the change of coordinates S^-1 A0 S", no_certificate);
   detail::require_finite(dynamics.delta_plus(), "the change of coordinates of Delta A_+",
                          no_certificate);

@@ -108,9 +108,29 @@ TEST(Certify, ComplexEigenvaluesUseTheSplitLinearPart) {
   EXPECT_TRUE(stable.matrices.linear.topRightCorner(2, 2).isApprox(-stable.transform.remainder));
 
   A0 << -1.0, 2.0, -2.0, -1.0;  // -1 +- 2i: Hurwitz, but a + |b| = 1 > 0
-  const CertificationResult split_unstable = certify(system_of(A0, {0.0 * d1}));
+  CertifyOptions static_only;
+  static_only.transform.time_varying = false;
+  const CertificationResult split_unstable = certify(system_of(A0, {0.0 * d1}), static_only);
   EXPECT_FALSE(split_unstable.feasible);
   EXPECT_THAT(split_unstable.diagnosis, HasSubstr("symmetric mode"));
+}
+
+TEST(Certify, RotatingCoordinatesCertifyThroughTheDominatingPredictor) {
+  // -1 +- 2i with vertices +-0.1 I: in rotating coordinates D = -I and, as 0.1 I commutes with
+  // the rotation, K = 0.1 I (by hand); the dominating predictor's symmetric mode D + 2K = -0.8 I.
+  Eigen::MatrixXd A0(2, 2), d1(2, 2);
+  A0 << -1.0, 2.0, -2.0, -1.0;
+  d1 << 0.1, 0.0, 0.0, 0.1;
+  const CertificationResult rotating = certify(system_of(A0, {d1, -d1}));
+  EXPECT_EQ(rotating.transform.method, TransformMethod::rotating);
+  EXPECT_TRUE(rotating.feasible) << rotating.diagnosis;
+  EXPECT_TRUE(rotating.matrices.linear.topRightCorner(2, 2).isZero());  // D is Metzler: N = 0
+  // Vertices +-0.6 I: K = 0.6 I, D + 2K = 0.2 I is unstable; the diagnosis says so, in the
+  // rotating coordinates.
+  const CertificationResult too_wide = certify(system_of(A0, {6.0 * d1, -6.0 * d1}));
+  EXPECT_FALSE(too_wide.feasible);
+  EXPECT_THAT(too_wide.diagnosis, HasSubstr("rotating coordinates"));
+  EXPECT_THAT(too_wide.diagnosis, HasSubstr("0.2"));
 }
 
 // Random systems: certified exactly when no necessary condition fails, up to the SDP being
