@@ -32,6 +32,19 @@ std::string transform_to_json(const MetzlerTransform& transform) {
   j["symmetric_mode_abscissa"] = transform.symmetric_mode_abscissa;
   j["stable"] = transform.symmetric_mode_abscissa < 0.0;
   j["rationale"] = transform.rationale;
+  j["time_varying"] = transform.is_time_varying();
+  if (transform.is_time_varying()) {
+    // What varies (spec/cli.md): w = R(t)^T S^-1 (x - x_c), R(t) the rotation of each pair.
+    j["frequencies"] = transform.frame.frequencies();
+    nlohmann::json blocks = nlohmann::json::array();
+    for (const RotatingBlock& b : transform.frame.blocks()) {
+      blocks.push_back({{"first", b.first}, {"size", b.size}, {"real_part", b.real_part},
+                        {"frequency", b.frequency}});
+    }
+    j["blocks"] = std::move(blocks);
+    j["abscissa"] = transform.frame.abscissa();
+    j["rotation"] = "w = R(t)^T S^-1 (x - x_c); R(t) turns each pair's coordinates by frequency * t";
+  }
   return j.dump(2) + "\n";
 }
 
