@@ -402,6 +402,25 @@ d = json.load(open(path))
 assert all(math.isfinite(v) for row in d["lower"] + d["upper"] for v in row)
 assert all(l <= u for lr, ur in zip(d["lower"], d["upper"]) for l, u in zip(lr, ur))'
 
+cp "$SOURCE_DIR/examples/models/oscillatory.json" oscillatory.json
+expect_exit 0 transform oscillatory.json
+expect_python "oscillatory A0 (eigenvalues -0.5 +- 2i, no stable static basis): method rotating, frequency 2, abscissa -0.5, stable" "$OUT" '
+d = json.load(open(path))
+assert d["method"] == "rotating", d["method"]
+assert d["time_varying"] is True and d["stable"] is True, d
+assert len(d["frequencies"]) == 1 and abs(d["frequencies"][0] - 2.0) < 1e-12, d["frequencies"]
+assert abs(d["abscissa"] + 0.5) < 1e-12, d["abscissa"]
+assert d["blocks"] == [{"first": 0, "size": 2, "real_part": d["blocks"][0]["real_part"], "frequency": d["frequencies"][0]}], d["blocks"]'
+expect_exit 0 validate oscillatory.json --runs 50
+expect_python "oscillatory example: validate finds no violation and reports the ratio per state at 10 s (below 8)" "$OUT" '
+d = json.load(open(path))
+assert d["violations"] == 0, d
+assert len(d["final_width_ratio"]) == 2 and all(1.0 <= r < 8.0 for r in d["final_width_ratio"]), d["final_width_ratio"]'
+expect_exit 0 certify oscillatory.json
+expect_python "oscillatory example: certified through the dominating predictor" "$OUT" '
+d = json.load(open(path))
+assert d["feasible"] is True, d'
+
 expect_exit 3 transform defective.json
 expect_stderr_matches 'What to try' "defective A0 with an unstable split: stderr says what to try"
 expect_stderr_matches 'Metzler' "defective A0: stderr gives the reason"

@@ -129,6 +129,7 @@ TEST(Validate, ExactBoundsPassAndTheirWidthRatioIsOne) {
   // Both corners of x0 are hold runs, so the sampled hull is [e^{-t}, 2 e^{-t}] exactly.
   EXPECT_EQ(report.hold_runs, 2);
   EXPECT_NEAR(report.width_ratio, 1.0, 1e-12);
+  EXPECT_NEAR(report.final_width_ratio(0), 1.0, 1e-12);
   EXPECT_EQ(report.checked_points, 6 * 11);
   EXPECT_EQ(report.checked_tube_points, 6 * 10 * (3 + 2));  // 3 interior points and both ends
 }
@@ -142,7 +143,10 @@ TEST(Validate, WidthRatioOfBoundsTwiceTheHullIsTwo) {
     p.lower(k, 0) = 0.5 * e;
     p.upper(k, 0) = 2.5 * e;
   }
-  EXPECT_NEAR(check_prediction(system, p, runs(4)).width_ratio, 2.0, 1e-12);
+  const ValidationReport report = check_prediction(system, p, runs(4));
+  EXPECT_NEAR(report.width_ratio, 2.0, 1e-12);
+  ASSERT_EQ(report.final_width_ratio.size(), 1);
+  EXPECT_NEAR(report.final_width_ratio(0), 2.0, 1e-12);  // at t = 1 s as everywhere
 }
 
 TEST(Validate, OneBoundTooLowIsReportedAtItsTime) {
