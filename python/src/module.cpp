@@ -290,6 +290,26 @@ PYBIND11_MODULE(_lpvbox, m) {
                     lpvbox_docs::transform_abscissa)
       .def_readonly("rationale", &lpvbox::MetzlerTransform::rationale)
       .def_property_readonly("is_metzler", &lpvbox::MetzlerTransform::is_metzler, "True when N = 0")
+      .def_property_readonly("is_time_varying", &lpvbox::MetzlerTransform::is_time_varying,
+                             lpvbox_docs::transform_time_varying)
+      .def_property_readonly(
+          "frequencies", [](const lpvbox::MetzlerTransform& t) { return t.frame.frequencies(); },
+          "The rotation frequencies b of the pairs (method 'rotating'; empty otherwise).")
+      .def_property_readonly(
+          "blocks",
+          [](const lpvbox::MetzlerTransform& t) {
+            py::list out;
+            for (const lpvbox::RotatingBlock& b : t.frame.blocks()) {
+              py::dict d;
+              d["first"] = b.first;
+              d["size"] = b.size;
+              d["real_part"] = b.real_part;
+              d["frequency"] = b.frequency;
+              out.append(d);
+            }
+            return out;
+          },
+          lpvbox_docs::transform_frame)
       .def("__repr__", [](const lpvbox::MetzlerTransform& t) {
         return "Transform(method='" + std::string(lpvbox::to_string(t.method)) +
                "', condition_number=" + std::to_string(t.condition_number) +
@@ -459,20 +479,21 @@ PYBIND11_MODULE(_lpvbox, m) {
 
   m.def(
       "transform",
-      [](const lpvbox::LpvSystem& system, double max_condition_number, double tolerance) {
+      [](const lpvbox::LpvSystem& system, double max_condition_number, double tolerance,
+         bool time_varying) {
         return lpvbox::choose_metzler_transform(system.dynamics().A0(),
-                                                {max_condition_number, tolerance});
+                                                {max_condition_number, tolerance, time_varying});
       },
-      "system"_a, "max_condition_number"_a = 1e8, "tolerance"_a = 1e-9,
+      "system"_a, "max_condition_number"_a = 1e8, "tolerance"_a = 1e-9, "time_varying"_a = true,
       doc(lpvbox_docs::transform,
           "Takes a System (its polytope centre A0) or the matrix A0 itself; returns a Transform.")
           .c_str());
   m.def(
       "transform",
-      [](const MatrixXd& A0, double max_condition_number, double tolerance) {
-        return lpvbox::choose_metzler_transform(A0, {max_condition_number, tolerance});
+      [](const MatrixXd& A0, double max_condition_number, double tolerance, bool time_varying) {
+        return lpvbox::choose_metzler_transform(A0, {max_condition_number, tolerance, time_varying});
       },
-      "A0"_a, "max_condition_number"_a = 1e8, "tolerance"_a = 1e-9);
+      "A0"_a, "max_condition_number"_a = 1e8, "tolerance"_a = 1e-9, "time_varying"_a = true);
 
   m.def(
       "load_model",

@@ -114,6 +114,20 @@ def test_transform_of_a_system_and_of_a_matrix():
     assert lpvbox.predict(system, method="naive").transform is None
 
 
+def test_rotating_transform_reports_what_turns():
+    # -1 +- 3i: no static basis is stable (a + |b| = 2), the rotating one is; with
+    # time_varying=False the least unstable static one, as before issue 18.
+    A0 = np.array([[-1.0, 3.0], [-3.0, -1.0]])
+    t = lpvbox.transform(A0)
+    assert t.method == "rotating" and t.is_time_varying
+    assert t.frequencies == pytest.approx([3.0], abs=1e-12)
+    assert t.blocks[0]["size"] == 2 and t.blocks[0]["real_part"] == pytest.approx(-1.0, abs=1e-12)
+    assert t.symmetric_mode_abscissa == pytest.approx(-1.0, abs=1e-12)
+    static = lpvbox.transform(A0, time_varying=False)
+    assert static.method == "real-jordan" and not static.is_time_varying
+    assert static.frequencies == []
+
+
 @pytest.mark.skipif("LPVBOX_CLI" not in os.environ, reason="LPVBOX_CLI not set (ctest sets it)")
 def test_messages_match_the_command_line(tmp_path):
     bad = tmp_path / "bad.json"

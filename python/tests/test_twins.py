@@ -57,6 +57,19 @@ def test_motivating_example_naive_bounds():
     assert p.upper[k, 0] == pytest.approx(1.235477, abs=5e-7)
 
 
+def test_oscillatory_example_rotating():
+    system = lpvbox.load_model(SOURCE_DIR / "examples" / "models" / "oscillatory.json")
+    t = lpvbox.transform(system)
+    assert t.method == "rotating"
+    assert t.is_time_varying
+    assert t.frequencies == pytest.approx([2.0], abs=1e-12)
+    p = lpvbox.predict(system)
+    k = p.index_at(10.0)
+    assert p.upper[k, 0] - p.lower[k, 0] < 1.08
+    assert p.upper[k, 1] - p.lower[k, 1] < 1.08
+    assert lpvbox.certify(system).feasible
+
+
 def test_vehicle_size_system():
     system = vehicle_system()
     p = lpvbox.predict(system, method="novel", dt=0.01, horizon=2.0)

@@ -4,7 +4,9 @@
 #include <lpvbox/errors.hpp>
 #include <lpvbox/examples.hpp>
 #include <lpvbox/io/model_reader.hpp>
+#include <lpvbox/certificate/theorem1_certificate.hpp>
 #include <lpvbox/prediction.hpp>
+#include <lpvbox/transform/metzler_transform.hpp>
 
 #include <gtest/gtest.h>
 
@@ -93,6 +95,21 @@ TEST(PythonTwins, test_motivating_example_naive_bounds) {
   const Eigen::Index k = p.index_at(1.0);
   EXPECT_NEAR(p.lower(k, 0), -0.677791, 5e-7);
   EXPECT_NEAR(p.upper(k, 0), 1.235477, 5e-7);
+}
+
+TEST(PythonTwins, test_oscillatory_example_rotating) {
+  // examples/models/oscillatory.json (eigenvalues -0.5 +- 2i): the rotating coordinates, bounded
+  // at 10 s below 8 times the sampled hull of the issue (8 x 0.135 = 1.08), and certified.
+  const LpvSystem system = io::read_model_file(LPVBOX_SOURCE_DIR "/examples/models/oscillatory.json");
+  const MetzlerTransform t = choose_metzler_transform(system.dynamics().A0());
+  EXPECT_EQ(to_string(t.method), "rotating");
+  ASSERT_EQ(t.frame.frequencies().size(), 1u);
+  EXPECT_NEAR(t.frame.frequencies()[0], 2.0, 1e-12);
+  const Prediction p = predict(system);
+  const Eigen::Index k = p.index_at(10.0);
+  EXPECT_LT(p.upper(k, 0) - p.lower(k, 0), 1.08);
+  EXPECT_LT(p.upper(k, 1) - p.lower(k, 1), 1.08);
+  EXPECT_TRUE(certify(system).feasible);
 }
 
 TEST(PythonTwins, test_vehicle_size_system) {
