@@ -60,3 +60,18 @@ lpvbox_set_warnings(measure_highway_containment)
 add_executable(measure_extreme_models measure_extreme_models.cpp)
 target_link_libraries(measure_extreme_models PRIVATE lpvbox::lpvbox)
 lpvbox_set_warnings(measure_extreme_models)
+
+# Issue 18: the rotating change of coordinates (the oscillatory example: static, rotation alone,
+# rotation + block norms against the sampled hull; the oscillatory random family's ratios).
+# Prints tables (docs/benchmarks.md); not a Google Benchmark program, not run in CI.
+add_executable(measure_rotating measure_rotating.cpp)
+target_link_libraries(measure_rotating PRIVATE lpvbox::lpvbox)
+target_compile_definitions(measure_rotating PRIVATE LPVBOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+lpvbox_set_warnings(measure_rotating)
+
+# Issue 18: one guaranteed step in rotating coordinates against the static one, n = 4 with 8
+# vertices, paired in one run (target ratio <= 2).
+add_executable(bench_rotating_step bench_rotating_step.cpp)
+target_link_libraries(bench_rotating_step PRIVATE lpvbox::lpvbox benchmark::benchmark)
+target_include_directories(bench_rotating_step PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the block norms
+lpvbox_set_warnings(bench_rotating_step)

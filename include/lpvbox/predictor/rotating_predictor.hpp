@@ -95,6 +95,8 @@ class RotatingPredictor final : public IntervalPredictor {
   mutable Eigen::VectorXd centre_, half_, state_magnitude_, magnitude_;
   mutable Eigen::VectorXd vertex_lower_, vertex_upper_;
   mutable Eigen::VectorXd input_lower_, input_upper_, input_radius_;  // the step's input term
+  mutable Eigen::VectorXd input_magnitude_, input_block_sums_;  // |B| |d|, gamma P |B| |d|
+  mutable bool constant_input_ready_ = false;  // a constant input's d and sums are computed
 };
 
 }  // namespace lpvbox

@@ -92,21 +92,25 @@ RotatingPredictor::RotatingPredictor(const UncertainDynamics& dynamics, const Ei
   }
   if (radius_.size() != 0) magnitude += P_ * radius_ * P_ * grow;
   magnitude_rows_ = magnitude.rowwise().sum() * grow;
-  // Per pair of blocks and vertex, what the turn needs (prepare()).
+  // Per pair of blocks, what the turn needs (prepare()), each quantity for every vertex in a
+  // row (the loops over the vertices vectorise).
   for (const RotatingBlock& p : frame_.blocks()) {
     for (const RotatingBlock& q : frame_.blocks()) {
-      for (Eigen::Index v = 0; v < vertex_count_; ++v) {
-        const auto X = stacked_vertices_.block(v * n + p.first, q.first, p.size, q.size);
-        if (p.size == 2 && q.size == 2) {
-          // X = C + A: C = [[alpha, beta], [-beta, alpha]], A = [[gamma, delta], [delta, -gamma]].
-          turn_coefficients_.push_back(0.5 * (X(0, 0) + X(1, 1)));
-          turn_coefficients_.push_back(0.5 * (X(0, 1) - X(1, 0)));
-          turn_coefficients_.push_back(0.5 * (X(0, 0) - X(1, 1)));
-          turn_coefficients_.push_back(0.5 * (X(0, 1) + X(1, 0)));
-        } else {
-          for (Eigen::Index col = 0; col < X.cols(); ++col)
-            for (Eigen::Index row = 0; row < X.rows(); ++row) turn_coefficients_.push_back(X(row, col));
-        }
+      const auto entry = [&](Eigen::Index v, Eigen::Index r, Eigen::Index c) {
+        return stacked_vertices_(v * n + p.first + r, q.first + c);
+      };
+      const auto push = [&](const auto& value) {
+        for (Eigen::Index v = 0; v < vertex_count_; ++v) turn_coefficients_.push_back(value(v));
+      };
+      if (p.size == 2 && q.size == 2) {
+        // X = C + A: C = [[alpha, beta], [-beta, alpha]], A = [[gamma, delta], [delta, -gamma]].
+        push([&](Eigen::Index v) { return 0.5 * (entry(v, 0, 0) + entry(v, 1, 1)); });
+        push([&](Eigen::Index v) { return 0.5 * (entry(v, 0, 1) - entry(v, 1, 0)); });
+        push([&](Eigen::Index v) { return 0.5 * (entry(v, 0, 0) - entry(v, 1, 1)); });
+        push([&](Eigen::Index v) { return 0.5 * (entry(v, 0, 1) + entry(v, 1, 0)); });
+      } else {
+        for (Eigen::Index c = 0; c < q.size; ++c)
+          for (Eigen::Index r = 0; r < p.size; ++r) push([&](Eigen::Index v) { return entry(v, r, c); });
       }
     }
   }
@@ -128,6 +132,8 @@ RotatingPredictor::RotatingPredictor(const UncertainDynamics& dynamics, const Ei
   input_radius_.resize(n);
   input_lower_.resize(n);
   input_upper_.resize(n);
+  input_magnitude_.resize(n);
+  input_block_sums_.resize(n);
   vertex_lower_.resize(vertex_count_ * n);
   vertex_upper_.resize(vertex_count_ * n);
 }
@@ -201,38 +207,46 @@ void RotatingPredictor::prepare(double t0, double t1) const {
   // R_p = R(phi_p), R_p^T C R_q = C R(phi_q - phi_p) and R_p^T A R_q = A R(phi_p + phi_q)
   // (R(phi) = [[cos, sin], [-sin, cos]]), 8 products per 2 x 2 block and vertex.
   {
-    const double* k = turn_coefficients_.data();
+    // Row i of vertex v is row i * count + v of stacked_G_.
+    const Eigen::Index count = vertex_count_, rows = stacked_G_.rows();
+    const double* __restrict k = turn_coefficients_.data();
     for (const RotatingBlock& p : frame_.blocks()) {
       const double cp = R_mid_(p.first, p.first), sp = p.size == 2 ? R_mid_(p.first, p.first + 1) : 0.0;
       for (const RotatingBlock& q : frame_.blocks()) {
         const double cq = R_mid_(q.first, q.first), sq = q.size == 2 ? R_mid_(q.first, q.first + 1) : 0.0;
+        double* __restrict g0 = stacked_G_.data() + q.first * rows + p.first * count;  // (p, q)
         if (p.size == 2 && q.size == 2) {
           const double c_diff = cq * cp + sq * sp, s_diff = sq * cp - cq * sp;  // phi_q - phi_p
           const double c_sum = cp * cq - sp * sq, s_sum = sp * cq + cp * sq;    // phi_p + phi_q
-          for (Eigen::Index v = 0; v < vertex_count_; ++v, k += 4) {
-            const double alpha = k[0], beta = k[1], gamma = k[2], delta = k[3];
-            const double c0 = alpha * c_diff - beta * s_diff, c1 = alpha * s_diff + beta * c_diff;
-            const double a0 = gamma * c_sum - delta * s_sum, a1 = gamma * s_sum + delta * c_sum;
-            const Eigen::Index r = v * n + p.first, c = q.first;
-            stacked_G_(r, c) = c0 + a0;
-            stacked_G_(r, c + 1) = c1 + a1;
-            stacked_G_(r + 1, c) = a1 - c1;
-            stacked_G_(r + 1, c + 1) = c0 - a0;
+          const double *alpha = k, *beta = k + count, *gamma = k + 2 * count, *delta = k + 3 * count;
+          double* __restrict g1 = g0 + rows;  // column q + 1
+          for (Eigen::Index v = 0; v < count; ++v) {
+            const double c0 = alpha[v] * c_diff - beta[v] * s_diff, c1 = alpha[v] * s_diff + beta[v] * c_diff;
+            const double a0 = gamma[v] * c_sum - delta[v] * s_sum, a1 = gamma[v] * s_sum + delta[v] * c_sum;
+            g0[v] = c0 + a0;
+            g1[v] = c1 + a1;
+            g0[count + v] = a1 - c1;
+            g1[count + v] = c0 - a0;
           }
+          k += 4 * count;
         } else if (p.size == 2) {  // R_p^T x = (cp x0 - sp x1, sp x0 + cp x1)
-          for (Eigen::Index v = 0; v < vertex_count_; ++v, k += 2) {
-            const Eigen::Index r = v * n + p.first;
-            stacked_G_(r, q.first) = cp * k[0] - sp * k[1];
-            stacked_G_(r + 1, q.first) = sp * k[0] + cp * k[1];
+          const double *x0 = k, *x1 = k + count;
+          for (Eigen::Index v = 0; v < count; ++v) {
+            g0[v] = cp * x0[v] - sp * x1[v];
+            g0[count + v] = sp * x0[v] + cp * x1[v];
           }
+          k += 2 * count;
         } else if (q.size == 2) {  // x^T R_q = (x0 cq - x1 sq, x0 sq + x1 cq)
-          for (Eigen::Index v = 0; v < vertex_count_; ++v, k += 2) {
-            const Eigen::Index r = v * n + p.first;
-            stacked_G_(r, q.first) = k[0] * cq - k[1] * sq;
-            stacked_G_(r, q.first + 1) = k[0] * sq + k[1] * cq;
+          const double *x0 = k, *x1 = k + count;
+          double* __restrict g1 = g0 + rows;
+          for (Eigen::Index v = 0; v < count; ++v) {
+            g0[v] = x0[v] * cq - x1[v] * sq;
+            g1[v] = x0[v] * sq + x1[v] * cq;
           }
+          k += 2 * count;
         } else {
-          for (Eigen::Index v = 0; v < vertex_count_; ++v, ++k) stacked_G_(v * n + p.first, q.first) = k[0];
+          for (Eigen::Index v = 0; v < count; ++v) g0[v] = k[v];
+          k += count;
         }
       }
     }
@@ -243,15 +257,19 @@ void RotatingPredictor::prepare(double t0, double t1) const {
   turn_rows(frame_, R_mid_, H_);
   H_plus_ = H_.cwiseMax(0.0);
   H_minus_ = (-H_).cwiseMax(0.0);
-  input_.enclose(t0, t1, d_lower_, d_upper_);
+  if (!input_.is_constant() || !constant_input_ready_) {
+    input_.enclose(t0, t1, d_lower_, d_upper_);
+    d_abs_ = d_lower_.cwiseAbs().cwiseMax(d_upper_.cwiseAbs());
+    multiply(B_abs_, d_abs_.data(), input_magnitude_.data());    // |B| |d|
+    multiply(PB_abs_, d_abs_.data(), input_block_sums_.data());  // P |B| |d|
+    input_block_sums_ *= rounding::gamma(2 * static_cast<int>(m) + 4);
+    constant_input_ready_ = input_.is_constant();
+  }
   detail::lemma1_product(H_plus_.data(), H_minus_.data(), n, m, d_lower_.data(), d_upper_.data(),
                          input_lower_, input_upper_);
-  d_abs_ = d_lower_.cwiseAbs().cwiseMax(d_upper_.cwiseAbs());
   // R_radius^T |B| |d| + gamma P |B| |d| (R_radius is block diagonal and symmetric per block).
-  multiply(B_abs_, d_abs_.data(), magnitude_.data());
-  multiply(R_radius_, magnitude_.data(), input_radius_.data());
-  multiply(PB_abs_, d_abs_.data(), magnitude_.data());
-  input_radius_ += rounding::gamma(2 * static_cast<int>(m) + 4) * magnitude_;
+  multiply(R_radius_, input_magnitude_.data(), input_radius_.data());
+  input_radius_ += input_block_sums_;
   if (radius_.size() != 0) {
     // |R(t)^T X R(t)| <= (|R_mid| + radius)^T |X| (|R_mid| + radius) for |X| <= radius_.
     const Eigen::MatrixXd turned = R_mid_.cwiseAbs() + R_radius_;
@@ -303,15 +321,15 @@ void RotatingPredictor::remainder_bounds(double t0, double t1,
   Eigen::VectorXd& wl = centre_;  // (the centre and half are not needed past this point)
   Eigen::VectorXd& wu = half_;
   for (Eigen::Index i = 0; i < n; ++i) {
-    wl(i) = vertex_lower_(i) - vertex_upper_(i);
-    wu(i) = vertex_lower_(i) + vertex_upper_(i);
-  }
-  for (Eigen::Index v = 1; v < vertex_count_; ++v) {
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double y = vertex_lower_(v * n + i), s = vertex_upper_(v * n + i);
-      wl(i) = sum ? wl(i) + (y - s) : std::min(wl(i), y - s);
-      wu(i) = sum ? wu(i) + (y + s) : std::max(wu(i), y + s);
+    const double* __restrict y = vertex_lower_.data() + i * vertex_count_;  // row i's vertices
+    const double* __restrict s = vertex_upper_.data() + i * vertex_count_;
+    double lo = y[0] - s[0], hi = y[0] + s[0];
+    for (Eigen::Index v = 1; v < vertex_count_; ++v) {
+      lo = sum ? lo + (y[v] - s[v]) : std::min(lo, y[v] - s[v]);
+      hi = sum ? hi + (y[v] + s[v]) : std::max(hi, y[v] + s[v]);
     }
+    wl(i) = lo;
+    wu(i) = hi;
   }
   // Pads: the time variation over the step (Lipschitz), the interval radius, the rotation's
   // and the products' rounding, E_0 and the model error, the input's radius, and the sums.
