@@ -134,6 +134,8 @@ RotatingPredictor::RotatingPredictor(const UncertainDynamics& dynamics, const Ei
   input_upper_.resize(n);
   input_magnitude_.resize(n);
   input_block_sums_.resize(n);
+  rotated_magnitude_.resize(n);
+  interval_pad_.resize(n);
   vertex_lower_.resize(vertex_count_ * n);
   vertex_upper_.resize(vertex_count_ * n);
 }
@@ -270,12 +272,7 @@ void RotatingPredictor::prepare(double t0, double t1) const {
   // R_radius^T |B| |d| + gamma P |B| |d| (R_radius is block diagonal and symmetric per block).
   multiply(R_radius_, input_magnitude_.data(), input_radius_.data());
   input_radius_ += input_block_sums_;
-  if (radius_.size() != 0) {
-    // |R(t)^T X R(t)| <= (|R_mid| + radius)^T |X| (|R_mid| + radius) for |X| <= radius_.
-    const Eigen::MatrixXd turned = R_mid_.cwiseAbs() + R_radius_;
-    interval_turned_ = turned.transpose() * radius_ * turned *
-                       (1.0 + rounding::gamma(2 * static_cast<int>(n) + 2));
-  }
+  if (radius_.size() != 0) turned_ = R_mid_.cwiseAbs() + R_radius_;  // >= |R(t)| on the step
   prepared_t0_ = t0;
   prepared_t1_ = t1;
 }
@@ -339,11 +336,29 @@ void RotatingPredictor::remainder_bounds(double t0, double t1,
   const Eigen::VectorXd& magnitude = state_magnitude_;  // |w_j| <= max(|lower_j|, |upper_j|)
   Eigen::VectorXd& lip = magnitude_;  // (scratch)
   multiply(lipschitz_, magnitude.data(), lip.data());
+  lip *= half_width_ * count;
   if (radius_.size() != 0) {
-    lip *= half_width_ * count;
-    lip.noalias() += interval_turned_ * magnitude;
-  } else {
-    lip *= half_width_ * count;
+    // The interval radius: |(R^T X R w)_i| <= sum_k |R_ki| sum_l radius_kl |(R w)_l| for
+    // |X| <= radius_, with |(R w)_l| <= |R_mid c|_l + (|R_mid| h)_l + (R_radius (|c| + h))_l
+    // on the box c +- h (tighter than |R| |w| when R turns c).
+    for (Eigen::Index l = 0; l < n; ++l) {
+      double turned_centre = 0.0, spread = 0.0;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const double c = 0.5 * (lower(j) + upper(j));
+        const double h = rounding::up(std::max(upper(j) - c, c - lower(j)));
+        turned_centre += R_mid_(l, j) * c;
+        spread += std::abs(R_mid_(l, j)) * h + R_radius_(l, j) * (std::abs(c) + h);
+      }
+      const double scale = 1.0 + rounding::gamma(2 * static_cast<int>(n) + 2);
+      rotated_magnitude_(l) = (std::abs(turned_centre) + spread) * scale +
+                              rounding::gamma(2 * static_cast<int>(n) + 2) * x_norm;
+    }
+    multiply(radius_, rotated_magnitude_.data(), interval_pad_.data());
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double pad = 0.0;
+      for (Eigen::Index k = 0; k < n; ++k) pad += turned_(k, i) * interval_pad_(k);
+      lip(i) += pad * (1.0 + rounding::gamma(2 * static_cast<int>(n) + 2));
+    }
   }
   const double g = rounding::gamma(4), eta = rounding::underflow(4 * static_cast<int>(n) + 8);
   for (Eigen::Index i = 0; i < n; ++i) {
