@@ -52,6 +52,9 @@ std::string prediction_to_json(const Prediction& prediction) {
     j["transform"] = {{"method", std::string(to_string(prediction.transform->method))},
                       {"condition_number", prediction.transform->condition_number},
                       {"symmetric_mode_abscissa", prediction.transform->symmetric_mode_abscissa}};
+    // What turns, for the time-varying coordinates (issue 18; static outputs unchanged).
+    if (prediction.transform->is_time_varying())
+      j["transform"]["frequencies"] = prediction.transform->frame.frequencies();
   }
   return j.dump() + "\n";
 }

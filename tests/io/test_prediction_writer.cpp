@@ -96,5 +96,37 @@ TEST(TransformWriter, JsonHasTheFieldsOfTheSpec) {
   EXPECT_EQ(j["stable"], true);
 }
 
+TEST(TransformWriter, RotatingCoordinatesReportWhatTurns) {
+  // -0.5 +- 2i (by hand: trace -1, det 4.25): rotating, one pair of frequency 2.
+  Eigen::MatrixXd A0(2, 2);
+  A0 << -0.5, 2, -2, -0.5;
+  const auto j = nlohmann::json::parse(transform_to_json(choose_metzler_transform(A0)));
+  EXPECT_EQ(j["method"], "rotating");
+  EXPECT_EQ(j["time_varying"], true);
+  EXPECT_EQ(j["stable"], true);
+  ASSERT_EQ(j["frequencies"].size(), 1U);
+  EXPECT_NEAR(j["frequencies"][0].get<double>(), 2.0, 1e-12);
+  EXPECT_NEAR(j["abscissa"].get<double>(), -0.5, 1e-12);
+  ASSERT_EQ(j["blocks"].size(), 1U);
+  EXPECT_EQ(j["blocks"][0]["size"], 2);
+  // The static transforms say that nothing turns.
+  A0 << -1, 4, -2, -7;
+  EXPECT_EQ(nlohmann::json::parse(transform_to_json(choose_metzler_transform(A0)))["time_varying"], false);
+}
+
+TEST(PredictionWriter, RotatingPredictionNamesItsFrequencies) {
+  Eigen::MatrixXd A0(2, 2);
+  A0 << -0.5, 2, -2, -0.5;
+  const LpvSystem system(UncertainDynamics::polytope(A0, {Eigen::MatrixXd::Zero(2, 2)}),
+                         Eigen::MatrixXd::Zero(2, 1), InputBounds::zero(1),
+                         Box(Eigen::VectorXd::Ones(2), Eigen::VectorXd::Ones(2)));
+  PredictionOptions options;
+  options.horizon = 0.1;
+  options.dt = 0.01;
+  const auto j = nlohmann::json::parse(prediction_to_json(predict(system, options)));
+  EXPECT_EQ(j["transform"]["method"], "rotating");
+  EXPECT_NEAR(j["transform"]["frequencies"][0].get<double>(), 2.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace lpvbox::io
