@@ -106,9 +106,15 @@ Trajectory integrate_rotating(const MetzlerTransform& transform, const Uncertain
   constexpr double max_turn = 0.05;
   double frequency = 0.0;
   for (const RotatingBlock& b : frame.blocks()) frequency = std::max(frequency, b.frequency);
+  // At most 2^16 substeps per step and a million in all: beyond, the steps stay longer (looser,
+  // still sound) rather than the run taking minutes.
+  constexpr double max_substeps = 1e6;
   int halvings = 0;
   if (tubes) {
-    while (halvings < 16 && std::ldexp(dt, -halvings) * frequency > max_turn) ++halvings;
+    while (halvings < 16 && std::ldexp(dt, -halvings) * frequency > max_turn &&
+           std::ldexp(static_cast<double>(steps), halvings + 1) <= max_substeps) {
+      ++halvings;
+    }
   }
   const double h = std::ldexp(dt, -halvings);
   const int substeps = 1 << halvings;
