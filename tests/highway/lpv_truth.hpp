@@ -43,6 +43,9 @@ struct TruthRun {
   std::vector<std::vector<std::array<double, 4>>> states;
   double min_speed = INFINITY;
   bool order_changed = false;  // two vehicles (or a vehicle and the ego) swapped along x
+  // Per vehicle: its target lane at t0, then after each decision instant of the horizon (the
+  // `lanes` of the prediction's mode it follows).
+  std::vector<std::vector<int>> lane_paths;
 };
 
 inline TrueParameters draw_parameters(std::mt19937_64& rng, const ThetaBox& box) {
@@ -107,6 +110,8 @@ inline TruthRun simulate_truth(const TrafficSnapshot& snap, const std::vector<st
 
   TruthRun out;
   out.states.assign(n, {});
+  out.lane_paths.resize(n);
+  for (std::size_t i = 0; i < n; ++i) out.lane_paths[i] = {lanes0[i]};
   const auto record = [&]() {
     for (std::size_t i = 0; i < n; ++i) {
       out.states[i].push_back({s[i][0], lane[i] * w + s[i][2], s[i][1], s[i][3]});
@@ -151,12 +156,18 @@ inline TruthRun simulate_truth(const TrafficSnapshot& snap, const std::vector<st
   };
   const auto change_lanes = [&]() {
     for (std::size_t i = 0; i < n; ++i) {
-      if (!snap.vehicles[i].lane_changes) continue;
+      if (!snap.vehicles[i].lane_changes) {
+        out.lane_paths[i].push_back(lane[i]);
+        continue;
+      }
       const int move = std::uniform_int_distribution<int>(-1, 1)(rng);
       const int next = lane[i] + move;
       if (next < 0 || next >= snap.lanes) continue;
       s[i][2] += (lane[i] - next) * w;  // re-expressed in the new lane's frame
       lane[i] = next;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (snap.vehicles[i].lane_changes) out.lane_paths[i].push_back(lane[i]);
     }
   };
   record();

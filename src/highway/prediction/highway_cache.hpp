@@ -23,14 +23,11 @@ namespace lpvbox::highway::detail {
 
 /// The buffers of one lateral run (predict_lateral in one form), kept from run to run.
 struct LateralScratch {
-  std::vector<double> breaks, level, decays;
+  std::vector<double> breaks, decays;
   TimeSeries lo, hi;                      // one piece's rows
   lpvbox::detail::FixedSizePolytope set;  // a piece's admissible set
   Box rate_box;                           // e with w = v psi
   Eigen::MatrixXd A0;                     // the runners' centre, for the transform lookup
-  // Per lane, for one form at a time (their storage kept between vehicles):
-  std::vector<std::optional<Box>> boxes;  // e of the trajectories tracking it
-  std::vector<std::optional<lpvbox::detail::FixedBasisRunner>> runners;  // its novel run
 };
 
 /// Everything predict_traffic's models can share within one options set: changes of coordinates,

@@ -129,17 +129,27 @@ namespace {
 /// The end of the NumericalError of coordinates too ill-conditioned for guaranteed bounds.
 constexpr const char* lateral_hint = " (highway lateral model)";
 
-/// predict_lateral() in one of the two forms (the spec's, or the rate form).
+/// One lane hypothesis during a run: its current lane, the box of e in that lane's frame at the
+/// current time, its novel run and Lyapunov level, and its rows so far.
+struct ModeRun {
+  int lane = 0;
+  Box e;
+  std::optional<lpvbox::detail::FixedBasisRunner> runner;
+  double level = INFINITY;  // bound of W at the start of the current piece (restarts: infinity)
+  LateralMode out;
+};
+
+/// predict_lateral() in one of the two forms (the spec's, or the rate form), modes only (the
+/// caller forms the hull).
 LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const LongitudinalTrack& own, int lanes,
                                 double lane_width, const std::vector<double>& decisions,
                                 const HighwayPredictionOptions& options, detail::HighwayCache* cache,
                                 bool rate_form, std::vector<double>& decays) {
   const Eigen::Index steps = static_cast<Eigen::Index>(own.x_tube.size());
   const auto count = static_cast<std::size_t>(steps + 1);
-  const auto n_lanes = static_cast<std::size_t>(lanes);
-  // Per lane: the box of e = [y - y_L, psi - psi_L] of the trajectories that track lane L now.
-  std::vector<std::optional<Box>>& box = cache->lateral_scratch.boxes;
-  box.assign(n_lanes, std::nullopt);
+  // Per lane hypothesis (mode): the box of e = [y - y_L, psi - psi_L] of the trajectories that
+  // follow its lanes, L its current lane.
+  std::vector<ModeRun> modes;
   const VehicleState& err = vehicle.observation_error;
   // In the rate form the second state is w = v (psi - psi_L) (lateral_rate_system).
   const Bounds heading0{vehicle.state.heading - err.heading, vehicle.state.heading + err.heading};
@@ -147,8 +157,12 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   for (const int lane : followed_lane_set(vehicle.target_lane, options.lane_model, lanes)) {
     const double yl = lane_center(lane, lane_width);
     const Bounds ey = add(Bounds{vehicle.state.y - err.y, vehicle.state.y + err.y}, -yl);
-    box[static_cast<std::size_t>(lane)] =
-        Box(Eigen::Vector2d(ey[0], second0[0]), Eigen::Vector2d(ey[1], second0[1]));
+    ModeRun& m = modes.emplace_back();
+    m.lane = lane;
+    m.e = Box(Eigen::Vector2d(ey[0], second0[0]), Eigen::Vector2d(ey[1], second0[1]));
+    m.out.lanes = {lane};
+    m.out.y.assign(count, Bounds{INFINITY, -INFINITY});
+    m.out.heading.assign(count, Bounds{INFINITY, -INFINITY});
   }
   detail::LateralScratch& scratch = cache->lateral_scratch;
   // Sub-horizon breakpoints (in steps): every lateral_refresh_steps, and the decision instants.
@@ -168,9 +182,6 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
     return switches && std::find(decisions.begin(), decisions.end(), at) != decisions.end();
   };
 
-  LateralTrack out;
-  out.y.assign(count, Bounds{INFINITY, -INFINITY});
-  out.heading.assign(count, Bounds{INFINITY, -INFINITY});
   // The heading of the model's second state at grid step k: w / v in the rate form. The model
   // runs only while the speed tube is >= lateral_min_speed (else the kinematic bound takes
   // over), so v(t_k) >= lateral_min_speed > 0 there.
@@ -182,16 +193,13 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
     const double hi = std::max(second[1] / v[0], second[1] / v[1]);
     return Bounds{rounding::down(lo), rounding::up(hi)};
   };
-  const auto record = [&](std::size_t k, std::size_t lane, const Bounds& ey, const Bounds& heading) {
-    out.y[k] = hull(out.y[k], add(ey, lane_center(static_cast<int>(lane), lane_width)));
-    out.heading[k] = hull(out.heading[k], heading);  // straight road: psi_L = 0
+  const auto record = [&](std::size_t k, ModeRun& m, const Bounds& ey, const Bounds& heading) {
+    m.out.y[k] = add(ey, lane_center(m.lane, lane_width));
+    m.out.heading[k] = heading;  // straight road: psi_L = 0
   };
-  // Novel method: one fixed basis per lane for the whole horizon (no wrapping at refreshes), with
+  // Novel method: one fixed basis per mode for the whole horizon (no wrapping at refreshes), with
   // the centre A0 at the middle of the parameter box over the whole horizon.
-  std::vector<std::optional<lpvbox::detail::FixedBasisRunner>>& runner = scratch.runners;
-  runner.clear();
-  runner.resize(n_lanes);
-  std::shared_ptr<const MetzlerTransform> transform;  // of A0, shared by every lane's runner
+  std::shared_ptr<const MetzlerTransform> transform;  // of A0, shared by every mode's runner
   Eigen::Matrix2d A0;
   {
     Bounds all{INFINITY, -INFINITY};
@@ -210,13 +218,11 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   };
   const InputBounds& input = cache->lateral_input(options.omega_y);
   // The Lyapunov bound of the rate form (lateral_lyapunov.hpp; not for the naive baseline), in
-  // either form (the spec's second state psi is w / v): per lane, level[lane] bounds
+  // either form (the spec's second state psi is w / v): per mode, its level bounds
   // W = sqrt(e^T P e), e = [y - y_L, w], at the start of the current piece. P is chosen for the
   // largest |rho| of the horizon (rounded up to a multiple of 0.5, at most 4, beyond which no
   // common P decays); each piece certifies its own rate for its own rho.
   const LateralLyapunov* form = nullptr;
-  std::vector<double>& level = scratch.level;
-  level.assign(n_lanes, INFINITY);
   if (options.method != Method::naive && std::isfinite(options.max_acceleration)) {
     double v_lo = INFINITY;
     for (const Bounds& v : own.v_tube) v_lo = std::min(v_lo, v[0]);
@@ -228,32 +234,31 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   }
   const double gain = form != nullptr ? rounding::up(form->input_gain * options.omega_y) : 0.0;
   const auto reanchor = [&]() {
-    // A switch to a neighbouring lane: e in the new frame is e + (y_old - y_new, 0).
-    std::vector<std::optional<Box>> next = box;
-    for (std::size_t lane = 0; lane < n_lanes; ++lane) {
-      for (const int delta : {-1, 1}) {
-        const int from = static_cast<int>(lane) + delta;
-        if (from < 0 || from >= lanes || !box[static_cast<std::size_t>(from)]) continue;
-        const Box& b = *box[static_cast<std::size_t>(from)];
-        const double shift = lane_center(from, lane_width) - lane_center(static_cast<int>(lane), lane_width);
-        const Bounds ey = add(Bounds{b.lower(0), b.upper(0)}, shift);
-        Box moved(Eigen::Vector2d(ey[0], b.lower(1)), Eigen::Vector2d(ey[1], b.upper(1)));
-        if (!next[lane]) {
-          next[lane] = moved;
-        } else {
-          next[lane]->lower = next[lane]->lower.cwiseMin(moved.lower);
-          next[lane]->upper = next[lane]->upper.cwiseMax(moved.upper);
-        }
+    // Every mode splits: it keeps its lane (its run goes on), or switches to a neighbouring lane,
+    // where e in the new frame is e + (y_old - y_new, 0) and a new run starts from that box
+    // (its level too). The children follow their parent, so the order is the same in both forms.
+    std::vector<ModeRun> next;
+    next.reserve(3 * modes.size());
+    for (ModeRun& m : modes) {
+      const ModeRun& kept = next.emplace_back(std::move(m));
+      for (const int lane : {kept.lane - 1, kept.lane + 1}) {
+        if (lane < 0 || lane >= lanes) continue;
+        ModeRun moved;
+        moved.lane = lane;
+        moved.out.lanes = kept.out.lanes;
+        moved.out.y = kept.out.y;  // the rows so far are the parent's
+        moved.out.heading = kept.out.heading;
+        const double shift = lane_center(kept.lane, lane_width) - lane_center(lane, lane_width);
+        const Bounds ey = add(Bounds{kept.e.lower(0), kept.e.upper(0)}, shift);
+        moved.e = Box(Eigen::Vector2d(ey[0], kept.e.lower(1)), Eigen::Vector2d(ey[1], kept.e.upper(1)));
+        next.push_back(std::move(moved));
       }
     }
-    box = std::move(next);
-    for (auto& r : runner) r.reset();  // the boxes changed: new runs from them
-    std::fill(level.begin(), level.end(), INFINITY);  // and new levels, from the boxes
+    for (ModeRun& m : next) m.out.lanes.push_back(m.lane);
+    modes = std::move(next);
   };
   if (is_decision(0.0)) reanchor();
-  for (std::size_t lane = 0; lane < n_lanes; ++lane) {
-    if (box[lane]) record(0, lane, {box[lane]->lower(0), box[lane]->upper(0)}, heading0);
-  }
+  for (ModeRun& m : modes) record(0, m, {m.e.lower(0), m.e.upper(0)}, heading0);
   bool kinematic = false;
   TimeSeries& lo = scratch.lo;  // one piece's rows
   TimeSeries& hi = scratch.hi;
@@ -284,14 +289,14 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
     }
     const double decay = decays[b];
     // The piece depends on the speed interval only (A0 and the options fixed): the lanes share
-    // it, looked up at the first lane that needs it (and vehicles with the same interval).
+    // it, looked up at the first mode that needs it (and vehicles with the same interval).
     const PolytopicPredictor* piece = nullptr;
-    for (std::size_t lane = 0; lane < n_lanes; ++lane) {
-      if (!box[lane]) continue;
-      Box& e = *box[lane];
+    for (ModeRun& m : modes) {
+      Box& e = m.e;
+      std::optional<lpvbox::detail::FixedBasisRunner>& runner = m.runner;
       if (kinematic) {
-        runner[lane].reset();
-        level[lane] = INFINITY;
+        runner.reset();
+        m.level = INFINITY;
         // |dy/dt| <= |v| + omega_y whatever the heading; the heading is only known to be an angle.
         const double rate = std::max(std::abs(speed[0]), std::abs(speed[1])) + options.omega_y;
         for (Eigen::Index j = 1; j <= chunk_steps; ++j) {
@@ -299,7 +304,7 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
           const Bounds ey{rounding::down(e.lower(0) - grow), rounding::up(e.upper(0) + grow)};
           const double at = integer_chunk ? a + static_cast<double>(j) : z;
           if (ends_on_grid)
-            record(static_cast<std::size_t>(at), lane, ey, {-std::numbers::pi, std::numbers::pi});
+            record(static_cast<std::size_t>(at), m, ey, {-std::numbers::pi, std::numbers::pi});
           if (j == chunk_steps) {
             e.lower = Eigen::Vector2d(ey[0], -std::numbers::pi);
             e.upper = Eigen::Vector2d(ey[1], std::numbers::pi);
@@ -313,8 +318,8 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
           scratch.A0 = A0;  // no reallocation after the first run
           transform = cache->prediction.metzler_transform(scratch.A0);
         }
-        if (!runner[lane]) {
-          runner[lane].emplace(transform, e, cache->prediction.integrator(options.integrator, 2),
+        if (!runner) {
+          runner.emplace(transform, e, cache->prediction.integrator(options.integrator, 2),
                                options.integrator, lateral_hint);
         }
         if (piece == nullptr) {
@@ -329,11 +334,11 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
         // Rows 0..chunk_steps-1 of lo / hi: the ends of the steps (the start is e).
         lo.resize(chunk_steps, 2);
         hi.resize(chunk_steps, 2);
-        if (!runner[lane]->advance(*piece, chunk_dt, chunk_steps, lo, hi)) {
+        if (!runner->advance(*piece, chunk_dt, chunk_steps, lo, hi)) {
           throw NumericalError("the lateral bounds overflowed to infinity");
         }
       } else {
-        runner[lane].reset();
+        runner.reset();
         const LpvSystem system = system_of(speed, e);
         detail::ModelRun run = detail::run_model(system, options, invariant, chunk_dt, chunk_steps, &cache->prediction);
         lo = run.lower.bottomRows(chunk_steps);
@@ -350,10 +355,10 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
           rate_box.lower(1) = w[0];
           rate_box.upper(1) = w[1];
         }
-        const double start = std::min(level[lane], level_of(*form, rate_box));
+        const double start = std::min(m.level, level_of(*form, rate_box));
         const double elapsed = static_cast<double>(chunk_steps) * chunk_dt;
-        level[lane] = level_after(start, decay, gain, {rounding::down(elapsed), rounding::up(elapsed)});
-        const double w = std::max(start, level[lane]);
+        m.level = level_after(start, decay, gain, {rounding::down(elapsed), rounding::up(elapsed)});
+        const double w = std::max(start, m.level);
         // |e_j| <= W sqrt((P^-1)_jj); in the spec's form |psi| = |w| / v <= that / v_lo.
         const double r0 = rounding::up(w * form->radius(0));
         const double r1 = rate_form ? rounding::up(w * form->radius(1))
@@ -369,13 +374,16 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
         const double at = integer_chunk ? a + static_cast<double>(j) : z;
         if (ends_on_grid) {
           const auto k = static_cast<std::size_t>(at);
-          record(k, lane, {lo(j - 1, 0), hi(j - 1, 0)}, heading_of(k, {lo(j - 1, 1), hi(j - 1, 1)}));
+          record(k, m, {lo(j - 1, 0), hi(j - 1, 0)}, heading_of(k, {lo(j - 1, 1), hi(j - 1, 1)}));
         }
       }
       e.lower = lo.row(chunk_steps - 1).transpose();
       e.upper = hi.row(chunk_steps - 1).transpose();
     }
   }
+  LateralTrack out;
+  out.modes.reserve(modes.size());
+  for (ModeRun& m : modes) out.modes.push_back(std::move(m.out));
   return out;
 }
 
@@ -406,14 +414,30 @@ LateralTrack detail::predict_lateral_on(const ObservedVehicle& vehicle,
   // trajectories, so their intersection does.
   Bounds speed{INFINITY, -INFINITY};
   for (const Bounds& v : own.v_tube) speed = hull(speed, v);
-  if (!std::isfinite(options.max_acceleration) || !(speed[0] < speed[1])) return spec_form;
-  const LateralTrack rate =
-      predict_lateral_in(vehicle, own, lanes, lane_width, decisions, options, cache, true, decays);
-  for (std::size_t k = 0; k < spec_form.y.size(); ++k) {
-    for (auto [out, other] : {std::pair{&spec_form.y[k], &rate.y[k]},
-                              std::pair{&spec_form.heading[k], &rate.heading[k]}}) {
-      (*out)[0] = std::max((*out)[0], (*other)[0]);
-      (*out)[1] = std::min((*out)[1], (*other)[1]);
+  if (std::isfinite(options.max_acceleration) && speed[0] < speed[1]) {
+    const LateralTrack rate =
+        predict_lateral_in(vehicle, own, lanes, lane_width, decisions, options, cache, true, decays);
+    LPVBOX_DEMAND(rate.modes.size() == spec_form.modes.size());
+    for (std::size_t j = 0; j < spec_form.modes.size(); ++j) {  // the same hypotheses, in order
+      LateralMode& mode = spec_form.modes[j];
+      const LateralMode& other = rate.modes[j];
+      for (std::size_t k = 0; k < mode.y.size(); ++k) {
+        for (auto [out, by] : {std::pair{&mode.y[k], &other.y[k]},
+                               std::pair{&mode.heading[k], &other.heading[k]}}) {
+          (*out)[0] = std::max((*out)[0], (*by)[0]);
+          (*out)[1] = std::min((*out)[1], (*by)[1]);
+        }
+      }
+    }
+  }
+  // The hull over the modes.
+  const std::size_t count = spec_form.modes.front().y.size();
+  spec_form.y.assign(count, Bounds{INFINITY, -INFINITY});
+  spec_form.heading.assign(count, Bounds{INFINITY, -INFINITY});
+  for (const LateralMode& mode : spec_form.modes) {
+    for (std::size_t k = 0; k < count; ++k) {
+      spec_form.y[k] = hull(spec_form.y[k], mode.y[k]);
+      spec_form.heading[k] = hull(spec_form.heading[k], mode.heading[k]);
     }
   }
   return spec_form;

@@ -24,7 +24,7 @@ struct TrafficPredictor::State {
   HighwayPredictionOptions options;
   detail::TrafficSetup setup;
   std::vector<LongitudinalTrack> base_tracks;
-  std::vector<std::vector<StateBox>> base_boxes;
+  std::vector<detail::VehicleBoxes> base_boxes;
   // Set-ups shared by the calls (Phi, changes of coordinates, lateral pieces): pure
   // memoisation, so a call that finds it busy (another thread) uses a cache of its own.
   std::mutex cache_mutex;
@@ -80,6 +80,11 @@ TrafficPrediction TrafficPredictor::predict(const EgoPlan& plan) const {
   out.dt = s.options.dt;
   out.ids.resize(n);
   out.boxes.resize(n);
+  out.modes.resize(n);
+  const auto put = [&](std::size_t i, detail::VehicleBoxes boxes) {
+    out.boxes[i] = std::move(boxes.boxes);
+    out.modes[i] = std::move(boxes.modes);
+  };
   for (std::size_t rank = 0; rank < n; ++rank) {
     const std::size_t i = s.setup.order[rank];
     out.ids[i] = s.snapshot.vehicles[i].id;
@@ -103,15 +108,15 @@ TrafficPrediction TrafficPredictor::predict(const EgoPlan& plan) const {
       if (may_overtake && detail::grow_ego_presence(ego, s.setup.lanes[i], s.base_tracks[i], probe)) {
         LongitudinalTrack& track = replanned[i].emplace(s.base_tracks[i]);
         detail::overtaking_fixed_point(s.snapshot, s.setup, i, fronts, ego, s.options, cache, track);
-        out.boxes[i] = detail::vehicle_boxes(s.snapshot, s.setup, i, track, s.options, cache);
+        put(i, detail::vehicle_boxes(s.snapshot, s.setup, i, track, s.options, cache));
       } else {
-        out.boxes[i] = s.base_boxes[i];
+        put(i, s.base_boxes[i]);
       }
       continue;
     }
     LongitudinalTrack& track = replanned[i].emplace(detail::predict_track(s.snapshot, s.setup, i, fronts, s.options, cache));
     if (may_overtake) detail::overtaking_fixed_point(s.snapshot, s.setup, i, fronts, ego, s.options, cache, track);
-    out.boxes[i] = detail::vehicle_boxes(s.snapshot, s.setup, i, track, s.options, cache);
+    put(i, detail::vehicle_boxes(s.snapshot, s.setup, i, track, s.options, cache));
   }
   return out;
 }

@@ -143,20 +143,30 @@ LongitudinalTrack predict_track(const TrafficSnapshot& snapshot, const TrafficSe
   return predict_longitudinal_on(vehicle, sorted, setup.steps, options, &cache, sorted_present);
 }
 
-std::vector<StateBox> vehicle_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
-                                    std::size_t vehicle_index, const LongitudinalTrack& track,
-                                    const HighwayPredictionOptions& options, HighwayCache& cache) {
+VehicleBoxes vehicle_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                           std::size_t vehicle_index, const LongitudinalTrack& track,
+                           const HighwayPredictionOptions& options, HighwayCache& cache) {
   const LateralTrack lateral =
       predict_lateral_on(snapshot.vehicles[vehicle_index], track, snapshot.lanes,
                          snapshot.lane_width, setup.decisions, options, &cache);
-  std::vector<StateBox> boxes(static_cast<std::size_t>(setup.steps + 1));
-  for (std::size_t k = 0; k < boxes.size(); ++k) {
-    boxes[k].x = track.x[k];
-    boxes[k].v = track.v[k];
-    boxes[k].y = lateral.y[k];
-    boxes[k].heading = lateral.heading[k];
+  const auto rows = [&](const std::vector<Bounds>& y, const std::vector<Bounds>& heading) {
+    std::vector<StateBox> boxes(static_cast<std::size_t>(setup.steps + 1));
+    for (std::size_t k = 0; k < boxes.size(); ++k) {
+      boxes[k].x = track.x[k];  // the longitudinal track is common to the modes
+      boxes[k].v = track.v[k];
+      boxes[k].y = y[k];
+      boxes[k].heading = heading[k];
+    }
+    return boxes;
+  };
+  VehicleBoxes out;
+  out.boxes = rows(lateral.y, lateral.heading);
+  if (lateral.modes.size() > 1) {
+    for (const LateralMode& mode : lateral.modes) {
+      out.modes.push_back({mode.lanes, rows(mode.y, mode.heading)});
+    }
   }
-  return boxes;
+  return out;
 }
 
 bool ego_may_overtake(const TrafficSnapshot& snapshot, const TrafficSetup& setup,

@@ -66,9 +66,15 @@ LongitudinalTrack predict_track(const TrafficSnapshot& snapshot, const TrafficSe
                                 const HighwayPredictionOptions& options, HighwayCache& cache,
                                 std::vector<std::vector<char>> present = {});
 
+/// One vehicle's boxes and its modes (TrafficPrediction: empty with a single hypothesis).
+struct VehicleBoxes {
+  std::vector<StateBox> boxes;
+  std::vector<PredictedMode> modes;
+};
+
 /// One vehicle's boxes (k = 0..K) from its final longitudinal track: its lateral prediction
-/// (bounded by the track's speeds) with the track's x and v.
-std::vector<StateBox> vehicle_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+/// (bounded by the track's speeds) with the track's x and v, per mode and their hull.
+VehicleBoxes vehicle_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
                                     std::size_t vehicle_index, const LongitudinalTrack& track,
                                     const HighwayPredictionOptions& options, HighwayCache& cache);
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <utility>
 
 namespace lpvbox::highway {
 namespace {
@@ -64,6 +65,7 @@ TrafficPrediction predict_traffic(const TrafficSnapshot& snapshot, const Highway
   out.dt = options.dt;
   out.ids.resize(n);
   out.boxes.resize(n);
+  out.modes.resize(n);
   for (std::size_t rank = 0; rank < n; ++rank) {
     const std::size_t i = setup.order[rank];
     std::vector<const LongitudinalTrack*> fronts;
@@ -75,7 +77,9 @@ TrafficPrediction predict_traffic(const TrafficSnapshot& snapshot, const Highway
     if (ego && detail::ego_may_overtake(snapshot, setup, i, *ego)) {
       detail::overtaking_fixed_point(snapshot, setup, i, fronts, *ego, options, cache, tracks[i]);
     }
-    out.boxes[i] = detail::vehicle_boxes(snapshot, setup, i, tracks[i], options, cache);
+    detail::VehicleBoxes boxes = detail::vehicle_boxes(snapshot, setup, i, tracks[i], options, cache);
+    out.boxes[i] = std::move(boxes.boxes);
+    out.modes[i] = std::move(boxes.modes);
   }
   return out;
 }

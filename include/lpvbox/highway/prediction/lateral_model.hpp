@@ -34,15 +34,28 @@ LpvSystem lateral_system(const Bounds& speed, const Box& e0, const HighwayPredic
 /// box. Requires \f$\underline v > 0\f$.
 LpvSystem lateral_rate_system(const Bounds& speed, const Box& e0, const HighwayPredictionOptions& options);
 
-/// Predicted lateral bounds (road frame) at the grid times.
-struct LateralTrack {
-  std::vector<Bounds> y, heading;  ///< K + 1 rows
+/// One lane hypothesis of a vehicle: the lanes it follows, `lanes[0]` from t0 and `lanes[j]`
+/// from the j-th lane-change decision instant of the horizon on (one entry per instant, the
+/// same lane when it keeps it), and the lateral bounds of the trajectories that follow them.
+struct LateralMode {
+  std::vector<int> lanes;
+  std::vector<Bounds> y, heading;  ///< K + 1 rows (road frame)
 };
 
-/// Predicts y and heading: per lane a box in that lane's frame, run piecewise over sub-horizons
-/// (speed bounds refreshed from `own`, the vehicle's longitudinal track), re-anchored at every
-/// lane-change decision instant into the neighbouring lanes when the vehicle may change lanes;
-/// the output is the hull over the lanes. `workspace` (made for these options) shares the set-up
+/// Predicted lateral bounds (road frame) at the grid times.
+struct LateralTrack {
+  std::vector<Bounds> y, heading;  ///< K + 1 rows: the hull of the modes
+  /// One per lane hypothesis (at least one): every trajectory of the model lies, at every
+  /// step, in the mode whose `lanes` it follows, so in the union of the modes.
+  std::vector<LateralMode> modes;
+};
+
+/// Predicts y and heading: per lane hypothesis (a followed lane of `vehicle.target_lane`, then,
+/// when the vehicle may change lanes, the same lane or a neighbour at every decision instant) a
+/// box in the frame of its current lane, run piecewise over sub-horizons (speed bounds refreshed
+/// from `own`, the vehicle's longitudinal track), re-anchored into the new lane's frame where the
+/// hypothesis switches; the hypotheses share their common prefix. `y` and `heading` are the hull
+/// over the modes. `workspace` (made for these options) shares the set-up
 /// of the models across calls; the result is the same without it.
 LateralTrack predict_lateral(const ObservedVehicle& vehicle, const LongitudinalTrack& own,
                              int lanes, double lane_width, const std::vector<double>& decisions,

@@ -62,6 +62,14 @@ struct StateBox {
   std::array<double, 2> x{}, y{}, v{}, heading{};  ///< [lower, upper] each
 };
 
+/// One lane hypothesis of a vehicle (spec/highway.md, `modes` of trajectories.json): the lanes
+/// it follows, `lanes[0]` from t0 and `lanes[j]` from the j-th lane-change decision instant of
+/// the horizon on, and the boxes (k = 0..K) of the trajectories that follow them.
+struct PredictedMode {
+  std::vector<int> lanes;
+  std::vector<StateBox> boxes;
+};
+
 /// Predicted boxes of every other vehicle: boxes[i][k] at t0 + k dt, k = 0..K, vehicle order
 /// as in TrafficSnapshot::vehicles.
 struct TrafficPrediction {
@@ -69,6 +77,10 @@ struct TrafficPrediction {
   double dt = 0.0;
   std::vector<int> ids;
   std::vector<std::vector<StateBox>> boxes;
+  /// Per vehicle, its lane hypotheses when there are several (its followed lane uncertain;
+  /// empty otherwise): every trajectory lies at every step in the union of their boxes, and
+  /// boxes[i][k] is their hull.
+  std::vector<std::vector<PredictedMode>> modes;
 };
 
 }  // namespace lpvbox::highway
