@@ -10,6 +10,30 @@
 #include <utility>
 
 namespace lpvbox::highway {
+namespace {
+
+/// The component of `z` farthest outside `box` (its excess may be <= 0: inside); NaN bounds
+/// contain nothing (an infinite excess).
+std::optional<ContainmentMiss> farthest_miss(const VehicleState& z, const StateBox& box, double t0,
+                                             double t, int id) {
+  const std::array<std::pair<std::string_view, std::pair<double, const std::array<double, 2>*>>, 4>
+      components{{{"x", {z.x, &box.x}},
+                  {"y", {z.y, &box.y}},
+                  {"v", {z.v, &box.v}},
+                  {"heading", {z.heading, &box.heading}}}};
+  std::optional<ContainmentMiss> worst;
+  for (const auto& [name, pair] : components) {
+    const auto& [value, bounds] = pair;
+    const double lower = (*bounds)[0];
+    const double upper = (*bounds)[1];
+    double excess = std::max(lower - value, value - upper);
+    if (std::isnan(lower) || std::isnan(upper)) excess = std::numeric_limits<double>::infinity();
+    if (!worst || excess > worst->excess) worst = ContainmentMiss{t0, t, id, name, value, lower, upper, excess};
+  }
+  return worst;
+}
+
+}  // namespace
 
 ContainmentReport check_containment(const Episode& episode, double tolerance) {
   ContainmentReport report;
@@ -34,30 +58,25 @@ ContainmentReport check_containment(const Episode& episode, double tolerance) {
         const long long s = s0 + static_cast<long long>(k);
         if (s > last || static_cast<long long>(k) > reach) break;
         const VehicleState& z = episode.states[static_cast<std::size_t>(s)][found->second];
-        const StateBox& box = boxes[k];
-        const std::array<std::pair<std::string_view, std::pair<double, const std::array<double, 2>*>>,
-                         4>
-            components{{{"x", {z.x, &box.x}},
-                        {"y", {z.y, &box.y}},
-                        {"v", {z.v, &box.v}},
-                        {"heading", {z.heading, &box.heading}}}};
+        const double t = episode.t[static_cast<std::size_t>(s)];
         ++report.checked;
-        bool outside = false;
-        for (const auto& [name, pair] : components) {
-          const auto& [value, bounds] = pair;
-          const double lower = (*bounds)[0];
-          const double upper = (*bounds)[1];
-          // NaN bounds contain nothing: counted, with an infinite excess.
-          double excess = std::max(lower - value, value - upper);
-          if (std::isnan(lower) || std::isnan(upper)) excess = std::numeric_limits<double>::infinity();
-          if (!(excess > tolerance)) continue;
-          outside = true;
-          if (!report.worst || excess > report.worst->excess) {
-            report.worst = ContainmentMiss{prediction.t0, episode.t[static_cast<std::size_t>(s)],
-                                           prediction.ids[v], name, value, lower, upper, excess};
+        const std::optional<ContainmentMiss> miss = farthest_miss(z, boxes[k], prediction.t0, t, prediction.ids[v]);
+        std::optional<ContainmentMiss> mode_miss;  // the mode the truth is nearest to, if in none
+        if (v < prediction.modes.size() && !prediction.modes[v].empty()) {
+          for (const PredictedMode& mode : prediction.modes[v]) {
+            const std::optional<ContainmentMiss> m = farthest_miss(z, mode.boxes[k], prediction.t0, t, prediction.ids[v]);
+            if (!m || !(m->excess > tolerance)) {
+              mode_miss.reset();
+              break;
+            }
+            if (!mode_miss || m->excess < mode_miss->excess) mode_miss = m;
           }
         }
-        if (outside) ++report.outside;
+        const std::optional<ContainmentMiss> counted = miss && miss->excess > tolerance ? miss : mode_miss;
+        if (!counted) continue;
+        ++report.outside;
+        if (!(miss && miss->excess > tolerance)) ++report.outside_modes;
+        if (!report.worst || counted->excess > report.worst->excess) report.worst = counted;
       }
     }
   }

@@ -137,6 +137,19 @@ std::string trajectories_to_json(const Episode& episode, const EpisodeMetrics& m
       boxes[std::to_string(prediction.ids[v])] = std::move(rows);
     }
     item["boxes"] = std::move(boxes);
+    // spec/highway.md: `modes` for the vehicles whose followed lane is uncertain, when any is.
+    Json modes = Json::object();
+    for (std::size_t v = 0; v < prediction.modes.size(); ++v) {
+      if (prediction.modes[v].empty()) continue;
+      Json list = Json::array();
+      for (const PredictedMode& mode : prediction.modes[v]) {
+        Json rows = Json::array();
+        for (const StateBox& box : mode.boxes) rows.push_back(state_box(box));
+        list.push_back(Json{{"lanes", mode.lanes}, {"boxes", std::move(rows)}});
+      }
+      modes[std::to_string(prediction.ids[v])] = std::move(list);
+    }
+    if (!modes.empty()) item["modes"] = std::move(modes);
     predictions.push_back(std::move(item));
   }
   root["predictions"] = std::move(predictions);

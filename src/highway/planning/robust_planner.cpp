@@ -281,9 +281,21 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
     for (long long k = 1; k <= steps && !c.constraint; ++k) {
       const auto ku = static_cast<std::size_t>(k);
       for (std::size_t i = 0; i < c.prediction.boxes.size(); ++i) {
-        const StateBox& box = c.prediction.boxes[i][ku];
-        if (!may_overlap(c.plan.states[ku], box, o.margin)) continue;
-        c.constraint = ConstrainingBox{c.sequence, c.prediction.ids[i], k, box};
+        const StateBox& hull = c.prediction.boxes[i][ku];
+        if (!may_overlap(c.plan.states[ku], hull, o.margin)) continue;
+        // The worst case is the union of the modes (spec/highway.md), not their hull: the
+        // first mode that may overlap is the constraint; none: this vehicle is no constraint.
+        const StateBox* box = &hull;
+        if (i < c.prediction.modes.size() && !c.prediction.modes[i].empty()) {
+          box = nullptr;
+          for (const PredictedMode& mode : c.prediction.modes[i]) {
+            if (!may_overlap(c.plan.states[ku], mode.boxes[ku], o.margin)) continue;
+            box = &mode.boxes[ku];
+            break;
+          }
+          if (box == nullptr) continue;
+        }
+        c.constraint = ConstrainingBox{c.sequence, c.prediction.ids[i], k, *box};
         c.crash_level = static_cast<int>((k + per_decision - 1) / per_decision);
         c.crash_step = k;
         break;

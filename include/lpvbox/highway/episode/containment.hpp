@@ -25,11 +25,14 @@ struct ContainmentMiss {
 /// Counts over every (prediction, vehicle, step) whose time the episode reaches.
 struct ContainmentReport {
   long long checked = 0;  ///< boxes compared with the truth
-  long long outside = 0;  ///< boxes with a component outside by more than the tolerance
+  /// Boxes with a component outside by more than the tolerance, or, for a vehicle with modes,
+  /// where no mode's box contains the truth (spec/highway.md: the union of the modes does).
+  long long outside = 0;
+  long long outside_modes = 0;  ///< of `outside`: inside the hull but in no mode
   std::optional<ContainmentMiss> worst;  ///< the largest excess, over all components
 };
 
-/// Compares every predicted box with the truth; with a planner (episode.plans not empty) only the
+/// Compares every predicted box, and the union of the modes' boxes, with the truth; with a planner (episode.plans not empty) only the
 /// boxes up to the next decision, k <= decision_steps: a prediction assumes the ego follows the
 /// sequence just planned, which it does only until it decides again. A component counts as
 /// outside when it exceeds its bound by more than `tolerance` (default 1e-9: the truth's own
