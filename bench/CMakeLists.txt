@@ -54,6 +54,12 @@ add_executable(measure_highway_containment measure_highway_containment.cpp)
 target_link_libraries(measure_highway_containment PRIVATE lpvbox::highway)
 lpvbox_set_warnings(measure_highway_containment)
 
+# Issue 19: the robust planner over many seeds of four traffic families (collisions, safe
+# decisions, speed, latency, per-mode box widths, containment); prints docs/planner.md's table.
+add_executable(measure_planner_families measure_planner_families.cpp)
+target_link_libraries(measure_planner_families PRIVATE lpvbox::highway)
+lpvbox_set_warnings(measure_planner_families)
+
 # Issue 24: outcomes of predict and certify on 10 000 random models with extreme entries (target:
 # 0 inverted boxes, 0 internal errors). Prints a table; not a Google Benchmark program, not run
 # in CI.

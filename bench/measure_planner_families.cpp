@@ -1,0 +1,173 @@
+/// @file
+/// Issue 19: the robust planner over many seeds of the four traffic families of the issue
+/// (docs/planner.md, "Traffic families"). Not a Google Benchmark program and not run in CI: it
+/// prints one table row per family.
+///
+///   measure_planner_families [--seeds N] [--first-seed S] [--family NAME|all] [--threads T]
+///
+/// Families (20 s episodes, the ego in lane 1 at x = 0 and 25 m/s, random traffic ahead with
+/// lane changes, `traffic` spacing as spec/highway.md, the novel predictor, lane model `model`):
+/// - D80: 3 lanes, 10 vehicles, 80 m per lane (highway-env density 1), target speeds 20-30;
+/// - D40: 3 lanes, 10 vehicles, 40 m (density 2), target speeds 10-30;
+/// - L85: 4 lanes, 50 vehicles, 85 m (density 1), target speeds 20-30;
+/// - L42: 4 lanes, 50 vehicles, 42 m (density 2), target speeds 10-30.
+/// Columns: episodes with a collision (and collisions), safe decisions (plans[].safe), the ego's
+/// mean speed, the decisions' latency (wall clock: median and maximum over every decision of
+/// the family), the share of per-mode boxes (the modes of a vehicle with several, else its box)
+/// whose y is wider than a lane, and the boxes of the first decision period (k <= 15, the steps
+/// the ego follows the plan the prediction assumed) that miss the truth.
+
+#include <lpvbox/highway/episode/containment.hpp>
+#include <lpvbox/highway/episode/episode_metrics.hpp>
+#include <lpvbox/highway/episode/prediction_callback.hpp>
+#include <lpvbox/highway/episode/simulation.hpp>
+#include <lpvbox/highway/planning/robust_planner.hpp>
+#include <lpvbox/highway/traffic/scenario.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace {
+
+using namespace lpvbox::highway;
+
+struct Family {
+  std::string_view name;
+  int lanes;
+  int count;
+  double spacing;
+  bool slow_speeds;  // target speeds {10, ..., 30} instead of the default {20, 25, 30}
+};
+
+constexpr Family kFamilies[] = {{"D80", 3, 10, 80.0, false},
+                                {"D40", 3, 10, 40.0, true},
+                                {"L85", 4, 50, 85.0, false},
+                                {"L42", 4, 50, 42.0, true}};
+
+Scenario scenario_of(const Family& family, std::uint64_t seed) {
+  Scenario s;
+  s.name = std::string(family.name);
+  s.lanes = family.lanes;
+  s.seed = seed;
+  s.ego.lane = 1;
+  s.ego.x = 0.0;
+  s.ego.v = 25.0;
+  if (family.slow_speeds) s.ego.target_speeds = {10.0, 15.0, 20.0, 25.0, 30.0};
+  s.traffic = TrafficSpec{family.count, family.spacing};
+  return s;
+}
+
+struct Row {
+  int episodes = 0, collided = 0, collisions = 0;
+  long long decisions = 0, safe = 0;
+  double speed_sum = 0.0;
+  std::vector<double> latencies;
+  long long mode_boxes = 0, wide_mode_boxes = 0;
+  long long checked = 0, outside = 0;
+};
+
+void add_episode(const Episode& episode, Row& row) {
+  const EpisodeMetrics metrics = episode_metrics(episode);
+  ++row.episodes;
+  row.collided += metrics.collisions > 0 ? 1 : 0;
+  row.collisions += metrics.collisions;
+  row.speed_sum += metrics.average_speed;
+  for (const PlanDecision& plan : episode.plans) {
+    ++row.decisions;
+    row.safe += plan.safe ? 1 : 0;
+    row.latencies.push_back(plan.latency);
+  }
+  const auto wide = [](const StateBox& box) { return !(box.y[1] - box.y[0] <= 4.0); };  // NaN: wide
+  for (const TrafficPrediction& prediction : episode.predictions) {
+    for (std::size_t v = 0; v < prediction.boxes.size(); ++v) {
+      if (!prediction.modes[v].empty()) {
+        for (const PredictedMode& mode : prediction.modes[v]) {
+          for (const StateBox& box : mode.boxes) {
+            ++row.mode_boxes;
+            row.wide_mode_boxes += wide(box) ? 1 : 0;
+          }
+        }
+      } else {
+        for (const StateBox& box : prediction.boxes[v]) {
+          ++row.mode_boxes;
+          row.wide_mode_boxes += wide(box) ? 1 : 0;
+        }
+      }
+    }
+  }
+  const ContainmentReport report = check_containment(episode);  // k <= one decision period
+  row.checked += report.checked;
+  row.outside += report.outside;
+}
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+int run(int argc, char** argv) {
+  int seeds = 50, threads = 2;
+  std::uint64_t first = 0;
+  std::string family_name = "all";
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::runtime_error(std::string(arg) + ": expected a value");
+      return argv[++i];
+    };
+    if (arg == "--seeds") seeds = std::stoi(value());
+    else if (arg == "--first-seed") first = std::stoull(value());
+    else if (arg == "--family") family_name = value();
+    else if (arg == "--threads") threads = std::stoi(value());
+    else throw std::runtime_error("unknown option " + std::string(arg) +
+                                  " (expected --seeds, --first-seed, --family, --threads)");
+  }
+  std::printf("| family | episodes with a collision | safe decisions | ego mean speed | latency median / max "
+              "| per-mode boxes wider than a lane | first-period boxes missing the truth |\n"
+              "|---|---|---|---|---|---|---|\n");
+  bool found = false;
+  for (const Family& family : kFamilies) {
+    if (family_name != "all" && family_name != family.name) continue;
+    found = true;
+    Row row;
+    for (int s = 0; s < seeds; ++s) {
+      const Scenario scenario = scenario_of(family, first + static_cast<std::uint64_t>(s));
+      PlannerOptions options = planner_options(scenario);
+      options.threads = threads;
+      const RobustPlanner planner(options);
+      add_episode(simulate(scenario, make_prediction_callback(scenario), {}, &planner), row);
+    }
+    const double max_latency =
+        row.latencies.empty() ? 0.0 : *std::max_element(row.latencies.begin(), row.latencies.end());
+    std::printf("| %s (seeds %llu-%llu) | %d/%d (%d collisions) | %lld/%lld (%.1f %%) | %.2f m/s | %.1f / %.1f ms "
+                "| %.1f %% | %lld of %lld |\n",
+                std::string(family.name).c_str(), static_cast<unsigned long long>(first),
+                static_cast<unsigned long long>(first + static_cast<std::uint64_t>(seeds) - 1), row.collided,
+                row.episodes, row.collisions, row.safe, row.decisions,
+                100.0 * static_cast<double>(row.safe) / static_cast<double>(std::max(row.decisions, 1LL)),
+                row.speed_sum / std::max(row.episodes, 1), 1e3 * median(row.latencies), 1e3 * max_latency,
+                100.0 * static_cast<double>(row.wide_mode_boxes) / static_cast<double>(std::max(row.mode_boxes, 1LL)),
+                row.outside, row.checked);
+    std::fflush(stdout);
+  }
+  if (!found) throw std::runtime_error("--family: " + family_name + " not in {D80, D40, L85, L42, all}");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "measure_planner_families: %s\n", e.what());
+    return 2;
+  }
+}
