@@ -56,6 +56,7 @@ add_executable(lpvbox_highway_tests
   highway/planning/test_robust_planner.cpp
   highway/planning/test_planner_scenarios.cpp
   highway/episode/test_simulation.cpp
+  highway/episode/test_containment.cpp
   highway/episode/test_prediction_callback.cpp
   highway/episode/test_bicycle_containment.cpp
   highway/episode/test_episode_metrics.cpp

@@ -118,8 +118,22 @@ struct Document {
   std::vector<VehicleDrawing> vehicles;  // the order of "vehicles", then the rest of "states"
   std::size_t prediction_count = 0;
   double t0 = 0.0;
-  std::map<std::string, std::vector<BoxRow>> boxes;
+  // Per vehicle, its series of boxes (one per step): its modes where the file has them
+  // (spec/highway.md: their union holds the vehicle), else its one series of hull boxes.
+  std::map<std::string, std::vector<std::vector<BoxRow>>> boxes;
 };
+
+/// One series of boxes (x and y of each step) at `at`.
+std::vector<BoxRow> read_box_rows(const json& rows, const std::string& at) {
+  if (!rows.is_array()) bad(at, "an array of boxes", rows);
+  std::vector<BoxRow> list;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const std::string row = at + "/" + std::to_string(k);
+    list.push_back({interval(field(rows[k], "x", row), row + "/x"),
+                    interval(field(rows[k], "y", row), row + "/y")});
+  }
+  return list;
+}
 
 Document read_document(const json& doc, std::size_t prediction) {
   Document out;
@@ -208,14 +222,19 @@ Document read_document(const json& doc, std::size_t prediction) {
   out.t0 = number(field(set, "t0", where), where + "/t0");
   const json& boxes = field(set, "boxes", where);
   if (!boxes.is_object()) bad(where + "/boxes", "an object {id: [box, ...]}", boxes);
-  for (const auto& [id, rows] : boxes.items()) {
-    const std::string at = where + "/boxes/" + id;
-    if (!rows.is_array()) bad(at, "an array of boxes", rows);
-    std::vector<BoxRow>& list = out.boxes[id];
-    for (std::size_t k = 0; k < rows.size(); ++k) {
-      const std::string row = at + "/" + std::to_string(k);
-      list.push_back({interval(field(rows[k], "x", row), row + "/x"),
-                      interval(field(rows[k], "y", row), row + "/y")});
+  for (const auto& [id, rows] : boxes.items())
+    out.boxes[id] = {read_box_rows(rows, where + "/boxes/" + id)};
+  if (const auto modes = set.find("modes"); modes != set.end()) {
+    if (!modes->is_object()) bad(where + "/modes", "an object {id: [mode, ...]}", *modes);
+    for (const auto& [id, list] : modes->items()) {
+      const std::string at = where + "/modes/" + id;
+      if (!list.is_array() || list.empty()) bad(at, "a non-empty array of modes", list);
+      std::vector<std::vector<BoxRow>>& series = out.boxes[id];
+      series.clear();
+      for (std::size_t m = 0; m < list.size(); ++m) {
+        const std::string mode = at + "/" + std::to_string(m);
+        series.push_back(read_box_rows(field(list[m], "boxes", mode), mode + "/boxes"));
+      }
     }
   }
   return out;
@@ -412,7 +431,9 @@ Picture build_picture(const json& trajectories, const ScenePictureOptions& optio
   // Boxes, latest first so that the early, small ones stay visible on top.
   bool clipped = false;
   std::size_t steps = 0;
-  for (const auto& [id, rows] : doc.boxes) steps = std::max(steps, rows.size());
+  for (const auto& [id, series] : doc.boxes) {
+    for (const std::vector<BoxRow>& rows : series) steps = std::max(steps, rows.size());
+  }
   const double horizon_steps = std::max(1.0, std::round(doc.horizon / doc.dt));
   const double grow_x = options.inflate_by_vehicle_size ? kHalfLength : 0.0;
   const double grow_y = options.inflate_by_vehicle_size ? kHalfWidth : 0.0;
@@ -424,36 +445,39 @@ Picture build_picture(const json& trajectories, const ScenePictureOptions& optio
     const Rgb colour = plasma(static_cast<double>(step) / horizon_steps);
     for (const VehicleDrawing& vehicle : doc.vehicles) {
       const auto it = doc.boxes.find(vehicle.id);
-      if (it == doc.boxes.end() || step >= it->second.size()) continue;
-      const BoxRow& box = it->second[step];
-      double bx0 = box.x[0] - grow_x;
-      double bx1 = box.x[1] + grow_x;
-      double by0 = box.y[0] - grow_y;
-      double by1 = box.y[1] + grow_y;
-      if (std::isnan(bx0) || std::isnan(bx1) || std::isnan(by0) || std::isnan(by1)) continue;
-      if (bx1 < view_x0 || bx0 > view_x1 || by1 < view_y0 || by0 > view_y1) {
-        clipped = true;
-        continue;
-      }
-      if (bx0 < view_x0 || bx1 > view_x1 || by0 < view_y0 || by1 > view_y1) clipped = true;
-      bx0 = std::max(bx0, view_x0);
-      bx1 = std::min(bx1, view_x1);
-      by0 = std::max(by0, view_y0);
-      by1 = std::min(by1, view_y1);
-      double px0 = frame.column(bx0);
-      double px1 = frame.column(bx1);
-      double py0 = frame.row(by0);
-      double py1 = frame.row(by1);
-      const auto widen = [](double& a, double& b) {
-        if (b - a < kMinBoxPixels) {
-          const double middle = 0.5 * (a + b);
-          a = middle - 0.5 * kMinBoxPixels;
-          b = middle + 0.5 * kMinBoxPixels;
+      if (it == doc.boxes.end()) continue;
+      for (const std::vector<BoxRow>& rows : it->second) {
+        if (step >= rows.size()) continue;
+        const BoxRow& box = rows[step];
+        double bx0 = box.x[0] - grow_x;
+        double bx1 = box.x[1] + grow_x;
+        double by0 = box.y[0] - grow_y;
+        double by1 = box.y[1] + grow_y;
+        if (std::isnan(bx0) || std::isnan(bx1) || std::isnan(by0) || std::isnan(by1)) continue;
+        if (bx1 < view_x0 || bx0 > view_x1 || by1 < view_y0 || by0 > view_y1) {
+          clipped = true;
+          continue;
         }
-      };
-      widen(px0, px1);
-      widen(py0, py1);
-      draw.rect(px0, py0, px1, py1, colour, kBoxAlpha, "box", true);
+        if (bx0 < view_x0 || bx1 > view_x1 || by0 < view_y0 || by1 > view_y1) clipped = true;
+        bx0 = std::max(bx0, view_x0);
+        bx1 = std::min(bx1, view_x1);
+        by0 = std::max(by0, view_y0);
+        by1 = std::min(by1, view_y1);
+        double px0 = frame.column(bx0);
+        double px1 = frame.column(bx1);
+        double py0 = frame.row(by0);
+        double py1 = frame.row(by1);
+        const auto widen = [](double& a, double& b) {
+          if (b - a < kMinBoxPixels) {
+            const double middle = 0.5 * (a + b);
+            a = middle - 0.5 * kMinBoxPixels;
+            b = middle + 0.5 * kMinBoxPixels;
+          }
+        };
+        widen(px0, px1);
+        widen(py0, py1);
+        draw.rect(px0, py0, px1, py1, colour, kBoxAlpha, "box", true);
+      }
     }
   }
 

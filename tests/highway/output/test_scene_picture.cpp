@@ -149,6 +149,24 @@ TEST(ScenePicture, SvgIsBalancedAndDrawsEveryElementOfTheFixture) {
   EXPECT_NE(svg.find("boxes: centre position"), std::string::npos);
 }
 
+TEST(ScenePicture, DrawsTheModesOfAVehicleInsteadOfTheirHull) {
+  // Vehicle 1 gets two modes (spec/highway.md `modes`): its hull split in two halves of y.
+  nlohmann::json doc = fixture();
+  nlohmann::json& set = doc["predictions"][0];
+  nlohmann::json lower = set["boxes"]["1"], upper = set["boxes"]["1"];
+  for (std::size_t k = 0; k < lower.size(); ++k) {
+    const double y0 = lower[k]["y"][0].get<double>(), y1 = lower[k]["y"][1].get<double>();
+    lower[k]["y"] = {y0, 0.5 * (y0 + y1)};
+    upper[k]["y"] = {0.5 * (y0 + y1), y1};
+  }
+  set["modes"]["1"] = {{{"lanes", {1, 1}}, {"boxes", lower}}, {{"lanes", {1, 2}}, {"boxes", upper}}};
+  const std::string svg = scene_svg(doc);
+  EXPECT_EQ(unbalanced_tag(svg), "");
+  EXPECT_EQ(count(svg, "class=\"box\""), 93U);  // 2 x 31 for vehicle 1, 31 for vehicle 2
+  doc["predictions"][0]["modes"]["1"] = nlohmann::json::array();
+  EXPECT_THROW((void)scene_svg(doc), InputError);  // a vehicle's modes cannot be empty
+}
+
 TEST(ScenePicture, ChoosesThePredictionSetAndSaysWhatItDraws) {
   const nlohmann::json doc = fixture();
   ScenePictureOptions options;

@@ -111,6 +111,24 @@ TEST(TrajectoriesWriter, ScriptedEpisodeHasExactlyTheSpecKeys) {
   EXPECT_EQ(root["truth"]["states"]["7"][1], json::array({101.0, 8.0, 23.0, 0.0}));
 }
 
+TEST(TrajectoriesWriter, ModesOfTheVehiclesWithSeveralLaneHypotheses) {
+  Episode episode = scripted_episode();
+  // No vehicle with modes: the set has no "modes" key (the spec's keys only).
+  EXPECT_FALSE(json::parse(trajectories_to_json(episode))["predictions"][0].contains("modes"));
+  TrafficPrediction& prediction = episode.predictions.front();
+  prediction.modes = {{PredictedMode{{2, 2}, {StateBox{{99.0, 101.0}, {7.5, 8.5}, {22.0, 24.0}, {-0.1, 0.1}}}},
+                       PredictedMode{{2, 1}, {StateBox{{99.0, 101.0}, {7.75, 8.25}, {22.0, 24.0}, {-0.1, 0.0}}}}}};
+  const json set = json::parse(trajectories_to_json(episode))["predictions"][0];
+  ASSERT_TRUE(set.contains("modes"));
+  const json& modes = set["modes"]["7"];
+  ASSERT_EQ(modes.size(), 2u);
+  EXPECT_EQ(modes[0]["lanes"], json::array({2, 2}));
+  EXPECT_EQ(modes[1]["lanes"], json::array({2, 1}));
+  EXPECT_EQ(modes[1]["boxes"][0]["y"], json::array({7.75, 8.25}));
+  EXPECT_EQ(modes[1]["boxes"][0]["heading"], json::array({-0.1, 0.0}));
+  EXPECT_EQ(set["boxes"]["7"][0]["y"], json::array({7.5, 8.5}));  // the hull, as given
+}
+
 TEST(TrajectoriesWriter, MetricsOfEveryFieldWithNullWhereNothing) {
   const json empty = json::parse(trajectories_to_json(planned_episode(), EpisodeMetrics{}))["metrics"];
   EXPECT_EQ(empty.size(), 8U);
