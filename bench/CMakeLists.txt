@@ -60,6 +60,11 @@ add_executable(measure_planner_families measure_planner_families.cpp)
 target_link_libraries(measure_planner_families PRIVATE lpvbox::highway)
 lpvbox_set_warnings(measure_planner_families)
 
+# Issue 19, item 3: the lateral box of a braking vehicle, the spec's form against the default.
+add_executable(measure_lateral_braking measure_lateral_braking.cpp)
+target_link_libraries(measure_lateral_braking PRIVATE lpvbox::highway)
+lpvbox_set_warnings(measure_lateral_braking)
+
 # Issue 24: outcomes of predict and certify on 10 000 random models with extreme entries (target:
 # 0 inverted boxes, 0 internal errors). Prints a table; not a Google Benchmark program, not run
 # in CI.

@@ -136,6 +136,12 @@ struct ModeRun {
   Box e;
   std::optional<lpvbox::detail::FixedBasisRunner> runner;
   double level = INFINITY;  // bound of W at the start of the current piece (restarts: infinity)
+  // The trajectories whose speed stayed >= lateral_min_speed (the fast branch, `e`) may still
+  // exist; the others (the slow branch) have road-frame y in `slow`, since step `since`.
+  bool fast = true;
+  bool slow_started = false;
+  Bounds slow{INFINITY, -INFINITY};
+  double since = 0.0;
   LateralMode out;
 };
 
@@ -248,6 +254,10 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
         moved.out.lanes = kept.out.lanes;
         moved.out.y = kept.out.y;  // the rows so far are the parent's
         moved.out.heading = kept.out.heading;
+        moved.fast = kept.fast;  // the slow branch's y is in the road frame: kept as it is
+        moved.slow_started = kept.slow_started;
+        moved.slow = kept.slow;
+        moved.since = kept.since;
         const double shift = lane_center(kept.lane, lane_width) - lane_center(lane, lane_width);
         const Bounds ey = add(Bounds{kept.e.lower(0), kept.e.upper(0)}, shift);
         moved.e = Box(Eigen::Vector2d(ey[0], kept.e.lower(1)), Eigen::Vector2d(ey[1], kept.e.upper(1)));
@@ -259,7 +269,6 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   };
   if (is_decision(0.0)) reanchor();
   for (ModeRun& m : modes) record(0, m, {m.e.lower(0), m.e.upper(0)}, heading0);
-  bool kinematic = false;
   TimeSeries& lo = scratch.lo;  // one piece's rows
   TimeSeries& hi = scratch.hi;
   lpvbox::detail::FixedSizePolytope& set = scratch.set;  // a piece's admissible set
@@ -279,40 +288,32 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
     const bool ends_on_grid = integer_chunk || z == std::floor(z);
     const Eigen::Index chunk_steps = integer_chunk ? static_cast<Eigen::Index>(z - a) : 1;
     const double chunk_dt = integer_chunk ? options.dt : (z - a) * options.dt;
-    kinematic = kinematic || !(speed[0] >= options.lateral_min_speed);
+    // The fast branch (speed >= lateral_min_speed throughout) runs the LPV form, which divides
+    // by v, with the speed in fast_speed; it is empty once the speed bound is below.
+    const double min_speed = options.lateral_min_speed;
+    // Without an acceleration bound the slow branch grows at the tube's top speed anyway, and
+    // the LPV form over [min_speed, v_hi] diverges: the fast branch ends at the first drop.
+    const bool fast_possible =
+        speed[1] >= min_speed && (std::isfinite(options.max_acceleration) || speed[0] >= min_speed);
+    const Bounds fast_speed{std::max(speed[0], min_speed), speed[1]};
     // The piece's certified rate depends on its speed interval only: both forms share it
     // (`decays`, filled by the first form that runs, one entry per piece).
     if (decays.size() == b) {
-      decays.push_back(form != nullptr && !kinematic ? certified_decay(*form, options.theta.theta4_theta5,
-                                                                       damping_interval(speed, options))
-                                                     : -INFINITY);
+      decays.push_back(form != nullptr && fast_possible
+                           ? certified_decay(*form, options.theta.theta4_theta5,
+                                             damping_interval(fast_speed, options))
+                           : -INFINITY);
     }
     const double decay = decays[b];
     // The piece depends on the speed interval only (A0 and the options fixed): the lanes share
     // it, looked up at the first mode that needs it (and vehicles with the same interval).
     const PolytopicPredictor* piece = nullptr;
-    for (ModeRun& m : modes) {
+    // The fast branch of mode m over the chunk: rows 0..chunk_steps-1 of lo / hi, the ends of
+    // its steps (the start is m.e), for the trajectories with the speed in fast_speed.
+    const auto run_fast = [&](ModeRun& m) {
       Box& e = m.e;
       std::optional<lpvbox::detail::FixedBasisRunner>& runner = m.runner;
-      if (kinematic) {
-        runner.reset();
-        m.level = INFINITY;
-        // |dy/dt| <= |v| + omega_y whatever the heading; the heading is only known to be an angle.
-        const double rate = std::max(std::abs(speed[0]), std::abs(speed[1])) + options.omega_y;
-        for (Eigen::Index j = 1; j <= chunk_steps; ++j) {
-          const double grow = rounding::up(rate * chunk_dt * static_cast<double>(j) * (1.0 + 1e-12));
-          const Bounds ey{rounding::down(e.lower(0) - grow), rounding::up(e.upper(0) + grow)};
-          const double at = integer_chunk ? a + static_cast<double>(j) : z;
-          if (ends_on_grid)
-            record(static_cast<std::size_t>(at), m, ey, {-std::numbers::pi, std::numbers::pi});
-          if (j == chunk_steps) {
-            e.lower = Eigen::Vector2d(ey[0], -std::numbers::pi);
-            e.upper = Eigen::Vector2d(ey[1], std::numbers::pi);
-          }
-        }
-        continue;
-      }
-      const bool invariant = options.theta_constant && speed[0] == speed[1];
+      const bool invariant = options.theta_constant && fast_speed[0] == fast_speed[1];
       if (options.method == Method::novel || (options.method == Method::subdivision && !invariant)) {
         if (!transform) {
           scratch.A0 = A0;  // no reallocation after the first run
@@ -324,11 +325,12 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
         }
         if (piece == nullptr) {
           piece = &cache->lateral.get(
-              A0, speed, rate_form,
+              A0, fast_speed, rate_form,
               [&](lpvbox::detail::FixedBasisPiece& storage) -> const PolytopicPredictor& {
-                return storage.build(transform, A0,
-                                     lateral_polytope(lateral_form(speed, options, rate_form), set),
-                                     input, options.aggregation, options.integrator, lateral_hint);
+                return storage.build(
+                    transform, A0,
+                    lateral_polytope(lateral_form(fast_speed, options, rate_form), set), input,
+                    options.aggregation, options.integrator, lateral_hint);
               });
         }
         // Rows 0..chunk_steps-1 of lo / hi: the ends of the steps (the start is e).
@@ -339,7 +341,7 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
         }
       } else {
         runner.reset();
-        const LpvSystem system = system_of(speed, e);
+        const LpvSystem system = system_of(fast_speed, e);
         detail::ModelRun run = detail::run_model(system, options, invariant, chunk_dt, chunk_steps, &cache->prediction);
         lo = run.lower.bottomRows(chunk_steps);
         hi = run.upper.bottomRows(chunk_steps);
@@ -347,11 +349,12 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
       if (form != nullptr) {
         // W moves monotonically from its start towards its limit on the piece: the larger of
         // its two end bounds holds at every step of the piece.
-        // In the spec's form, w = v psi with v in the piece's speed interval (at its start too).
+        // In the spec's form, w = v psi with v in the piece's fast speed interval (at its start
+        // too).
         rate_box.lower = e.lower;
         rate_box.upper = e.upper;
         if (!rate_form) {
-          const Bounds w = detail::multiply(speed, {e.lower(1), e.upper(1)});
+          const Bounds w = detail::multiply(fast_speed, {e.lower(1), e.upper(1)});
           rate_box.lower(1) = w[0];
           rate_box.upper(1) = w[1];
         }
@@ -361,8 +364,9 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
         const double w = std::max(start, m.level);
         // |e_j| <= W sqrt((P^-1)_jj); in the spec's form |psi| = |w| / v <= that / v_lo.
         const double r0 = rounding::up(w * form->radius(0));
-        const double r1 = rate_form ? rounding::up(w * form->radius(1))
-                                    : rounding::up(rounding::up(w * form->radius(1)) / speed[0]);
+        const double r1 = rate_form
+                              ? rounding::up(w * form->radius(1))
+                              : rounding::up(rounding::up(w * form->radius(1)) / fast_speed[0]);
         for (Eigen::Index j = 0; j < chunk_steps; ++j) {  // (cwiseMax is std::max per entry)
           lo(j, 0) = std::max(lo(j, 0), -r0);
           hi(j, 0) = std::min(hi(j, 0), r0);
@@ -370,15 +374,57 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
           hi(j, 1) = std::min(hi(j, 1), r1);
         }
       }
+    };
+    for (ModeRun& m : modes) {
+      Box& e = m.e;
+      std::optional<lpvbox::detail::FixedBasisRunner>& runner = m.runner;
+      const Bounds start_y{e.lower(0), e.upper(0)};  // the fast box at the chunk's start
+      const bool fast = m.fast && fast_possible;
+      if (fast)
+        run_fast(m);
+      else {
+        runner.reset();
+        m.level = INFINITY;
+      }
       for (Eigen::Index j = 1; j <= chunk_steps; ++j) {
+        const std::size_t k = first + static_cast<std::size_t>(j - 1);  // the step's tube row
         const double at = integer_chunk ? a + static_cast<double>(j) : z;
-        if (ends_on_grid) {
-          const auto k = static_cast<std::size_t>(at);
-          record(k, m, {lo(j - 1, 0), hi(j - 1, 0)}, heading_of(k, {lo(j - 1, 1), hi(j - 1, 1)}));
+        // Trajectories whose speed may drop below min_speed on this step leave the fast
+        // branch from its box at the step's start; all of them when the branch ends here.
+        const bool drop = !(own.v_tube[k][0] >= min_speed);
+        if (j == 1 ? m.fast && (drop || !fast) : fast && drop) {
+          const Bounds ey = j == 1 ? start_y : Bounds{lo(j - 2, 0), hi(j - 2, 0)};
+          m.slow = hull(m.slow, add(ey, lane_center(m.lane, lane_width)));
+          if (!m.slow_started) m.since = integer_chunk ? a + static_cast<double>(j - 1) : a;
+          m.slow_started = true;
+        }
+        if (m.slow_started) {
+          // |dy/dt| <= |v| + omega_y whatever the heading, with v <= min_speed + a_max (dt + time
+          // since the earliest step at whose start a trajectory was still fast: its speed was
+          // >= min_speed at most dt before it dropped below).
+          const double top = std::max(std::abs(own.v_tube[k][0]), std::abs(own.v_tube[k][1]));
+          const double elapsed = rounding::up((at - m.since) * options.dt);
+          const double slow_speed = std::min(
+              top, rounding::up(min_speed +
+                                rounding::up(options.max_acceleration * (options.dt + elapsed))));
+          const double grow =
+              rounding::up((slow_speed + options.omega_y) * chunk_dt * (1.0 + 1e-12));
+          m.slow = {rounding::down(m.slow[0] - grow), rounding::up(m.slow[1] + grow)};
+        }
+        if (!ends_on_grid) continue;
+        const auto kk = static_cast<std::size_t>(at);
+        if (fast)
+          record(kk, m, {lo(j - 1, 0), hi(j - 1, 0)}, heading_of(kk, {lo(j - 1, 1), hi(j - 1, 1)}));
+        if (m.slow_started) {
+          m.out.y[kk] = fast ? hull(m.out.y[kk], m.slow) : m.slow;
+          m.out.heading[kk] = {-std::numbers::pi, std::numbers::pi};  // only known to be an angle
         }
       }
-      e.lower = lo.row(chunk_steps - 1).transpose();
-      e.upper = hi.row(chunk_steps - 1).transpose();
+      m.fast = fast;
+      if (fast) {
+        e.lower = lo.row(chunk_steps - 1).transpose();
+        e.upper = hi.row(chunk_steps - 1).transpose();
+      }
     }
   }
   LateralTrack out;

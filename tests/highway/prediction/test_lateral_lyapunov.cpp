@@ -159,3 +159,74 @@ TEST(LateralLyapunov, BrakingVehicleKeepsABoundedLateralBox) {
 
 }  // namespace
 }  // namespace lpvbox::highway
+
+namespace lpvbox::highway {
+namespace {
+
+/// The track of a vehicle whose speed box is [max(11.6 - 6 t, 0), 23.6] over 3 s (D40's braking
+/// chains): the lower bound is below lateral_min_speed = 1 m/s from t = 1.77 s on.
+LongitudinalTrack braking_to_standstill(double dt) {
+  LongitudinalTrack own;
+  const auto lower = [](double t) { return std::max(11.6 - 6.0 * t, 0.0); };
+  for (int k = 0; k <= 45; ++k) {
+    own.v.push_back({lower(k * dt), 23.6});
+    own.x.push_back({0.0, 23.6 * k * dt});
+  }
+  for (int k = 0; k < 45; ++k) {
+    own.v_tube.push_back({lower((k + 1) * dt), 23.6});
+    own.x_tube.push_back({0.0, 23.6 * (k + 1) * dt});
+  }
+  return own;
+}
+
+TEST(LateralSlowBranch, AVehicleThatMayStopLeavesTheLaneAtMostAtItsOwnSpeed) {
+  HighwayPredictionOptions options;
+  options.horizon = 3.0;
+  const ObservedVehicle vehicle = testing::on_lane(1, 1, 0.0, 11.6, 20.0);
+  const LateralTrack track =
+      predict_lateral(vehicle, braking_to_standstill(options.dt), 3, 4.0, {}, options);
+  // Contains the worst kinematic trajectory: on the lane centre until its speed may reach
+  // 1 m/s (t = 1.77 s, braking at 6 m/s^2 from 11.6), then sideways at its full speed (heading
+  // +-pi/2) and the disturbance: braking to 0 at 1.933 s, then accelerating at 6 m/s^2:
+  // |y - 4| = integral of v + 0.5 (t - 1.767): at 3 s, 0.08 + 3 (1.067)^2 + 0.62 = 4.11 m.
+  const double t1 = (11.6 - 1.0) / 6.0, t2 = 11.6 / 6.0;
+  const auto reach = [&](double t) {
+    if (t <= t1) return 0.0;
+    const double braking = t <= t2 ? 1.0 * (t - t1) - 3.0 * (t - t1) * (t - t1)
+                                   : 1.0 * (t2 - t1) - 3.0 * (t2 - t1) * (t2 - t1);
+    const double again = t <= t2 ? 0.0 : 3.0 * (t - t2) * (t - t2);
+    return braking + again + 0.5 * (t - t1);
+  };
+  for (std::size_t k = 0; k < track.y.size(); ++k) {
+    const double r = reach(static_cast<double>(k) * options.dt);
+    EXPECT_LE(track.y[k][0], 4.0 - r) << k;
+    EXPECT_GE(track.y[k][1], 4.0 + r) << k;
+  }
+  EXPECT_NEAR(reach(3.0), 4.11, 0.01);
+  // Where the old rule bounded every trajectory by the tube's top speed from 1.77 s on
+  // (2 x 24.1 m/s x 1.23 s = 59 m at 3 s), the slow branch's speed is at most
+  // 1 + 6 (dt + elapsed): within 2 (1.97 x 1.3 + 3 x 1.3^2) = 15.3 m of the lane's box.
+  EXPECT_LT(track.y.back()[1] - track.y.back()[0], 25.0);
+  EXPECT_TRUE(std::isfinite(track.y.back()[0]) && std::isfinite(track.y.back()[1]));
+}
+
+TEST(LateralSlowBranch, WithoutAnAccelerationBoundTheKinematicBoundTakesOverAtTheFirstDrop) {
+  // The spec's form alone (no rate form, no saturation): once the speed box reaches below
+  // lateral_min_speed the trajectories are bounded by |y'| <= v_top + omega_y = 24.1 m/s only;
+  // every row stays finite and holds the worst trajectory of the test above.
+  HighwayPredictionOptions options;
+  options.horizon = 3.0;
+  options.max_acceleration = INFINITY;
+  const ObservedVehicle vehicle = testing::on_lane(1, 1, 0.0, 11.6, 20.0);
+  const LateralTrack track =
+      predict_lateral(vehicle, braking_to_standstill(options.dt), 3, 4.0, {}, options);
+  for (std::size_t k = 0; k < track.y.size(); ++k) {
+    ASSERT_TRUE(std::isfinite(track.y[k][0]) && std::isfinite(track.y[k][1])) << k;
+    ASSERT_LE(track.y[k][0], track.y[k][1]) << k;
+  }
+  EXPECT_LT(track.y.back()[0], 4.0 - 4.11);
+  EXPECT_GT(track.y.back()[1], 4.0 + 4.11);
+}
+
+}  // namespace
+}  // namespace lpvbox::highway
