@@ -71,7 +71,7 @@ struct Row {
   long long checked = 0, outside = 0;
 };
 
-void add_episode(const Episode& episode, Row& row) {
+void add_episode(const Episode& episode, std::uint64_t seed, Row& row) {
   const EpisodeMetrics metrics = episode_metrics(episode);
   ++row.episodes;
   row.collided += metrics.collisions > 0 ? 1 : 0;
@@ -85,8 +85,8 @@ void add_episode(const Episode& episode, Row& row) {
   const auto wide = [](const StateBox& box) { return !(box.y[1] - box.y[0] <= 4.0); };  // NaN: wide
   for (const TrafficPrediction& prediction : episode.predictions) {
     for (std::size_t v = 0; v < prediction.boxes.size(); ++v) {
-      if (!prediction.modes[v].empty()) {
-        for (const PredictedMode& mode : prediction.modes[v]) {
+      if (!modes_of(prediction, v).empty()) {
+        for (const PredictedMode& mode : modes_of(prediction, v)) {
           for (const StateBox& box : mode.boxes) {
             ++row.mode_boxes;
             row.wide_mode_boxes += wide(box) ? 1 : 0;
@@ -103,6 +103,15 @@ void add_episode(const Episode& episode, Row& row) {
   const ContainmentReport report = check_containment(episode);  // k <= one decision period
   row.checked += report.checked;
   row.outside += report.outside;
+  if (report.worst) {
+    const ContainmentMiss& m = *report.worst;
+    std::fprintf(stderr,
+                 "  %s seed %llu: %lld boxes miss (%lld only the modes), worst vehicle %d, t0 %.2f "
+                 "s, t %.3f s, %s %.4f not in [%.4f, %.4f]\n",
+                 episode.scenario.c_str(), static_cast<unsigned long long>(seed), report.outside,
+                 report.outside_modes, m.id, m.t0, m.t, std::string(m.component).c_str(), m.value,
+                 m.lower, m.upper);
+  }
 }
 
 double median(std::vector<double> values) {
@@ -142,7 +151,8 @@ int run(int argc, char** argv) {
       PlannerOptions options = planner_options(scenario);
       options.threads = threads;
       const RobustPlanner planner(options);
-      add_episode(simulate(scenario, make_prediction_callback(scenario), {}, &planner), row);
+      add_episode(simulate(scenario, make_prediction_callback(scenario), {}, &planner),
+                  scenario.seed, row);
     }
     const double max_latency =
         row.latencies.empty() ? 0.0 : *std::max_element(row.latencies.begin(), row.latencies.end());

@@ -62,8 +62,8 @@ ContainmentReport check_containment(const Episode& episode, double tolerance) {
         ++report.checked;
         const std::optional<ContainmentMiss> miss = farthest_miss(z, boxes[k], prediction.t0, t, prediction.ids[v]);
         std::optional<ContainmentMiss> mode_miss;  // the mode the truth is nearest to, if in none
-        if (v < prediction.modes.size() && !prediction.modes[v].empty()) {
-          for (const PredictedMode& mode : prediction.modes[v]) {
+        if (!modes_of(prediction, v).empty()) {
+          for (const PredictedMode& mode : modes_of(prediction, v)) {
             const std::optional<ContainmentMiss> m = farthest_miss(z, mode.boxes[k], prediction.t0, t, prediction.ids[v]);
             if (!m || !(m->excess > tolerance)) {
               mode_miss.reset();

@@ -244,6 +244,7 @@ Episode simulate(const Scenario& scenario, const PredictionCallback& predict,
       }
       episode.decision_indices.push_back(s);
       episode.snapshots.push_back(world.snapshot(t, later, *horizon, *per_decision, scenario.dt));
+      episode.snapshots.back().lanes_decided = true;  // after world.decide(): the lanes of t
       if (predict) episode.predictions.push_back(predict(episode.snapshots.back()));
     }
     episode.t.push_back(t);

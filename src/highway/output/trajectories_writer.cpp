@@ -139,10 +139,10 @@ std::string trajectories_to_json(const Episode& episode, const EpisodeMetrics& m
     item["boxes"] = std::move(boxes);
     // spec/highway.md: `modes` for the vehicles whose followed lane is uncertain, when any is.
     Json modes = Json::object();
-    for (std::size_t v = 0; v < prediction.modes.size(); ++v) {
-      if (prediction.modes[v].empty()) continue;
+    for (std::size_t v = 0; v < prediction.ids.size(); ++v) {
+      if (modes_of(prediction, v).empty()) continue;
       Json list = Json::array();
-      for (const PredictedMode& mode : prediction.modes[v]) {
+      for (const PredictedMode& mode : modes_of(prediction, v)) {
         Json rows = Json::array();
         for (const StateBox& box : mode.boxes) rows.push_back(state_box(box));
         list.push_back(Json{{"lanes", mode.lanes}, {"boxes", std::move(rows)}});

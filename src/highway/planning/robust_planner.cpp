@@ -286,9 +286,9 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
         // The worst case is the union of the modes (spec/highway.md), not their hull: the
         // first mode that may overlap is the constraint; none: this vehicle is no constraint.
         const StateBox* box = &hull;
-        if (i < c.prediction.modes.size() && !c.prediction.modes[i].empty()) {
+        if (const std::vector<PredictedMode>& modes = modes_of(c.prediction, i); !modes.empty()) {
           box = nullptr;
-          for (const PredictedMode& mode : c.prediction.modes[i]) {
+          for (const PredictedMode& mode : modes) {
             if (!may_overlap(c.plan.states[ku], mode.boxes[ku], o.margin)) continue;
             box = &mode.boxes[ku];
             break;

@@ -31,6 +31,9 @@ TrafficSetup traffic_setup(const TrafficSnapshot& snapshot,
   setup.steps = step_count(options.horizon, options.dt);
   setup.decisions = decision_steps(snapshot.t0, static_cast<double>(setup.steps), options.dt,
                                    options.decision_period);
+  if (snapshot.lanes_decided && !setup.decisions.empty() && setup.decisions.front() == 0.0) {
+    setup.decisions.erase(setup.decisions.begin());  // taken before the snapshot
+  }
   const int decision_count = static_cast<int>(setup.decisions.size());
   const std::size_t n = snapshot.vehicles.size();
   // Lanes each vehicle may target during the horizon.
@@ -162,9 +165,11 @@ VehicleBoxes vehicle_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& 
   VehicleBoxes out;
   out.boxes = rows(lateral.y, lateral.heading);
   if (lateral.modes.size() > 1) {
-    for (const LateralMode& mode : lateral.modes) {
-      out.modes.push_back({mode.lanes, rows(mode.y, mode.heading)});
-    }
+    std::vector<PredictedMode> modes;
+    modes.reserve(lateral.modes.size());
+    for (const LateralMode& mode : lateral.modes)
+      modes.push_back({mode.lanes, rows(mode.y, mode.heading)});
+    out.modes = std::make_shared<const std::vector<PredictedMode>>(std::move(modes));
   }
   return out;
 }

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -69,7 +70,7 @@ LongitudinalTrack predict_track(const TrafficSnapshot& snapshot, const TrafficSe
 /// One vehicle's boxes and its modes (TrafficPrediction: empty with a single hypothesis).
 struct VehicleBoxes {
   std::vector<StateBox> boxes;
-  std::vector<PredictedMode> modes;
+  std::shared_ptr<const std::vector<PredictedMode>> modes;  ///< null with a single hypothesis
 };
 
 /// One vehicle's boxes (k = 0..K) from its final longitudinal track: its lateral prediction

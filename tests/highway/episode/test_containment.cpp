@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <vector>
+
 namespace lpvbox::highway {
 namespace {
 
@@ -36,7 +39,8 @@ TEST(Containment, TheTruthMustLieInOneModeNotOnlyInTheirHull) {
   // Two modes around the lanes' centres 4 and 8: y = 6 is in their hull, in neither.
   const StateBox near4{{99.0, 101.0}, {3.0, 5.0}, {22.0, 24.0}, {-0.1, 0.1}};
   const StateBox near8{{99.0, 101.0}, {7.0, 9.0}, {22.0, 24.0}, {-0.1, 0.1}};
-  episode.predictions[0].modes = {{PredictedMode{{1}, {near4}}, PredictedMode{{2}, {near8}}}};
+  episode.predictions[0].modes = {std::make_shared<const std::vector<PredictedMode>>(
+      std::vector<PredictedMode>{PredictedMode{{1}, {near4}}, PredictedMode{{2}, {near8}}})};
   report = check_containment(episode);
   EXPECT_EQ(report.outside, 1);
   EXPECT_EQ(report.outside_modes, 1);
@@ -44,7 +48,10 @@ TEST(Containment, TheTruthMustLieInOneModeNotOnlyInTheirHull) {
   EXPECT_EQ(report.worst->component, "y");
   EXPECT_DOUBLE_EQ(report.worst->excess, 1.0);  // 1 m from either mode
   // A mode that reaches y = 6: contained.
-  episode.predictions[0].modes[0][1].boxes[0].y = {5.5, 9.0};
+  std::vector<PredictedMode> reaching = *episode.predictions[0].modes[0];
+  reaching[1].boxes[0].y = {5.5, 9.0};
+  episode.predictions[0].modes[0] =
+      std::make_shared<const std::vector<PredictedMode>>(std::move(reaching));
   report = check_containment(episode);
   EXPECT_EQ(report.outside, 0);
   EXPECT_EQ(report.outside_modes, 0);

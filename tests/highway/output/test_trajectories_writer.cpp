@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
@@ -116,8 +117,9 @@ TEST(TrajectoriesWriter, ModesOfTheVehiclesWithSeveralLaneHypotheses) {
   // No vehicle with modes: the set has no "modes" key (the spec's keys only).
   EXPECT_FALSE(json::parse(trajectories_to_json(episode))["predictions"][0].contains("modes"));
   TrafficPrediction& prediction = episode.predictions.front();
-  prediction.modes = {{PredictedMode{{2, 2}, {StateBox{{99.0, 101.0}, {7.5, 8.5}, {22.0, 24.0}, {-0.1, 0.1}}}},
-                       PredictedMode{{2, 1}, {StateBox{{99.0, 101.0}, {7.75, 8.25}, {22.0, 24.0}, {-0.1, 0.0}}}}}};
+  prediction.modes = {std::make_shared<const std::vector<PredictedMode>>(std::vector<PredictedMode>{
+      PredictedMode{{2, 2}, {StateBox{{99.0, 101.0}, {7.5, 8.5}, {22.0, 24.0}, {-0.1, 0.1}}}},
+      PredictedMode{{2, 1}, {StateBox{{99.0, 101.0}, {7.75, 8.25}, {22.0, 24.0}, {-0.1, 0.0}}}}})};
   const json set = json::parse(trajectories_to_json(episode))["predictions"][0];
   ASSERT_TRUE(set.contains("modes"));
   const json& modes = set["modes"]["7"];

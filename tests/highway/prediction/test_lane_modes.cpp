@@ -35,13 +35,13 @@ TEST(LaneModes, OneModePerLanePathFromTheDecisionInstants) {
   // By hand: from lane 1, at t = 0 to 0, 1 or 2; at t = 1 s to a neighbour or the same lane
   // (lane 0 and lane 2 have one neighbour each on 3 lanes): 2 + 3 + 2 paths.
   std::set<std::vector<int>> paths;
-  for (const PredictedMode& m : p.modes[0]) paths.insert(m.lanes);
+  for (const PredictedMode& m : modes_of(p, 0)) paths.insert(m.lanes);
   const std::set<std::vector<int>> expected{{1, 0, 0}, {1, 0, 1}, {1, 1, 0}, {1, 1, 1},
                                             {1, 1, 2}, {1, 2, 1}, {1, 2, 2}};
   EXPECT_EQ(paths, expected);
-  EXPECT_EQ(p.modes[0].size(), expected.size());  // no duplicate
+  EXPECT_EQ(modes_of(p, 0).size(), expected.size());  // no duplicate
   // The hull is `boxes`, every mode lies inside it, and x and v are the track's.
-  for (const PredictedMode& m : p.modes[0]) {
+  for (const PredictedMode& m : modes_of(p, 0)) {
     ASSERT_EQ(m.boxes.size(), p.boxes[0].size());
     for (std::size_t k = 0; k < m.boxes.size(); ++k) {
       EXPECT_GE(m.boxes[k].y[0], p.boxes[0][k].y[0]);
@@ -53,7 +53,19 @@ TEST(LaneModes, OneModePerLanePathFromTheDecisionInstants) {
   // Without lane changes there is one hypothesis, hence no modes.
   TrafficSnapshot keeps = lone_lane_changer();
   keeps.vehicles[0].lane_changes = false;
-  EXPECT_TRUE(predict_traffic(keeps, {}).modes[0].empty());
+  EXPECT_TRUE(modes_of(predict_traffic(keeps, {}), 0).empty());
+}
+
+TEST(LaneModes, ASnapshotTakenAfterTheLaneChangesOfT0SwitchesAtTheLaterInstantsOnly) {
+  TrafficSnapshot snap = lone_lane_changer();
+  snap.lanes_decided = true;
+  const TrafficPrediction p = predict_traffic(snap, {});
+  std::set<std::vector<int>> paths;
+  for (const PredictedMode& m : modes_of(p, 0)) paths.insert(m.lanes);
+  EXPECT_EQ(paths, (std::set<std::vector<int>>{{1, 0}, {1, 1}, {1, 2}}));  // at t = 1 s only
+  // Before 1 s the three modes are the one lane-keeping box (scenario A's: < 1 m wide).
+  for (std::size_t k = 0; k <= 15; ++k)
+    EXPECT_LT(p.boxes[0][k].y[1] - p.boxes[0][k].y[0], 1.0) << k;
 }
 
 TEST(LaneModes, TheModesLeaveTheGapsBetweenLanesThatTheHullCovers) {
@@ -67,7 +79,7 @@ TEST(LaneModes, TheModesLeaveTheGapsBetweenLanesThatTheHullCovers) {
   for (const double y : {2.0, 6.0}) {
     EXPECT_LE(p.boxes[0][k].y[0], y);
     EXPECT_GE(p.boxes[0][k].y[1], y);
-    for (const PredictedMode& m : p.modes[0]) {
+    for (const PredictedMode& m : modes_of(p, 0)) {
       const bool inside = m.boxes[k].y[0] <= y && y <= m.boxes[k].y[1];
       EXPECT_FALSE(inside) << "mode " << m.lanes[0] << m.lanes[1] << m.lanes[2] << " covers y = " << y
                            << ": [" << m.boxes[k].y[0] << ", " << m.boxes[k].y[1] << "]";
@@ -75,7 +87,7 @@ TEST(LaneModes, TheModesLeaveTheGapsBetweenLanesThatTheHullCovers) {
   }
   // The mode that keeps its lane is scenario A's lateral box (exact speed, no switch): below
   // 1 m wide over the horizon (docs/highway.md, 0.887 m at 2 s).
-  for (const PredictedMode& m : p.modes[0]) {
+  for (const PredictedMode& m : modes_of(p, 0)) {
     if (m.lanes != std::vector<int>{1, 1, 1}) continue;
     for (const StateBox& b : m.boxes) EXPECT_LT(b.y[1] - b.y[0], 1.0);
   }
@@ -147,10 +159,12 @@ TEST(LaneModes, EveryTrajectoryLiesInTheModeOfItsLanes) {
     }
     ++valid;
     for (std::size_t i = 0; i < truth.states.size(); ++i) {
-      ASSERT_FALSE(p.modes[i].empty()) << "seed " << seed;  // every vehicle may change lanes
-      const auto mode = std::find_if(p.modes[i].begin(), p.modes[i].end(),
-                                     [&](const PredictedMode& m) { return m.lanes == truth.lane_paths[i]; });
-      ASSERT_NE(mode, p.modes[i].end()) << "seed " << seed << " vehicle " << i << ": no mode for its lanes";
+      ASSERT_FALSE(modes_of(p, i).empty()) << "seed " << seed;  // every vehicle may change lanes
+      const auto mode =
+          std::find_if(modes_of(p, i).begin(), modes_of(p, i).end(),
+                       [&](const PredictedMode& m) { return m.lanes == truth.lane_paths[i]; });
+      ASSERT_NE(mode, modes_of(p, i).end())
+          << "seed " << seed << " vehicle " << i << ": no mode for its lanes";
       for (std::size_t k = 0; k < truth.states[i].size(); ++k) {
         const StateBox& b = mode->boxes[k];
         const std::array<const Bounds*, 4> box{&b.x, &b.y, &b.v, &b.heading};

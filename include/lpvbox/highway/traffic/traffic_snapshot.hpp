@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,6 +57,10 @@ struct TrafficSnapshot {
   double lane_width = 4.0;
   std::vector<ObservedVehicle> vehicles;  ///< the others (not the ego)
   EgoPlan ego;
+  /// The lane changes of a decision instant at t0 are already in the vehicles' target_lane
+  /// (the simulation takes its snapshot after them): no vehicle switches at t0. False: one may
+  /// (the planner's snapshot, before the others react to the ego's action).
+  bool lanes_decided = false;
 };
 
 /// An axis-aligned box of a vehicle's state in the road frame (Lemma 1 mapped back).
@@ -78,9 +84,18 @@ struct TrafficPrediction {
   std::vector<int> ids;
   std::vector<std::vector<StateBox>> boxes;
   /// Per vehicle, its lane hypotheses when there are several (its followed lane uncertain;
-  /// empty otherwise): every trajectory lies at every step in the union of their boxes, and
-  /// boxes[i][k] is their hull.
-  std::vector<std::vector<PredictedMode>> modes;
+  /// null otherwise): every trajectory lies at every step in the union of their boxes, and
+  /// boxes[i][k] is their hull. Shared: the predictions of many ego plans reuse the modes of
+  /// the vehicles that do not depend on the plan (TrafficPredictor). Read with modes_of().
+  std::vector<std::shared_ptr<const std::vector<PredictedMode>>> modes;
 };
+
+/// The modes of vehicle `i` of `prediction`: empty when it has a single hypothesis (or when
+/// `prediction.modes` does not reach i).
+inline const std::vector<PredictedMode>& modes_of(const TrafficPrediction& prediction,
+                                                  std::size_t i) {
+  static const std::vector<PredictedMode> none;
+  return i < prediction.modes.size() && prediction.modes[i] ? *prediction.modes[i] : none;
+}
 
 }  // namespace lpvbox::highway
