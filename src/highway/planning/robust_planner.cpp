@@ -172,6 +172,13 @@ HalfExtents footprint_half_extents(const Bounds& heading) {
 }
 
 bool may_overlap(const VehicleState& ego, const StateBox& other, double margin) {
+  // First with the largest extent of a footprint over every heading (its half diagonal): apart
+  // then is apart for the exact extents too, and most pairs are far apart (no sin or cos).
+  static const double peak = std::hypot(kVehicleLength / 2.0, kVehicleWidth / 2.0) + kExtentSlack;
+  const double reach = 2.0 * peak + margin;
+  if (ego.x + reach < other.x[0] || other.x[1] + reach < ego.x || ego.y + reach < other.y[0] ||
+      other.y[1] + reach < ego.y)
+    return false;
   const HalfExtents e = footprint_half_extents({ego.heading, ego.heading});
   const HalfExtents o = footprint_half_extents(other.heading);
   const double ex = e.x + margin;
