@@ -171,11 +171,21 @@ HalfExtents footprint_half_extents(const Bounds& heading) {
                      max_extent(half_width, half_length, heading[0], heading[1]) + kExtentSlack};
 }
 
-bool may_overlap(const VehicleState& ego, const StateBox& other, double margin) {
-  // First with the largest extent of a footprint over every heading (its half diagonal): apart
-  // then is apart for the exact extents too, and most pairs are far apart (no sin or cos).
+namespace {
+
+/// The distance between the centres of two footprints, along x or y, beyond which they cannot
+/// overlap (with `margin`) whatever their headings: twice a footprint's half diagonal.
+double overlap_reach(double margin) {
   static const double peak = std::hypot(kVehicleLength / 2.0, kVehicleWidth / 2.0) + kExtentSlack;
-  const double reach = 2.0 * peak + margin;
+  return 2.0 * peak + margin;
+}
+
+}  // namespace
+
+bool may_overlap(const VehicleState& ego, const StateBox& other, double margin) {
+  // First with the largest extent of a footprint over every heading: apart then is apart for
+  // the exact extents too, and most pairs are far apart (no sin or cos).
+  const double reach = overlap_reach(margin);
   if (ego.x + reach < other.x[0] || other.x[1] + reach < ego.x || ego.y + reach < other.y[0] ||
       other.y[1] + reach < ego.y)
     return false;
@@ -282,7 +292,9 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
     if (c.evaluated) return;
     c.evaluated = true;
     ++predicted;
-    c.prediction = predictor.predict(c.plan);
+    // The vehicles farther along x than may_overlap's first test at every step cannot
+    // constrain the plan: they are not predicted laterally.
+    c.prediction = predictor.predict(c.plan, overlap_reach(o.margin));
     c.crash_level = o.depth + 1;
     c.crash_step = steps + 1;
     for (long long k = 1; k <= steps && !c.constraint; ++k) {

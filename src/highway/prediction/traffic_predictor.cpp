@@ -4,7 +4,9 @@
 
 #include "traffic_setup.hpp"
 
+#include <memory>
 #include <mutex>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <utility>
@@ -24,7 +26,10 @@ struct TrafficPredictor::State {
   HighwayPredictionOptions options;
   detail::TrafficSetup setup;
   std::vector<LongitudinalTrack> base_tracks;
-  std::vector<detail::VehicleBoxes> base_boxes;
+  // The base boxes, computed when a plan first needs them (lateral_reach: a far vehicle's are
+  // never needed), once per vehicle whatever the threads.
+  std::vector<std::optional<detail::VehicleBoxes>> base_boxes;
+  std::unique_ptr<std::once_flag[]> base_once;
   // Set-ups shared by the calls (Phi, changes of coordinates, lateral pieces): pure
   // memoisation, so a call that finds it busy (another thread) uses a cache of its own.
   std::mutex cache_mutex;
@@ -43,14 +48,15 @@ TrafficPredictor::TrafficPredictor(TrafficSnapshot snapshot, HighwayPredictionOp
   const std::size_t n = s.snapshot.vehicles.size();
   s.base_tracks.resize(n);
   s.base_boxes.resize(n);
+  s.base_once = std::make_unique<std::once_flag[]>(n);
   for (std::size_t rank = 0; rank < n; ++rank) {
     const std::size_t i = s.setup.order[rank];
     std::vector<const LongitudinalTrack*> fronts;
     for (const std::size_t j : detail::candidate_fronts(s.snapshot, s.setup, rank, nullptr)) {
       fronts.push_back(&s.base_tracks[j]);
     }
-    s.base_tracks[i] = detail::predict_track(s.snapshot, s.setup, i, std::move(fronts), s.options, s.cache);
-    s.base_boxes[i] = detail::vehicle_boxes(s.snapshot, s.setup, i, s.base_tracks[i], s.options, s.cache);
+    s.base_tracks[i] =
+        detail::predict_track(s.snapshot, s.setup, i, std::move(fronts), s.options, s.cache);
   }
 }
 
@@ -58,7 +64,31 @@ TrafficPredictor::~TrafficPredictor() = default;
 TrafficPredictor::TrafficPredictor(TrafficPredictor&&) noexcept = default;
 TrafficPredictor& TrafficPredictor::operator=(TrafficPredictor&&) noexcept = default;
 
-TrafficPrediction TrafficPredictor::predict(const EgoPlan& plan) const {
+namespace {
+
+/// Whether the x boxes of `track` are, at every step, more than `reach` away from the ego's.
+bool far_from(const LongitudinalTrack& track, const LongitudinalTrack& ego, double reach) {
+  for (std::size_t k = 0; k < track.x.size(); ++k) {
+    const bool apart = ego.x[k][1] + reach < track.x[k][0] || track.x[k][1] + reach < ego.x[k][0];
+    if (!apart) return false;  // (NaN: not apart)
+  }
+  return true;
+}
+
+/// The boxes of a vehicle not predicted laterally: the track's x and v, any y and heading.
+detail::VehicleBoxes unpredicted_laterally(const LongitudinalTrack& track) {
+  detail::VehicleBoxes out;
+  out.boxes.resize(track.x.size());
+  for (std::size_t k = 0; k < track.x.size(); ++k) {
+    out.boxes[k] = StateBox{
+        track.x[k], {-INFINITY, INFINITY}, track.v[k], {-std::numbers::pi, std::numbers::pi}};
+  }
+  return out;
+}
+
+}  // namespace
+
+TrafficPrediction TrafficPredictor::predict(const EgoPlan& plan, double lateral_reach) const {
   const State& s = *state_;
   const VehicleState& start = s.snapshot.ego.states.front();
   if (plan.states.empty() || plan.states.front().x != start.x || plan.states.front().y != start.y ||
@@ -85,6 +115,11 @@ TrafficPrediction TrafficPredictor::predict(const EgoPlan& plan) const {
     out.boxes[i] = std::move(boxes.boxes);
     out.modes[i] = std::move(boxes.modes);
   };
+  // The boxes of vehicle i from its final track: none laterally when it is far from the plan.
+  const auto boxes_of = [&](std::size_t i, const LongitudinalTrack& track) {
+    if (far_from(track, ego.track, lateral_reach)) return unpredicted_laterally(track);
+    return detail::vehicle_boxes(s.snapshot, s.setup, i, track, s.options, cache);
+  };
   for (std::size_t rank = 0; rank < n; ++rank) {
     const std::size_t i = s.setup.order[rank];
     out.ids[i] = s.snapshot.vehicles[i].id;
@@ -108,15 +143,21 @@ TrafficPrediction TrafficPredictor::predict(const EgoPlan& plan) const {
       if (may_overtake && detail::grow_ego_presence(ego, s.setup.lanes[i], s.base_tracks[i], probe)) {
         LongitudinalTrack& track = replanned[i].emplace(s.base_tracks[i]);
         detail::overtaking_fixed_point(s.snapshot, s.setup, i, fronts, ego, s.options, cache, track);
-        put(i, detail::vehicle_boxes(s.snapshot, s.setup, i, track, s.options, cache));
+        put(i, boxes_of(i, track));
+      } else if (far_from(s.base_tracks[i], ego.track, lateral_reach)) {
+        put(i, unpredicted_laterally(s.base_tracks[i]));
       } else {
-        put(i, s.base_boxes[i]);
+        std::call_once(s.base_once[i], [&] {
+          state_->base_boxes[i] =
+              detail::vehicle_boxes(s.snapshot, s.setup, i, s.base_tracks[i], s.options, cache);
+        });
+        put(i, *s.base_boxes[i]);
       }
       continue;
     }
     LongitudinalTrack& track = replanned[i].emplace(detail::predict_track(s.snapshot, s.setup, i, fronts, s.options, cache));
     if (may_overtake) detail::overtaking_fixed_point(s.snapshot, s.setup, i, fronts, ego, s.options, cache, track);
-    put(i, detail::vehicle_boxes(s.snapshot, s.setup, i, track, s.options, cache));
+    put(i, boxes_of(i, track));
   }
   return out;
 }

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <lpvbox/errors.hpp>
 #include <lpvbox/highway/planning/robust_planner.hpp>
 #include <lpvbox/highway/traffic/scenarios.hpp>
@@ -337,13 +339,28 @@ TEST(RobustPlanner, PlanAndPredictionAreTheirDefinitions) {
   prediction.horizon = 3.0;
   const TrafficPrediction expected = predict_traffic(with_plan, prediction);
   ASSERT_EQ(d.prediction.boxes.size(), expected.boxes.size());
+  // A vehicle more than two half diagonals of a footprint (2 sqrt(2.5^2 + 1^2) = 5.385 m) from
+  // the plan along x at every step cannot touch it: its y is not predicted ([-inf, inf]).
+  int unpredicted = 0;
   for (std::size_t i = 0; i < expected.boxes.size(); ++i) {
     ASSERT_EQ(d.prediction.boxes[i].size(), 46U);
+    const bool far = std::isinf(d.prediction.boxes[i][0].y[1]);
+    unpredicted += far ? 1 : 0;  // (counted below)
     for (std::size_t k = 0; k < 46; ++k) {
       EXPECT_EQ(d.prediction.boxes[i][k].x, expected.boxes[i][k].x);
-      EXPECT_EQ(d.prediction.boxes[i][k].y, expected.boxes[i][k].y);
+      if (far) {
+        const Bounds& x = expected.boxes[i][k].x;
+        EXPECT_GT(std::max(x[0] - d.plan.states[k].x, d.plan.states[k].x - x[1]),
+                  5.385 + options.margin)
+            << i << " " << k;
+        EXPECT_EQ(d.prediction.boxes[i][k].y, (Bounds{-INFINITY, INFINITY}));
+      } else {
+        EXPECT_EQ(d.prediction.boxes[i][k].y, expected.boxes[i][k].y);
+      }
     }
   }
+  std::printf("[plan] %d of %zu vehicles far from the plan (not predicted laterally)\n",
+              unpredicted, expected.boxes.size());
   // The value is the discounted reward of the plan's own states when safe.
   if (d.safe) {
     const double v = step_reward(d.plan.states[15], 3, options) +

@@ -93,7 +93,9 @@ struct PlanDecision {
   /// order shares its sequence, with its own first action).
   std::vector<ConstrainingBox> constraints;
   EgoPlan plan;                  ///< the ego along `sequence`, k = 0..K of the search horizon
-  TrafficPrediction prediction;  ///< the others' boxes along `sequence`
+  /// The others' boxes along `sequence`; a vehicle that is never within reach of the ego along
+  /// x has y [-inf, inf] (TrafficPredictor::predict's lateral_reach).
+  TrafficPrediction prediction;
   long long sequences = 0;       ///< distinct plans whose prediction was computed
   long long distinct_plans = 0;  ///< distinct ego plans among the 5^depth sequences
   double latency = 0.0;          ///< wall-clock time of the decision [s] (a measurement only)

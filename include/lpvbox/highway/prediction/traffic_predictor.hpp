@@ -7,6 +7,7 @@
 #include <lpvbox/highway/prediction/prediction_options.hpp>
 #include <lpvbox/highway/traffic/traffic_snapshot.hpp>
 
+#include <cmath>
 #include <memory>
 
 namespace lpvbox::highway {
@@ -34,8 +35,15 @@ class TrafficPredictor {
 
   /// The prediction of every other vehicle when the ego follows `plan` (states for k = 0..K,
   /// K the options' horizon in steps; states.front() the snapshot's ego state).
+  ///
+  /// With a finite `lateral_reach` [m], a vehicle whose x box is, at every step k = 0..K, more
+  /// than lateral_reach away from the plan's x (ahead or behind) is not predicted laterally:
+  /// its y is [-inf, inf], its heading [-pi, pi], it has no modes (sound, and enough for a
+  /// caller that only asks whether the ego may come within that distance of it: the robust
+  /// planner). Its x and v, and every other vehicle's boxes, are those of predict_traffic().
   /// @throws InputError when the plan is too short or does not start at the snapshot's state.
-  [[nodiscard]] TrafficPrediction predict(const EgoPlan& plan) const;
+  [[nodiscard]] TrafficPrediction predict(const EgoPlan& plan,
+                                          double lateral_reach = INFINITY) const;
 
   [[nodiscard]] const TrafficSnapshot& snapshot() const;
   [[nodiscard]] const HighwayPredictionOptions& options() const;
