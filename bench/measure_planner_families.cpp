@@ -4,6 +4,7 @@
 /// prints one table row per family.
 ///
 ///   measure_planner_families [--seeds N] [--first-seed S] [--family NAME|all] [--threads T]
+///                            [--right-lane-reward R]  (PlannerOptions::right_lane_reward, 0.1)
 ///
 /// Families (20 s episodes, the ego in lane 1 at x = 0 and 25 m/s, random traffic ahead with
 /// lane changes, `traffic` spacing as spec/highway.md, the novel predictor, lane model `model`):
@@ -123,6 +124,7 @@ double median(std::vector<double> values) {
 
 int run(int argc, char** argv) {
   int seeds = 50, threads = 2;
+  double right_lane_reward = PlannerOptions{}.right_lane_reward;
   std::uint64_t first = 0;
   std::string family_name = "all";
   for (int i = 1; i < argc; ++i) {
@@ -135,8 +137,9 @@ int run(int argc, char** argv) {
     else if (arg == "--first-seed") first = std::stoull(value());
     else if (arg == "--family") family_name = value();
     else if (arg == "--threads") threads = std::stoi(value());
+    else if (arg == "--right-lane-reward") right_lane_reward = std::stod(value());
     else throw std::runtime_error("unknown option " + std::string(arg) +
-                                  " (expected --seeds, --first-seed, --family, --threads)");
+                                  " (expected --seeds, --first-seed, --family, --threads, --right-lane-reward)");
   }
   std::printf("| family | episodes with a collision | safe decisions | ego mean speed | latency median / max "
               "| per-mode boxes wider than a lane | first-period boxes missing the truth |\n"
@@ -150,6 +153,7 @@ int run(int argc, char** argv) {
       const Scenario scenario = scenario_of(family, first + static_cast<std::uint64_t>(s));
       PlannerOptions options = planner_options(scenario);
       options.threads = threads;
+      options.right_lane_reward = right_lane_reward;
       const RobustPlanner planner(options);
       add_episode(simulate(scenario, make_prediction_callback(scenario), {}, &planner),
                   scenario.seed, row);
