@@ -7,6 +7,8 @@
 ///   lane, each at its desired speed): every vehicle behind the ego depends on its plan.
 /// - DenseStart: D40 (scenario D's traffic at 40 m, braking from the start) at t = 0 (the ego
 ///   behind its 10 vehicles: none depends on the ego's plan).
+/// - Fifty85_Start, Fifty85_At5s, Fifty42_At5s (issue 19): 4 lanes, 50 vehicles at 85 m or 42 m
+///   per lane, at t = 0 or at the decision of t = 5 s of an episode driven by the planner.
 /// - EmptyRoad: no vehicle: the search itself (ego motion of the distinct plans, rewards).
 /// Each also exhaustive (every distinct plan predicted), and some with the plans integrated on
 /// one thread (`_OneThread`; the default is PlannerOptions::threads = 2). Times are wall-clock.
@@ -100,6 +102,30 @@ Case dense_start() {
   return c;
 }
 
+/// Issue 19: 4 lanes and 50 vehicles (highway-env's default road), `spacing` metres per lane,
+/// the ego in lane 1 at 25 m/s; the planner's snapshot at decision `decision` of an episode
+/// driven by the robust planner (before the others' lane changes of that instant, as the
+/// planner sees it).
+Case fifty_vehicles(double spacing, std::size_t decision) {
+  Scenario s;
+  s.lanes = 4;
+  s.seed = 10;
+  s.ego.lane = 1;
+  s.ego.v = 25.0;
+  if (spacing < 60.0) s.ego.target_speeds = {10.0, 15.0, 20.0, 25.0, 30.0};
+  s.traffic = TrafficSpec{50, spacing};
+  s.duration = static_cast<double>(decision + 1);
+  const RobustPlanner planner(planner_options(s));
+  const Episode episode = simulate(s, {}, {}, &planner);
+  Case c;
+  c.snapshot = episode.snapshots.at(decision);
+  c.snapshot.lanes_decided = false;
+  c.ego = EgoController(c.snapshot.ego.target_lanes.front(), c.snapshot.ego.states.front().v,
+                        s.ego.target_speeds);
+  c.state = c.snapshot.ego.states.front();
+  return c;
+}
+
 Case empty_road() {
   Case c;
   c.snapshot.lanes = 3;
@@ -133,6 +159,12 @@ void BM_Planner_DenseStart(benchmark::State& s) { run(s, dense_start(), false); 
 void BM_Planner_Free_OneThread(benchmark::State& s) { run(s, free_traffic(), false, 1); }
 void BM_Planner_Mid_OneThread(benchmark::State& s) { run(s, mid_traffic(), false, 1); }
 void BM_Planner_DenseStart_OneThread(benchmark::State& s) { run(s, dense_start(), false, 1); }
+void BM_Planner_Fifty85_Start(benchmark::State& s) { run(s, fifty_vehicles(85.0, 0), false); }
+void BM_Planner_Fifty85_At5s(benchmark::State& s) { run(s, fifty_vehicles(85.0, 5), false); }
+void BM_Planner_Fifty42_At5s(benchmark::State& s) { run(s, fifty_vehicles(42.0, 5), false); }
+void BM_Planner_Fifty85_At5s_OneThread(benchmark::State& s) {
+  run(s, fifty_vehicles(85.0, 5), false, 1);
+}
 void BM_Planner_EmptyRoad(benchmark::State& s) { run(s, empty_road(), false); }
 void BM_Planner_EmptyRoad_Exhaustive(benchmark::State& s) { run(s, empty_road(), true); }
 
@@ -146,6 +178,10 @@ BENCHMARK(BM_Planner_DenseStart)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Planner_Free_OneThread)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Planner_Mid_OneThread)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Planner_DenseStart_OneThread)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Planner_Fifty85_Start)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Planner_Fifty85_At5s)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Planner_Fifty42_At5s)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Planner_Fifty85_At5s_OneThread)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Planner_EmptyRoad)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Planner_EmptyRoad_Exhaustive)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

@@ -96,30 +96,32 @@ std::vector<std::size_t> candidate_fronts(const TrafficSnapshot& snapshot,
   const std::size_t n = snapshot.vehicles.size();
   const std::size_t i = setup.order[rank];
   const double x = snapshot.vehicles[i].state.x;
-  // Candidates ahead, nearest first: the processed vehicles and the ego (index n).
-  struct Ahead {
-    double x;
-    std::size_t index;
-    const std::vector<int>* lanes;
-  };
-  std::vector<Ahead> ahead;
-  for (std::size_t r = 0; r < rank; ++r) {
-    const std::size_t j = setup.order[r];
-    if (snapshot.vehicles[j].state.x > x)
-      ahead.push_back({snapshot.vehicles[j].state.x, j, &setup.lanes[j]});
-  }
-  if (ego != nullptr && ego->x0 > x) ahead.push_back({ego->x0, n, &ego->lanes});
-  std::sort(ahead.begin(), ahead.end(), [](const Ahead& a, const Ahead& b) { return a.x < b.x; });
+  // Candidates ahead, nearest first: setup.order runs front to back, so order[rank - 1],
+  // order[rank - 2], ... are the processed vehicles nearest first (those at x itself are not
+  // ahead); the ego (index n) comes before the first of them beyond it.
+  const bool ego_ahead = ego != nullptr && ego->x0 > x;
   // Per lane it may follow: every vehicle ahead that may be in that lane, up to and including
   // the first one that surely stays in it (no vehicle behind that one can be the front).
   std::vector<std::size_t> fronts;
   for (const int lane : setup.lanes[i]) {
-    for (const Ahead& a : ahead) {
-      if (!contains(*a.lanes, lane)) continue;
-      if (std::find(fronts.begin(), fronts.end(), a.index) == fronts.end())
-        fronts.push_back(a.index);
-      if (a.lanes->size() == 1) break;
+    bool ego_seen = !ego_ahead;
+    const auto visit = [&](std::size_t index, const std::vector<int>& lanes) {
+      if (!contains(lanes, lane)) return false;
+      if (std::find(fronts.begin(), fronts.end(), index) == fronts.end()) fronts.push_back(index);
+      return lanes.size() == 1;  // the last candidate of this lane
+    };
+    bool done = false;
+    for (std::size_t r = rank; r-- > 0 && !done;) {
+      const std::size_t j = setup.order[r];
+      const double xj = snapshot.vehicles[j].state.x;
+      if (!(xj > x)) continue;
+      if (!ego_seen && ego->x0 < xj) {
+        ego_seen = true;
+        if (visit(n, ego->lanes)) break;
+      }
+      done = visit(j, setup.lanes[j]);
     }
+    if (!done && !ego_seen) visit(n, ego->lanes);
   }
   return fronts;
 }
