@@ -98,6 +98,29 @@ expect_json "D: the ego and 10 others, each predicted at every decision" out-d/t
 assert len(d["vehicles"]) == 11 and [v["role"] for v in d["vehicles"]].count("other") == 9
 assert all(set(p["boxes"]) == {str(i) for i in range(1, 11)} for p in d["predictions"])'
 
+# Lane hypotheses (issue 19, spec/highway.md "modes"): with a 2 s horizon every lane-changing
+# vehicle may switch at t0 + 1 s (not at t0: the snapshot is after its lane changes), so it has
+# one mode per lane it may then follow; `boxes` is their hull and the truth lies in one of them.
+expect_exit 0 highway "$SCENARIOS/D.json" --output out-d-modes
+expect_json "D: modes per lane hypothesis, their hull is boxes, the truth in their union" out-d-modes/trajectories.json '
+lanes, t = d["lanes"], d["truth"]["t"]
+for p in d["predictions"]:
+    assert set(p["modes"]) == set(p["boxes"]), "every random vehicle changes lanes"
+    s0 = min(range(len(t)), key=lambda s: abs(t[s] - p["t0"]))
+    for vid, modes in p["modes"].items():
+        paths = [m["lanes"] for m in modes]
+        first = paths[0][0]
+        assert all(len(q) == 2 and q[0] == first for q in paths), paths
+        assert sorted(q[1] for q in paths) == [l for l in (first - 1, first, first + 1) if 0 <= l < lanes], paths
+        for k, box in enumerate(p["boxes"][vid]):
+            for c in ("x", "y", "v", "heading"):
+                assert box[c][0] == min(m["boxes"][k][c][0] for m in modes), (vid, k, c)
+                assert box[c][1] == max(m["boxes"][k][c][1] for m in modes), (vid, k, c)
+            if s0 + k < len(t):
+                z = d["truth"]["states"][vid][s0 + k]
+                assert any(all(m["boxes"][k][c][0] - 1e-9 <= z[i] <= m["boxes"][k][c][1] + 1e-9
+                               for i, c in enumerate(("x", "y", "v", "heading"))) for m in modes), (vid, k)'
+
 # ---------------------------------------------------------------------------------------------
 # --planner robust (issue 6): the ego's actions from the planner, checked against the truth.
 
