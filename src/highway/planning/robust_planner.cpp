@@ -286,26 +286,21 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
     for (const MetaAction action : kPreference) range[index_of(action)] = first_ranges[subtree_of[index_of(action)]];
   }
 
-  // The worst case of one plan: its prediction, the first step at which it may overlap.
-  long long predicted = 0;
-  const auto evaluate = [&](Candidate& c) {
-    if (c.evaluated) return;
-    c.evaluated = true;
-    ++predicted;
-    // The vehicles farther along x than may_overlap's first test at every step cannot
-    // constrain the plan: they are not predicted laterally.
-    c.prediction = predictor.predict(c.plan, overlap_reach(o.margin));
-    c.crash_level = o.depth + 1;
-    c.crash_step = steps + 1;
-    for (long long k = 1; k <= steps && !c.constraint; ++k) {
+  // The first step k at which the plan may overlap a box of `p` (a vehicle without rows is
+  // skipped), with the box in `constraint` when given; K + 1 when none.
+  const double reach = overlap_reach(o.margin);
+  const auto crash_of = [&](const TrafficPrediction& p, const Candidate& c,
+                            std::optional<ConstrainingBox>* constraint) -> long long {
+    for (long long k = 1; k <= steps; ++k) {
       const auto ku = static_cast<std::size_t>(k);
-      for (std::size_t i = 0; i < c.prediction.boxes.size(); ++i) {
-        const StateBox& hull = c.prediction.boxes[i][ku];
+      for (std::size_t i = 0; i < p.boxes.size(); ++i) {
+        if (p.boxes[i].empty()) continue;
+        const StateBox& hull = p.boxes[i][ku];
         if (!may_overlap(c.plan.states[ku], hull, o.margin)) continue;
         // The worst case is the union of the modes (spec/highway.md), not their hull: the
         // first mode that may overlap is the constraint; none: this vehicle is no constraint.
         const StateBox* box = &hull;
-        if (const std::vector<PredictedMode>& modes = modes_of(c.prediction, i); !modes.empty()) {
+        if (const std::vector<PredictedMode>& modes = modes_of(p, i); !modes.empty()) {
           box = nullptr;
           for (const PredictedMode& mode : modes) {
             if (!may_overlap(c.plan.states[ku], mode.boxes[ku], o.margin)) continue;
@@ -314,19 +309,48 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
           }
           if (box == nullptr) continue;
         }
-        c.constraint = ConstrainingBox{c.sequence, c.prediction.ids[i], k, *box};
-        c.crash_level = static_cast<int>((k + per_decision - 1) / per_decision);
-        c.crash_step = k;
-        break;
+        if (constraint != nullptr) *constraint = ConstrainingBox{c.sequence, p.ids[i], k, *box};
+        return k;
       }
     }
-    c.value = 0.0;
-    double weight = 1.0;
-    for (int j = 1; j < c.crash_level && j <= o.depth; ++j) {
-      c.value += weight * c.rewards[static_cast<std::size_t>(j - 1)];
+    return steps + 1;
+  };
+  // The crash level of a crash step, and the plan's value with it.
+  const auto level_of_step = [&](long long k) {
+    return k > steps ? o.depth + 1 : static_cast<int>((k + per_decision - 1) / per_decision);
+  };
+  const auto value_with = [&](const Candidate& c, int crash_level) {
+    double value = 0.0, weight = 1.0;
+    for (int j = 1; j < crash_level && j <= o.depth; ++j) {
+      value += weight * c.rewards[static_cast<std::size_t>(j - 1)];
       weight *= o.discount;
     }
-    if (c.crash_level <= o.depth) c.value += weight * o.collision_reward;
+    if (crash_level <= o.depth) value += weight * o.collision_reward;
+    return value;
+  };
+
+  // The worst case of one plan: its prediction, the first step at which it may overlap.
+  long long predicted = 0;
+  const auto evaluate = [&](Candidate& c) {
+    if (c.evaluated) return;
+    c.evaluated = true;
+    ++predicted;
+    // The vehicles farther along x than may_overlap's first test at every step cannot
+    // constrain the plan: they are not predicted laterally.
+    c.prediction = predictor.predict(c.plan, reach);
+    c.crash_step = crash_of(c.prediction, c, &c.constraint);
+    c.crash_level = level_of_step(c.crash_step);
+    c.value = value_with(c, c.crash_level);
+  };
+  // Whether plan c is surely worse than `best` (exact pruning): the vehicles that do not depend
+  // on c have the boxes of every plan's prediction (TrafficPredictor::predict_independent), so
+  // c's crash step is at most their first overlap k_b; with k_b before best's crash step, or at
+  // it with a lower value there (c's value at k_b is the largest it can have then), c is worse.
+  const auto surely_worse = [&](const Candidate& c, const Candidate& best) {
+    const long long k = crash_of(predictor.predict_independent(c.plan, reach), c, nullptr);
+    if (k > steps) return false;
+    if (best.crash_step != k) return best.crash_step > k;
+    return best.value > value_with(c, level_of_step(k));
   };
 
   // Each first action's best plan: in decreasing safe value (stable: ties keep the preference
@@ -342,6 +366,9 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
     });
     std::optional<std::size_t> best;
     for (const std::size_t c : order) {
+      if (!o.exhaustive && best && !candidates[c].evaluated &&
+          surely_worse(candidates[c], candidates[*best]))
+        continue;  // it cannot become the best: not predicted
       evaluate(candidates[c]);
       // Ties: the earlier plan (depth first in preference order).
       if (!best || better(candidates[c], candidates[*best]) ||

@@ -89,6 +89,16 @@ detail::VehicleBoxes unpredicted_laterally(const LongitudinalTrack& track) {
 }  // namespace
 
 TrafficPrediction TrafficPredictor::predict(const EgoPlan& plan, double lateral_reach) const {
+  return predict_vehicles(plan, lateral_reach, false);
+}
+
+TrafficPrediction TrafficPredictor::predict_independent(const EgoPlan& plan,
+                                                        double lateral_reach) const {
+  return predict_vehicles(plan, lateral_reach, true);
+}
+
+TrafficPrediction TrafficPredictor::predict_vehicles(const EgoPlan& plan, double lateral_reach,
+                                                     bool independent_only) const {
   const State& s = *state_;
   const VehicleState& start = s.snapshot.ego.states.front();
   if (plan.states.empty() || plan.states.front().x != start.x || plan.states.front().y != start.y ||
@@ -104,7 +114,8 @@ TrafficPrediction TrafficPredictor::predict(const EgoPlan& plan, double lateral_
   detail::HighwayCache& cache = lock.owns_lock() ? state_->cache : own.emplace();
 
   const std::size_t n = s.snapshot.vehicles.size();
-  std::vector<std::optional<LongitudinalTrack>> replanned(n);  // tracks of the plan-dependent vehicles
+  // Tracks of the plan-dependent vehicles (with independent_only: an empty one, a mark).
+  std::vector<std::optional<LongitudinalTrack>> replanned(n);
   TrafficPrediction out;
   out.t0 = s.snapshot.t0;
   out.dt = s.options.dt;
@@ -141,6 +152,10 @@ TrafficPrediction TrafficPredictor::predict(const EgoPlan& plan, double lateral_
     if (!depends) {
       std::vector<char> probe(static_cast<std::size_t>(s.setup.steps), 0);
       if (may_overtake && detail::grow_ego_presence(ego, s.setup.lanes[i], s.base_tracks[i], probe)) {
+        if (independent_only) {
+          replanned[i].emplace();
+          continue;
+        }
         LongitudinalTrack& track = replanned[i].emplace(s.base_tracks[i]);
         detail::overtaking_fixed_point(s.snapshot, s.setup, i, fronts, ego, s.options, cache, track);
         put(i, boxes_of(i, track));
@@ -153,6 +168,10 @@ TrafficPrediction TrafficPredictor::predict(const EgoPlan& plan, double lateral_
         });
         put(i, *s.base_boxes[i]);
       }
+      continue;
+    }
+    if (independent_only) {
+      replanned[i].emplace();
       continue;
     }
     LongitudinalTrack& track = replanned[i].emplace(detail::predict_track(s.snapshot, s.setup, i, fronts, s.options, cache));

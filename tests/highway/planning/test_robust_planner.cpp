@@ -286,6 +286,36 @@ void expect_same_decision(const PlanDecision& a, const PlanDecision& b) {
       EXPECT_EQ(a.prediction.boxes[i][k].x, b.prediction.boxes[i][k].x);
 }
 
+TEST(RobustPlanner, PruningIsExactWithFiftyVehicles) {
+  // Issue 19's dense road: 4 lanes, 50 vehicles 42 m apart per lane, at t = 3 s, from the
+  // planner's view (before the others' lane changes of that instant); the pruned search (plans
+  // surely worse than the best so far by the vehicles that do not depend on them are skipped)
+  // against every plan predicted.
+  Scenario s;
+  s.lanes = 4;
+  s.seed = 16;
+  s.ego.v = 25.0;
+  s.ego.target_speeds = {10.0, 15.0, 20.0, 25.0, 30.0};
+  s.ego.actions = {MetaAction::slower, MetaAction::slower};
+  s.traffic = TrafficSpec{50, 42.0};
+  s.duration = 4.0;
+  const Episode episode = simulate(s, {});
+  TrafficSnapshot snapshot = episode.snapshots[3];
+  snapshot.lanes_decided = false;
+  EgoController ego(1, 25.0, s.ego.target_speeds);
+  ego.apply(MetaAction::slower, Road{4});
+  ego.apply(MetaAction::slower, Road{4});
+  const VehicleState state = snapshot.ego.states.front();
+  const PlanDecision pruned = RobustPlanner(default_options()).decide(snapshot, ego, state);
+  PlannerOptions all = default_options();
+  all.exhaustive = true;
+  const PlanDecision exhaustive = RobustPlanner(all).decide(snapshot, ego, state);
+  expect_same_decision(pruned, exhaustive);
+  EXPECT_LT(pruned.sequences, exhaustive.sequences);
+  std::printf("[fifty] %lld of %lld plans predicted, action %d, safe %d\n", pruned.sequences,
+              exhaustive.sequences, static_cast<int>(pruned.action), pruned.safe ? 1 : 0);
+}
+
 TEST(RobustPlanner, DeterministicAndPruningIsExact) {
   for (const std::size_t k : {0U, 4U, 8U}) {
     const DenseCase c = dense_case(k);

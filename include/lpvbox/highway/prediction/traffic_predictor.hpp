@@ -45,12 +45,23 @@ class TrafficPredictor {
   [[nodiscard]] TrafficPrediction predict(const EgoPlan& plan,
                                           double lateral_reach = INFINITY) const;
 
+  /// The part of predict(plan, lateral_reach) that does not depend on the plan: the boxes and
+  /// modes of the vehicles whose prediction is the one without the ego (neither the ego nor a
+  /// vehicle depending on the plan is a candidate front, and the plan cannot overtake them),
+  /// bit for bit those of predict(); the other vehicles have no box (empty rows). Cheaper: no
+  /// vehicle is predicted again.
+  [[nodiscard]] TrafficPrediction predict_independent(const EgoPlan& plan,
+                                                      double lateral_reach = INFINITY) const;
+
   [[nodiscard]] const TrafficSnapshot& snapshot() const;
   [[nodiscard]] const HighwayPredictionOptions& options() const;
 
  private:
   struct State;
   std::unique_ptr<State> state_;
+  /// predict() (every vehicle) or predict_independent() (`independent_only`).
+  TrafficPrediction predict_vehicles(const EgoPlan& plan, double lateral_reach,
+                                     bool independent_only) const;
 };
 
 }  // namespace lpvbox::highway
