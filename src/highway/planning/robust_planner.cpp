@@ -346,11 +346,16 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
   // on c have the boxes of every plan's prediction (TrafficPredictor::predict_independent), so
   // c's crash step is at most their first overlap k_b; with k_b before best's crash step, or at
   // it with a lower value there (c's value at k_b is the largest it can have then), c is worse.
-  const auto surely_worse = [&](const Candidate& c, const Candidate& best) {
-    const long long k = crash_of(predictor.predict_independent(c.plan, reach), c, nullptr);
+  // A tie goes to the earlier plan: one after the best that can at most tie cannot win either
+  // (nor against a later best, which ties only from before the best).
+  const auto surely_worse = [&](std::size_t c, std::size_t best) {
+    const Candidate& plan = candidates[c];
+    const Candidate& incumbent = candidates[best];
+    const long long k = crash_of(predictor.predict_independent(plan.plan, reach), plan, nullptr);
     if (k > steps) return false;
-    if (best.crash_step != k) return best.crash_step > k;
-    return best.value > value_with(c, level_of_step(k));
+    if (incumbent.crash_step != k) return incumbent.crash_step > k;
+    const double value = value_with(plan, level_of_step(k));
+    return incumbent.value > value || (incumbent.value == value && c > best);
   };
 
   // Each first action's best plan: in decreasing safe value (stable: ties keep the preference
@@ -366,8 +371,7 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
     });
     std::optional<std::size_t> best;
     for (const std::size_t c : order) {
-      if (!o.exhaustive && best && !candidates[c].evaluated &&
-          surely_worse(candidates[c], candidates[*best]))
+      if (!o.exhaustive && best && !candidates[c].evaluated && surely_worse(c, *best))
         continue;  // it cannot become the best: not predicted
       evaluate(candidates[c]);
       // Ties: the earlier plan (depth first in preference order).
