@@ -93,7 +93,52 @@ void expect_identical(const TrafficPrediction& got, const TrafficPrediction& wan
           << w.x[0] << ", " << w.x[1] << "], v [" << g.v[0] << ", " << g.v[1] << "] vs [" << w.v[0] << ", "
           << w.v[1] << "]";
     }
+    // The modes too: the same hypotheses, bit for bit.
+    const std::vector<PredictedMode>& gm = modes_of(got, i);
+    const std::vector<PredictedMode>& wm = modes_of(want, i);
+    ASSERT_EQ(gm.size(), wm.size()) << what << ": vehicle " << i;
+    for (std::size_t m = 0; m < wm.size(); ++m) {
+      ASSERT_EQ(gm[m].lanes, wm[m].lanes) << what;
+      ASSERT_TRUE(same_boxes(gm[m].boxes, wm[m].boxes))
+          << what << ": vehicle " << i << " mode " << m;
+    }
   }
+}
+
+/// predict_independent(plan) against predict(plan) (`want`): the vehicles it gives are
+/// predict()'s bit for bit; returns how many it leaves out (those depending on the plan).
+int expect_independent_part(const TrafficPrediction& part, const TrafficPrediction& want,
+                            const std::string& what) {
+  int left_out = 0;
+  for (std::size_t i = 0; i < want.boxes.size(); ++i) {
+    if (part.boxes[i].empty()) {
+      EXPECT_TRUE(modes_of(part, i).empty()) << what;
+      ++left_out;
+      continue;
+    }
+    EXPECT_TRUE(same_boxes(part.boxes[i], want.boxes[i])) << what << ": vehicle " << i;
+    EXPECT_EQ(modes_of(part, i).size(), modes_of(want, i).size()) << what;
+  }
+  return left_out;
+}
+
+/// predict(plan, reach) against predict(plan) (`want`): every vehicle is predict()'s, or, when
+/// its x is farther than reach from the plan's at every step, the same x and v with any y.
+int expect_reach(const TrafficPrediction& got, const TrafficPrediction& want, const EgoPlan& plan,
+                 double reach, const std::string& what) {
+  int far = 0;
+  for (std::size_t i = 0; i < want.boxes.size(); ++i) {
+    if (same_boxes(got.boxes[i], want.boxes[i])) continue;
+    ++far;
+    for (std::size_t k = 0; k < want.boxes[i].size(); ++k) {
+      const StateBox& g = got.boxes[i][k];
+      EXPECT_TRUE(g.x == want.boxes[i][k].x && g.v == want.boxes[i][k].v) << what;
+      EXPECT_TRUE(g.y[0] == -INFINITY && g.y[1] == INFINITY) << what;
+      EXPECT_TRUE(plan.states[k].x + reach < g.x[0] || g.x[1] + reach < plan.states[k].x)
+          << what << ": vehicle " << i << " step " << k << " is within reach";
+    }
+  }
+  return far;
 }
 
 TEST(TrafficPredictor, EqualsPredictTrafficForEveryPlanBitForBit) {
@@ -102,6 +147,7 @@ TEST(TrafficPredictor, EqualsPredictTrafficForEveryPlanBitForBit) {
   // a-priori bounds |v'| <= a_max, which do not depend on the plan: both are checked, the count
   // of plan-dependent predictions on the first.
   int dependent_plans = 0;  // plans for which some vehicle behind the ego changed (no saturation)
+  int left_out = 0, far = 0;  // vehicles predict_independent leaves out; out of a 20 m reach
   for (std::uint64_t run = 1; run <= 24; ++run) {
     const std::uint64_t seed = (run + 1) / 2;
     HighwayPredictionOptions o;
@@ -125,7 +171,11 @@ TEST(TrafficPredictor, EqualsPredictTrafficForEveryPlanBitForBit) {
       with_plan.ego = plan;
       const TrafficPrediction want = predict_traffic(with_plan, o);
       const TrafficPrediction got = predictor.predict(plan);
-      expect_identical(got, want, "seed " + std::to_string(seed) + (run % 2 == 1 ? " no saturation" : ""));
+      const std::string what =
+          "seed " + std::to_string(seed) + (run % 2 == 1 ? " no saturation" : "");
+      expect_identical(got, want, what);
+      left_out += expect_independent_part(predictor.predict_independent(plan), want, what);
+      far += expect_reach(predictor.predict(plan, 20.0), want, plan, 20.0, what);
       if (run % 2 == 0) continue;
       if (!have_first) {
         first = want;
@@ -143,6 +193,8 @@ TEST(TrafficPredictor, EqualsPredictTrafficForEveryPlanBitForBit) {
   // The plans do reach the vehicles behind (cut-ins, braking in front of them): without that the
   // equality above would not test the re-prediction.
   EXPECT_GE(dependent_plans, 50);
+  EXPECT_GT(left_out, 0);  // both paths of predict_independent and of the reach are exercised
+  EXPECT_GT(far, 0);
 }
 
 TEST(TrafficPredictor, VehiclesAheadOfTheEgoKeepTheirBoxesAndFollowersReact) {
