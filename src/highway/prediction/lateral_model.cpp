@@ -51,8 +51,11 @@ Bounds damping_interval(const Bounds& speed, const HighwayPredictionOptions& opt
   return {rounding::down(options.theta.theta5[0] - rho), rounding::up(options.theta.theta5[1] + rho)};
 }
 
-/// The spec's form (lateral_system) or the rate form (lateral_rate_system) over `speed`.
-LateralForm lateral_form(const Bounds& speed, const HighwayPredictionOptions& options, bool rate_form) {
+/// The spec's form (lateral_system) or the rate form (lateral_rate_system) over `speed`; the
+/// rate form's second state divided by `scale`, a power of two (u = w / scale: e1' = scale u,
+/// u' = -(theta4 theta5 / scale) e1 - c u, exact divisions).
+LateralForm lateral_form(const Bounds& speed, const HighwayPredictionOptions& options,
+                         bool rate_form, double scale = 1.0) {
   LPVBOX_DEMAND(speed[0] > 0.0 && speed[0] <= speed[1]);
   const ThetaBox& th = options.theta;
   Eigen::Matrix2d lower_left, lower_right;
@@ -61,8 +64,9 @@ LateralForm lateral_form(const Bounds& speed, const HighwayPredictionOptions& op
   LateralForm form;
   if (rate_form) {
     const Bounds c = damping_interval(speed, options);
-    form.A << 0.0, 1.0, 0.0, 0.0;
-    form.terms[0] = {"theta4*theta5", th.theta4_theta5[0], th.theta4_theta5[1], lower_left};
+    form.A << 0.0, scale, 0.0, 0.0;
+    form.terms[0] = {"theta4*theta5", th.theta4_theta5[0] / scale, th.theta4_theta5[1] / scale,
+                     lower_left};
     form.terms[1] = {"theta5-rho", c[0], c[1], lower_right};
     form.count = 2;
     form.name = "lateral-rate";
@@ -157,9 +161,19 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   // follow its lanes, L its current lane.
   std::vector<ModeRun> modes;
   const VehicleState& err = vehicle.observation_error;
-  // In the rate form the second state is w = v (psi - psi_L) (lateral_rate_system).
+  // In the rate form the second state is u = w / scale, w = v (psi - psi_L) (lateral_rate_system),
+  // scale the power of two nearest the middle of the horizon's speeds: the basis of A0 then
+  // weighs e1 and u as the spec's form weighs e1 and psi at that speed (tighter than w itself:
+  // for an exact speed the two forms coincide).
+  Bounds all_speeds{INFINITY, -INFINITY};
+  for (const Bounds& v : own.v_tube) all_speeds = hull(all_speeds, v);
+  all_speeds = {std::max(all_speeds[0], options.lateral_min_speed),
+                std::max(all_speeds[1], options.lateral_min_speed)};
+  const double scale =
+      rate_form ? std::exp2(std::round(std::log2(0.5 * (all_speeds[0] + all_speeds[1])))) : 1.0;
   const Bounds heading0{vehicle.state.heading - err.heading, vehicle.state.heading + err.heading};
-  const Bounds second0 = rate_form ? detail::multiply(own.v.front(), heading0) : heading0;
+  Bounds second0 = rate_form ? detail::multiply(own.v.front(), heading0) : heading0;
+  second0 = {second0[0] / scale, second0[1] / scale};  // exact
   for (const int lane : followed_lane_set(vehicle.target_lane, options.lane_model, lanes)) {
     const double yl = lane_center(lane, lane_width);
     const Bounds ey = add(Bounds{vehicle.state.y - err.y, vehicle.state.y + err.y}, -yl);
@@ -191,8 +205,9 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   // The heading of the model's second state at grid step k: w / v in the rate form. The model
   // runs only while the speed tube is >= lateral_min_speed (else the kinematic bound takes
   // over), so v(t_k) >= lateral_min_speed > 0 there.
-  const auto heading_of = [&](std::size_t k, const Bounds& second) {
-    if (!rate_form) return second;
+  const auto heading_of = [&](std::size_t k, const Bounds& scaled) {
+    if (!rate_form) return scaled;
+    const Bounds second{scaled[0] * scale, scaled[1] * scale};  // w, exact
     const Bounds v{std::max(own.v[k][0], options.lateral_min_speed),
                    std::max(own.v[k][1], options.lateral_min_speed)};
     const double lo = std::min(second[0] / v[0], second[0] / v[1]);
@@ -208,19 +223,19 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   std::shared_ptr<const MetzlerTransform> transform;  // of A0, shared by every mode's runner
   Eigen::Matrix2d A0;
   {
-    Bounds all{INFINITY, -INFINITY};
-    for (const Bounds& v : own.v_tube) all = hull(all, v);
-    all = {std::max(all[0], options.lateral_min_speed), std::max(all[1], options.lateral_min_speed)};
+    const Bounds& all = all_speeds;
     const double v_mid = 0.5 * (all[0] + all[1]);
     const double q_mid = 0.5 * (options.theta.theta4_theta5[0] / all[1] + options.theta.theta4_theta5[1] / all[0]);
     const double t5_mid = 0.5 * (options.theta.theta5[0] + options.theta.theta5[1]);
     A0 << 0.0, v_mid, -q_mid, -t5_mid;
     if (rate_form) {
-      A0 << 0.0, 1.0, -0.5 * (options.theta.theta4_theta5[0] + options.theta.theta4_theta5[1]), -t5_mid;
+      A0 << 0.0, scale,
+          -0.5 * (options.theta.theta4_theta5[0] + options.theta.theta4_theta5[1]) / scale, -t5_mid;
     }
   }
   const auto system_of = [&](const Bounds& speed, const Box& e) {
-    return rate_form ? lateral_rate_system(speed, e, options) : lateral_system(speed, e, options);
+    return rate_form ? lateral_lpv(lateral_form(speed, options, true, scale), e, options)
+                     : lateral_system(speed, e, options);
   };
   const InputBounds& input = cache->lateral_input(options.omega_y);
   // The Lyapunov bound of the rate form (lateral_lyapunov.hpp; not for the naive baseline), in
@@ -329,8 +344,8 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
               [&](lpvbox::detail::FixedBasisPiece& storage) -> const PolytopicPredictor& {
                 return storage.build(
                     transform, A0,
-                    lateral_polytope(lateral_form(fast_speed, options, rate_form), set), input,
-                    options.aggregation, options.integrator, lateral_hint);
+                    lateral_polytope(lateral_form(fast_speed, options, rate_form, scale), set),
+                    input, options.aggregation, options.integrator, lateral_hint);
               });
         }
         // Rows 0..chunk_steps-1 of lo / hi: the ends of the steps (the start is e).
@@ -357,6 +372,9 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
           const Bounds w = detail::multiply(fast_speed, {e.lower(1), e.upper(1)});
           rate_box.lower(1) = w[0];
           rate_box.upper(1) = w[1];
+        } else {
+          rate_box.lower(1) = e.lower(1) * scale;  // w = scale u, exact
+          rate_box.upper(1) = e.upper(1) * scale;
         }
         const double start = std::min(m.level, level_of(*form, rate_box));
         const double elapsed = static_cast<double>(chunk_steps) * chunk_dt;
@@ -364,8 +382,9 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
         const double w = std::max(start, m.level);
         // |e_j| <= W sqrt((P^-1)_jj); in the spec's form |psi| = |w| / v <= that / v_lo.
         const double r0 = rounding::up(w * form->radius(0));
+        // In the rate form |u| = |w| / scale (exact).
         const double r1 = rate_form
-                              ? rounding::up(w * form->radius(1))
+                              ? rounding::up(w * form->radius(1)) / scale
                               : rounding::up(rounding::up(w * form->radius(1)) / fast_speed[0]);
         for (Eigen::Index j = 0; j < chunk_steps; ++j) {  // (cwiseMax is std::max per entry)
           lo(j, 0) = std::max(lo(j, 0), -r0);

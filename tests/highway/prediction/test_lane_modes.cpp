@@ -8,6 +8,7 @@
 #include "../snapshot_builders.hpp"
 
 #include <gtest/gtest.h>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include <algorithm>
 #include <cmath>
@@ -187,6 +188,53 @@ TEST(LaneModes, EveryTrajectoryLiesInTheModeOfItsLanes) {
               skipped, checked, misses);
   EXPECT_GE(valid, 40);
   EXPECT_EQ(misses, 0);
+}
+
+TEST(LaneModes, ASwitchedModeOfABrakingVehicleHoldsTheCornerTrajectoriesAndStaysNarrow) {
+  // The vehicle of lone_lane_changer() whose speed box widens as it may brake at the clip from
+  // 25 m/s ([max(25 - 6 t, 5), 25]); it may switch to lane 0 at t0 = 0. Trajectories of that
+  // mode at the constant speed 25 m/s (inside the box), constant theta at the corners of Pi and
+  // a constant omega_y = +-0.5: e = y - y_0 from 4 m, e' = v psi + omega, psi' = -(k / v) e -
+  // theta5 psi, stepped exactly by matrix exponentials. The box holds them at every step; at
+  // 1 s it is below 3.5 m wide (4.77 m before the rate form's second state was scaled to the
+  // speed, docs/highway.md).
+  HighwayPredictionOptions options;
+  options.horizon = 2.0;
+  LongitudinalTrack own;
+  for (int k = 0; k <= 30; ++k) {
+    const double t = k * options.dt;
+    own.v.push_back({std::max(25.0 - 6.0 * t, 5.0), 25.0});
+    own.x.push_back({0.0, 25.0 * t});
+  }
+  for (int k = 0; k < 30; ++k) {
+    own.v_tube.push_back({own.v[static_cast<std::size_t>(k + 1)][0], 25.0});
+    own.x_tube.push_back({0.0, own.x[static_cast<std::size_t>(k + 1)][1]});
+  }
+  ObservedVehicle vehicle = testing::on_lane(1, 1, 0.0, 25.0);
+  vehicle.lane_changes = true;
+  const LateralTrack track = predict_lateral(vehicle, own, 3, 4.0, {0.0}, options);
+  const auto mode = std::find_if(track.modes.begin(), track.modes.end(), [](const LateralMode& m) {
+    return m.lanes == std::vector<int>{1, 0};
+  });
+  ASSERT_NE(mode, track.modes.end());
+  const double v = 25.0;
+  for (const double k : {6.83, 9.83}) {
+    for (const double theta5 : {4.93, 5.07}) {
+      for (const double omega : {-0.5, 0.5}) {
+        Eigen::Matrix3d augmented = Eigen::Matrix3d::Zero();
+        augmented << 0.0, v, omega, -k / v, -theta5, 0.0, 0.0, 0.0, 0.0;
+        const Eigen::Matrix3d step = (augmented * options.dt).exp();
+        Eigen::Vector3d z(4.0, 0.0, 1.0);  // e, psi, 1
+        for (std::size_t s = 1; s <= 30; ++s) {
+          z = step * z;
+          const double y = z(0);  // lane 0 is centred at y = 0
+          EXPECT_GE(y, mode->y[s][0] - 1e-9) << k << " " << theta5 << " " << omega << " step " << s;
+          EXPECT_LE(y, mode->y[s][1] + 1e-9) << k << " " << theta5 << " " << omega << " step " << s;
+        }
+      }
+    }
+  }
+  EXPECT_LT(mode->y[15][1] - mode->y[15][0], 3.5);
 }
 
 }  // namespace
