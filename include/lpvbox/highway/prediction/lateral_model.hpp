@@ -31,7 +31,9 @@ LpvSystem lateral_system(const Bounds& speed, const Box& e0, const HighwayPredic
 /// \f$|\rho| \le a_{max} / \underline v\f$ (\f$\rho = 0\f$ when the speed box is one value: v is
 /// then constant). The speed enters only through \f$\rho\f$, small against \f$\theta_5\f$, where
 /// the spec's form has v and \f$\theta_4\theta_5/v\f$ as parameters and diverges for a wide speed
-/// box. Requires \f$\underline v > 0\f$.
+/// box. predict_lateral() runs it with the second state divided by a power of two s near the
+/// horizon's speed (\f$u = w / s\f$, the same trajectories), so that its centre weighs the states
+/// as the spec's form does. Requires \f$\underline v > 0\f$.
 LpvSystem lateral_rate_system(const Bounds& speed, const Box& e0, const HighwayPredictionOptions& options);
 
 /// One lane hypothesis of a vehicle: the lanes it follows, `lanes[0]` from t0 and `lanes[j]`
