@@ -54,10 +54,12 @@ add_executable(lpvbox_highway_tests
   highway/prediction/test_model_run.cpp
   highway/prediction/test_prediction_workspace.cpp
   highway/prediction/test_vehicle_predictor.cpp
+  highway/prediction/test_lane_modes.cpp
   highway/prediction/test_traffic_predictor.cpp
   highway/planning/test_robust_planner.cpp
   highway/planning/test_planner_scenarios.cpp
   highway/episode/test_simulation.cpp
+  highway/episode/test_containment.cpp
   highway/episode/test_prediction_callback.cpp
   highway/episode/test_bicycle_containment.cpp
   highway/episode/test_episode_metrics.cpp

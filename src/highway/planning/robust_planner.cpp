@@ -171,7 +171,24 @@ HalfExtents footprint_half_extents(const Bounds& heading) {
                      max_extent(half_width, half_length, heading[0], heading[1]) + kExtentSlack};
 }
 
+namespace {
+
+/// The distance between the centres of two footprints, along x or y, beyond which they cannot
+/// overlap (with `margin`) whatever their headings: twice a footprint's half diagonal.
+double overlap_reach(double margin) {
+  static const double peak = std::hypot(kVehicleLength / 2.0, kVehicleWidth / 2.0) + kExtentSlack;
+  return 2.0 * peak + margin;
+}
+
+}  // namespace
+
 bool may_overlap(const VehicleState& ego, const StateBox& other, double margin) {
+  // First with the largest extent of a footprint over every heading: apart then is apart for
+  // the exact extents too, and most pairs are far apart (no sin or cos).
+  const double reach = overlap_reach(margin);
+  if (ego.x + reach < other.x[0] || other.x[1] + reach < ego.x || ego.y + reach < other.y[0] ||
+      other.y[1] + reach < ego.y)
+    return false;
   const HalfExtents e = footprint_half_extents({ego.heading, ego.heading});
   const HalfExtents o = footprint_half_extents(other.heading);
   const double ex = e.x + margin;
@@ -269,33 +286,76 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
     for (const MetaAction action : kPreference) range[index_of(action)] = first_ranges[subtree_of[index_of(action)]];
   }
 
+  // The first step k at which the plan may overlap a box of `p` (a vehicle without rows is
+  // skipped), with the box in `constraint` when given; K + 1 when none.
+  const double reach = overlap_reach(o.margin);
+  const auto crash_of = [&](const TrafficPrediction& p, const Candidate& c,
+                            std::optional<ConstrainingBox>* constraint) -> long long {
+    for (long long k = 1; k <= steps; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      for (std::size_t i = 0; i < p.boxes.size(); ++i) {
+        if (p.boxes[i].empty()) continue;
+        const StateBox& hull = p.boxes[i][ku];
+        if (!may_overlap(c.plan.states[ku], hull, o.margin)) continue;
+        // The worst case is the union of the modes (spec/highway.md), not their hull: the
+        // first mode that may overlap is the constraint; none: this vehicle is no constraint.
+        const StateBox* box = &hull;
+        if (const std::vector<PredictedMode>& modes = modes_of(p, i); !modes.empty()) {
+          box = nullptr;
+          for (const PredictedMode& mode : modes) {
+            if (!may_overlap(c.plan.states[ku], mode.boxes[ku], o.margin)) continue;
+            box = &mode.boxes[ku];
+            break;
+          }
+          if (box == nullptr) continue;
+        }
+        if (constraint != nullptr) *constraint = ConstrainingBox{c.sequence, p.ids[i], k, *box};
+        return k;
+      }
+    }
+    return steps + 1;
+  };
+  // The crash level of a crash step, and the plan's value with it.
+  const auto level_of_step = [&](long long k) {
+    return k > steps ? o.depth + 1 : static_cast<int>((k + per_decision - 1) / per_decision);
+  };
+  const auto value_with = [&](const Candidate& c, int crash_level) {
+    double value = 0.0, weight = 1.0;
+    for (int j = 1; j < crash_level && j <= o.depth; ++j) {
+      value += weight * c.rewards[static_cast<std::size_t>(j - 1)];
+      weight *= o.discount;
+    }
+    if (crash_level <= o.depth) value += weight * o.collision_reward;
+    return value;
+  };
+
   // The worst case of one plan: its prediction, the first step at which it may overlap.
   long long predicted = 0;
   const auto evaluate = [&](Candidate& c) {
     if (c.evaluated) return;
     c.evaluated = true;
     ++predicted;
-    c.prediction = predictor.predict(c.plan);
-    c.crash_level = o.depth + 1;
-    c.crash_step = steps + 1;
-    for (long long k = 1; k <= steps && !c.constraint; ++k) {
-      const auto ku = static_cast<std::size_t>(k);
-      for (std::size_t i = 0; i < c.prediction.boxes.size(); ++i) {
-        const StateBox& box = c.prediction.boxes[i][ku];
-        if (!may_overlap(c.plan.states[ku], box, o.margin)) continue;
-        c.constraint = ConstrainingBox{c.sequence, c.prediction.ids[i], k, box};
-        c.crash_level = static_cast<int>((k + per_decision - 1) / per_decision);
-        c.crash_step = k;
-        break;
-      }
-    }
-    c.value = 0.0;
-    double weight = 1.0;
-    for (int j = 1; j < c.crash_level && j <= o.depth; ++j) {
-      c.value += weight * c.rewards[static_cast<std::size_t>(j - 1)];
-      weight *= o.discount;
-    }
-    if (c.crash_level <= o.depth) c.value += weight * o.collision_reward;
+    // The vehicles farther along x than may_overlap's first test at every step cannot
+    // constrain the plan: they are not predicted laterally.
+    c.prediction = predictor.predict(c.plan, reach);
+    c.crash_step = crash_of(c.prediction, c, &c.constraint);
+    c.crash_level = level_of_step(c.crash_step);
+    c.value = value_with(c, c.crash_level);
+  };
+  // Whether plan c is surely worse than `best` (exact pruning): the vehicles that do not depend
+  // on c have the boxes of every plan's prediction (TrafficPredictor::predict_independent), so
+  // c's crash step is at most their first overlap k_b; with k_b before best's crash step, or at
+  // it with a lower value there (c's value at k_b is the largest it can have then), c is worse.
+  // A tie goes to the earlier plan: one after the best that can at most tie cannot win either
+  // (nor against a later best, which ties only from before the best).
+  const auto surely_worse = [&](std::size_t c, std::size_t best) {
+    const Candidate& plan = candidates[c];
+    const Candidate& incumbent = candidates[best];
+    const long long k = crash_of(predictor.predict_independent(plan.plan, reach), plan, nullptr);
+    if (k > steps) return false;
+    if (incumbent.crash_step != k) return incumbent.crash_step > k;
+    const double value = value_with(plan, level_of_step(k));
+    return incumbent.value > value || (incumbent.value == value && c > best);
   };
 
   // Each first action's best plan: in decreasing safe value (stable: ties keep the preference
@@ -311,6 +371,8 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
     });
     std::optional<std::size_t> best;
     for (const std::size_t c : order) {
+      if (!o.exhaustive && best && !candidates[c].evaluated && surely_worse(c, *best))
+        continue;  // it cannot become the best: not predicted
       evaluate(candidates[c]);
       // Ties: the earlier plan (depth first in preference order).
       if (!best || better(candidates[c], candidates[*best]) ||

@@ -51,8 +51,11 @@ Bounds damping_interval(const Bounds& speed, const HighwayPredictionOptions& opt
   return {rounding::down(options.theta.theta5[0] - rho), rounding::up(options.theta.theta5[1] + rho)};
 }
 
-/// The spec's form (lateral_system) or the rate form (lateral_rate_system) over `speed`.
-LateralForm lateral_form(const Bounds& speed, const HighwayPredictionOptions& options, bool rate_form) {
+/// The spec's form (lateral_system) or the rate form (lateral_rate_system) over `speed`; the
+/// rate form's second state divided by `scale`, a power of two (u = w / scale: e1' = scale u,
+/// u' = -(theta4 theta5 / scale) e1 - c u, exact divisions).
+LateralForm lateral_form(const Bounds& speed, const HighwayPredictionOptions& options,
+                         bool rate_form, double scale = 1.0) {
   LPVBOX_DEMAND(speed[0] > 0.0 && speed[0] <= speed[1]);
   const ThetaBox& th = options.theta;
   Eigen::Matrix2d lower_left, lower_right;
@@ -61,8 +64,9 @@ LateralForm lateral_form(const Bounds& speed, const HighwayPredictionOptions& op
   LateralForm form;
   if (rate_form) {
     const Bounds c = damping_interval(speed, options);
-    form.A << 0.0, 1.0, 0.0, 0.0;
-    form.terms[0] = {"theta4*theta5", th.theta4_theta5[0], th.theta4_theta5[1], lower_left};
+    form.A << 0.0, scale, 0.0, 0.0;
+    form.terms[0] = {"theta4*theta5", th.theta4_theta5[0] / scale, th.theta4_theta5[1] / scale,
+                     lower_left};
     form.terms[1] = {"theta5-rho", c[0], c[1], lower_right};
     form.count = 2;
     form.name = "lateral-rate";
@@ -129,26 +133,56 @@ namespace {
 /// The end of the NumericalError of coordinates too ill-conditioned for guaranteed bounds.
 constexpr const char* lateral_hint = " (highway lateral model)";
 
-/// predict_lateral() in one of the two forms (the spec's, or the rate form).
+/// One lane hypothesis during a run: its current lane, the box of e in that lane's frame at the
+/// current time, its novel run and Lyapunov level, and its rows so far.
+struct ModeRun {
+  int lane = 0;
+  Box e;
+  std::optional<lpvbox::detail::FixedBasisRunner> runner;
+  double level = INFINITY;  // bound of W at the start of the current piece (restarts: infinity)
+  // The trajectories whose speed stayed >= lateral_min_speed (the fast branch, `e`) may still
+  // exist; the others (the slow branch) have road-frame y in `slow`, since step `since`.
+  bool fast = true;
+  bool slow_started = false;
+  Bounds slow{INFINITY, -INFINITY};
+  double since = 0.0;
+  LateralMode out;
+};
+
+/// predict_lateral() in one of the two forms (the spec's, or the rate form), modes only (the
+/// caller forms the hull).
 LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const LongitudinalTrack& own, int lanes,
                                 double lane_width, const std::vector<double>& decisions,
                                 const HighwayPredictionOptions& options, detail::HighwayCache* cache,
                                 bool rate_form, std::vector<double>& decays) {
   const Eigen::Index steps = static_cast<Eigen::Index>(own.x_tube.size());
   const auto count = static_cast<std::size_t>(steps + 1);
-  const auto n_lanes = static_cast<std::size_t>(lanes);
-  // Per lane: the box of e = [y - y_L, psi - psi_L] of the trajectories that track lane L now.
-  std::vector<std::optional<Box>>& box = cache->lateral_scratch.boxes;
-  box.assign(n_lanes, std::nullopt);
+  // Per lane hypothesis (mode): the box of e = [y - y_L, psi - psi_L] of the trajectories that
+  // follow its lanes, L its current lane.
+  std::vector<ModeRun> modes;
   const VehicleState& err = vehicle.observation_error;
-  // In the rate form the second state is w = v (psi - psi_L) (lateral_rate_system).
+  // In the rate form the second state is u = w / scale, w = v (psi - psi_L) (lateral_rate_system),
+  // scale the power of two nearest the middle of the horizon's speeds: the basis of A0 then
+  // weighs e1 and u as the spec's form weighs e1 and psi at that speed (tighter than w itself:
+  // for an exact speed the two forms coincide).
+  Bounds all_speeds{INFINITY, -INFINITY};
+  for (const Bounds& v : own.v_tube) all_speeds = hull(all_speeds, v);
+  all_speeds = {std::max(all_speeds[0], options.lateral_min_speed),
+                std::max(all_speeds[1], options.lateral_min_speed)};
+  const double scale =
+      rate_form ? std::exp2(std::round(std::log2(0.5 * (all_speeds[0] + all_speeds[1])))) : 1.0;
   const Bounds heading0{vehicle.state.heading - err.heading, vehicle.state.heading + err.heading};
-  const Bounds second0 = rate_form ? detail::multiply(own.v.front(), heading0) : heading0;
+  Bounds second0 = rate_form ? detail::multiply(own.v.front(), heading0) : heading0;
+  second0 = {second0[0] / scale, second0[1] / scale};  // exact
   for (const int lane : followed_lane_set(vehicle.target_lane, options.lane_model, lanes)) {
     const double yl = lane_center(lane, lane_width);
     const Bounds ey = add(Bounds{vehicle.state.y - err.y, vehicle.state.y + err.y}, -yl);
-    box[static_cast<std::size_t>(lane)] =
-        Box(Eigen::Vector2d(ey[0], second0[0]), Eigen::Vector2d(ey[1], second0[1]));
+    ModeRun& m = modes.emplace_back();
+    m.lane = lane;
+    m.e = Box(Eigen::Vector2d(ey[0], second0[0]), Eigen::Vector2d(ey[1], second0[1]));
+    m.out.lanes = {lane};
+    m.out.y.assign(count, Bounds{INFINITY, -INFINITY});
+    m.out.heading.assign(count, Bounds{INFINITY, -INFINITY});
   }
   detail::LateralScratch& scratch = cache->lateral_scratch;
   // Sub-horizon breakpoints (in steps): every lateral_refresh_steps, and the decision instants.
@@ -168,55 +202,48 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
     return switches && std::find(decisions.begin(), decisions.end(), at) != decisions.end();
   };
 
-  LateralTrack out;
-  out.y.assign(count, Bounds{INFINITY, -INFINITY});
-  out.heading.assign(count, Bounds{INFINITY, -INFINITY});
   // The heading of the model's second state at grid step k: w / v in the rate form. The model
   // runs only while the speed tube is >= lateral_min_speed (else the kinematic bound takes
   // over), so v(t_k) >= lateral_min_speed > 0 there.
-  const auto heading_of = [&](std::size_t k, const Bounds& second) {
-    if (!rate_form) return second;
+  const auto heading_of = [&](std::size_t k, const Bounds& scaled) {
+    if (!rate_form) return scaled;
+    const Bounds second{scaled[0] * scale, scaled[1] * scale};  // w, exact
     const Bounds v{std::max(own.v[k][0], options.lateral_min_speed),
                    std::max(own.v[k][1], options.lateral_min_speed)};
     const double lo = std::min(second[0] / v[0], second[0] / v[1]);
     const double hi = std::max(second[1] / v[0], second[1] / v[1]);
     return Bounds{rounding::down(lo), rounding::up(hi)};
   };
-  const auto record = [&](std::size_t k, std::size_t lane, const Bounds& ey, const Bounds& heading) {
-    out.y[k] = hull(out.y[k], add(ey, lane_center(static_cast<int>(lane), lane_width)));
-    out.heading[k] = hull(out.heading[k], heading);  // straight road: psi_L = 0
+  const auto record = [&](std::size_t k, ModeRun& m, const Bounds& ey, const Bounds& heading) {
+    m.out.y[k] = add(ey, lane_center(m.lane, lane_width));
+    m.out.heading[k] = heading;  // straight road: psi_L = 0
   };
-  // Novel method: one fixed basis per lane for the whole horizon (no wrapping at refreshes), with
+  // Novel method: one fixed basis per mode for the whole horizon (no wrapping at refreshes), with
   // the centre A0 at the middle of the parameter box over the whole horizon.
-  std::vector<std::optional<lpvbox::detail::FixedBasisRunner>>& runner = scratch.runners;
-  runner.clear();
-  runner.resize(n_lanes);
-  std::shared_ptr<const MetzlerTransform> transform;  // of A0, shared by every lane's runner
+  std::shared_ptr<const MetzlerTransform> transform;  // of A0, shared by every mode's runner
   Eigen::Matrix2d A0;
   {
-    Bounds all{INFINITY, -INFINITY};
-    for (const Bounds& v : own.v_tube) all = hull(all, v);
-    all = {std::max(all[0], options.lateral_min_speed), std::max(all[1], options.lateral_min_speed)};
+    const Bounds& all = all_speeds;
     const double v_mid = 0.5 * (all[0] + all[1]);
     const double q_mid = 0.5 * (options.theta.theta4_theta5[0] / all[1] + options.theta.theta4_theta5[1] / all[0]);
     const double t5_mid = 0.5 * (options.theta.theta5[0] + options.theta.theta5[1]);
     A0 << 0.0, v_mid, -q_mid, -t5_mid;
     if (rate_form) {
-      A0 << 0.0, 1.0, -0.5 * (options.theta.theta4_theta5[0] + options.theta.theta4_theta5[1]), -t5_mid;
+      A0 << 0.0, scale,
+          -0.5 * (options.theta.theta4_theta5[0] + options.theta.theta4_theta5[1]) / scale, -t5_mid;
     }
   }
   const auto system_of = [&](const Bounds& speed, const Box& e) {
-    return rate_form ? lateral_rate_system(speed, e, options) : lateral_system(speed, e, options);
+    return rate_form ? lateral_lpv(lateral_form(speed, options, true, scale), e, options)
+                     : lateral_system(speed, e, options);
   };
   const InputBounds& input = cache->lateral_input(options.omega_y);
   // The Lyapunov bound of the rate form (lateral_lyapunov.hpp; not for the naive baseline), in
-  // either form (the spec's second state psi is w / v): per lane, level[lane] bounds
+  // either form (the spec's second state psi is w / v): per mode, its level bounds
   // W = sqrt(e^T P e), e = [y - y_L, w], at the start of the current piece. P is chosen for the
   // largest |rho| of the horizon (rounded up to a multiple of 0.5, at most 4, beyond which no
   // common P decays); each piece certifies its own rate for its own rho.
   const LateralLyapunov* form = nullptr;
-  std::vector<double>& level = scratch.level;
-  level.assign(n_lanes, INFINITY);
   if (options.method != Method::naive && std::isfinite(options.max_acceleration)) {
     double v_lo = INFINITY;
     for (const Bounds& v : own.v_tube) v_lo = std::min(v_lo, v[0]);
@@ -228,33 +255,35 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   }
   const double gain = form != nullptr ? rounding::up(form->input_gain * options.omega_y) : 0.0;
   const auto reanchor = [&]() {
-    // A switch to a neighbouring lane: e in the new frame is e + (y_old - y_new, 0).
-    std::vector<std::optional<Box>> next = box;
-    for (std::size_t lane = 0; lane < n_lanes; ++lane) {
-      for (const int delta : {-1, 1}) {
-        const int from = static_cast<int>(lane) + delta;
-        if (from < 0 || from >= lanes || !box[static_cast<std::size_t>(from)]) continue;
-        const Box& b = *box[static_cast<std::size_t>(from)];
-        const double shift = lane_center(from, lane_width) - lane_center(static_cast<int>(lane), lane_width);
-        const Bounds ey = add(Bounds{b.lower(0), b.upper(0)}, shift);
-        Box moved(Eigen::Vector2d(ey[0], b.lower(1)), Eigen::Vector2d(ey[1], b.upper(1)));
-        if (!next[lane]) {
-          next[lane] = moved;
-        } else {
-          next[lane]->lower = next[lane]->lower.cwiseMin(moved.lower);
-          next[lane]->upper = next[lane]->upper.cwiseMax(moved.upper);
-        }
+    // Every mode splits: it keeps its lane (its run goes on), or switches to a neighbouring lane,
+    // where e in the new frame is e + (y_old - y_new, 0) and a new run starts from that box
+    // (its level too). The children follow their parent, so the order is the same in both forms.
+    std::vector<ModeRun> next;
+    next.reserve(3 * modes.size());
+    for (ModeRun& m : modes) {
+      const ModeRun& kept = next.emplace_back(std::move(m));
+      for (const int lane : {kept.lane - 1, kept.lane + 1}) {
+        if (lane < 0 || lane >= lanes) continue;
+        ModeRun moved;
+        moved.lane = lane;
+        moved.out.lanes = kept.out.lanes;
+        moved.out.y = kept.out.y;  // the rows so far are the parent's
+        moved.out.heading = kept.out.heading;
+        moved.fast = kept.fast;  // the slow branch's y is in the road frame: kept as it is
+        moved.slow_started = kept.slow_started;
+        moved.slow = kept.slow;
+        moved.since = kept.since;
+        const double shift = lane_center(kept.lane, lane_width) - lane_center(lane, lane_width);
+        const Bounds ey = add(Bounds{kept.e.lower(0), kept.e.upper(0)}, shift);
+        moved.e = Box(Eigen::Vector2d(ey[0], kept.e.lower(1)), Eigen::Vector2d(ey[1], kept.e.upper(1)));
+        next.push_back(std::move(moved));
       }
     }
-    box = std::move(next);
-    for (auto& r : runner) r.reset();  // the boxes changed: new runs from them
-    std::fill(level.begin(), level.end(), INFINITY);  // and new levels, from the boxes
+    for (ModeRun& m : next) m.out.lanes.push_back(m.lane);
+    modes = std::move(next);
   };
   if (is_decision(0.0)) reanchor();
-  for (std::size_t lane = 0; lane < n_lanes; ++lane) {
-    if (box[lane]) record(0, lane, {box[lane]->lower(0), box[lane]->upper(0)}, heading0);
-  }
-  bool kinematic = false;
+  for (ModeRun& m : modes) record(0, m, {m.e.lower(0), m.e.upper(0)}, heading0);
   TimeSeries& lo = scratch.lo;  // one piece's rows
   TimeSeries& hi = scratch.hi;
   lpvbox::detail::FixedSizePolytope& set = scratch.set;  // a piece's admissible set
@@ -274,40 +303,32 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
     const bool ends_on_grid = integer_chunk || z == std::floor(z);
     const Eigen::Index chunk_steps = integer_chunk ? static_cast<Eigen::Index>(z - a) : 1;
     const double chunk_dt = integer_chunk ? options.dt : (z - a) * options.dt;
-    kinematic = kinematic || !(speed[0] >= options.lateral_min_speed);
+    // The fast branch (speed >= lateral_min_speed throughout) runs the LPV form, which divides
+    // by v, with the speed in fast_speed; it is empty once the speed bound is below.
+    const double min_speed = options.lateral_min_speed;
+    // Without an acceleration bound the slow branch grows at the tube's top speed anyway, and
+    // the LPV form over [min_speed, v_hi] diverges: the fast branch ends at the first drop.
+    const bool fast_possible =
+        speed[1] >= min_speed && (std::isfinite(options.max_acceleration) || speed[0] >= min_speed);
+    const Bounds fast_speed{std::max(speed[0], min_speed), speed[1]};
     // The piece's certified rate depends on its speed interval only: both forms share it
     // (`decays`, filled by the first form that runs, one entry per piece).
     if (decays.size() == b) {
-      decays.push_back(form != nullptr && !kinematic ? certified_decay(*form, options.theta.theta4_theta5,
-                                                                       damping_interval(speed, options))
-                                                     : -INFINITY);
+      decays.push_back(form != nullptr && fast_possible
+                           ? certified_decay(*form, options.theta.theta4_theta5,
+                                             damping_interval(fast_speed, options))
+                           : -INFINITY);
     }
     const double decay = decays[b];
     // The piece depends on the speed interval only (A0 and the options fixed): the lanes share
-    // it, looked up at the first lane that needs it (and vehicles with the same interval).
+    // it, looked up at the first mode that needs it (and vehicles with the same interval).
     const PolytopicPredictor* piece = nullptr;
-    for (std::size_t lane = 0; lane < n_lanes; ++lane) {
-      if (!box[lane]) continue;
-      Box& e = *box[lane];
-      if (kinematic) {
-        runner[lane].reset();
-        level[lane] = INFINITY;
-        // |dy/dt| <= |v| + omega_y whatever the heading; the heading is only known to be an angle.
-        const double rate = std::max(std::abs(speed[0]), std::abs(speed[1])) + options.omega_y;
-        for (Eigen::Index j = 1; j <= chunk_steps; ++j) {
-          const double grow = rounding::up(rate * chunk_dt * static_cast<double>(j) * (1.0 + 1e-12));
-          const Bounds ey{rounding::down(e.lower(0) - grow), rounding::up(e.upper(0) + grow)};
-          const double at = integer_chunk ? a + static_cast<double>(j) : z;
-          if (ends_on_grid)
-            record(static_cast<std::size_t>(at), lane, ey, {-std::numbers::pi, std::numbers::pi});
-          if (j == chunk_steps) {
-            e.lower = Eigen::Vector2d(ey[0], -std::numbers::pi);
-            e.upper = Eigen::Vector2d(ey[1], std::numbers::pi);
-          }
-        }
-        continue;
-      }
-      const bool invariant = options.theta_constant && speed[0] == speed[1];
+    // The fast branch of mode m over the chunk: rows 0..chunk_steps-1 of lo / hi, the ends of
+    // its steps (the start is m.e), for the trajectories with the speed in fast_speed.
+    const auto run_fast = [&](ModeRun& m) {
+      Box& e = m.e;
+      std::optional<lpvbox::detail::FixedBasisRunner>& runner = m.runner;
+      const bool invariant = options.theta_constant && fast_speed[0] == fast_speed[1];
       if (options.method == Method::novel || (options.method == Method::subdivision && !invariant)) {
         if (!transform) {
           scratch.A0 = A0;  // no reallocation after the first run
@@ -315,28 +336,29 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
           // coordinates only.
           transform = cache->prediction.metzler_transform(scratch.A0, {.time_varying = false});
         }
-        if (!runner[lane]) {
-          runner[lane].emplace(transform, e, cache->prediction.integrator(options.integrator, 2),
+        if (!runner) {
+          runner.emplace(transform, e, cache->prediction.integrator(options.integrator, 2),
                                options.integrator, lateral_hint);
         }
         if (piece == nullptr) {
           piece = &cache->lateral.get(
-              A0, speed, rate_form,
+              A0, fast_speed, rate_form,
               [&](lpvbox::detail::FixedBasisPiece& storage) -> const PolytopicPredictor& {
-                return storage.build(transform, A0,
-                                     lateral_polytope(lateral_form(speed, options, rate_form), set),
-                                     input, options.aggregation, options.integrator, lateral_hint);
+                return storage.build(
+                    transform, A0,
+                    lateral_polytope(lateral_form(fast_speed, options, rate_form, scale), set),
+                    input, options.aggregation, options.integrator, lateral_hint);
               });
         }
         // Rows 0..chunk_steps-1 of lo / hi: the ends of the steps (the start is e).
         lo.resize(chunk_steps, 2);
         hi.resize(chunk_steps, 2);
-        if (!runner[lane]->advance(*piece, chunk_dt, chunk_steps, lo, hi)) {
+        if (!runner->advance(*piece, chunk_dt, chunk_steps, lo, hi)) {
           throw NumericalError("the lateral bounds overflowed to infinity");
         }
       } else {
-        runner[lane].reset();
-        const LpvSystem system = system_of(speed, e);
+        runner.reset();
+        const LpvSystem system = system_of(fast_speed, e);
         detail::ModelRun run = detail::run_model(system, options, invariant, chunk_dt, chunk_steps, &cache->prediction);
         lo = run.lower.bottomRows(chunk_steps);
         hi = run.upper.bottomRows(chunk_steps);
@@ -344,22 +366,28 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
       if (form != nullptr) {
         // W moves monotonically from its start towards its limit on the piece: the larger of
         // its two end bounds holds at every step of the piece.
-        // In the spec's form, w = v psi with v in the piece's speed interval (at its start too).
+        // In the spec's form, w = v psi with v in the piece's fast speed interval (at its start
+        // too).
         rate_box.lower = e.lower;
         rate_box.upper = e.upper;
         if (!rate_form) {
-          const Bounds w = detail::multiply(speed, {e.lower(1), e.upper(1)});
+          const Bounds w = detail::multiply(fast_speed, {e.lower(1), e.upper(1)});
           rate_box.lower(1) = w[0];
           rate_box.upper(1) = w[1];
+        } else {
+          rate_box.lower(1) = e.lower(1) * scale;  // w = scale u, exact
+          rate_box.upper(1) = e.upper(1) * scale;
         }
-        const double start = std::min(level[lane], level_of(*form, rate_box));
+        const double start = std::min(m.level, level_of(*form, rate_box));
         const double elapsed = static_cast<double>(chunk_steps) * chunk_dt;
-        level[lane] = level_after(start, decay, gain, {rounding::down(elapsed), rounding::up(elapsed)});
-        const double w = std::max(start, level[lane]);
+        m.level = level_after(start, decay, gain, {rounding::down(elapsed), rounding::up(elapsed)});
+        const double w = std::max(start, m.level);
         // |e_j| <= W sqrt((P^-1)_jj); in the spec's form |psi| = |w| / v <= that / v_lo.
         const double r0 = rounding::up(w * form->radius(0));
-        const double r1 = rate_form ? rounding::up(w * form->radius(1))
-                                    : rounding::up(rounding::up(w * form->radius(1)) / speed[0]);
+        // In the rate form |u| = |w| / scale (exact).
+        const double r1 = rate_form
+                              ? rounding::up(w * form->radius(1)) / scale
+                              : rounding::up(rounding::up(w * form->radius(1)) / fast_speed[0]);
         for (Eigen::Index j = 0; j < chunk_steps; ++j) {  // (cwiseMax is std::max per entry)
           lo(j, 0) = std::max(lo(j, 0), -r0);
           hi(j, 0) = std::min(hi(j, 0), r0);
@@ -367,17 +395,62 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
           hi(j, 1) = std::min(hi(j, 1), r1);
         }
       }
+    };
+    for (ModeRun& m : modes) {
+      Box& e = m.e;
+      std::optional<lpvbox::detail::FixedBasisRunner>& runner = m.runner;
+      const Bounds start_y{e.lower(0), e.upper(0)};  // the fast box at the chunk's start
+      const bool fast = m.fast && fast_possible;
+      if (fast)
+        run_fast(m);
+      else {
+        runner.reset();
+        m.level = INFINITY;
+      }
       for (Eigen::Index j = 1; j <= chunk_steps; ++j) {
+        const std::size_t k = first + static_cast<std::size_t>(j - 1);  // the step's tube row
         const double at = integer_chunk ? a + static_cast<double>(j) : z;
-        if (ends_on_grid) {
-          const auto k = static_cast<std::size_t>(at);
-          record(k, lane, {lo(j - 1, 0), hi(j - 1, 0)}, heading_of(k, {lo(j - 1, 1), hi(j - 1, 1)}));
+        // Trajectories whose speed may drop below min_speed on this step leave the fast
+        // branch from its box at the step's start; all of them when the branch ends here.
+        const bool drop = !(own.v_tube[k][0] >= min_speed);
+        if (j == 1 ? m.fast && (drop || !fast) : fast && drop) {
+          const Bounds ey = j == 1 ? start_y : Bounds{lo(j - 2, 0), hi(j - 2, 0)};
+          m.slow = hull(m.slow, add(ey, lane_center(m.lane, lane_width)));
+          if (!m.slow_started) m.since = integer_chunk ? a + static_cast<double>(j - 1) : a;
+          m.slow_started = true;
+        }
+        if (m.slow_started) {
+          // |dy/dt| <= |v| + omega_y whatever the heading, with v <= min_speed + a_max (dt + time
+          // since the earliest step at whose start a trajectory was still fast: its speed was
+          // >= min_speed at most dt before it dropped below).
+          const double top = std::max(std::abs(own.v_tube[k][0]), std::abs(own.v_tube[k][1]));
+          const double elapsed = rounding::up((at - m.since) * options.dt);
+          const double slow_speed = std::min(
+              top, rounding::up(min_speed +
+                                rounding::up(options.max_acceleration * (options.dt + elapsed))));
+          const double grow =
+              rounding::up((slow_speed + options.omega_y) * chunk_dt * (1.0 + 1e-12));
+          m.slow = {rounding::down(m.slow[0] - grow), rounding::up(m.slow[1] + grow)};
+        }
+        if (!ends_on_grid) continue;
+        const auto kk = static_cast<std::size_t>(at);
+        if (fast)
+          record(kk, m, {lo(j - 1, 0), hi(j - 1, 0)}, heading_of(kk, {lo(j - 1, 1), hi(j - 1, 1)}));
+        if (m.slow_started) {
+          m.out.y[kk] = fast ? hull(m.out.y[kk], m.slow) : m.slow;
+          m.out.heading[kk] = {-std::numbers::pi, std::numbers::pi};  // only known to be an angle
         }
       }
-      e.lower = lo.row(chunk_steps - 1).transpose();
-      e.upper = hi.row(chunk_steps - 1).transpose();
+      m.fast = fast;
+      if (fast) {
+        e.lower = lo.row(chunk_steps - 1).transpose();
+        e.upper = hi.row(chunk_steps - 1).transpose();
+      }
     }
   }
+  LateralTrack out;
+  out.modes.reserve(modes.size());
+  for (ModeRun& m : modes) out.modes.push_back(std::move(m.out));
   return out;
 }
 
@@ -408,14 +481,30 @@ LateralTrack detail::predict_lateral_on(const ObservedVehicle& vehicle,
   // trajectories, so their intersection does.
   Bounds speed{INFINITY, -INFINITY};
   for (const Bounds& v : own.v_tube) speed = hull(speed, v);
-  if (!std::isfinite(options.max_acceleration) || !(speed[0] < speed[1])) return spec_form;
-  const LateralTrack rate =
-      predict_lateral_in(vehicle, own, lanes, lane_width, decisions, options, cache, true, decays);
-  for (std::size_t k = 0; k < spec_form.y.size(); ++k) {
-    for (auto [out, other] : {std::pair{&spec_form.y[k], &rate.y[k]},
-                              std::pair{&spec_form.heading[k], &rate.heading[k]}}) {
-      (*out)[0] = std::max((*out)[0], (*other)[0]);
-      (*out)[1] = std::min((*out)[1], (*other)[1]);
+  if (std::isfinite(options.max_acceleration) && speed[0] < speed[1]) {
+    const LateralTrack rate =
+        predict_lateral_in(vehicle, own, lanes, lane_width, decisions, options, cache, true, decays);
+    LPVBOX_DEMAND(rate.modes.size() == spec_form.modes.size());
+    for (std::size_t j = 0; j < spec_form.modes.size(); ++j) {  // the same hypotheses, in order
+      LateralMode& mode = spec_form.modes[j];
+      const LateralMode& other = rate.modes[j];
+      for (std::size_t k = 0; k < mode.y.size(); ++k) {
+        for (auto [out, by] : {std::pair{&mode.y[k], &other.y[k]},
+                               std::pair{&mode.heading[k], &other.heading[k]}}) {
+          (*out)[0] = std::max((*out)[0], (*by)[0]);
+          (*out)[1] = std::min((*out)[1], (*by)[1]);
+        }
+      }
+    }
+  }
+  // The hull over the modes.
+  const std::size_t count = spec_form.modes.front().y.size();
+  spec_form.y.assign(count, Bounds{INFINITY, -INFINITY});
+  spec_form.heading.assign(count, Bounds{INFINITY, -INFINITY});
+  for (const LateralMode& mode : spec_form.modes) {
+    for (std::size_t k = 0; k < count; ++k) {
+      spec_form.y[k] = hull(spec_form.y[k], mode.y[k]);
+      spec_form.heading[k] = hull(spec_form.heading[k], mode.heading[k]);
     }
   }
   return spec_form;

@@ -31,6 +31,9 @@ TrafficSetup traffic_setup(const TrafficSnapshot& snapshot,
   setup.steps = step_count(options.horizon, options.dt);
   setup.decisions = decision_steps(snapshot.t0, static_cast<double>(setup.steps), options.dt,
                                    options.decision_period);
+  if (snapshot.lanes_decided && !setup.decisions.empty() && setup.decisions.front() == 0.0) {
+    setup.decisions.erase(setup.decisions.begin());  // taken before the snapshot
+  }
   const int decision_count = static_cast<int>(setup.decisions.size());
   const std::size_t n = snapshot.vehicles.size();
   // Lanes each vehicle may target during the horizon.
@@ -93,30 +96,32 @@ std::vector<std::size_t> candidate_fronts(const TrafficSnapshot& snapshot,
   const std::size_t n = snapshot.vehicles.size();
   const std::size_t i = setup.order[rank];
   const double x = snapshot.vehicles[i].state.x;
-  // Candidates ahead, nearest first: the processed vehicles and the ego (index n).
-  struct Ahead {
-    double x;
-    std::size_t index;
-    const std::vector<int>* lanes;
-  };
-  std::vector<Ahead> ahead;
-  for (std::size_t r = 0; r < rank; ++r) {
-    const std::size_t j = setup.order[r];
-    if (snapshot.vehicles[j].state.x > x)
-      ahead.push_back({snapshot.vehicles[j].state.x, j, &setup.lanes[j]});
-  }
-  if (ego != nullptr && ego->x0 > x) ahead.push_back({ego->x0, n, &ego->lanes});
-  std::sort(ahead.begin(), ahead.end(), [](const Ahead& a, const Ahead& b) { return a.x < b.x; });
+  // Candidates ahead, nearest first: setup.order runs front to back, so order[rank - 1],
+  // order[rank - 2], ... are the processed vehicles nearest first (those at x itself are not
+  // ahead); the ego (index n) comes before the first of them beyond it.
+  const bool ego_ahead = ego != nullptr && ego->x0 > x;
   // Per lane it may follow: every vehicle ahead that may be in that lane, up to and including
   // the first one that surely stays in it (no vehicle behind that one can be the front).
   std::vector<std::size_t> fronts;
   for (const int lane : setup.lanes[i]) {
-    for (const Ahead& a : ahead) {
-      if (!contains(*a.lanes, lane)) continue;
-      if (std::find(fronts.begin(), fronts.end(), a.index) == fronts.end())
-        fronts.push_back(a.index);
-      if (a.lanes->size() == 1) break;
+    bool ego_seen = !ego_ahead;
+    const auto visit = [&](std::size_t index, const std::vector<int>& lanes) {
+      if (!contains(lanes, lane)) return false;
+      if (std::find(fronts.begin(), fronts.end(), index) == fronts.end()) fronts.push_back(index);
+      return lanes.size() == 1;  // the last candidate of this lane
+    };
+    bool done = false;
+    for (std::size_t r = rank; r-- > 0 && !done;) {
+      const std::size_t j = setup.order[r];
+      const double xj = snapshot.vehicles[j].state.x;
+      if (!(xj > x)) continue;
+      if (!ego_seen && ego->x0 < xj) {
+        ego_seen = true;
+        if (visit(n, ego->lanes)) break;
+      }
+      done = visit(j, setup.lanes[j]);
     }
+    if (!done && !ego_seen) visit(n, ego->lanes);
   }
   return fronts;
 }
@@ -143,20 +148,32 @@ LongitudinalTrack predict_track(const TrafficSnapshot& snapshot, const TrafficSe
   return predict_longitudinal_on(vehicle, sorted, setup.steps, options, &cache, sorted_present);
 }
 
-std::vector<StateBox> vehicle_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
-                                    std::size_t vehicle_index, const LongitudinalTrack& track,
-                                    const HighwayPredictionOptions& options, HighwayCache& cache) {
+VehicleBoxes vehicle_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                           std::size_t vehicle_index, const LongitudinalTrack& track,
+                           const HighwayPredictionOptions& options, HighwayCache& cache) {
   const LateralTrack lateral =
       predict_lateral_on(snapshot.vehicles[vehicle_index], track, snapshot.lanes,
                          snapshot.lane_width, setup.decisions, options, &cache);
-  std::vector<StateBox> boxes(static_cast<std::size_t>(setup.steps + 1));
-  for (std::size_t k = 0; k < boxes.size(); ++k) {
-    boxes[k].x = track.x[k];
-    boxes[k].v = track.v[k];
-    boxes[k].y = lateral.y[k];
-    boxes[k].heading = lateral.heading[k];
+  const auto rows = [&](const std::vector<Bounds>& y, const std::vector<Bounds>& heading) {
+    std::vector<StateBox> boxes(static_cast<std::size_t>(setup.steps + 1));
+    for (std::size_t k = 0; k < boxes.size(); ++k) {
+      boxes[k].x = track.x[k];  // the longitudinal track is common to the modes
+      boxes[k].v = track.v[k];
+      boxes[k].y = y[k];
+      boxes[k].heading = heading[k];
+    }
+    return boxes;
+  };
+  VehicleBoxes out;
+  out.boxes = rows(lateral.y, lateral.heading);
+  if (lateral.modes.size() > 1) {
+    std::vector<PredictedMode> modes;
+    modes.reserve(lateral.modes.size());
+    for (const LateralMode& mode : lateral.modes)
+      modes.push_back({mode.lanes, rows(mode.y, mode.heading)});
+    out.modes = std::make_shared<const std::vector<PredictedMode>>(std::move(modes));
   }
-  return boxes;
+  return out;
 }
 
 bool ego_may_overtake(const TrafficSnapshot& snapshot, const TrafficSetup& setup,

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -66,9 +67,15 @@ LongitudinalTrack predict_track(const TrafficSnapshot& snapshot, const TrafficSe
                                 const HighwayPredictionOptions& options, HighwayCache& cache,
                                 std::vector<std::vector<char>> present = {});
 
+/// One vehicle's boxes and its modes (TrafficPrediction: empty with a single hypothesis).
+struct VehicleBoxes {
+  std::vector<StateBox> boxes;
+  std::shared_ptr<const std::vector<PredictedMode>> modes;  ///< null with a single hypothesis
+};
+
 /// One vehicle's boxes (k = 0..K) from its final longitudinal track: its lateral prediction
-/// (bounded by the track's speeds) with the track's x and v.
-std::vector<StateBox> vehicle_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+/// (bounded by the track's speeds) with the track's x and v, per mode and their hull.
+VehicleBoxes vehicle_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
                                     std::size_t vehicle_index, const LongitudinalTrack& track,
                                     const HighwayPredictionOptions& options, HighwayCache& cache);
 

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <lpvbox/errors.hpp>
 #include <lpvbox/highway/planning/robust_planner.hpp>
 #include <lpvbox/highway/traffic/scenarios.hpp>
@@ -284,6 +286,36 @@ void expect_same_decision(const PlanDecision& a, const PlanDecision& b) {
       EXPECT_EQ(a.prediction.boxes[i][k].x, b.prediction.boxes[i][k].x);
 }
 
+TEST(RobustPlanner, PruningIsExactWithFiftyVehicles) {
+  // Issue 19's dense road: 4 lanes, 50 vehicles 42 m apart per lane, at t = 3 s, from the
+  // planner's view (before the others' lane changes of that instant); the pruned search (plans
+  // surely worse than the best so far by the vehicles that do not depend on them are skipped)
+  // against every plan predicted.
+  Scenario s;
+  s.lanes = 4;
+  s.seed = 16;
+  s.ego.v = 25.0;
+  s.ego.target_speeds = {10.0, 15.0, 20.0, 25.0, 30.0};
+  s.ego.actions = {MetaAction::slower, MetaAction::slower};
+  s.traffic = TrafficSpec{50, 42.0};
+  s.duration = 4.0;
+  const Episode episode = simulate(s, {});
+  TrafficSnapshot snapshot = episode.snapshots[3];
+  snapshot.lanes_decided = false;
+  EgoController ego(1, 25.0, s.ego.target_speeds);
+  ego.apply(MetaAction::slower, Road{4});
+  ego.apply(MetaAction::slower, Road{4});
+  const VehicleState state = snapshot.ego.states.front();
+  const PlanDecision pruned = RobustPlanner(default_options()).decide(snapshot, ego, state);
+  PlannerOptions all = default_options();
+  all.exhaustive = true;
+  const PlanDecision exhaustive = RobustPlanner(all).decide(snapshot, ego, state);
+  expect_same_decision(pruned, exhaustive);
+  EXPECT_LT(pruned.sequences, exhaustive.sequences);
+  std::printf("[fifty] %lld of %lld plans predicted, action %d, safe %d\n", pruned.sequences,
+              exhaustive.sequences, static_cast<int>(pruned.action), pruned.safe ? 1 : 0);
+}
+
 TEST(RobustPlanner, DeterministicAndPruningIsExact) {
   for (const std::size_t k : {0U, 4U, 8U}) {
     const DenseCase c = dense_case(k);
@@ -337,13 +369,28 @@ TEST(RobustPlanner, PlanAndPredictionAreTheirDefinitions) {
   prediction.horizon = 3.0;
   const TrafficPrediction expected = predict_traffic(with_plan, prediction);
   ASSERT_EQ(d.prediction.boxes.size(), expected.boxes.size());
+  // A vehicle more than two half diagonals of a footprint (2 sqrt(2.5^2 + 1^2) = 5.385 m) from
+  // the plan along x at every step cannot touch it: its y is not predicted ([-inf, inf]).
+  int unpredicted = 0;
   for (std::size_t i = 0; i < expected.boxes.size(); ++i) {
     ASSERT_EQ(d.prediction.boxes[i].size(), 46U);
+    const bool far = std::isinf(d.prediction.boxes[i][0].y[1]);
+    unpredicted += far ? 1 : 0;  // (counted below)
     for (std::size_t k = 0; k < 46; ++k) {
       EXPECT_EQ(d.prediction.boxes[i][k].x, expected.boxes[i][k].x);
-      EXPECT_EQ(d.prediction.boxes[i][k].y, expected.boxes[i][k].y);
+      if (far) {
+        const Bounds& x = expected.boxes[i][k].x;
+        EXPECT_GT(std::max(x[0] - d.plan.states[k].x, d.plan.states[k].x - x[1]),
+                  5.385 + options.margin)
+            << i << " " << k;
+        EXPECT_EQ(d.prediction.boxes[i][k].y, (Bounds{-INFINITY, INFINITY}));
+      } else {
+        EXPECT_EQ(d.prediction.boxes[i][k].y, expected.boxes[i][k].y);
+      }
     }
   }
+  std::printf("[plan] %d of %zu vehicles far from the plan (not predicted laterally)\n",
+              unpredicted, expected.boxes.size());
   // The value is the discounted reward of the plan's own states when safe.
   if (d.safe) {
     const double v = step_reward(d.plan.states[15], 3, options) +

@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,11 +57,23 @@ struct TrafficSnapshot {
   double lane_width = 4.0;
   std::vector<ObservedVehicle> vehicles;  ///< the others (not the ego)
   EgoPlan ego;
+  /// The lane changes of a decision instant at t0 are already in the vehicles' target_lane
+  /// (the simulation takes its snapshot after them): no vehicle switches at t0. False: one may
+  /// (the planner's snapshot, before the others react to the ego's action).
+  bool lanes_decided = false;
 };
 
 /// An axis-aligned box of a vehicle's state in the road frame (Lemma 1 mapped back).
 struct StateBox {
   std::array<double, 2> x{}, y{}, v{}, heading{};  ///< [lower, upper] each
+};
+
+/// One lane hypothesis of a vehicle (spec/highway.md, `modes` of trajectories.json): the lanes
+/// it follows, `lanes[0]` from t0 and `lanes[j]` from the j-th lane-change decision instant of
+/// the horizon on, and the boxes (k = 0..K) of the trajectories that follow them.
+struct PredictedMode {
+  std::vector<int> lanes;
+  std::vector<StateBox> boxes;
 };
 
 /// Predicted boxes of every other vehicle: boxes[i][k] at t0 + k dt, k = 0..K, vehicle order
@@ -69,6 +83,19 @@ struct TrafficPrediction {
   double dt = 0.0;
   std::vector<int> ids;
   std::vector<std::vector<StateBox>> boxes;
+  /// Per vehicle, its lane hypotheses when there are several (its followed lane uncertain;
+  /// null otherwise): every trajectory lies at every step in the union of their boxes, and
+  /// boxes[i][k] is their hull. Shared: the predictions of many ego plans reuse the modes of
+  /// the vehicles that do not depend on the plan (TrafficPredictor). Read with modes_of().
+  std::vector<std::shared_ptr<const std::vector<PredictedMode>>> modes;
 };
+
+/// The modes of vehicle `i` of `prediction`: empty when it has a single hypothesis (or when
+/// `prediction.modes` does not reach i).
+inline const std::vector<PredictedMode>& modes_of(const TrafficPrediction& prediction,
+                                                  std::size_t i) {
+  static const std::vector<PredictedMode> none;
+  return i < prediction.modes.size() && prediction.modes[i] ? *prediction.modes[i] : none;
+}
 
 }  // namespace lpvbox::highway
