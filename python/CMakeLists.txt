@@ -18,7 +18,12 @@ set(lpvbox_documented_headers
     prediction.hpp model/lpv_system.hpp model/uncertain_dynamics.hpp model/input_bounds.hpp
     transform/metzler_transform.hpp io/model_reader.hpp examples.hpp errors.hpp
     predictor/polytopic_predictor.hpp predictor/naive_predictor.hpp
-    certificate/theorem1_certificate.hpp)
+    certificate/theorem1_certificate.hpp
+    # lpvbox._highway (python/src/highway_module.cpp, issue 21)
+    highway/traffic/scenario.hpp highway/traffic/scenarios.hpp highway/episode/simulation.hpp
+    highway/episode/episode_metrics.hpp highway/episode/containment.hpp
+    highway/prediction/vehicle_predictor.hpp highway/traffic/traffic_snapshot.hpp
+    highway/planning/robust_planner.hpp)
 list(TRANSFORM lpvbox_documented_headers PREPEND ${PROJECT_SOURCE_DIR}/include/lpvbox/)
 set(lpvbox_docstrings_header ${CMAKE_CURRENT_BINARY_DIR}/generated/docstrings.hpp)
 add_custom_command(
@@ -41,6 +46,22 @@ set_target_properties(lpvbox_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${lpvbox_python_package_dir})
 lpvbox_set_warnings(lpvbox_python)
 
+# lpvbox._highway (issue 21): the highway application, a module of its own (python/lpvbox/
+# highway.py wraps it), linked with lpvbox::highway; it imports lpvbox._lpvbox for the errors.
+if(TARGET lpvbox::highway)
+  pybind11_add_module(lpvbox_python_highway MODULE src/highway_module.cpp
+                      ${lpvbox_docstrings_header})
+  target_include_directories(lpvbox_python_highway PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  target_link_libraries(lpvbox_python_highway PRIVATE lpvbox::highway)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_link_options(lpvbox_python_highway PRIVATE -flto=auto)
+  endif()
+  set_target_properties(lpvbox_python_highway PROPERTIES
+    OUTPUT_NAME _highway
+    LIBRARY_OUTPUT_DIRECTORY ${lpvbox_python_package_dir})
+  lpvbox_set_warnings(lpvbox_python_highway)
+endif()
+
 # The pure-Python part, every file of python/lpvbox/ (present and future), copied next to the
 # module (configure_file re-runs when a file changes; CONFIGURE_DEPENDS notices a new file).
 file(GLOB_RECURSE lpvbox_python_package_files CONFIGURE_DEPENDS
@@ -54,6 +75,10 @@ endforeach()
 # which is exactly what the wheel holds (setup.py installs this component, LPVBOX_WHEEL).
 install(TARGETS lpvbox_python LIBRARY DESTINATION ${LPVBOX_PYTHON_INSTALL_DIR}/lpvbox
         COMPONENT python EXCLUDE_FROM_ALL)
+if(TARGET lpvbox_python_highway)
+  install(TARGETS lpvbox_python_highway LIBRARY DESTINATION ${LPVBOX_PYTHON_INSTALL_DIR}/lpvbox
+          COMPONENT python EXCLUDE_FROM_ALL)
+endif()
 install(DIRECTORY lpvbox/ DESTINATION ${LPVBOX_PYTHON_INSTALL_DIR}/lpvbox
         COMPONENT python EXCLUDE_FROM_ALL
         PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE PATTERN "*.pyo" EXCLUDE)
@@ -71,7 +96,7 @@ if(LPVBOX_WHEEL)
   add_custom_target(lpvbox_wheel_install
     COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_INSTALL_PREFIX}/${LPVBOX_PYTHON_INSTALL_DIR}/lpvbox
     COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --component python
-    DEPENDS lpvbox_python lpvbox_cli
+    DEPENDS lpvbox_python lpvbox_python_highway lpvbox_cli
     COMMENT "Installing the component python for the wheel"
     VERBATIM)
 endif()
@@ -105,5 +130,14 @@ if(LPVBOX_BUILD_TESTS)
                    ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/motivating_example.py
                    ${lpvbox_example_png})
   set_tests_properties(python_example_motivating_example PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};MPLBACKEND=Agg")
+
+  # An episode of the highway application drawn from Python (issue 21), checked non-empty.
+  set(lpvbox_highway_example_png ${CMAKE_CURRENT_BINARY_DIR}/example-work/highway_episode.png)
+  add_test(NAME python_example_highway_episode
+           COMMAND sh -c "rm -f \"$2\" && \"$0\" \"$1\" \"$2\" && test -s \"$2\""
+                   ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/highway_episode.py
+                   ${lpvbox_highway_example_png})
+  set_tests_properties(python_example_highway_episode PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};MPLBACKEND=Agg")
 endif()

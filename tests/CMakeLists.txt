@@ -63,6 +63,7 @@ add_executable(lpvbox_highway_tests
   highway/episode/test_episode_metrics.cpp
   highway/output/test_scene_picture.cpp
   highway/output/test_trajectories_writer.cpp
+  python_twins/test_highway_twins.cpp  # twins of python/tests/test_highway_twins.py (issue 21)
 )
 target_link_libraries(lpvbox_highway_tests PRIVATE lpvbox::highway GTest::gtest_main GTest::gmock
                                                    rapidcheck rapidcheck_gtest

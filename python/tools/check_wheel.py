@@ -3,7 +3,7 @@
 
     check_wheel.py WHEEL SOURCE_DIR
 
-- the extension module lpvbox/_lpvbox*.so;
+- the extension modules lpvbox/_lpvbox*.so and lpvbox/_highway*.so (issue 21);
 - every file of SOURCE_DIR/python/lpvbox/ (bytecode caches aside), byte for byte, under lpvbox/,
   and nothing else there (no file left over from an earlier build);
 - the command line as an executable data script, lpvbox-V.data/scripts/lpvbox (pip installs it
@@ -51,8 +51,11 @@ def main(argv):
         infos = {info.filename: info for info in wheel.infolist()}
         names = set(infos)
 
-        modules = [n for n in names if re.fullmatch(r"lpvbox/_lpvbox[^/]*\.so", n)]
-        check(len(modules) == 1, f"one extension module lpvbox/_lpvbox*.so (found {modules})")
+        modules = []
+        for module in ("_lpvbox", "_highway"):
+            found = [n for n in names if re.fullmatch(rf"lpvbox/{module}[^/]*\.so", n)]
+            check(len(found) == 1, f"one extension module lpvbox/{module}*.so (found {found})")
+            modules += found
 
         package_dir = source_dir / "python" / "lpvbox"
         for path in sorted(package_dir.rglob("*")):
