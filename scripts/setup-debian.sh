@@ -10,6 +10,7 @@ packages=(
   libbenchmark-dev                                  # bench/
   libsdp-dev                                        # semidefinite programming (LMIs of Theorem 1)
   pybind11-dev python3-numpy python3-pytest python3-matplotlib   # Python bindings and scripts
+  python3-distributed                               # python3 -m lpvbox.campaign --scheduler (Dask)
   python3-dev python3-venv                          # python/: headers; the venv of .ci/run
   python3-skbuild python3-build python3-setuptools python3-wheel python3-pip   # the wheel (setup.py)
   unzip                                             # scripts/check-wheel.sh lists the wheel

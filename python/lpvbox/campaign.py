@@ -290,7 +290,7 @@ def _connect(address, timeout):
         raise CampaignError(f"--scheduler: expected the Python package distributed (Debian: "
                             f"python3-distributed, scripts/setup-debian.sh), got {error}") from None
     try:
-        return Client(address, timeout=timeout, set_as_default=False)
+        return Client(address, timeout=timeout)
     except (OSError, TimeoutError, ValueError) as error:
         raise CampaignError(f"--scheduler: cannot connect to {address} within {timeout:g} s "
                             f"({type(error).__name__}: {error})") from None
