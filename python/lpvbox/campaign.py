@@ -421,16 +421,23 @@ def run(argv=None):
             progress.step()
 
         job = (text, args.scenario, args.planner, predictor)
+        workers = args.workers or os.cpu_count() or 1
+        start = time.perf_counter()
         try:
             if missing and client is not None:
                 _run_dask(client, job, missing, on_row)
             elif missing:
-                _run_local(job, missing, args.workers or os.cpu_count() or 1, on_row)
+                _run_local(job, missing, workers, on_row)
         finally:
             progress.finish()
             if client is not None:
                 client.close()
 
+    elapsed = time.perf_counter() - start
+    where = (f"the Dask cluster at {args.scheduler}" if args.scheduler is not None
+             else f"{workers} local worker{'s' if workers > 1 else ''}")
+    print(f"ran {len(missing)} episode{'s' if len(missing) != 1 else ''} in {elapsed:.3f} s on "
+          f"{where} ({last - first - len(missing)} of the seeds already done)")
     chosen = [rows[seed] for seed in range(first, last)]
     summary = summarise(chosen)
     summary.update({"scenario": scenario.name, "planner": args.planner, "predictor": predictor,
