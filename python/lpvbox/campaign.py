@@ -266,21 +266,39 @@ class _Progress:
             sys.stderr.flush()
 
 
-def _run_local(job, seeds, workers, on_row):
+def _run_local(job, seeds, workers, on_row, done):
+    """Runs `seeds` on a pool of `workers` processes. A worker that dies (killed, out of memory)
+    breaks the pool: a new pool runs the seeds that have no row yet, up to 3 times in a row
+    without a new row."""
     import concurrent.futures
     import multiprocessing
 
     # fork: the workers start at once with lpvbox imported; the parent has started no threads.
     context = multiprocessing.get_context("fork")
-    with concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-        futures = [pool.submit(run_episode, *job, seed) for seed in seeds]
+    failures = 0
+    remaining = list(seeds)
+    while remaining:
+        before = len(done)
         try:
-            for future in concurrent.futures.as_completed(futures):
-                on_row(future.result())
-        except BaseException:
-            for future in futures:
-                future.cancel()
-            raise
+            with concurrent.futures.ProcessPoolExecutor(max_workers=workers,
+                                                        mp_context=context) as pool:
+                futures = [pool.submit(run_episode, *job, seed) for seed in remaining]
+                try:
+                    for future in concurrent.futures.as_completed(futures):
+                        on_row(future.result())
+                except BaseException:
+                    for future in futures:
+                        future.cancel()
+                    raise
+        except concurrent.futures.process.BrokenProcessPool:
+            failures = 0 if len(done) > before else failures + 1
+            if failures >= 3:
+                raise
+            remaining = [seed for seed in remaining if seed not in done]
+            print(f"lpvbox.campaign: a local worker was lost; running its "
+                  f"{len(remaining)} remaining episodes on a new pool", file=sys.stderr)
+            continue
+        remaining = []
 
 
 def _connect(address, timeout):
@@ -427,7 +445,7 @@ def run(argv=None):
             if missing and client is not None:
                 _run_dask(client, job, missing, on_row)
             elif missing:
-                _run_local(job, missing, workers, on_row)
+                _run_local(job, missing, workers, on_row, rows)
         finally:
             progress.finish()
             if client is not None:
@@ -462,6 +480,10 @@ def main(argv=None):
     except CampaignError as error:
         print(f"lpvbox.campaign: {error}", file=sys.stderr)
         return 2
+    except Exception as error:  # an episode failed, or the pool or the cluster gave up
+        print(f"lpvbox.campaign: {type(error).__name__}: {error} (the rows written so far are "
+              "kept; run again to resume)", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("lpvbox.campaign: interrupted (the rows written so far are kept; run again to "
               "resume)", file=sys.stderr)

@@ -306,7 +306,9 @@ PYBIND11_MODULE(_highway, m) {
   // The core module's error classes (lpvbox.NumericalError; InputError is a ValueError).
   const py::object core = py::module_::import("lpvbox._lpvbox");
   static py::handle numerical_error = py::object(core.attr("NumericalError")).release();
-  py::register_exception_translator([](std::exception_ptr pointer) {
+  // Local: the translator of lpvbox._lpvbox (which renames fields) stays in force for its own
+  // functions.
+  py::register_local_exception_translator([](std::exception_ptr pointer) {
     try {
       if (pointer) std::rethrow_exception(pointer);
     } catch (const lpvbox::InputError& error) {

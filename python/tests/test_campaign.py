@@ -162,3 +162,42 @@ def test_other_campaign_in_directory_is_refused(tmp_path):
     assert result.returncode == 2
     assert "holds a campaign with another planner ('script' there, 'robust' now)" in result.stderr
     assert len(read_csv(out / "episodes.csv")) == 1
+
+
+def children_of(pid):
+    try:
+        text = Path(f"/proc/{pid}/task/{pid}/children").read_text()
+    except OSError:
+        return []
+    return [int(p) for p in text.split()]
+
+
+def test_lost_local_worker_has_its_episodes_run_again(tmp_path):
+    import signal
+    import time
+
+    out = tmp_path / "campaign"
+    seeds = 30
+    campaign = subprocess.Popen(
+        [sys.executable, "-m", "lpvbox.campaign", str(SCENARIOS / "D.json"), "--seeds",
+         f"0:{seeds}", "--output", str(out), "--workers", "2", "--planner", "robust"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            assert campaign.poll() is None, campaign.communicate()
+            if (out / "episodes.csv").exists() and len(read_csv(out / "episodes.csv")) >= 2:
+                break
+            time.sleep(0.05)
+        workers = children_of(campaign.pid)
+        assert workers, "no worker process found"
+        os.kill(workers[0], signal.SIGKILL)
+        assert len(read_csv(out / "episodes.csv")) < seeds, "ended before a worker was lost"
+        stdout, stderr = campaign.communicate(timeout=120)
+    finally:
+        if campaign.poll() is None:
+            campaign.kill()
+            campaign.wait()
+    assert campaign.returncode == 0, stderr
+    assert "a local worker was lost" in stderr
+    assert sorted(int(r["seed"]) for r in read_csv(out / "episodes.csv")) == list(range(seeds))

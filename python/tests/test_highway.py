@@ -147,3 +147,13 @@ def test_docstrings_come_from_the_headers():
     for name, obj in objects.items():
         text = generator.extract(SOURCE_DIR / "include", name)
         assert text in obj.__doc__, name
+
+
+def test_core_messages_unchanged_by_the_highway_module():
+    # lpvbox._highway translates its own errors only: the core's keep their keyword names.
+    import lpvbox
+
+    with pytest.raises(ValueError, match=r"^method: expected one of novel, naive, subdivision"):
+        lpvbox.predict(lpvbox.motivating_example(), method="magic")
+    with pytest.raises(lpvbox.NumericalError):
+        raise lpvbox.NumericalError("the class the highway module raises too")
