@@ -223,9 +223,15 @@ def draw_summary(path, summary, rows, title):
     medians = [1e3 * r["latency_median"] for r in rows if r["latency_median"] is not None]
     maxima = [1e3 * r["latency_max"] for r in rows if r["latency_max"] is not None]
     if medians:
-        bins = min(30, max(5, len(medians) // 5))
+        # Shared logarithmic bins: medians and maxima differ by a factor of several.
+        low, high = min(medians + maxima), max(medians + maxima)
+        count = min(40, max(6, len(medians) // 5))
+        bins = [low * (high / low) ** (i / count) for i in range(count + 1)] if high > low > 0 \
+            else count
         ax.hist(medians, bins=bins, color="#1f77b4", alpha=0.7, label="median per episode")
         ax.hist(maxima, bins=bins, color="#ff7f0e", alpha=0.6, label="max per episode")
+        if high > low > 0:
+            ax.set_xscale("log")
         ax.set_xlabel("planner decision latency [ms]")
         ax.set_ylabel("episodes")
         ax.legend(fontsize=8)
