@@ -74,12 +74,14 @@ def main():
           f"{args.repeats}; load average before: {os.getloadavg()[0]:.2f}")
     one, one_compute = best(env, args.scenario, n, args.planner, work, ["--workers", "1"],
                             args.repeats, "local1")
-    two, _ = best(env, args.scenario, n, args.planner, work, ["--workers", "2"], args.repeats,
-                  "local2")
+    two, two_compute = best(env, args.scenario, n, args.planner, work, ["--workers", "2"],
+                            args.repeats, "local2")
     speedup = one / two
     print(f"local, 1 worker : {one:.3f} s ({1e3 * one / n:.2f} ms per episode; the episodes' own "
           f"time {1e3 * one_compute / n:.2f} ms)")
-    print(f"local, 2 workers: {two:.3f} s ({1e3 * two / n:.2f} ms per episode)")
+    print(f"local, 2 workers: {two:.3f} s ({1e3 * two / n:.2f} ms per episode; the episodes' own "
+          f"time {1e3 * two_compute / n:.2f} ms: above the 1-worker figure when the two workers "
+          f"do not each get a core)")
     print(f"speedup 2 workers / 1: {speedup:.2f}x (target >= 1.7x: "
           f"{'met' if speedup >= 1.7 else 'NOT met'})")
     local_overhead = (one - one_compute) / n

@@ -1,11 +1,13 @@
 """Campaigns: one highway scenario over many seeds (spec/cli.md, "Campaigns").
 
     python3 -m lpvbox.campaign SCENARIO --seeds A:B --output DIR
-        [--planner script|robust] [--predictor novel|naive|subdivision]
+        [--planner script|robust] [--predictor novel|naive|subdivision] [--planner-threads T]
         [--workers N | --scheduler ADDRESS]
 
 Runs `lpvbox highway SCENARIO --seed S` (the same simulation, predictor and planner, through
-lpvbox.highway) for every seed S in [A, B), on N local processes (default: the number of cores)
+lpvbox.highway) for every seed S in [A, B) (the robust planner on --planner-threads threads,
+default 1, where the command line uses 2: the decisions are the same for any count, only the
+measured latencies differ), on N local processes (default: the number of cores)
 or on a Dask distributed cluster (--scheduler tcp://HOST:PORT; the package `distributed` is
 imported on that path only). Every finished episode is appended to DIR/episodes.csv and flushed at
 once; a second run on the same DIR runs only the seeds that have no row yet, so a killed campaign
@@ -58,14 +60,15 @@ class CampaignError(Exception):
 _SCENARIOS = {}  # (source, text) -> Scenario, per worker process
 
 
-def run_episode(scenario_text, source, planner, predictor, seed):
+def run_episode(scenario_text, source, planner, predictor, planner_threads, seed):
     """The row of episodes.csv for `seed` (a dict of COLUMNS)."""
     from . import highway
 
     key = (source, scenario_text)
     if key not in _SCENARIOS:
         _SCENARIOS[key] = highway.parse_scenario(scenario_text, source)
-    episode = highway.simulate(_SCENARIOS[key], planner=planner, predictor=predictor, seed=seed)
+    episode = highway.simulate(_SCENARIOS[key], planner=planner, predictor=predictor, seed=seed,
+                               planner_threads=planner_threads)
     metrics = episode.metrics
     containment = episode.containment
     row = {"seed": seed}
@@ -363,6 +366,10 @@ def _parser():
                         help="the ego's actions, as for lpvbox highway (default: script)")
     parser.add_argument("--predictor", choices=("novel", "naive", "subdivision"),
                         help="interval predictor (default: the scenario's)")
+    parser.add_argument("--planner-threads", type=int, default=1, metavar="T",
+                        help="threads of each episode's robust planner (default 1: the campaign "
+                             "runs episodes in parallel instead; lpvbox highway uses 2; the "
+                             "decisions are the same, only the latencies change)")
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--workers", type=int, metavar="N",
                        help="local worker processes (default: the number of cores)")
@@ -380,6 +387,9 @@ def run(argv=None):
     first, last = _parse_seeds(args.seeds)
     if args.workers is not None and args.workers < 1:
         raise CampaignError(f"--workers: expected an integer >= 1, got {args.workers}")
+    if args.planner_threads < 1:
+        raise CampaignError(f"--planner-threads: expected an integer >= 1, got "
+                            f"{args.planner_threads}")
     if args.connect_timeout <= 0:
         raise CampaignError(f"--connect-timeout: expected seconds > 0, got {args.connect_timeout}")
     try:
@@ -444,7 +454,7 @@ def run(argv=None):
             csv_file.flush()
             progress.step()
 
-        job = (text, args.scenario, args.planner, predictor)
+        job = (text, args.scenario, args.planner, predictor, args.planner_threads)
         workers = args.workers or os.cpu_count() or 1
         start = time.perf_counter()
         try:

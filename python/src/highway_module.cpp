@@ -634,16 +634,24 @@ PYBIND11_MODULE(_highway, m) {
       "simulate",
       [](const hw::Scenario& scenario, const std::string& planner,
          std::optional<std::string> predictor, std::optional<long long> seed,
-         std::optional<std::string> lane_model) {
+         std::optional<std::string> lane_model, std::optional<int> planner_threads) {
         const bool robust = robust_planner_named(planner);
         const hw::Scenario run = with_overrides(scenario, predictor, seed, lane_model);
+        if (planner_threads && *planner_threads < 1) {
+          throw lpvbox::InputError("planner_threads: expected an integer >= 1, got " +
+                                   std::to_string(*planner_threads));
+        }
         PyEpisode out;
         {
           py::gil_scoped_release release;
           const auto start = std::chrono::steady_clock::now();
           const hw::PredictionCallback predict = hw::make_prediction_callback(run);
           std::optional<hw::RobustPlanner> robust_planner;
-          if (robust) robust_planner.emplace(hw::planner_options(run));
+          if (robust) {
+            hw::PlannerOptions options = hw::planner_options(run);
+            if (planner_threads) options.threads = *planner_threads;
+            robust_planner.emplace(options);
+          }
           out.episode = hw::simulate(run, predict, {}, robust_planner ? &*robust_planner : nullptr);
           out.containment = hw::check_containment(out.episode);
           out.metrics = hw::episode_metrics(out.episode);
@@ -653,11 +661,13 @@ PYBIND11_MODULE(_highway, m) {
         return out;
       },
       "scenario"_a, "planner"_a = "script", "predictor"_a = py::none(), "seed"_a = py::none(),
-      "lane_model"_a = py::none(),
+      "lane_model"_a = py::none(), "planner_threads"_a = py::none(),
       doc(lpvbox_docs::highway_simulate,
           "As `lpvbox highway SCENARIO --planner P --predictor M --seed S`: planner \"script\" "
           "(the scenario's actions) or \"robust\"; predictor, seed and lane_model override the "
-          "scenario's (None: keep). Returns an Episode with its metrics and containment check.")
+          "scenario's (None: keep); planner_threads the robust planner's threads (None: its "
+          "default, as the command line; the decisions are the same for any count, the "
+          "latencies are not). Returns an Episode with its metrics and containment check.")
           .c_str());
 
   // ------------------------------------------------------------------------------------------

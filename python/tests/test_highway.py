@@ -157,3 +157,17 @@ def test_core_messages_unchanged_by_the_highway_module():
         lpvbox.predict(lpvbox.motivating_example(), method="magic")
     with pytest.raises(lpvbox.NumericalError):
         raise lpvbox.NumericalError("the class the highway module raises too")
+
+
+def test_planner_threads_change_nothing_but_latency():
+    scenario = highway.load_scenario(SCENARIOS / "D.json")
+    one = highway.simulate(scenario, planner="robust", seed=4, planner_threads=1)
+    two = highway.simulate(scenario, planner="robust", seed=4)  # the command line's 2
+    assert np.array_equal(one.truth, two.truth)
+    assert np.array_equal(one.predictions, two.predictions)
+    for a, b in zip(one.plans, two.plans):
+        assert {k: v for k, v in a.items() if k not in ("latency", "plan")} == \
+            {k: v for k, v in b.items() if k not in ("latency", "plan")}
+        assert np.array_equal(a["plan"], b["plan"])
+    with pytest.raises(ValueError, match=r"^planner_threads: expected an integer >= 1, got 0$"):
+        highway.simulate(scenario, planner="robust", planner_threads=0)
