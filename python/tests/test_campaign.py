@@ -81,7 +81,10 @@ def test_rerun_runs_only_the_missing_seeds(tmp_path):
     kept = [line for line in lines if not line.startswith("1,")]
     (out / "episodes.csv").write_text("".join(kept) + "1,0,,15")
     (out / "summary.json").unlink()
-    run_campaign(SCENARIOS / "A.json", "--seeds", "0:5", "--output", out, "--workers", "2")
+    resumed = run_campaign(SCENARIOS / "A.json", "--seeds", "0:5", "--output", out, "--workers",
+                           "2")
+    assert resumed.stderr == ""  # not a terminal: no progress line
+    assert "ran 3 episodes" in resumed.stdout and "2 of the seeds already done" in resumed.stdout
     rows = read_csv(out / "episodes.csv")
     seeds = [int(r["seed"]) for r in rows]
     assert sorted(seeds) == [0, 1, 2, 3, 4]  # each once
@@ -96,7 +99,7 @@ def test_rerun_runs_only_the_missing_seeds(tmp_path):
     again = run_campaign(SCENARIOS / "A.json", "--seeds", "1:3", "--output", out)
     assert read_csv(out / "episodes.csv") == rows
     assert json.loads((out / "summary.json").read_text())["episodes"] == 2
-    assert again.stderr == ""  # not a terminal: no progress line
+    assert again.stderr == "" and "ran 0 episodes" in again.stdout
 
 
 def test_wilson_interval():
