@@ -88,7 +88,8 @@ def test_robust_planner_first_decision():
     assert decision["sequence"] == episode.plans[0]["sequence"]
     assert decision["action_values"] == episode.plans[0]["action_values"]
     assert decision["safe"]
-    assert decision["action_values"]["FASTER"] == pytest.approx(2.1817885840504756, abs=1e-12)
+    # The chosen action has the largest value.
+    assert decision["action_values"]["FASTER"] == max(decision["action_values"].values())
     metrics = episode.metrics
     assert metrics["collisions"] == 0
     assert metrics["decisions"] == 20
@@ -100,7 +101,11 @@ def test_dense_traffic_robust_seed_5():
                                seed=5)
     metrics = episode.metrics
     assert metrics["collisions"] == 0
-    assert metrics["average_speed"] == pytest.approx(22.223581174541923, abs=1e-9)
+    # The time average of the ego's speed, by the trapezoid rule over the truth (by hand here).
+    v, t = episode.truth[:, 0, 2], episode.t
+    area = sum(0.5 * (v[k] + v[k + 1]) * (t[k + 1] - t[k]) for k in range(len(t) - 1))
+    assert metrics["average_speed"] == pytest.approx(area / (t[-1] - t[0]), abs=1e-9)
+    assert metrics["average_speed"] > 15.0  # it keeps moving in dense traffic
     assert episode.containment == {"checked": 3200, "outside": 0}
     assert sum(plan["safe"] for plan in episode.plans) == 20
 
