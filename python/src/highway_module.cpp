@@ -228,9 +228,11 @@ std::vector<hw::VehicleState> states_of(const py::handle& values, const std::str
 hw::TrafficSnapshot make_snapshot(const py::object& states, const py::object& target_lanes,
                                   const py::object& desired_speeds, const py::object& lane_changes,
                                   const py::object& ego_plan, const py::object& ego_target_lanes,
-                                  const py::object& ids, int ego_id, double t0, int lanes) {
+                                  const py::object& ids, int ego_id, double t0, int lanes,
+                                  bool lanes_decided) {
   hw::TrafficSnapshot snap;
   snap.t0 = t0;
+  snap.lanes_decided = lanes_decided;
   snap.lanes = lanes;
   snap.lane_width = hw::kLaneWidth;
   const std::vector<hw::VehicleState> others = states_of(states, "states");
@@ -383,7 +385,8 @@ PYBIND11_MODULE(_highway, m) {
       m, "Snapshot",
       doc(lpvbox_docs::highway_traffic_snapshot,
           "Snapshot(*, states, target_lanes, desired_speeds, lane_changes=None, ego_plan,\n"
-          "         ego_target_lanes=None, ids=None, ego_id=0, t0=0.0, lanes=3)\n"
+          "         ego_target_lanes=None, ids=None, ego_id=0, t0=0.0, lanes=3,\n"
+          "         lanes_decided=False)\n"
           "  states : (n, 4) the other vehicles' [x, y, v, heading] at t0.\n"
           "  target_lanes : (n,) the lanes their lateral controllers track.\n"
           "  desired_speeds : (n,) their v0 [m/s].\n"
@@ -391,13 +394,16 @@ PYBIND11_MODULE(_highway, m) {
           "  ego_plan : (K+1, 4) the ego's states at t0 + k dt, k = 0..K (row 0: now).\n"
           "  ego_target_lanes : (K+1,) the ego's target lane per step (default: the lane of\n"
           "      each row's y).\n"
-          "  ids : (n,) vehicle ids (default ego_id + 1, ego_id + 2, ...).")
+          "  ids : (n,) vehicle ids (default ego_id + 1, ego_id + 2, ...).\n"
+          "  lanes_decided : the lane changes of t0 are already in target_lanes, so no vehicle\n"
+          "      switches at t0 (a simulation's snapshot taken after them; default: one may).")
           .c_str())
       .def(py::init(&make_snapshot), py::kw_only(), "states"_a, "target_lanes"_a,
            "desired_speeds"_a, "lane_changes"_a = py::none(), "ego_plan"_a,
            "ego_target_lanes"_a = py::none(), "ids"_a = py::none(), "ego_id"_a = 0, "t0"_a = 0.0,
-           "lanes"_a = 3)
+           "lanes"_a = 3, "lanes_decided"_a = false)
       .def_readonly("t0", &hw::TrafficSnapshot::t0)
+      .def_readonly("lanes_decided", &hw::TrafficSnapshot::lanes_decided)
       .def_readonly("lanes", &hw::TrafficSnapshot::lanes)
       .def_property_readonly("ids",
                              [](const hw::TrafficSnapshot& s) {

@@ -67,7 +67,8 @@ def test_predict_traffic_from_snapshot_equals_episode():
         desired_speeds=np.array(original.desired_speeds),
         lane_changes=list(original.lane_changes), ego_plan=np.array(original.ego_plan),
         ego_target_lanes=list(original.ego_target_lanes), ids=list(original.ids),
-        ego_id=original.ego_id, t0=original.t0, lanes=original.lanes)
+        ego_id=original.ego_id, t0=original.t0, lanes=original.lanes,
+        lanes_decided=original.lanes_decided)  # taken after t0's lane changes
     scenario.seed = 1
     prediction = highway.predict_traffic(snapshot, scenario)
     assert prediction.ids == episode.prediction_ids

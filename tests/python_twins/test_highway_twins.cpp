@@ -95,6 +95,7 @@ TEST(HighwayTwins, test_predict_traffic_from_snapshot_equals_episode) {
   TrafficSnapshot snapshot;
   snapshot.t0 = original.t0;
   snapshot.lanes = original.lanes;
+  snapshot.lanes_decided = original.lanes_decided;  // taken after t0's lane changes
   for (const ObservedVehicle& v : original.vehicles) {
     ObservedVehicle copy;
     copy.id = v.id;
