@@ -6,6 +6,7 @@
 #include <lpvbox/predictor/rotating_predictor.hpp>
 
 #include "predictor/rotating/block_norm_bound.hpp"
+#include "numerical_checks.hpp"
 #include "prediction_detail.hpp"
 
 #include <algorithm>
@@ -81,6 +82,11 @@ Trajectory integrate_rotating(const MetzlerTransform& transform, const Uncertain
   if (error != nullptr) {
     predictor.widen_for_model_error(error->state_rows, error->input_pad);
     norms.widen_for_model_error(error->state_rows, error->input_pad);
+  }
+  // Extreme entries (issue 24): the norms' coupling may overflow where the model does not.
+  if (!norms.linear().allFinite()) {
+    throw ScaleError("the coupling of the rotating blocks' norms overflows (infinity or NaN)",
+                     "rescale the model (units that bring its entries nearer 1)");
   }
   box_integrator.reset();
   const bool tubes = box_integrator.encloses_steps();
