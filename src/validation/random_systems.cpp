@@ -51,6 +51,25 @@ Eigen::MatrixXd random_basis(Rng& rng, Eigen::Index n) {
   }
 }
 
+/// V diag([[a, b], [-b, a]], ..., r) V^-1: pairs with a in [a_lo, a_hi] and |b| / |a| in
+/// [ratio_lo, ratio_hi] (random sign), a real eigenvalue in [-3, -0.5] when n is odd.
+Eigen::MatrixXd paired_centre(Rng& rng, Eigen::Index n, double a_lo, double a_hi, double ratio_lo,
+                              double ratio_hi) {
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
+  Eigen::Index i = 0;
+  for (; i + 1 < n; i += 2) {
+    const double a = uniform(rng, a_lo, a_hi);
+    const double b = uniform(rng, ratio_lo, ratio_hi) * -a * (chance(rng, 0.5) ? 1.0 : -1.0);
+    J(i, i) = a;
+    J(i + 1, i + 1) = a;
+    J(i, i + 1) = b;
+    J(i + 1, i) = -b;
+  }
+  if (i < n) J(i, i) = uniform(rng, -3.0, -0.5);
+  const Eigen::MatrixXd V = random_basis(rng, n);
+  return V * J * V.inverse();
+}
+
 Eigen::MatrixXd random_centre(Rng& rng, SystemFamily family, Eigen::Index n) {
   switch (family) {
     case SystemFamily::metzler: {
@@ -68,38 +87,12 @@ Eigen::MatrixXd random_centre(Rng& rng, SystemFamily family, Eigen::Index n) {
       const Eigen::MatrixXd V = random_basis(rng, n);
       return V * eigenvalues.asDiagonal() * V.inverse();
     }
-    case SystemFamily::complex_eigenvalues: {
-      Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
-      Eigen::Index i = 0;
-      for (; i + 1 < n; i += 2) {
-        // a + |b| < 0: the real-Jordan predictor's symmetric mode a +- |b| is Hurwitz.
-        const double a = uniform(rng, -3.0, -0.8);
-        const double b = uniform(rng, 0.15, 0.6) * -a * (chance(rng, 0.5) ? 1.0 : -1.0);
-        J(i, i) = a;
-        J(i + 1, i + 1) = a;
-        J(i, i + 1) = b;
-        J(i + 1, i) = -b;
-      }
-      if (i < n) J(i, i) = uniform(rng, -3.0, -0.5);
-      const Eigen::MatrixXd V = random_basis(rng, n);
-      return V * J * V.inverse();
-    }
-    case SystemFamily::oscillatory: {
-      Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
-      Eigen::Index i = 0;
-      for (; i + 1 < n; i += 2) {
-        // |b| / |a| in [2, 10]: the static predictors' symmetric mode a + |b| > 0.
-        const double a = uniform(rng, -1.5, -0.5);
-        const double b = uniform(rng, 2.0, 10.0) * -a * (chance(rng, 0.5) ? 1.0 : -1.0);
-        J(i, i) = a;
-        J(i + 1, i + 1) = a;
-        J(i, i + 1) = b;
-        J(i + 1, i) = -b;
-      }
-      if (i < n) J(i, i) = uniform(rng, -3.0, -0.5);
-      const Eigen::MatrixXd V = random_basis(rng, n);
-      return V * J * V.inverse();
-    }
+    case SystemFamily::complex_eigenvalues:
+      // a + |b| < 0: the real-Jordan predictor's symmetric mode a +- |b| is Hurwitz.
+      return paired_centre(rng, n, -3.0, -0.8, 0.15, 0.6);
+    case SystemFamily::oscillatory:
+      // |b| / |a| in [2, 10]: the static predictors' symmetric mode a + |b| > 0.
+      return paired_centre(rng, n, -1.5, -0.5, 2.0, 10.0);
   }
   LPVBOX_DEMAND(false);
 }

@@ -84,7 +84,6 @@ class RotatingPredictor final : public IntervalPredictor {
   Eigen::MatrixXd residue_turned_;    // P |E_0| P, rounded up
   Eigen::VectorXd residue_rows_;      // its row sums
   Eigen::VectorXd model_rows_, model_input_;  // in w
-  double max_frequency_ = 0.0;
   InputBounds input_;
   // The step the matrices were prepared for, and them.
   mutable double prepared_t0_ = 1.0, prepared_t1_ = 0.0;  // an empty interval: none yet

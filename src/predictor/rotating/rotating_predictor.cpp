@@ -115,7 +115,6 @@ RotatingPredictor::RotatingPredictor(const UncertainDynamics& dynamics, const Ei
     }
   }
   stacked_G_.resize(vertex_count_ * n, n);
-  for (const RotatingBlock& b : frame_.blocks()) max_frequency_ = std::max(max_frequency_, b.frequency);
   model_rows_ = Eigen::VectorXd::Zero(n);
   model_input_ = Eigen::VectorXd::Zero(n);
 
