@@ -16,6 +16,7 @@ add_library(lpvbox_highway
   prediction/prediction_workspace.cpp
   prediction/longitudinal_model.cpp
   prediction/lateral_lyapunov.cpp
+  prediction/bicycle_remainder.cpp
   prediction/lateral_model.cpp
   prediction/traffic_setup.cpp
   prediction/vehicle_predictor.cpp

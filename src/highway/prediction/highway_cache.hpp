@@ -41,19 +41,23 @@ class HighwayCache {
   LateralPieceCache lateral;
   lpvbox::detail::AffineModelRunner longitudinal;  // the longitudinal models' storage
   LateralScratch lateral_scratch;
-  /// The lateral models' input box, \f$[-\omega_y, \omega_y] \times \{0\}\f$, built once.
-  const InputBounds& lateral_input(double omega_y) {
-    if (!lateral_input_ || std::memcmp(&lateral_omega_y_, &omega_y, sizeof omega_y) != 0) {
-      lateral_input_ =
-          InputBounds::constant(Eigen::Vector2d(-omega_y, 0.0), Eigen::Vector2d(omega_y, 0.0));
-      lateral_omega_y_ = omega_y;
+  /// The lateral models' input box, \f$[-r_1, r_1] \times [-r_2, r_2]\f$ (r_1 = omega_y plus
+  /// the sin remainder, r_2 the heading rate's remainder in the second state's units), rebuilt
+  /// only when it changes.
+  const InputBounds& lateral_input(const Bounds& half_widths) {
+    if (!lateral_input_ ||
+        std::memcmp(lateral_half_widths_.data(), half_widths.data(), sizeof(double) * 2) != 0) {
+      lateral_input_ = InputBounds::constant(
+          Eigen::Vector2d(-half_widths[0], half_widths[1] == 0.0 ? 0.0 : -half_widths[1]),
+          Eigen::Vector2d(half_widths[0], half_widths[1]));
+      lateral_half_widths_ = half_widths;
     }
     return *lateral_input_;
   }
 
  private:
   std::optional<InputBounds> lateral_input_;
-  double lateral_omega_y_ = 0.0;
+  Bounds lateral_half_widths_{0.0, 0.0};
 };
 
 }  // namespace lpvbox::highway::detail
@@ -101,7 +105,8 @@ struct PredictionWorkspaceAccess {
            same(a.aggregation, b.aggregation) && same(a.horizon, b.horizon) && same(a.dt, b.dt) &&
            same(a.lane_model, b.lane_model) && same_theta(a.theta, b.theta) &&
            same(a.omega_x, b.omega_x) && same(a.omega_y, b.omega_y) &&
-           same(a.theta_constant, b.theta_constant) && same(a.split, b.split) &&
+           same(a.theta_constant, b.theta_constant) &&
+           same(a.bicycle_remainders, b.bicycle_remainders) && same(a.split, b.split) &&
            same(a.jam_distance, b.jam_distance) && same(a.time_gap, b.time_gap) &&
            same(a.decision_period, b.decision_period) &&
            same(a.lateral_refresh_steps, b.lateral_refresh_steps) &&

@@ -5,6 +5,7 @@
 #include <lpvbox/interval/rounding.hpp>
 
 #include "../../model/affine_vertices.hpp"
+#include "bicycle_remainder.hpp"
 #include "highway_cache.hpp"
 #include "model_run.hpp"
 #include "predictions_on_cache.hpp"
@@ -55,7 +56,7 @@ Bounds damping_interval(const Bounds& speed, const HighwayPredictionOptions& opt
 /// rate form's second state divided by `scale`, a power of two (u = w / scale: e1' = scale u,
 /// u' = -(theta4 theta5 / scale) e1 - c u, exact divisions).
 LateralForm lateral_form(const Bounds& speed, const HighwayPredictionOptions& options,
-                         bool rate_form, double scale = 1.0) {
+                         bool rate_form, double scale = 1.0, double sinc_low = 1.0) {
   LPVBOX_DEMAND(speed[0] > 0.0 && speed[0] <= speed[1]);
   const ThetaBox& th = options.theta;
   Eigen::Matrix2d lower_left, lower_right;
@@ -79,7 +80,10 @@ LateralForm lateral_form(const Bounds& speed, const HighwayPredictionOptions& op
   const double q_lo = rounding::down(th.theta4_theta5[0] / speed[1]);
   const double q_hi = rounding::up(th.theta4_theta5[1] / speed[0]);
   form.A = Eigen::Matrix2d::Zero();
-  form.terms[0] = {"v", speed[0], speed[1], upper_right};
+  // y' = v sin(psi) = (v sinc psi) psi: the spec's form with v's lower bound times the lower
+  // bound of sinc over the heading box (issue 20; 1 for the LPV form).
+  form.terms[0] = {"v", sinc_low == 1.0 ? speed[0] : rounding::down(speed[0] * sinc_low), speed[1],
+                   upper_right};
   form.terms[1] = {"theta4*theta5/v", q_lo, q_hi, lower_left};
   form.terms[2] = {"theta5", th.theta5[0], th.theta5[1], lower_right};
   form.count = 3;
@@ -88,17 +92,19 @@ LateralForm lateral_form(const Bounds& speed, const HighwayPredictionOptions& op
   return form;
 }
 
-/// The LpvSystem of a form, from e0.
-LpvSystem lateral_lpv(const LateralForm& form, const Box& e0, const HighwayPredictionOptions& options) {
+/// The LpvSystem of a form, from e0, with the input box [-r1, r1] x [-r2, r2] (`half_widths`).
+LpvSystem lateral_lpv(const LateralForm& form, const Box& e0, const Bounds& half_widths) {
   std::vector<AffineTerm> terms;
   for (int j = 0; j < form.count; ++j) {
     const LateralTerm& t = form.terms[static_cast<std::size_t>(j)];
     terms.push_back({t.name, t.lower, t.upper, t.matrix});
   }
-  LpvSystem system(UncertainDynamics::affine(form.A, terms), Eigen::Matrix2d::Identity(),
-                   InputBounds::constant(Eigen::Vector2d(-options.omega_y, 0.0),
-                                         Eigen::Vector2d(options.omega_y, 0.0)),
-                   e0);
+  LpvSystem system(
+      UncertainDynamics::affine(form.A, terms), Eigen::Matrix2d::Identity(),
+      InputBounds::constant(
+          Eigen::Vector2d(-half_widths[0], half_widths[1] == 0.0 ? 0.0 : -half_widths[1]),
+          Eigen::Vector2d(half_widths[0], half_widths[1])),
+      e0);
   system.name = form.name;
   system.state_names = {"y - y_L", form.second_state};
   return system;
@@ -120,12 +126,12 @@ const lpvbox::detail::FixedSizePolytope& lateral_polytope(const LateralForm& for
 }  // namespace
 
 LpvSystem lateral_system(const Bounds& speed, const Box& e0, const HighwayPredictionOptions& options) {
-  return lateral_lpv(lateral_form(speed, options, false), e0, options);
+  return lateral_lpv(lateral_form(speed, options, false), e0, {options.omega_y, 0.0});
 }
 
 LpvSystem lateral_rate_system(const Bounds& speed, const Box& e0, const HighwayPredictionOptions& options) {
   LPVBOX_DEMAND(std::isfinite(options.max_acceleration));
-  return lateral_lpv(lateral_form(speed, options, true), e0, options);
+  return lateral_lpv(lateral_form(speed, options, true), e0, {options.omega_y, 0.0});
 }
 
 namespace {
@@ -151,10 +157,13 @@ struct ModeRun {
 
 /// predict_lateral() in one of the two forms (the spec's, or the rate form), modes only (the
 /// caller forms the hull).
-LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const LongitudinalTrack& own, int lanes,
-                                double lane_width, const std::vector<double>& decisions,
-                                const HighwayPredictionOptions& options, detail::HighwayCache* cache,
-                                bool rate_form, std::vector<double>& decays) {
+LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const LongitudinalTrack& own,
+                                int lanes, double lane_width, const std::vector<double>& decisions,
+                                const HighwayPredictionOptions& given, detail::HighwayCache* cache,
+                                bool rate_form, std::vector<double>& decays,
+                                const detail::LateralRemainder& remainder) {
+  // The bicycle's remainders as a wider box of theta (asin, steering bound): the same runs.
+  const HighwayPredictionOptions options = detail::widened(given, remainder);
   const Eigen::Index steps = static_cast<Eigen::Index>(own.x_tube.size());
   const auto count = static_cast<std::size_t>(steps + 1);
   // Per lane hypothesis (mode): the box of e = [y - y_L, psi - psi_L] of the trajectories that
@@ -233,11 +242,20 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
           -0.5 * (options.theta.theta4_theta5[0] + options.theta.theta4_theta5[1]) / scale, -t5_mid;
     }
   }
+  // The input box: omega_y, plus in the rate form the sin remainder |w (1 - sinc psi)| on e1'
+  // (the truth's y' = v sin psi = w sinc psi); the spec's form takes the sin remainder in v's
+  // bound instead (sinc_low), and the heading's remainders are in the widened theta box
+  // (docs/highway.md, "The remainders of the nonlinear bicycle").
+  const double y_input =
+      remainder.y_rate == 0.0 ? options.omega_y : rounding::up(options.omega_y + remainder.y_rate);
+  const Bounds half_widths{rate_form ? y_input : options.omega_y, 0.0};
+  const double sinc_low = rate_form || remainder.sinc_deficit == 0.0
+                              ? 1.0
+                              : rounding::down(1.0 - remainder.sinc_deficit);
   const auto system_of = [&](const Bounds& speed, const Box& e) {
-    return rate_form ? lateral_lpv(lateral_form(speed, options, true, scale), e, options)
-                     : lateral_system(speed, e, options);
+    return lateral_lpv(lateral_form(speed, options, rate_form, scale, sinc_low), e, half_widths);
   };
-  const InputBounds& input = cache->lateral_input(options.omega_y);
+  const InputBounds& input = cache->lateral_input(half_widths);
   // The Lyapunov bound of the rate form (lateral_lyapunov.hpp; not for the naive baseline), in
   // either form (the spec's second state psi is w / v): per mode, its level bounds
   // W = sqrt(e^T P e), e = [y - y_L, w], at the start of the current piece. P is chosen for the
@@ -251,9 +269,13 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
     for (const Bounds& v : own.v_tube) v_hi = std::max(v_hi, v[1]);
     // rate_bound() of the whole horizon: 0 when the speed is one value throughout.
     const double rho = v_lo == v_hi ? 0.0 : options.max_acceleration / std::max(v_lo, options.lateral_min_speed);
-    form = &lateral_lyapunov(options.theta, std::min(4.0, std::ceil(2.0 * rho) / 2.0));
+    // (P is chosen for the given box; its decay is certified for the widened one.)
+    form = &lateral_lyapunov(given.theta, std::min(4.0, std::ceil(2.0 * rho) / 2.0));
   }
-  const double gain = form != nullptr ? rounding::up(form->input_gain * options.omega_y) : 0.0;
+  // The bound is for e = [y - y_L, w] with e1' = w + d1: for the bicycle d1 also carries the sin
+  // remainder w (sinc psi - 1), in either form (infinite when the fixed point turned the rate
+  // form off: then no cut).
+  const double gain = form != nullptr ? rounding::up(form->input_gain * y_input) : 0.0;
   const auto reanchor = [&]() {
     // Every mode splits: it keeps its lane (its run goes on), or switches to a neighbouring lane,
     // where e in the new frame is e + (y_old - y_new, 0) and a new run starts from that box
@@ -342,11 +364,14 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
         }
         if (piece == nullptr) {
           piece = &cache->lateral.get(
-              A0, fast_speed, rate_form,
+              A0, fast_speed, rate_form, half_widths,
+              {options.theta.theta5[0], options.theta.theta5[1], options.theta.theta4_theta5[0],
+               options.theta.theta4_theta5[1], sinc_low},
               [&](lpvbox::detail::FixedBasisPiece& storage) -> const PolytopicPredictor& {
                 return storage.build(
                     transform, A0,
-                    lateral_polytope(lateral_form(fast_speed, options, rate_form, scale), set),
+                    lateral_polytope(lateral_form(fast_speed, options, rate_form, scale, sinc_low),
+                                     set),
                     input, options.aggregation, options.integrator, lateral_hint);
               });
         }
@@ -469,21 +494,24 @@ LateralTrack detail::predict_lateral_on(const ObservedVehicle& vehicle,
                                         const LongitudinalTrack& own, int lanes, double lane_width,
                                         const std::vector<double>& decisions,
                                         const HighwayPredictionOptions& options,
-                                        HighwayCache* cache) {
+                                        HighwayCache* cache, const LateralRemainder& remainder) {
   std::optional<detail::HighwayCache> local;
   if (cache == nullptr) cache = &local.emplace();
   std::vector<double>& decays = cache->lateral_scratch.decays;
   decays.clear();
-  LateralTrack spec_form =
-      predict_lateral_in(vehicle, own, lanes, lane_width, decisions, options, cache, false, decays);
+  LateralTrack spec_form = predict_lateral_in(vehicle, own, lanes, lane_width, decisions, options,
+                                              cache, false, decays, remainder);
   // The rate form needs the acceleration bound; it only helps when the speed is not known
   // exactly (a single speed value makes the spec's form exact in v). Both forms bound the same
   // trajectories, so their intersection does.
   Bounds speed{INFINITY, -INFINITY};
   for (const Bounds& v : own.v_tube) speed = hull(speed, v);
-  if (std::isfinite(options.max_acceleration) && speed[0] < speed[1]) {
-    const LateralTrack rate =
-        predict_lateral_in(vehicle, own, lanes, lane_width, decisions, options, cache, true, decays);
+  // (An infinite remainder.y_rate turns the rate form off: the bicycle's fixed point does so
+  // where its additive sin bound would cost more than the form gives.)
+  if (std::isfinite(options.max_acceleration) && speed[0] < speed[1] &&
+      remainder.y_rate < INFINITY) {
+    const LateralTrack rate = predict_lateral_in(vehicle, own, lanes, lane_width, decisions,
+                                                 options, cache, true, decays, remainder);
     LPVBOX_DEMAND(rate.modes.size() == spec_form.modes.size());
     for (std::size_t j = 0; j < spec_form.modes.size(); ++j) {  // the same hypotheses, in order
       LateralMode& mode = spec_form.modes[j];

@@ -19,8 +19,10 @@
 namespace lpvbox::highway::detail {
 
 /// The lateral pieces of a cache's life. With `keep`, every piece is kept, keyed by the exact
-/// bits of the runner's centre (2x2), of the speed interval and the form (the rest of a piece's
-/// inputs are the options, fixed for the cache's life), so that later lookups with the same
+/// bits of the runner's centre (2x2), of the speed interval, the form and the input box's two
+/// half-widths, the bounds of theta5 and theta4 theta5 and the sinc factor (the remainders of
+/// issue 20 vary them per vehicle; the rest of a piece's inputs are
+/// the options, fixed for the cache's life), so that later lookups with the same
 /// interval share it: a TrafficPredictor's cache sees the same pieces again for every plan.
 /// Bounded: starts afresh past a few thousand pieces. Without `keep` (one predict_traffic call,
 /// whose intervals are mostly seen once), each piece is built in its form's scratch storage,
@@ -29,12 +31,14 @@ class LateralPieceCache {
  public:
   using Piece = lpvbox::detail::FixedBasisPiece;
   explicit LateralPieceCache(bool keep) : keep_(keep) {}
-  /// The piece for (A0, speed, form), from `build(Piece&)`; valid until the next get().
+  /// The piece for (A0, speed, form, input half-widths), from `build(Piece&)`; valid until the
+  /// next get().
   template <typename Build>
   const PolytopicPredictor& get(const Eigen::Matrix2d& A0, const Bounds& speed, bool rate_form,
+                                const Bounds& input, const std::array<double, 5>& theta_and_sinc,
                                 Build&& build) {
     if (!keep_) return build(scratch_[rate_form ? 1 : 0]);
-    const Key key = make_key(A0, speed, rate_form);
+    const Key key = make_key(A0, speed, rate_form, input, theta_and_sinc);
     if (const auto found = kept_.find(key); found != kept_.end()) return found->second->piece();
     if (kept_.size() == max_entries) kept_.clear();
     auto piece = std::make_unique<Piece>();
@@ -43,7 +47,7 @@ class LateralPieceCache {
   }
 
  private:
-  using Key = std::array<std::uint64_t, 7>;
+  using Key = std::array<std::uint64_t, 14>;
   struct KeyHash {
     std::size_t operator()(const Key& key) const {
       std::uint64_t h = 0x9e3779b97f4a7c15ULL;
@@ -51,7 +55,8 @@ class LateralPieceCache {
       return static_cast<std::size_t>(h ^ (h >> 29));
     }
   };
-  static Key make_key(const Eigen::Matrix2d& A0, const Bounds& speed, bool rate_form);
+  static Key make_key(const Eigen::Matrix2d& A0, const Bounds& speed, bool rate_form,
+                      const Bounds& input, const std::array<double, 5>& theta_and_sinc);
   static constexpr std::size_t max_entries = 4096;
   bool keep_;
   std::unordered_map<Key, std::unique_ptr<Piece>, KeyHash> kept_;

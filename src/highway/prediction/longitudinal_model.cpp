@@ -59,7 +59,8 @@ struct LongitudinalParts {
 LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
                                      const std::vector<const LongitudinalTrack*>& fronts,
                                      Eigen::Index steps, const HighwayPredictionOptions& options,
-                                     const std::vector<std::vector<char>>& present) {
+                                     const std::vector<std::vector<char>>& present,
+                                     const std::vector<double>& lag_rate = {}) {
   const double dt = options.dt;
   const double v0 = vehicle.desired_speed;
   const double d0 = options.jam_distance, T = options.time_gap;
@@ -146,10 +147,17 @@ LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
     const auto centre = [&](std::size_t k) {
       return add(multiply(rate, grid_time(static_cast<Eigen::Index>(k), dt)), p0);
     };
+    // The cos remainder lowers x' by up to lag_rate on each step: a sample bounds both of its
+    // steps.
+    const auto lag_at = [&](std::size_t k) {
+      if (lag_rate.empty()) return 0.0;
+      return std::max(k > 0 ? lag_rate[k - 1] : 0.0, k < k_count ? lag_rate[k] : 0.0);
+    };
     const auto sample = [&](std::size_t k, const Bounds& ek) {
       times[k] = static_cast<double>(k) * dt;
       const auto c = static_cast<Eigen::Index>(k);
-      lower.col(c) << d1_out[0], ek[0];
+      const double lag = lag_at(k);
+      lower.col(c) << (lag == 0.0 ? d1_out[0] : rounding::down(d1_out[0] - lag)), ek[0];
       upper.col(c) << d1_out[1], ek[1];
     };
     Bounds centre_k = centre(0), e_before{0.0, 0.0};
@@ -256,8 +264,14 @@ LongitudinalTrack predict_longitudinal(const ObservedVehicle& vehicle,
 LongitudinalTrack detail::predict_longitudinal_on(
     const ObservedVehicle& vehicle, const std::vector<const LongitudinalTrack*>& fronts,
     Eigen::Index steps, const HighwayPredictionOptions& options, HighwayCache* cache,
-    const std::vector<std::vector<char>>& present) {
-  const LongitudinalParts model = longitudinal_parts(vehicle, fronts, steps, options, present);
+    const std::vector<std::vector<char>>& present, const std::vector<double>& lag_rate) {
+  LPVBOX_DEMAND(lag_rate.empty() || lag_rate.size() == static_cast<std::size_t>(steps));
+  LongitudinalParts model = longitudinal_parts(vehicle, fronts, steps, options, present);
+  // The lag of the cos remainder (issue 20) is part of the model's input where the position
+  // enters the speed (a distance term); otherwise the speed is the LPV truth's and the lag is
+  // applied to the x bounds afterwards (apply_lag).
+  const bool lag_in_model = !lag_rate.empty() && model.terms.distance;
+  if (lag_in_model) model = longitudinal_parts(vehicle, fronts, steps, options, present, lag_rate);
   // The clip's gamma(t) varies in time: subdivision is only sound where it cannot act.
   const bool invariant = options.theta_constant && !model.terms.speed && !model.terms.distance && !model.saturation;
   // The novel method runs in the cache's storage, without the LpvSystem (the same rows).
@@ -277,6 +291,7 @@ LongitudinalTrack detail::predict_longitudinal_on(
   const detail::ModelRun& run = kept != nullptr ? *kept : general;
   LongitudinalTrack track;
   track.method = run.method;
+  track.position_feedback = model.terms.distance;
   const auto count = static_cast<std::size_t>(steps + 1);
   track.x.resize(count);
   track.v.resize(count);
@@ -323,6 +338,7 @@ LongitudinalTrack detail::predict_longitudinal_on(
   };
   std::array<Bounds, 2> prior_prev{};
   Bounds p_prev{};
+  double lag = 0.0;  // L(t_k) = sum_{j<k} lag_rate[j] dt, rounded up: lowers the a-priori x bound
   for (std::size_t k = 0; k < count; ++k) {
     const Eigen::Index kk = static_cast<Eigen::Index>(k);
     const Bounds time = grid_time(kk, options.dt);
@@ -336,7 +352,12 @@ LongitudinalTrack detail::predict_longitudinal_on(
       track.v_tube[k - 1] = cap(add(Bounds{run.tube_lower(kk - 1, 1), run.tube_upper(kk - 1, 1)}, model.v0), v_max);
     }
     if (saturated) {
-      const std::array<Bounds, 2> prior = a_priori(time);
+      std::array<Bounds, 2> prior = a_priori(time);
+      if (lag_in_model) {
+        prior[0][0] = rounding::down(prior[0][0] - lag);
+        if (k < lag_rate.size())
+          lag = rounding::up(lag + rounding::up(lag_rate[k] * rounding::up(options.dt)));
+      }
       track.x[k] = intersect(track.x[k], prior[0]);
       track.v[k] = intersect(track.v[k], prior[1]);
       if (k > 0) {
@@ -347,6 +368,7 @@ LongitudinalTrack detail::predict_longitudinal_on(
     }
     p_prev = p;
   }
+  if (!lag_rate.empty() && !lag_in_model) apply_lag(track, lag_rate, options.dt);
   return track;
 }
 

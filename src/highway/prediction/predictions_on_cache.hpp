@@ -8,23 +8,27 @@
 #include <lpvbox/highway/prediction/lateral_model.hpp>
 #include <lpvbox/highway/prediction/longitudinal_model.hpp>
 
+#include "bicycle_remainder.hpp"
 #include "highway_cache.hpp"
 
 #include <vector>
 
 namespace lpvbox::highway::detail {
 
-/// predict_longitudinal() with `cache` (nullptr: none; the same result).
-LongitudinalTrack predict_longitudinal_on(const ObservedVehicle& vehicle,
-                                          const std::vector<const LongitudinalTrack*>& fronts,
-                                          Eigen::Index steps,
-                                          const HighwayPredictionOptions& options,
-                                          HighwayCache* cache,
-                                          const std::vector<std::vector<char>>& present);
+/// predict_longitudinal() with `cache` (nullptr: none; the same result), for a truth whose
+/// position rate is v + omega_x - r with r in [0, lag_rate[k]] on step k (the cos remainder of
+/// the bicycle, bicycle_remainder.hpp; empty: none, the LPV form).
+LongitudinalTrack predict_longitudinal_on(
+    const ObservedVehicle& vehicle, const std::vector<const LongitudinalTrack*>& fronts,
+    Eigen::Index steps, const HighwayPredictionOptions& options, HighwayCache* cache,
+    const std::vector<std::vector<char>>& present, const std::vector<double>& lag_rate = {});
 
-/// predict_lateral() with `cache` (nullptr: a fresh one; the same result).
+/// predict_lateral() with `cache` (nullptr: a fresh one; the same result), the input box widened
+/// by `remainder` (the bicycle's linearisation remainders, bicycle_remainder.hpp; zero: the LPV
+/// form as predict_lateral()).
 LateralTrack predict_lateral_on(const ObservedVehicle& vehicle, const LongitudinalTrack& own,
                                 int lanes, double lane_width, const std::vector<double>& decisions,
-                                const HighwayPredictionOptions& options, HighwayCache* cache);
+                                const HighwayPredictionOptions& options, HighwayCache* cache,
+                                const LateralRemainder& remainder = {});
 
 }  // namespace lpvbox::highway::detail

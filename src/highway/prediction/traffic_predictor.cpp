@@ -26,8 +26,9 @@ struct TrafficPredictor::State {
   HighwayPredictionOptions options;
   detail::TrafficSetup setup;
   std::vector<LongitudinalTrack> base_tracks;
-  // The base boxes, computed when a plan first needs them (lateral_reach: a far vehicle's are
-  // never needed), once per vehicle whatever the threads.
+  // The base boxes: with bicycle_remainders computed with the base tracks (a track's lag comes
+  // from its lateral prediction); otherwise when a plan first needs them (lateral_reach: a far
+  // vehicle's are never needed), once per vehicle whatever the threads.
   std::vector<std::optional<detail::VehicleBoxes>> base_boxes;
   std::unique_ptr<std::once_flag[]> base_once;
   // Set-ups shared by the calls (Phi, changes of coordinates, lateral pieces): pure
@@ -55,8 +56,14 @@ TrafficPredictor::TrafficPredictor(TrafficSnapshot snapshot, HighwayPredictionOp
     for (const std::size_t j : detail::candidate_fronts(s.snapshot, s.setup, rank, nullptr)) {
       fronts.push_back(&s.base_tracks[j]);
     }
-    s.base_tracks[i] =
-        detail::predict_track(s.snapshot, s.setup, i, std::move(fronts), s.options, s.cache);
+    s.base_tracks[i] = detail::predict_track(s.snapshot, s.setup, i, fronts, s.options, s.cache);
+    const auto with_lag = [&](const std::vector<double>& lag) {
+      return detail::predict_track(s.snapshot, s.setup, i, fronts, s.options, s.cache, {}, lag);
+    };
+    if (s.options.bicycle_remainders) {
+      s.base_boxes[i] = detail::bicycle_vehicle(s.snapshot, s.setup, i, s.base_tracks[i], with_lag,
+                                                nullptr, s.options, s.cache);
+    }
   }
 }
 
@@ -126,10 +133,27 @@ TrafficPrediction TrafficPredictor::predict_vehicles(const EgoPlan& plan, double
     out.boxes[i] = std::move(boxes.boxes);
     out.modes[i] = std::move(boxes.modes);
   };
-  // The boxes of vehicle i from its final track: none laterally when it is far from the plan.
-  const auto boxes_of = [&](std::size_t i, const LongitudinalTrack& track) {
+  // Vehicle i's final track (in `track`) and boxes, predicted again for this plan: none
+  // laterally when it is far from the plan (its lateral prediction still gives its lag).
+  const auto predict_again = [&](std::size_t i, const std::vector<const LongitudinalTrack*>& fronts,
+                                 bool overtake, LongitudinalTrack& track) {
+    track = detail::predict_track(s.snapshot, s.setup, i, fronts, s.options, cache);
+    if (overtake)
+      detail::overtaking_fixed_point(s.snapshot, s.setup, i, fronts, ego, s.options, cache, track);
+    if (!s.options.bicycle_remainders && far_from(track, ego.track, lateral_reach))
+      return unpredicted_laterally(track);  // (the LPV form: no lag, so no lateral run)
+    const auto with_lag = [&](const std::vector<double>& lag) {
+      LongitudinalTrack t =
+          detail::predict_track(s.snapshot, s.setup, i, fronts, s.options, cache, {}, lag);
+      if (overtake)
+        detail::overtaking_fixed_point(s.snapshot, s.setup, i, fronts, ego, s.options, cache, t,
+                                       lag);
+      return t;
+    };
+    detail::VehicleBoxes boxes = detail::bicycle_vehicle(
+        s.snapshot, s.setup, i, track, with_lag, overtake ? &ego : nullptr, s.options, cache);
     if (far_from(track, ego.track, lateral_reach)) return unpredicted_laterally(track);
-    return detail::vehicle_boxes(s.snapshot, s.setup, i, track, s.options, cache);
+    return boxes;
   };
   for (std::size_t rank = 0; rank < n; ++rank) {
     const std::size_t i = s.setup.order[rank];
@@ -156,15 +180,16 @@ TrafficPrediction TrafficPredictor::predict_vehicles(const EgoPlan& plan, double
           replanned[i].emplace();
           continue;
         }
-        LongitudinalTrack& track = replanned[i].emplace(s.base_tracks[i]);
-        detail::overtaking_fixed_point(s.snapshot, s.setup, i, fronts, ego, s.options, cache, track);
-        put(i, boxes_of(i, track));
+        put(i, predict_again(i, fronts, true, replanned[i].emplace()));
       } else if (far_from(s.base_tracks[i], ego.track, lateral_reach)) {
         put(i, unpredicted_laterally(s.base_tracks[i]));
       } else {
         std::call_once(s.base_once[i], [&] {
-          state_->base_boxes[i] =
-              detail::vehicle_boxes(s.snapshot, s.setup, i, s.base_tracks[i], s.options, cache);
+          if (!s.base_boxes[i]) {  // (with bicycle_remainders: made by the constructor)
+            LongitudinalTrack unchanged = s.base_tracks[i];
+            state_->base_boxes[i] = detail::bicycle_vehicle(s.snapshot, s.setup, i, unchanged, {},
+                                                            nullptr, s.options, cache);
+          }
         });
         put(i, *s.base_boxes[i]);
       }
@@ -174,9 +199,7 @@ TrafficPrediction TrafficPredictor::predict_vehicles(const EgoPlan& plan, double
       replanned[i].emplace();
       continue;
     }
-    LongitudinalTrack& track = replanned[i].emplace(detail::predict_track(s.snapshot, s.setup, i, fronts, s.options, cache));
-    if (may_overtake) detail::overtaking_fixed_point(s.snapshot, s.setup, i, fronts, ego, s.options, cache, track);
-    put(i, boxes_of(i, track));
+    put(i, predict_again(i, fronts, may_overtake, replanned[i].emplace()));
   }
   return out;
 }

@@ -2,10 +2,15 @@
 
 #include <lpvbox/errors.hpp>
 
+#include <lpvbox/interval/rounding.hpp>
+
+#include "bicycle_remainder.hpp"
 #include "predictions_on_cache.hpp"
+#include "rounded_intervals.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 #include <string>
 
@@ -130,7 +135,8 @@ LongitudinalTrack predict_track(const TrafficSnapshot& snapshot, const TrafficSe
                                 std::size_t vehicle_index,
                                 std::vector<const LongitudinalTrack*> fronts,
                                 const HighwayPredictionOptions& options, HighwayCache& cache,
-                                std::vector<std::vector<char>> present) {
+                                std::vector<std::vector<char>> present,
+                                const std::vector<double>& lag_rate) {
   const ObservedVehicle& vehicle = snapshot.vehicles[vehicle_index];
   LPVBOX_DEMAND(present.empty() || present.size() == fronts.size());
   // Nearest first (by the lower bound at t0), each front with its presence mask.
@@ -145,19 +151,18 @@ LongitudinalTrack predict_track(const TrafficSnapshot& snapshot, const TrafficSe
     sorted[r] = fronts[by_x[r]];
     if (!present.empty()) sorted_present[r] = std::move(present[by_x[r]]);
   }
-  return predict_longitudinal_on(vehicle, sorted, setup.steps, options, &cache, sorted_present);
+  return predict_longitudinal_on(vehicle, sorted, setup.steps, options, &cache, sorted_present,
+                                 lag_rate);
 }
 
-VehicleBoxes vehicle_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
-                           std::size_t vehicle_index, const LongitudinalTrack& track,
-                           const HighwayPredictionOptions& options, HighwayCache& cache) {
-  const LateralTrack lateral =
-      predict_lateral_on(snapshot.vehicles[vehicle_index], track, snapshot.lanes,
-                         snapshot.lane_width, setup.decisions, options, &cache);
-  const auto rows = [&](const std::vector<Bounds>& y, const std::vector<Bounds>& heading) {
+VehicleBoxes vehicle_boxes(const TrafficSetup& setup, const LongitudinalTrack& track,
+                           const LateralTrack& lateral,
+                           const std::vector<std::vector<Bounds>>* mode_x) {
+  const auto rows = [&](const std::vector<Bounds>& y, const std::vector<Bounds>& heading,
+                        const std::vector<Bounds>* x = nullptr) {
     std::vector<StateBox> boxes(static_cast<std::size_t>(setup.steps + 1));
     for (std::size_t k = 0; k < boxes.size(); ++k) {
-      boxes[k].x = track.x[k];  // the longitudinal track is common to the modes
+      boxes[k].x = x != nullptr ? (*x)[k] : track.x[k];  // the track is common to the modes
       boxes[k].v = track.v[k];
       boxes[k].y = y[k];
       boxes[k].heading = heading[k];
@@ -169,11 +174,189 @@ VehicleBoxes vehicle_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& 
   if (lateral.modes.size() > 1) {
     std::vector<PredictedMode> modes;
     modes.reserve(lateral.modes.size());
-    for (const LateralMode& mode : lateral.modes)
-      modes.push_back({mode.lanes, rows(mode.y, mode.heading)});
+    for (std::size_t m = 0; m < lateral.modes.size(); ++m) {
+      const LateralMode& mode = lateral.modes[m];
+      modes.push_back(
+          {mode.lanes, rows(mode.y, mode.heading, mode_x != nullptr ? &(*mode_x)[m] : nullptr)});
+    }
     out.modes = std::make_shared<const std::vector<PredictedMode>>(std::move(modes));
   }
   return out;
+}
+
+namespace {
+
+/// Whether every entry of `need` is within `have`.
+bool within(const std::vector<double>& need, const std::vector<double>& have) {
+  for (std::size_t k = 0; k < need.size(); ++k)
+    if (!(need[k] <= (k < have.size() ? have[k] : 0.0))) return false;
+  return true;
+}
+
+}  // namespace
+
+BicycleLateral bicycle_lateral(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                               std::size_t vehicle_index, const LongitudinalTrack& track,
+                               const HighwayPredictionOptions& options, HighwayCache& cache) {
+  const ObservedVehicle& vehicle = snapshot.vehicles[vehicle_index];
+  // Soundness, per mode, by induction over the steps (docs/soundness.md §8): if the truth
+  // following a mode's lanes is in its box at t_k, the Picard tube of step k holds it over the
+  // step (the tube bounds the truth's own dynamics), so its remainders on the step are within
+  // the ones the tube gives; when those are within the run's input box and parameter box for
+  // every step of the mode, the truth is on [t0, t_k+1] a trajectory of the LPV form with
+  // admissible inputs, which the prediction encloses at t_k+1 (causality). A mode whose
+  // remainders are not covered takes the kinematic bound instead.
+  // The first guess is the ladder's rung for a vehicle near its lane centre; each retry widens
+  // the run to the rungs above what the uncovered modes asked for, as long as these are ones
+  // the LPV form can carry.
+  const auto carried = [](const LateralRemainder& n) {
+    return n.sinc_deficit <= 0.25 && n.gain_excess <= 0.5 && n.gain_deficit <= 0.5 &&
+           n.cut_deficit <= 0.5;
+  };
+  const auto size_of = [](const LateralRemainder& n) {
+    return n.sinc_deficit + n.gain_excess + n.gain_deficit + n.cut_deficit;
+  };
+  LateralRemainder guess{.y_rate = 0x1p-6, .sinc_deficit = 0x1p-7, .gain_excess = 0x1p-10};
+  BicycleLateral out;
+  // The run that covers the most modes so far (a later one on a tie).
+  struct Run {
+    LateralTrack lateral;
+    RemainderBounds need;
+    std::vector<char> covered;
+    std::ptrdiff_t count = -1;
+  } best;
+  constexpr int kAttempts = 4;
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    Run run;
+    run.lateral = predict_lateral_on(vehicle, track, snapshot.lanes, snapshot.lane_width,
+                                     setup.decisions, options, &cache, guess);
+    ++out.attempts;
+    run.need = bicycle_remainders(run.lateral, track, vehicle, snapshot.lane_width, setup.decisions,
+                                  options);
+    run.covered.assign(run.need.mode_need.size(), 0);
+    // The uncovered modes the LPV form can carry, smallest needs first: the next run covers the
+    // ones within twice the smallest (covering a slow lane change in the same run would widen
+    // the boxes of every mode).
+    double smallest = INFINITY;
+    for (std::size_t m = 0; m < run.covered.size(); ++m) {
+      run.covered[m] = guess.covers(run.need.mode_need[m]) ? 1 : 0;
+      if (run.covered[m] == 0 && carried(run.need.mode_need[m]))
+        smallest = std::min(smallest, size_of(run.need.mode_need[m]));
+    }
+    run.count = std::count(run.covered.begin(), run.covered.end(), 1);
+    const bool all = run.count == static_cast<std::ptrdiff_t>(run.covered.size());
+    const bool better = run.count >= best.count;
+    LateralRemainder target = guess;
+    if (!all && smallest < INFINITY) {
+      for (std::size_t m = 0; m < run.covered.size(); ++m) {
+        const LateralRemainder& n = run.need.mode_need[m];
+        if (run.covered[m] == 0 && carried(n) && size_of(n) <= 2.0 * smallest)
+          target = target.max(n);
+      }
+    }
+    if (better) best = std::move(run);
+    if (all || !better || smallest == INFINITY) break;
+    const auto next = [](double have, double want) {
+      return want > have ? ladder_up(want * 1.25) : have;
+    };
+    // The rate form's additive sin bound beyond a quarter of a metre per second: the form off.
+    guess = {.y_rate = target.y_rate > 0.25 ? INFINITY : next(guess.y_rate, target.y_rate),
+             .sinc_deficit = next(guess.sinc_deficit, target.sinc_deficit),
+             .gain_excess = next(guess.gain_excess, target.gain_excess),
+             .gain_deficit = next(guess.gain_deficit, target.gain_deficit),
+             .cut_deficit = next(guess.cut_deficit, target.cut_deficit)};
+  }
+  out.lateral = std::move(best.lateral);
+  out.mode_lag_rate = std::move(best.need.mode_lag_rate);
+  const std::size_t steps = static_cast<std::size_t>(setup.steps);
+  if (best.count < static_cast<std::ptrdiff_t>(best.covered.size())) {
+    // The uncovered modes: the nonlinear dynamics' own interval sweep, else the kinematic bound.
+    std::optional<KinematicRows> kinematic;
+    for (std::size_t m = 0; m < best.covered.size(); ++m) {
+      if (best.covered[m] != 0) continue;
+      LateralMode& mode = out.lateral.modes[m];
+      std::optional<KinematicRows> rows = nonlinear_sweep(
+          mode.lanes, track, vehicle, snapshot.lane_width, setup.decisions, options);
+      if (!rows) {
+        if (!kinematic) kinematic = kinematic_rows(track, vehicle, options);
+        rows = *kinematic;
+        out.kinematic = true;
+      }
+      mode.y = std::move(rows->y);
+      mode.heading = std::move(rows->heading);
+      out.mode_lag_rate[m] = std::move(rows->lag_rate);
+    }
+    for (std::size_t k = 0; k < out.lateral.y.size(); ++k) {
+      Bounds y{INFINITY, -INFINITY}, heading{INFINITY, -INFINITY};
+      for (const LateralMode& mode : out.lateral.modes) {
+        y = hull(y, mode.y[k]);
+        heading = hull(heading, mode.heading[k]);
+      }
+      out.lateral.y[k] = y;
+      out.lateral.heading[k] = heading;
+    }
+  }
+  out.lag_rate.assign(steps, 0.0);
+  for (const std::vector<double>& lag : out.mode_lag_rate)
+    for (std::size_t k = 0; k < steps; ++k) out.lag_rate[k] = std::max(out.lag_rate[k], lag[k]);
+  return out;
+}
+
+VehicleBoxes bicycle_vehicle(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                             std::size_t vehicle_index, LongitudinalTrack& track,
+                             const TrackWithLag& with_lag, const EgoFront* overtaking_ego,
+                             const HighwayPredictionOptions& options, HighwayCache& cache) {
+  // The fixed point on the lag: a track computed with lag L and a lateral prediction made with
+  // its speeds whose tubes need a lag within L are consistent (the same induction over the steps
+  // as bicycle_lateral: the speed on a step is bounded a priori from its start, so the tubes
+  // need nothing of the step's own longitudinal bounds).
+  if (!options.bicycle_remainders) {  // the LPV form's boxes
+    return vehicle_boxes(setup, track,
+                         predict_lateral_on(snapshot.vehicles[vehicle_index], track, snapshot.lanes,
+                                            snapshot.lane_width, setup.decisions, options, &cache));
+  }
+  BicycleLateral lateral = bicycle_lateral(snapshot, setup, vehicle_index, track, options, cache);
+  if (!track.position_feedback) {
+    // The lag does not enter the speed, so the lateral prediction stands, unless the lower x
+    // bound lets an overtaking ego ahead of the vehicle on some step.
+    LongitudinalTrack lagged = track;
+    apply_lag(lagged, lateral.lag_rate, options.dt);
+    std::vector<char> present(static_cast<std::size_t>(setup.steps), 0);
+    if (overtaking_ego == nullptr ||
+        !grow_ego_presence(*overtaking_ego, setup.lanes[vehicle_index], lagged, present)) {
+      // Each mode lags by its own headings' bound (the speed is the same for all).
+      std::vector<std::vector<Bounds>> mode_x;
+      if (lateral.lateral.modes.size() > 1) {
+        mode_x.reserve(lateral.mode_lag_rate.size());
+        for (const std::vector<double>& lag : lateral.mode_lag_rate) {
+          LongitudinalTrack own = track;
+          apply_lag(own, lag, options.dt);
+          mode_x.push_back(std::move(own.x));
+        }
+      }
+      track = std::move(lagged);
+      return vehicle_boxes(setup, track, lateral.lateral, mode_x.empty() ? nullptr : &mode_x);
+    }
+  }
+  std::vector<double> lag(static_cast<std::size_t>(setup.steps), 0.0);
+  for (int round = 0; round < 3; ++round) {
+    for (std::size_t k = 0; k < lag.size(); ++k)
+      lag[k] = ladder_up(std::max(lag[k], lateral.lag_rate[k]) * 1.0625);
+    track = with_lag(lag);
+    lateral = bicycle_lateral(snapshot, setup, vehicle_index, track, options, cache);
+    if (within(lateral.lag_rate, lag)) return vehicle_boxes(setup, track, lateral.lateral);
+  }
+  // No fixed point: the a-priori lag v_max (1 - cos psi_max), |psi| <= max(|psi(0)|, pi/2), with
+  // v_max the track's a-priori top speed (max(v(0), v0): the controller never exceeds it).
+  const ObservedVehicle& vehicle = snapshot.vehicles[vehicle_index];
+  const double heading = std::abs(vehicle.state.heading) + vehicle.observation_error.heading;
+  const double v_max =
+      std::max(vehicle.state.v + vehicle.observation_error.v, vehicle.desired_speed);
+  const double worst = heading <= std::numbers::pi / 2.0 ? 1.0 : 2.0;
+  std::fill(lag.begin(), lag.end(), rounding::up(v_max * worst * (1.0 + 1e-12)));
+  track = with_lag(lag);
+  lateral = bicycle_lateral(snapshot, setup, vehicle_index, track, options, cache);
+  return vehicle_boxes(setup, track, lateral.lateral);
 }
 
 bool ego_may_overtake(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
@@ -205,7 +388,8 @@ void overtaking_fixed_point(const TrafficSnapshot& snapshot, const TrafficSetup&
                             std::size_t vehicle_index,
                             const std::vector<const LongitudinalTrack*>& fronts,
                             const EgoFront& ego, const HighwayPredictionOptions& options,
-                            HighwayCache& cache, LongitudinalTrack& track) {
+                            HighwayCache& cache, LongitudinalTrack& track,
+                            const std::vector<double>& lag_rate) {
   // Fixed point (docs/highway.md, "What is guaranteed"): M = the steps where the ego's x tube
   // reaches the vehicle's lower bound; predict with the ego as a candidate on M only; repeat
   // until M stops growing (at most K times: M only grows). At the end every step outside M has
@@ -224,8 +408,8 @@ void overtaking_fixed_point(const TrafficSnapshot& snapshot, const TrafficSetup&
   do {
     std::vector<std::vector<char>> masks(with_ego.size());
     masks.back() = present;
-    track =
-        predict_track(snapshot, setup, vehicle_index, with_ego, options, cache, std::move(masks));
+    track = predict_track(snapshot, setup, vehicle_index, with_ego, options, cache,
+                          std::move(masks), lag_rate);
   } while (grow_ego_presence(ego, setup.lanes[vehicle_index], track, present));
 }
 

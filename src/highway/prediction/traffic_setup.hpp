@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -60,12 +61,14 @@ std::vector<std::size_t> candidate_fronts(const TrafficSnapshot& snapshot,
                                           const EgoFront* ego);
 
 /// One vehicle's longitudinal track from its candidate fronts' tracks (it feeds the vehicles
-/// behind). `present`: empty, or one mask per front (longitudinal_system()).
+/// behind). `present`: empty, or one mask per front (longitudinal_system()); `lag_rate`: the cos
+/// remainder's bound per step (predict_longitudinal_on(); empty: none).
 LongitudinalTrack predict_track(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
                                 std::size_t vehicle_index,
                                 std::vector<const LongitudinalTrack*> fronts,
                                 const HighwayPredictionOptions& options, HighwayCache& cache,
-                                std::vector<std::vector<char>> present = {});
+                                std::vector<std::vector<char>> present = {},
+                                const std::vector<double>& lag_rate = {});
 
 /// One vehicle's boxes and its modes (TrafficPrediction: empty with a single hypothesis).
 struct VehicleBoxes {
@@ -73,11 +76,44 @@ struct VehicleBoxes {
   std::shared_ptr<const std::vector<PredictedMode>> modes;  ///< null with a single hypothesis
 };
 
-/// One vehicle's boxes (k = 0..K) from its final longitudinal track: its lateral prediction
-/// (bounded by the track's speeds) with the track's x and v, per mode and their hull.
-VehicleBoxes vehicle_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
-                                    std::size_t vehicle_index, const LongitudinalTrack& track,
-                                    const HighwayPredictionOptions& options, HighwayCache& cache);
+/// One vehicle's boxes (k = 0..K) from its final longitudinal track and lateral prediction: the
+/// track's x and v with the lateral y and heading, per mode and their hull. `mode_x` (null, or
+/// one row set per mode): the modes' own x bounds (within the track's), in place of its x.
+VehicleBoxes vehicle_boxes(const TrafficSetup& setup, const LongitudinalTrack& track,
+                           const LateralTrack& lateral,
+                           const std::vector<std::vector<Bounds>>* mode_x = nullptr);
+
+/// The track's heading-rate fixed point for the nonlinear bicycle (issue 20; docs/highway.md,
+/// "The remainders of the nonlinear bicycle"): the lateral prediction with the remainders of the
+/// LPV form as inputs, widened until the remainders over its own a-priori tubes are within
+/// them, else the kinematic bound; and the cos remainder's lag per step over those tubes.
+struct BicycleLateral {
+  LateralTrack lateral;
+  std::vector<double> lag_rate;
+  std::vector<std::vector<double>> mode_lag_rate;  ///< per mode (lag_rate: their maximum)
+  int attempts = 0;                                ///< lateral predictions run
+  bool kinematic = false;                          ///< the fixed point failed: the kinematic bound
+};
+BicycleLateral bicycle_lateral(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                               std::size_t vehicle_index, const LongitudinalTrack& track,
+                               const HighwayPredictionOptions& options, HighwayCache& cache);
+
+/// Recomputes a vehicle's track with a lag in its model (called only for a track with
+/// position_feedback).
+using TrackWithLag = std::function<LongitudinalTrack(const std::vector<double>& lag_rate)>;
+
+/// One vehicle's final track and boxes for the nonlinear bicycle: `track` (in: the track of the
+/// LPV form, lag 0; out: the final track) and its lateral prediction, by the fixed point on the
+/// lag of the cos remainder: the lag is applied after the fact when the track has no position
+/// feedback and the lagged track leaves `overtaking_ego` (null: the ego cannot overtake the
+/// vehicle) behind on every step, else the track is recomputed with it (`with_lag`) and its
+/// lateral prediction again,
+/// until the lateral tubes' lag is within the lag used; after a few rounds, the a-priori lag
+/// (|psi| <= max(|psi(0)|, pi/2)) and no fixed point.
+VehicleBoxes bicycle_vehicle(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                             std::size_t vehicle_index, LongitudinalTrack& track,
+                             const TrackWithLag& with_lag, const EgoFront* overtaking_ego,
+                             const HighwayPredictionOptions& options, HighwayCache& cache);
 
 /// Whether the ego, behind the vehicle at t0 (so not among candidate_fronts()), may become its
 /// front vehicle by overtaking it: it may target one of the vehicle's lanes within the horizon.
@@ -100,5 +136,6 @@ void overtaking_fixed_point(const TrafficSnapshot& snapshot, const TrafficSetup&
                             std::size_t vehicle_index,
                             const std::vector<const LongitudinalTrack*>& fronts,
                             const EgoFront& ego, const HighwayPredictionOptions& options,
-                            HighwayCache& cache, LongitudinalTrack& track);
+                            HighwayCache& cache, LongitudinalTrack& track,
+                            const std::vector<double>& lag_rate = {});
 }  // namespace lpvbox::highway::detail

@@ -74,10 +74,20 @@ TrafficPrediction predict_traffic(const TrafficSnapshot& snapshot, const Highway
     }
     out.ids[i] = snapshot.vehicles[i].id;
     tracks[i] = detail::predict_track(snapshot, setup, i, fronts, options, cache);
-    if (ego && detail::ego_may_overtake(snapshot, setup, i, *ego)) {
+    const bool overtake = ego && detail::ego_may_overtake(snapshot, setup, i, *ego);
+    if (overtake) {
       detail::overtaking_fixed_point(snapshot, setup, i, fronts, *ego, options, cache, tracks[i]);
     }
-    detail::VehicleBoxes boxes = detail::vehicle_boxes(snapshot, setup, i, tracks[i], options, cache);
+    const auto with_lag = [&](const std::vector<double>& lag) {
+      LongitudinalTrack track =
+          detail::predict_track(snapshot, setup, i, fronts, options, cache, {}, lag);
+      if (overtake)
+        detail::overtaking_fixed_point(snapshot, setup, i, fronts, *ego, options, cache, track,
+                                       lag);
+      return track;
+    };
+    detail::VehicleBoxes boxes = detail::bicycle_vehicle(
+        snapshot, setup, i, tracks[i], with_lag, overtake ? &*ego : nullptr, options, cache);
     out.boxes[i] = std::move(boxes.boxes);
     out.modes[i] = std::move(boxes.modes);
   }

@@ -309,5 +309,77 @@ TEST(BicycleContainment, WithoutLaneChangesNothingMissesEvenWhenTheEgoOvertakes)
   EXPECT_EQ(order_misses, 0) << "seed 288, vehicle 6: the ego overtakes it, then it brakes behind";
 }
 
+/// The episode with the bicycle's remainders in the predictor (issue 20) and the disturbance
+/// bounds scaled by `omega_scale` (1: the scenario's; 0: none, as the truth has none).
+Episode run_with_remainders(const Scenario& scenario, double omega_scale) {
+  HighwayPredictionOptions options = prediction_options(scenario);
+  options.bicycle_remainders = true;
+  options.omega_x *= omega_scale;
+  options.omega_y *= omega_scale;
+  return simulate(scenario, [options](const TrafficSnapshot& snapshot) {
+    return predict_traffic(snapshot, options);
+  });
+}
+
+TEST(BicycleContainment, WithTheRemaindersEveryBoxContainsTheBicycleTruth) {
+  // The LPV form misses the nonlinear bicycle where a lane change leaves it (measured over
+  // seeds 0-999 of D40 with MOBIL: 39 boxes outside, all but one in x, by up to 0.663 m: seed
+  // 342, vehicle 6; seeds 36 and 42 hold 2 and 6 more). With the remainders every box contains
+  // the truth, with the defaults and with no disturbance bound at all (where the LPV form's
+  // misses are many, the previous test).
+  long long lpv_misses = 0;
+  for (const std::uint64_t seed : {36U, 42U, 342U}) {
+    const Scenario scenario = dense_traffic(seed, Method::novel, true);
+    lpv_misses += check_containment(run(scenario), kTolerance).outside;
+    const std::string label = "D40 with remainders, seed " + std::to_string(seed);
+    const ContainmentReport report =
+        check_containment(run_with_remainders(scenario, 1.0), kTolerance);
+    EXPECT_GT(report.checked, 0) << label;
+    EXPECT_EQ(report.outside, 0) << label;
+  }
+  EXPECT_GT(lpv_misses, 0) << "the seeds must show the LPV form's misses";
+  for (std::uint64_t seed = 32; seed < 36; ++seed) {
+    const std::string label = "D40 omega 0 with remainders, seed " + std::to_string(seed);
+    const ContainmentReport report = check_containment(
+        run_with_remainders(dense_traffic(seed, Method::novel, true), 0.0), kTolerance);
+    EXPECT_EQ(report.outside, 0) << label;
+  }
+}
+
+TEST(BicycleContainment, WithTheRemaindersTheLoneTargetOfAKeepsItsWidths) {
+  // Issue 20, "no inflation where the linearisation is good": A's target stays on its lane
+  // centre; its lateral box with the remainders is at most 1.0 m wide over the horizon (the
+  // LPV form's is 0.887 m at 2 s), and its x box grows beyond the LPV form's 2 omega_x t only
+  // by the cos lag its own heading box allows: at most v (1 - cos psi_max) t, with psi_max the
+  // box's largest heading and v = 23 m/s exact.
+  Scenario a = *builtin_scenario("A");
+  HighwayPredictionOptions lpv = prediction_options(a);
+  HighwayPredictionOptions bicycle = lpv;
+  bicycle.bicycle_remainders = true;
+  TrafficSnapshot first;
+  bool taken = false;
+  (void)simulate(a, [&](const TrafficSnapshot& s) {
+    if (!taken) first = s, taken = true;
+    return predict_traffic(s, lpv);
+  });
+  ASSERT_TRUE(taken);
+  const TrafficPrediction bicycle_prediction = predict_traffic(first, bicycle);
+  const TrafficPrediction lpv_prediction = predict_traffic(first, lpv);
+  const std::vector<StateBox>& with = bicycle_prediction.boxes[0];
+  const std::vector<StateBox>& without = lpv_prediction.boxes[0];
+  double psi_max = 0.0;
+  for (std::size_t k = 0; k < with.size(); ++k) {
+    const double t = static_cast<double>(k) * lpv.dt;
+    psi_max = std::max({psi_max, std::abs(with[k].heading[0]), std::abs(with[k].heading[1])});
+    EXPECT_LE(with[k].y[1] - with[k].y[0], 1.0) << "k " << k;
+    EXPECT_LE(with[k].x[0], without[k].x[0]) << "k " << k;  // contains the LPV form's
+    EXPECT_EQ(with[k].x[1], without[k].x[1]) << "k " << k;  // the lag only lowers x
+    EXPECT_EQ(with[k].v[0], without[k].v[0]) << "k " << k;
+    const double lag_bound =
+        (23.0 + 6.0 / 15.0) * (1.0 - std::cos(std::min(psi_max + 0.05, 1.0))) * t;
+    EXPECT_LE(without[k].x[0] - with[k].x[0], lag_bound + 1e-9) << "k " << k;
+  }
+  EXPECT_LT(psi_max, 0.2);
+}
 }  // namespace
 }  // namespace lpvbox::highway

@@ -22,6 +22,9 @@ struct LongitudinalTrack {
   std::vector<Bounds> x_tube, v_tube;  ///< K rows: valid for every t in [t_k, t_{k+1}]
   /// Method that actually ran (subdivision falls back to novel where theta varies in time).
   Method method = Method::novel;
+  /// The vehicle's own position may enter its speed (a distance term may act): a change of
+  /// its x bounds then changes its v bounds.
+  bool position_feedback = false;
 };
 
 /// The ego's track from its plan (exact at the samples). Between samples, x is monotone

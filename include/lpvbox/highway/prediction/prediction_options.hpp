@@ -37,6 +37,12 @@ struct HighwayPredictionOptions {
   double omega_y = 0.5;       ///< \f$|\omega_y| \le\f$ this, on the lateral position rate [m/s]
   /// Each driver's \f$\theta\f$ is constant in time (required by Method::subdivision).
   bool theta_constant = false;
+  /// Boxes for the nonlinear bicycle, not only its LPV form (issue 20, docs/highway.md "The
+  /// remainders of the nonlinear bicycle"): the linearisation remainders bounded over a-priori
+  /// tubes, as inputs and wider parameter boxes, by fixed points per vehicle. Off by default
+  /// for now: the x lag it finds in lane changes widens the boxes enough to move the robust
+  /// planner's decisions.
+  bool bicycle_remainders = false;
   int split = 2;              ///< subdivision: cells per parameter dimension
   double jam_distance = 10.0; ///< \f$d_0\f$ [m]
   double time_gap = 2.5;      ///< \f$T\f$ [s]
