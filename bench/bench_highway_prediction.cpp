@@ -47,11 +47,13 @@ TrafficSnapshot traffic(bool dense) {
 // form's lateral centre, its change of coordinates and Phi, the lateral pieces) is computed
 // afresh, while what depends on the options alone (the longitudinal and rate-form models'
 // Phi and coordinates, shared in the process) is not. Without it the same snapshot repeats.
-void run(benchmark::State& state, bool dense, lpvbox::Method method, bool fresh = false) {
+void run(benchmark::State& state, bool dense, lpvbox::Method method, bool fresh = false,
+         bool bicycle = false) {
   TrafficSnapshot snap = traffic(dense);
   const TrafficSnapshot start = snap;
   HighwayPredictionOptions options;
   options.method = method;
+  options.bicycle_remainders = bicycle;  // issue 20
   if (dense) options.lane_model = LaneModel::all;
   long iteration = 0;
   for (auto _ : state) {
@@ -178,6 +180,15 @@ void BM_HighwayDenseFresh_Novel(benchmark::State& s) { run(s, true, lpvbox::Meth
 }  // namespace
 
 BENCHMARK(BM_HighwayFree_Novel)->Unit(benchmark::kMicrosecond);
+// Issue 20: the same with the nonlinear bicycle's remainders (target: at most 1.2x the above).
+void BM_HighwayFree_NovelBicycle(benchmark::State& state) {
+  run(state, false, lpvbox::Method::novel, false, true);
+}
+void BM_HighwayFreeFresh_NovelBicycle(benchmark::State& state) {
+  run(state, false, lpvbox::Method::novel, true, true);
+}
+BENCHMARK(BM_HighwayFree_NovelBicycle)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_HighwayFreeFresh_NovelBicycle)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HighwayFree_Naive)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HighwayDense_Novel)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HighwayDense_Naive)->Unit(benchmark::kMicrosecond);

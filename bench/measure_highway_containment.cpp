@@ -1,8 +1,9 @@
 /// @file
-/// Issue 5, part 6: how often the per-vehicle interval predictor (highway/prediction/vehicle_predictor.hpp)
-/// contains the *nonlinear* bicycle truth (highway/episode/simulation.hpp), and why it misses where it
-/// does. Not a Google Benchmark program and not run in CI: it prints tables (docs/highway.md,
-/// "Containment of the nonlinear bicycle truth").
+/// Issue 5, part 6: how often the per-vehicle interval predictor
+/// (highway/prediction/vehicle_predictor.hpp) contains the *nonlinear* bicycle truth
+/// (highway/episode/simulation.hpp), and why it misses where it does. Not a Google Benchmark
+/// program and not run in CI: it prints tables (docs/highway.md, "Containment of the nonlinear
+/// bicycle truth").
 ///
 /// For each scenario (A-D, scenarios.hpp) and predictor (novel, naive), over seeds s = first ..
 /// first + seeds - 1 (the seed draws the drivers' true theta in Pi and, for D, the traffic):
@@ -14,7 +15,7 @@
 ///   measure_highway_containment [--seeds N] [--first-seed S] [--scenario A|B|C|D|D40|all]
 ///                               [--predictor novel|naive|both] [--lane-changes on|off|both]
 ///                               [--omega-x X] [--omega-y Y] [--list-misses N]
-///                               [--combinations on|off]
+///                               [--combinations on|off] [--remainders on|off]
 ///
 /// `--lane-changes on` keeps the scenario's own setting (A-C have no lane changes, D's traffic has
 /// them). Experiments that check the explanation: `--lane-changes off` runs the same vehicles
@@ -341,6 +342,7 @@ struct Arguments {
   std::vector<Method> predictors{Method::novel, Method::naive};
   std::vector<bool> lane_changes{true};
   std::optional<double> omega_x, omega_y;  ///< overrides of the predictor's disturbance bounds
+  bool remainders = false;  ///< HighwayPredictionOptions::bicycle_remainders (issue 20)
   int list_misses = 5;
   bool combinations = false;  ///< also print the table by combination of conditions
 };
@@ -350,7 +352,7 @@ struct Arguments {
                "measure_highway_containment: %s\nusage: measure_highway_containment [--seeds N] "
                "[--first-seed S] [--scenario A|B|C|D|D40|all] [--predictor novel|naive|both] "
                "[--lane-changes on|off|both] [--omega-x X] [--omega-y Y] [--list-misses N] "
-               "[--combinations on|off]\n",
+               "[--combinations on|off] [--remainders on|off]\n",
                message.c_str());
   std::exit(2);
 }
@@ -403,6 +405,9 @@ Arguments parse(int argc, char** argv) {
       args.omega_x = number(key, value);
     } else if (key == "--omega-y") {
       args.omega_y = number(key, value);
+    } else if (key == "--remainders") {
+      if (value != "on" && value != "off") usage("--remainders: expected on or off, got " + value);
+      args.remainders = value == "on";
     } else if (key == "--combinations") {
       if (value != "on" && value != "off")
         usage("--combinations: expected on or off, got " + value);
@@ -440,13 +445,14 @@ HighwayPredictionOptions options_for(const Scenario& scenario, const Arguments& 
   HighwayPredictionOptions options = prediction_options(scenario);
   if (args.omega_x) options.omega_x = *args.omega_x;
   if (args.omega_y) options.omega_y = *args.omega_y;
+  options.bicycle_remainders = args.remainders;
   validate(options);
   return options;
 }
 
 /// The scenario's prediction callback, with the disturbance bounds overridden if asked.
 PredictionCallback callback_for(const Scenario& scenario, const Arguments& args) {
-  if (!args.omega_x && !args.omega_y) return make_prediction_callback(scenario);
+  if (!args.omega_x && !args.omega_y && !args.remainders) return make_prediction_callback(scenario);
   const HighwayPredictionOptions options = options_for(scenario, args);
   return [options](const TrafficSnapshot& snapshot) { return predict_traffic(snapshot, options); };
 }
@@ -565,6 +571,7 @@ int main(int argc, char** argv) {
   try {
     const Arguments args = parse(argc, argv);
     const bool show_progress = isatty(STDERR_FILENO) == 1;
+    if (args.remainders) std::printf("bicycle remainders on (issue 20)\n\n");
     if (args.omega_x || args.omega_y) {
       std::printf("predictor disturbance bounds overridden: omega_x %s, omega_y %s\n\n",
                   args.omega_x ? std::to_string(*args.omega_x).c_str() : "default",

@@ -5,6 +5,7 @@
 ///
 ///   measure_planner_families [--seeds N] [--first-seed S] [--family NAME|all] [--threads T]
 ///                            [--right-lane-reward R]  (PlannerOptions::right_lane_reward, 0.1)
+///                            [--remainders on|off]  (HighwayPredictionOptions::bicycle_remainders)
 ///
 /// Families (20 s episodes, the ego in lane 1 at x = 0 and 25 m/s, random traffic ahead with
 /// lane changes, `traffic` spacing as spec/highway.md, the novel predictor, lane model `model`):
@@ -23,6 +24,7 @@
 #include <lpvbox/highway/episode/prediction_callback.hpp>
 #include <lpvbox/highway/episode/simulation.hpp>
 #include <lpvbox/highway/planning/robust_planner.hpp>
+#include <lpvbox/highway/prediction/vehicle_predictor.hpp>
 #include <lpvbox/highway/traffic/scenario.hpp>
 
 #include <algorithm>
@@ -127,6 +129,7 @@ int run(int argc, char** argv) {
   double right_lane_reward = PlannerOptions{}.right_lane_reward;
   std::uint64_t first = 0;
   std::string family_name = "all";
+  bool remainders = false;
   for (int i = 1; i < argc; ++i) {
     const std::string_view arg = argv[i];
     const auto value = [&]() -> std::string {
@@ -138,8 +141,15 @@ int run(int argc, char** argv) {
     else if (arg == "--family") family_name = value();
     else if (arg == "--threads") threads = std::stoi(value());
     else if (arg == "--right-lane-reward") right_lane_reward = std::stod(value());
-    else throw std::runtime_error("unknown option " + std::string(arg) +
-                                  " (expected --seeds, --first-seed, --family, --threads, --right-lane-reward)");
+    else if (arg == "--remainders") {
+      const std::string v = value();
+      if (v != "on" && v != "off")
+        throw std::runtime_error("--remainders: expected on or off, got " + v);
+      remainders = v == "on";
+    } else
+      throw std::runtime_error(
+          "unknown option " + std::string(arg) +
+          " (expected --seeds, --first-seed, --family, --threads, --right-lane-reward)");
   }
   std::printf("| family | episodes with a collision | safe decisions | ego mean speed | latency median / max "
               "| per-mode boxes wider than a lane | first-period boxes missing the truth |\n"
@@ -154,9 +164,16 @@ int run(int argc, char** argv) {
       PlannerOptions options = planner_options(scenario);
       options.threads = threads;
       options.right_lane_reward = right_lane_reward;
+      options.prediction.bicycle_remainders = remainders;
       const RobustPlanner planner(options);
-      add_episode(simulate(scenario, make_prediction_callback(scenario), {}, &planner),
-                  scenario.seed, row);
+      HighwayPredictionOptions prediction = prediction_options(scenario);  // the scenario's horizon
+      prediction.bicycle_remainders = true;
+      const PredictionCallback callback =
+          remainders ? PredictionCallback([prediction](const TrafficSnapshot& snapshot) {
+            return predict_traffic(snapshot, prediction);
+          })
+                     : make_prediction_callback(scenario);
+      add_episode(simulate(scenario, callback, {}, &planner), scenario.seed, row);
     }
     const double max_latency =
         row.latencies.empty() ? 0.0 : *std::max_element(row.latencies.begin(), row.latencies.end());
