@@ -9,6 +9,7 @@
 #include <lpvbox/highway/episode/episode_metrics.hpp>
 #include <lpvbox/highway/episode/prediction_callback.hpp>
 #include <lpvbox/highway/planning/robust_planner.hpp>
+#include <lpvbox/highway/prediction/scenario_prediction_options.hpp>
 #include <lpvbox/highway/traffic/scenario.hpp>
 #include <lpvbox/highway/output/scene_picture.hpp>
 #include <lpvbox/highway/episode/simulation.hpp>
@@ -131,7 +132,8 @@ void print_metrics(const highway::EpisodeMetrics& metrics, bool planned) {
 }
 
 void print_summary(const highway::Episode& episode, const highway::ContainmentReport& report,
-                   const highway::EpisodeMetrics& metrics, const std::filesystem::path& written) {
+                   const highway::EpisodeMetrics& metrics, bool bicycle_guaranteed,
+                   const std::filesystem::path& written) {
   const auto others = episode.vehicles.size() - 1;
   const auto steps = episode.states.size() - 1;
   std::cout << "scenario " << episode.scenario << ": the ego and " << others
@@ -154,6 +156,15 @@ void print_summary(const highway::Episode& episode, const highway::ContainmentRe
               << number_text(worst.t) << " s, predicted at t0 = " << number_text(worst.t0)
               << " s: " << number_text(worst.value) << " not in [" << number_text(worst.lower)
               << ", " << number_text(worst.upper) << "])\n";
+  }
+  // What the boxes promise, and what the line above only measures (docs/highway.md).
+  if (bicycle_guaranteed) {
+    std::cout << "guaranteed: the nonlinear bicycle (theta in Pi, lane switches at decision "
+                 "instants, the order along x)\n";
+  } else {
+    std::cout << "guaranteed: each vehicle's LPV form (theta in Pi, lane switches at decision "
+                 "instants, the order along x); the nonlinear bicycle's containment is "
+                 "measured above, not guaranteed\n";
   }
   std::cout << "wrote " << written.string() << "\n";
 }
@@ -184,7 +195,9 @@ int run_highway(const HighwayArguments& args) {
   // scene.svg, scene.png (the first decision, as the paper's Fig. 3) and viewer.html, from the
   // document just written, so that the pictures show exactly what trajectories.json holds.
   highway::write_scene_pictures(args.output, document);
-  print_summary(episode, report, metrics, std::filesystem::path(args.output) / "trajectories.json");
+  print_summary(episode, report, metrics,
+                highway::prediction_options(scenario).bicycle_remainders,
+                std::filesystem::path(args.output) / "trajectories.json");
   std::cout << "wrote " << (std::filesystem::path(args.output) / "scene.svg").string() << ", "
             << (std::filesystem::path(args.output) / "scene.png").string() << ", "
             << (std::filesystem::path(args.output) / "viewer.html").string() << "\n";

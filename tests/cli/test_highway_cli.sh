@@ -25,6 +25,7 @@ expect_stderr_empty "A: nothing on stderr when stderr is not a terminal (no prog
 expect_fixed_in_stdout "scenario A: the ego and 1 other vehicle, 300 steps" "A: the summary names the scenario and its size"
 expect_fixed_in_stdout "20 decisions, predictor novel" "A: 20 decisions (every 1 s over 20 s)"
 expect_fixed_in_stdout "predicted boxes checked against the truth" "A: the summary reports containment"
+expect_fixed_in_stdout "guaranteed: each vehicle's LPV form (theta in Pi, lane switches at decision instants, the order along x); the nonlinear bicycle's containment is measured above, not guaranteed" "A: the summary says what is guaranteed and what is only measured (issue 20)"
 expect_fixed_in_stdout "wrote out-a/trajectories.json" "A: the summary names the file"
 expect_fixed_in_stdout "wrote out-a/scene.svg, out-a/scene.png, out-a/viewer.html" "A: the summary names the pictures"
 if head -c 8 out-a/scene.png 2>/dev/null | od -An -tx1 | tr -d ' \n' | grep -q '^89504e470d0a1a0a$'; then
