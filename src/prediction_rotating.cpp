@@ -7,6 +7,7 @@
 
 #include "predictor/rotating/block_norm_bound.hpp"
 #include "numerical_checks.hpp"
+#include "numerics/grid_time_enclosure.hpp"
 #include "prediction_detail.hpp"
 
 #include <algorithm>
@@ -16,10 +17,6 @@ namespace lpvbox::detail {
 namespace {
 
 constexpr double u = rounding::unit;
-
-/// The real times a computed grid time t stands for (as the guaranteed integrator widens them).
-double time_below(double t) { return t - 64.0 * u * std::abs(t); }
-double time_above(double t) { return t + 64.0 * u * std::abs(t); }
 
 /// The box of R w for R within `radius` of `mid` and w in [lower, upper] (Lemma 1 around the
 /// centre of the box, R block diagonal), rounding included, then cut to +-norm on each block.
@@ -84,10 +81,8 @@ Trajectory integrate_rotating(const MetzlerTransform& transform, const Uncertain
     norms.widen_for_model_error(error->state_rows, error->input_pad);
   }
   // Extreme entries (issue 24): the norms' coupling may overflow where the model does not.
-  if (!norms.linear().allFinite()) {
-    throw ScaleError("the coupling of the rotating blocks' norms overflows (infinity or NaN)",
-                     "rescale the model (units that bring its entries nearer 1)");
-  }
+  require_finite(norms.linear(), "the coupling of the rotating blocks' norms",
+                 "rescale the model (units that bring its entries nearer 1)");
   box_integrator.reset();
   const bool tubes = box_integrator.encloses_steps();
 

@@ -4,6 +4,7 @@
 
 #include "../numerical_checks.hpp"
 #include "../predictor/pair_remainder.hpp"
+#include "../numerics/grid_time_enclosure.hpp"
 #include "../shared_memo.hpp"
 #include "pair_step.hpp"
 
@@ -15,13 +16,8 @@
 #include <type_traits>
 
 namespace lpvbox {
-namespace {
-
-/// The interval of real times that a computed time t stands for (t = k dt rounded).
-double time_below(double t) { return t - 64.0 * rounding::unit * std::abs(t); }
-double time_above(double t) { return t + 64.0 * rounding::unit * std::abs(t); }
-
-}  // namespace
+using detail::time_above;
+using detail::time_below;
 
 GuaranteedIntegrator::GuaranteedIntegrator(Eigen::Index dimension)
     : n_(dimension),

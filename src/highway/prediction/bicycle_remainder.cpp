@@ -3,6 +3,7 @@
 #include <lpvbox/interval/rounding.hpp>
 
 #include "bicycle_remainder.hpp"
+#include "predictions_on_cache.hpp"
 #include "rounded_intervals.hpp"
 
 #include <algorithm>
@@ -103,6 +104,10 @@ LateralEnclosure enclose(const std::array<Bounds, 2>& tube, const Bounds& speed,
   out.heading_rate = {0.0, 0.0};
   const double psi_max = magnitude(psi);
   double gain_excess = 0.0, gain_deficit = 0.0, cut_deficit = 0.0;
+  // The steering bound: the rate is gamma c, gamma = min(1, sqrt(3) v / (l |c|)) (up to the
+  // rounding of tan(atan), in widened()'s 1e-14); `floor` is the smallest sqrt(3) v / l.
+  const double floor =
+      speed[0] > 0.0 ? rounding::down(kSqrt3Down * speed[0] / kHalfLength * (1.0 - 1e-15)) : 0.0;
   for (int c = 0; c < centre_count; ++c) {
     const Bounds offset =
         add(Bounds{-tube[0][1], -tube[0][0]}, centres[static_cast<std::size_t>(c)]);
@@ -120,11 +125,7 @@ LateralEnclosure enclose(const std::array<Bounds, 2>& tube, const Bounds& speed,
     const std::array<double, 2> g = asin_gain(magnitude(u));
     gain_deficit = std::max(gain_deficit, g[0]);
     gain_excess = std::max(gain_excess, g[1]);
-    // The steering bound: the rate is gamma c, gamma = min(1, sqrt(3) v / (l |c|)) (up to the
-    // rounding of tan(atan), in widened()'s 1e-14).
     const double c_max = magnitude(command);
-    const double floor =
-        speed[0] > 0.0 ? rounding::down(kSqrt3Down * speed[0] / kHalfLength * (1.0 - 1e-15)) : 0.0;
     if (c_max > floor)
       cut_deficit = std::max(cut_deficit,
                              c_max > 0.0 ? rounding::up(1.0 - floor / c_max * (1.0 - 1e-15)) : 0.0);
@@ -180,6 +181,19 @@ double ladder_up(double x) {
 
 namespace {
 
+/// The speed on step k, a priori from its start: v(t_k) +- a_max dt (the longitudinal tube when
+/// a_max is infinite), never negative (the truth does not reverse). Not the step's own tube,
+/// whose validity needs the lag of that very step.
+Bounds step_speed(const LongitudinalTrack& own, std::size_t k,
+                  const HighwayPredictionOptions& options) {
+  Bounds speed = own.v_tube[k];
+  if (std::isfinite(options.max_acceleration)) {
+    const double dv = rounding::up(options.max_acceleration * rounding::up(options.dt));
+    speed = {rounding::down(own.v[k][0] - dv), rounding::up(own.v[k][1] + dv)};
+  }
+  return {std::max(speed[0], 0.0), speed[1]};
+}
+
 /// What a step of a mode's dynamics depends on: the lane centres it may track (two when it
 /// switches inside the step; none when it switches more than once) and its speed, a priori from
 /// the step's start: v(t_k) +- a_max dt, never negative (the truth does not reverse).
@@ -211,12 +225,7 @@ StepContext step_context(const std::vector<int>& lanes, std::size_t k,
       out.centres[static_cast<std::size_t>(out.centre_count++)] = c;
   }
   if (last > first + 1) out.centre_count = 0;  // more than one switch inside a step: not handled
-  out.speed = own.v_tube[k];
-  if (std::isfinite(options.max_acceleration)) {
-    const double dv = rounding::up(options.max_acceleration * rounding::up(options.dt));
-    out.speed = {rounding::down(own.v[k][0] - dv), rounding::up(own.v[k][1] + dv)};
-  }
-  out.speed[0] = std::max(out.speed[0], 0.0);
+  out.speed = step_speed(own, k, options);
   return out;
 }
 
@@ -270,7 +279,6 @@ RemainderBounds bicycle_remainders(LateralTrack& lateral, const LongitudinalTrac
                                    const HighwayPredictionOptions& options) {
   const std::size_t steps = own.x_tube.size();
   RemainderBounds out;
-  out.lag_rate.assign(steps, 0.0);
   out.mode_lag_rate.assign(lateral.modes.size(), std::vector<double>(steps, 0.0));
   out.mode_need.assign(lateral.modes.size(), LateralRemainder{});
   for (std::size_t m = 0; m < lateral.modes.size(); ++m) {
@@ -300,14 +308,7 @@ RemainderBounds bicycle_remainders(LateralTrack& lateral, const LongitudinalTrac
       out.mode_lag_rate[m][k] = lag_over(tube[1], step.speed);
     }
   }
-  for (const LateralRemainder& n : out.mode_need) out.lateral = out.lateral.max(n);
-  for (const std::vector<double>& lag : out.mode_lag_rate)
-    for (std::size_t k = 0; k < steps; ++k) out.lag_rate[k] = std::max(out.lag_rate[k], lag[k]);
-  for (std::size_t k = 0; k < lateral.heading.size(); ++k) {  // the hull of the refined modes
-    Bounds all{kInfinity, -kInfinity};
-    for (const LateralMode& mode : lateral.modes) all = hull(all, mode.heading[k]);
-    lateral.heading[k] = all;
-  }
+  hull_of_modes(lateral);  // of the refined headings
   return out;
 }
 
@@ -329,13 +330,13 @@ std::optional<KinematicRows> nonlinear_sweep(const std::vector<int>& lanes,
   for (std::size_t k = 0; k < steps; ++k) {
     const StepContext step = step_context(lanes, k, vehicle, decisions, lane_width, own, options);
     const std::array<Bounds, 2> start{out.y[k], out.heading[k]};
+    if (step.centre_count == 0) return std::nullopt;
     // The first guess of the tube: the start and one Euler step from it.
     const LateralEnclosure first =
         enclose(start, step.speed, step.centres, step.centre_count, options);
     const std::array<Bounds, 2> guess{hull(start[0], advance(start[0], first.y_rate, h[1])),
                                       hull(start[1], advance(start[1], first.heading_rate, h[1]))};
-    const auto found =
-        step.centre_count == 0 ? std::nullopt : picard_tube(start, guess, step, options);
+    const auto found = picard_tube(start, guess, step, options);
     if (!found) return std::nullopt;
     const auto& [tube, enclosure] = *found;
     // z(t_k+1) - z(t_k) = the integral of the rate over the step: dt times its hull on the tube.
@@ -374,12 +375,7 @@ KinematicRows kinematic_rows(const LongitudinalTrack& own, const ObservedVehicle
   Bounds reach{rounding::down(vehicle.state.y - err.y), rounding::up(vehicle.state.y + err.y)};
   out.y[0] = reach;
   for (std::size_t k = 0; k + 1 < count; ++k) {
-    // The speed on the step from its start, a priori (as bicycle_remainders()).
-    double top = std::max(std::abs(own.v_tube[k][0]), std::abs(own.v_tube[k][1]));
-    if (std::isfinite(options.max_acceleration)) {
-      top = rounding::up(std::max(std::abs(own.v[k][0]), std::abs(own.v[k][1])) +
-                         rounding::up(options.max_acceleration * rounding::up(options.dt)));
-    }
+    const double top = step_speed(own, k, options)[1];
     const double grow =
         rounding::up((top + options.omega_y) * rounding::up(options.dt) * (1.0 + 1e-12));
     reach = {rounding::down(reach[0] - grow), rounding::up(reach[1] + grow)};

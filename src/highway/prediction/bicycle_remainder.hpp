@@ -53,13 +53,11 @@ struct LateralRemainder {
 HighwayPredictionOptions widened(const HighwayPredictionOptions& options,
                                  const LateralRemainder& remainder);
 
-/// What the boxes of one vehicle imply about its remainders.
+/// What the boxes of one vehicle imply about its remainders, per mode (a mode's trajectories
+/// have its headings).
 struct RemainderBounds {
-  LateralRemainder lateral;                 ///< the largest over the steps and the modes
-  std::vector<LateralRemainder> mode_need;  ///< per mode, the largest over its steps
-  std::vector<double>
-      lag_rate;  ///< per step k: \f$v(1 - \cos\psi) \le\f$ lag_rate[k] on \f$\dot x\f$
-  /// The same per mode (lag_rate is their maximum): a mode's trajectories have its headings.
+  std::vector<LateralRemainder> mode_need;  ///< the largest over the mode's steps
+  /// Per step k: \f$v(1 - \cos\psi) \le\f$ mode_lag_rate[m][k] on \f$\dot x\f$.
   std::vector<std::vector<double>> mode_lag_rate;
 };
 

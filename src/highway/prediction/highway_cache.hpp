@@ -41,23 +41,20 @@ class HighwayCache {
   LateralPieceCache lateral;
   lpvbox::detail::AffineModelRunner longitudinal;  // the longitudinal models' storage
   LateralScratch lateral_scratch;
-  /// The lateral models' input box, \f$[-r_1, r_1] \times [-r_2, r_2]\f$ (r_1 = omega_y plus
-  /// the sin remainder, r_2 the heading rate's remainder in the second state's units), rebuilt
-  /// only when it changes.
-  const InputBounds& lateral_input(const Bounds& half_widths) {
-    if (!lateral_input_ ||
-        std::memcmp(lateral_half_widths_.data(), half_widths.data(), sizeof(double) * 2) != 0) {
-      lateral_input_ = InputBounds::constant(
-          Eigen::Vector2d(-half_widths[0], half_widths[1] == 0.0 ? 0.0 : -half_widths[1]),
-          Eigen::Vector2d(half_widths[0], half_widths[1]));
-      lateral_half_widths_ = half_widths;
+  /// The lateral models' input box, \f$[-r, r] \times \{0\}\f$ (r: omega_y, plus the sin
+  /// remainder of the bicycle in the rate form), rebuilt only when r changes.
+  const InputBounds& lateral_input(double half_width) {
+    if (!lateral_input_ || std::memcmp(&lateral_half_width_, &half_width, sizeof half_width) != 0) {
+      lateral_input_ =
+          InputBounds::constant(Eigen::Vector2d(-half_width, 0.0), Eigen::Vector2d(half_width, 0.0));
+      lateral_half_width_ = half_width;
     }
     return *lateral_input_;
   }
 
  private:
   std::optional<InputBounds> lateral_input_;
-  Bounds lateral_half_widths_{0.0, 0.0};
+  double lateral_half_width_ = 0.0;
 };
 
 }  // namespace lpvbox::highway::detail

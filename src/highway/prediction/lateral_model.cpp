@@ -92,8 +92,8 @@ LateralForm lateral_form(const Bounds& speed, const HighwayPredictionOptions& op
   return form;
 }
 
-/// The LpvSystem of a form, from e0, with the input box [-r1, r1] x [-r2, r2] (`half_widths`).
-LpvSystem lateral_lpv(const LateralForm& form, const Box& e0, const Bounds& half_widths) {
+/// The LpvSystem of a form, from e0, with the input box [-r, r] x {0} (r: `half_width`).
+LpvSystem lateral_lpv(const LateralForm& form, const Box& e0, double half_width) {
   std::vector<AffineTerm> terms;
   for (int j = 0; j < form.count; ++j) {
     const LateralTerm& t = form.terms[static_cast<std::size_t>(j)];
@@ -102,8 +102,7 @@ LpvSystem lateral_lpv(const LateralForm& form, const Box& e0, const Bounds& half
   LpvSystem system(
       UncertainDynamics::affine(form.A, terms), Eigen::Matrix2d::Identity(),
       InputBounds::constant(
-          Eigen::Vector2d(-half_widths[0], half_widths[1] == 0.0 ? 0.0 : -half_widths[1]),
-          Eigen::Vector2d(half_widths[0], half_widths[1])),
+          Eigen::Vector2d(-half_width, 0.0), Eigen::Vector2d(half_width, 0.0)),
       e0);
   system.name = form.name;
   system.state_names = {"y - y_L", form.second_state};
@@ -126,12 +125,12 @@ const lpvbox::detail::FixedSizePolytope& lateral_polytope(const LateralForm& for
 }  // namespace
 
 LpvSystem lateral_system(const Bounds& speed, const Box& e0, const HighwayPredictionOptions& options) {
-  return lateral_lpv(lateral_form(speed, options, false), e0, {options.omega_y, 0.0});
+  return lateral_lpv(lateral_form(speed, options, false), e0, options.omega_y);
 }
 
 LpvSystem lateral_rate_system(const Bounds& speed, const Box& e0, const HighwayPredictionOptions& options) {
   LPVBOX_DEMAND(std::isfinite(options.max_acceleration));
-  return lateral_lpv(lateral_form(speed, options, true), e0, {options.omega_y, 0.0});
+  return lateral_lpv(lateral_form(speed, options, true), e0, options.omega_y);
 }
 
 namespace {
@@ -248,14 +247,14 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
   // (docs/highway.md, "The remainders of the nonlinear bicycle").
   const double y_input =
       remainder.y_rate == 0.0 ? options.omega_y : rounding::up(options.omega_y + remainder.y_rate);
-  const Bounds half_widths{rate_form ? y_input : options.omega_y, 0.0};
+  const double half_width = rate_form ? y_input : options.omega_y;
   const double sinc_low = rate_form || remainder.sinc_deficit == 0.0
                               ? 1.0
                               : rounding::down(1.0 - remainder.sinc_deficit);
   const auto system_of = [&](const Bounds& speed, const Box& e) {
-    return lateral_lpv(lateral_form(speed, options, rate_form, scale, sinc_low), e, half_widths);
+    return lateral_lpv(lateral_form(speed, options, rate_form, scale, sinc_low), e, half_width);
   };
-  const InputBounds& input = cache->lateral_input(half_widths);
+  const InputBounds& input = cache->lateral_input(half_width);
   // The Lyapunov bound of the rate form (lateral_lyapunov.hpp; not for the naive baseline), in
   // either form (the spec's second state psi is w / v): per mode, its level bounds
   // W = sqrt(e^T P e), e = [y - y_L, w], at the start of the current piece. P is chosen for the
@@ -364,9 +363,9 @@ LateralTrack predict_lateral_in(const ObservedVehicle& vehicle, const Longitudin
         }
         if (piece == nullptr) {
           piece = &cache->lateral.get(
-              A0, fast_speed, rate_form, half_widths,
-              {options.theta.theta5[0], options.theta.theta5[1], options.theta.theta4_theta5[0],
-               options.theta.theta4_theta5[1], sinc_low},
+              A0, fast_speed, rate_form,
+              {half_width, options.theta.theta5[0], options.theta.theta5[1],
+               options.theta.theta4_theta5[0], options.theta.theta4_theta5[1], sinc_low},
               [&](lpvbox::detail::FixedBasisPiece& storage) -> const PolytopicPredictor& {
                 return storage.build(
                     transform, A0,
@@ -525,17 +524,20 @@ LateralTrack detail::predict_lateral_on(const ObservedVehicle& vehicle,
       }
     }
   }
-  // The hull over the modes.
-  const std::size_t count = spec_form.modes.front().y.size();
-  spec_form.y.assign(count, Bounds{INFINITY, -INFINITY});
-  spec_form.heading.assign(count, Bounds{INFINITY, -INFINITY});
-  for (const LateralMode& mode : spec_form.modes) {
+  hull_of_modes(spec_form);
+  return spec_form;
+}
+
+void detail::hull_of_modes(LateralTrack& lateral) {
+  const std::size_t count = lateral.modes.front().y.size();
+  lateral.y.assign(count, Bounds{INFINITY, -INFINITY});
+  lateral.heading.assign(count, Bounds{INFINITY, -INFINITY});
+  for (const LateralMode& mode : lateral.modes) {
     for (std::size_t k = 0; k < count; ++k) {
-      spec_form.y[k] = hull(spec_form.y[k], mode.y[k]);
-      spec_form.heading[k] = hull(spec_form.heading[k], mode.heading[k]);
+      lateral.y[k] = hull(lateral.y[k], mode.y[k]);
+      lateral.heading[k] = hull(lateral.heading[k], mode.heading[k]);
     }
   }
-  return spec_form;
 }
 
 }  // namespace lpvbox::highway

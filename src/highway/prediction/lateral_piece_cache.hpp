@@ -31,14 +31,15 @@ class LateralPieceCache {
  public:
   using Piece = lpvbox::detail::FixedBasisPiece;
   explicit LateralPieceCache(bool keep) : keep_(keep) {}
-  /// The piece for (A0, speed, form, input half-widths), from `build(Piece&)`; valid until the
-  /// next get().
+  /// What varies a piece's model within one options set besides (A0, speed, form): the input's
+  /// half-width, the bounds of theta5 and theta4 theta5 and the sinc factor (issue 20).
+  using ModelBounds = std::array<double, 6>;
+  /// The piece for (A0, speed, form, model), from `build(Piece&)`; valid until the next get().
   template <typename Build>
   const PolytopicPredictor& get(const Eigen::Matrix2d& A0, const Bounds& speed, bool rate_form,
-                                const Bounds& input, const std::array<double, 5>& theta_and_sinc,
-                                Build&& build) {
+                                const ModelBounds& model, Build&& build) {
     if (!keep_) return build(scratch_[rate_form ? 1 : 0]);
-    const Key key = make_key(A0, speed, rate_form, input, theta_and_sinc);
+    const Key key = make_key(A0, speed, rate_form, model);
     if (const auto found = kept_.find(key); found != kept_.end()) return found->second->piece();
     if (kept_.size() == max_entries) kept_.clear();
     auto piece = std::make_unique<Piece>();
@@ -47,7 +48,7 @@ class LateralPieceCache {
   }
 
  private:
-  using Key = std::array<std::uint64_t, 14>;
+  using Key = std::array<std::uint64_t, 13>;
   struct KeyHash {
     std::size_t operator()(const Key& key) const {
       std::uint64_t h = 0x9e3779b97f4a7c15ULL;
@@ -56,7 +57,7 @@ class LateralPieceCache {
     }
   };
   static Key make_key(const Eigen::Matrix2d& A0, const Bounds& speed, bool rate_form,
-                      const Bounds& input, const std::array<double, 5>& theta_and_sinc);
+                      const ModelBounds& model);
   static constexpr std::size_t max_entries = 4096;
   bool keep_;
   std::unordered_map<Key, std::unique_ptr<Piece>, KeyHash> kept_;

@@ -23,6 +23,9 @@ LongitudinalTrack predict_longitudinal_on(
     Eigen::Index steps, const HighwayPredictionOptions& options, HighwayCache* cache,
     const std::vector<std::vector<char>>& present, const std::vector<double>& lag_rate = {});
 
+/// Sets `lateral.y` and `lateral.heading` to the hull of its modes' rows, step by step.
+void hull_of_modes(LateralTrack& lateral);
+
 /// predict_lateral() with `cache` (nullptr: a fresh one; the same result), the input box widened
 /// by `remainder` (the bicycle's linearisation remainders, bicycle_remainder.hpp; zero: the LPV
 /// form as predict_lateral()).

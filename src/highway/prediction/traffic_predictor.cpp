@@ -26,6 +26,9 @@ struct TrafficPredictor::State {
   HighwayPredictionOptions options;
   detail::TrafficSetup setup;
   std::vector<LongitudinalTrack> base_tracks;
+  // The base tracks of the LPV form (lag 0), from which a plan's overtaking fixed point starts
+  // (the same as base_tracks without bicycle_remainders).
+  std::vector<LongitudinalTrack> base_lpv_tracks;
   // The base boxes: with bicycle_remainders computed with the base tracks (a track's lag comes
   // from its lateral prediction); otherwise when a plan first needs them (lateral_reach: a far
   // vehicle's are never needed), once per vehicle whatever the threads.
@@ -48,6 +51,7 @@ TrafficPredictor::TrafficPredictor(TrafficSnapshot snapshot, HighwayPredictionOp
   }
   const std::size_t n = s.snapshot.vehicles.size();
   s.base_tracks.resize(n);
+  s.base_lpv_tracks.resize(n);
   s.base_boxes.resize(n);
   s.base_once = std::make_unique<std::once_flag[]>(n);
   for (std::size_t rank = 0; rank < n; ++rank) {
@@ -56,13 +60,12 @@ TrafficPredictor::TrafficPredictor(TrafficSnapshot snapshot, HighwayPredictionOp
     for (const std::size_t j : detail::candidate_fronts(s.snapshot, s.setup, rank, nullptr)) {
       fronts.push_back(&s.base_tracks[j]);
     }
-    s.base_tracks[i] = detail::predict_track(s.snapshot, s.setup, i, fronts, s.options, s.cache);
-    const auto with_lag = [&](const std::vector<double>& lag) {
-      return detail::predict_track(s.snapshot, s.setup, i, fronts, s.options, s.cache, {}, lag);
-    };
+    s.base_lpv_tracks[i] =
+        detail::vehicle_track(s.snapshot, s.setup, i, fronts, nullptr, s.options, s.cache);
+    s.base_tracks[i] = s.base_lpv_tracks[i];
     if (s.options.bicycle_remainders) {
-      s.base_boxes[i] = detail::bicycle_vehicle(s.snapshot, s.setup, i, s.base_tracks[i], with_lag,
-                                                nullptr, s.options, s.cache);
+      s.base_boxes[i] = detail::bicycle_vehicle(s.snapshot, s.setup, i, fronts, nullptr,
+                                                s.base_tracks[i], s.options, s.cache);
     }
   }
 }
@@ -133,25 +136,20 @@ TrafficPrediction TrafficPredictor::predict_vehicles(const EgoPlan& plan, double
     out.boxes[i] = std::move(boxes.boxes);
     out.modes[i] = std::move(boxes.modes);
   };
-  // Vehicle i's final track (in `track`) and boxes, predicted again for this plan: none
-  // laterally when it is far from the plan (its lateral prediction still gives its lag).
+  // Vehicle i's final track (in `track`) and boxes, predicted again for this plan (from
+  // `without_ego`, its base track of the LPV form, when its fronts are the base run's): none
+  // laterally when it is far from the plan (with the remainders its lateral prediction still
+  // gives its lag).
   const auto predict_again = [&](std::size_t i, const std::vector<const LongitudinalTrack*>& fronts,
-                                 bool overtake, LongitudinalTrack& track) {
-    track = detail::predict_track(s.snapshot, s.setup, i, fronts, s.options, cache);
-    if (overtake)
-      detail::overtaking_fixed_point(s.snapshot, s.setup, i, fronts, ego, s.options, cache, track);
+                                 bool overtake, LongitudinalTrack& track,
+                                 const LongitudinalTrack* without_ego = nullptr) {
+    const detail::EgoFront* overtaking = overtake ? &ego : nullptr;
+    track = detail::vehicle_track(s.snapshot, s.setup, i, fronts, overtaking, s.options, cache, {},
+                                  without_ego);
     if (!s.options.bicycle_remainders && far_from(track, ego.track, lateral_reach))
       return unpredicted_laterally(track);  // (the LPV form: no lag, so no lateral run)
-    const auto with_lag = [&](const std::vector<double>& lag) {
-      LongitudinalTrack t =
-          detail::predict_track(s.snapshot, s.setup, i, fronts, s.options, cache, {}, lag);
-      if (overtake)
-        detail::overtaking_fixed_point(s.snapshot, s.setup, i, fronts, ego, s.options, cache, t,
-                                       lag);
-      return t;
-    };
-    detail::VehicleBoxes boxes = detail::bicycle_vehicle(
-        s.snapshot, s.setup, i, track, with_lag, overtake ? &ego : nullptr, s.options, cache);
+    detail::VehicleBoxes boxes =
+        detail::bicycle_vehicle(s.snapshot, s.setup, i, fronts, overtaking, track, s.options, cache);
     if (far_from(track, ego.track, lateral_reach)) return unpredicted_laterally(track);
     return boxes;
   };
@@ -180,15 +178,14 @@ TrafficPrediction TrafficPredictor::predict_vehicles(const EgoPlan& plan, double
           replanned[i].emplace();
           continue;
         }
-        put(i, predict_again(i, fronts, true, replanned[i].emplace()));
+        put(i, predict_again(i, fronts, true, replanned[i].emplace(), &s.base_lpv_tracks[i]));
       } else if (far_from(s.base_tracks[i], ego.track, lateral_reach)) {
         put(i, unpredicted_laterally(s.base_tracks[i]));
       } else {
         std::call_once(s.base_once[i], [&] {
           if (!s.base_boxes[i]) {  // (with bicycle_remainders: made by the constructor)
-            LongitudinalTrack unchanged = s.base_tracks[i];
-            state_->base_boxes[i] = detail::bicycle_vehicle(s.snapshot, s.setup, i, unchanged, {},
-                                                            nullptr, s.options, cache);
+            state_->base_boxes[i] =
+                detail::lpv_boxes(s.snapshot, s.setup, i, s.base_tracks[i], s.options, cache);
           }
         });
         put(i, *s.base_boxes[i]);

@@ -6,7 +6,6 @@
 
 #include "bicycle_remainder.hpp"
 #include "predictions_on_cache.hpp"
-#include "rounded_intervals.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -230,7 +229,6 @@ BicycleLateral bicycle_lateral(const TrafficSnapshot& snapshot, const TrafficSet
     Run run;
     run.lateral = predict_lateral_on(vehicle, track, snapshot.lanes, snapshot.lane_width,
                                      setup.decisions, options, &cache, guess);
-    ++out.attempts;
     run.need = bicycle_remainders(run.lateral, track, vehicle, snapshot.lane_width, setup.decisions,
                                   options);
     run.covered.assign(run.need.mode_need.size(), 0);
@@ -280,21 +278,12 @@ BicycleLateral bicycle_lateral(const TrafficSnapshot& snapshot, const TrafficSet
       if (!rows) {
         if (!kinematic) kinematic = kinematic_rows(track, vehicle, options);
         rows = *kinematic;
-        out.kinematic = true;
       }
       mode.y = std::move(rows->y);
       mode.heading = std::move(rows->heading);
       out.mode_lag_rate[m] = std::move(rows->lag_rate);
     }
-    for (std::size_t k = 0; k < out.lateral.y.size(); ++k) {
-      Bounds y{INFINITY, -INFINITY}, heading{INFINITY, -INFINITY};
-      for (const LateralMode& mode : out.lateral.modes) {
-        y = hull(y, mode.y[k]);
-        heading = hull(heading, mode.heading[k]);
-      }
-      out.lateral.y[k] = y;
-      out.lateral.heading[k] = heading;
-    }
+    hull_of_modes(out.lateral);
   }
   out.lag_rate.assign(steps, 0.0);
   for (const std::vector<double>& lag : out.mode_lag_rate)
@@ -302,19 +291,46 @@ BicycleLateral bicycle_lateral(const TrafficSnapshot& snapshot, const TrafficSet
   return out;
 }
 
+LongitudinalTrack vehicle_track(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                                std::size_t vehicle_index,
+                                const std::vector<const LongitudinalTrack*>& fronts,
+                                const EgoFront* overtaking_ego,
+                                const HighwayPredictionOptions& options, HighwayCache& cache,
+                                const std::vector<double>& lag_rate,
+                                const LongitudinalTrack* without_ego) {
+  LPVBOX_DEMAND(without_ego == nullptr || lag_rate.empty());
+  LongitudinalTrack track =
+      without_ego != nullptr
+          ? *without_ego
+          : predict_track(snapshot, setup, vehicle_index, fronts, options, cache, {}, lag_rate);
+  if (overtaking_ego != nullptr) {
+    overtaking_fixed_point(snapshot, setup, vehicle_index, fronts, *overtaking_ego, options, cache,
+                           track, lag_rate);
+  }
+  return track;
+}
+
+VehicleBoxes lpv_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                       std::size_t vehicle_index, const LongitudinalTrack& track,
+                       const HighwayPredictionOptions& options, HighwayCache& cache) {
+  return vehicle_boxes(setup, track,
+                       predict_lateral_on(snapshot.vehicles[vehicle_index], track, snapshot.lanes,
+                                          snapshot.lane_width, setup.decisions, options, &cache));
+}
+
 VehicleBoxes bicycle_vehicle(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
-                             std::size_t vehicle_index, LongitudinalTrack& track,
-                             const TrackWithLag& with_lag, const EgoFront* overtaking_ego,
+                             std::size_t vehicle_index,
+                             const std::vector<const LongitudinalTrack*>& fronts,
+                             const EgoFront* overtaking_ego, LongitudinalTrack& track,
                              const HighwayPredictionOptions& options, HighwayCache& cache) {
   // The fixed point on the lag: a track computed with lag L and a lateral prediction made with
   // its speeds whose tubes need a lag within L are consistent (the same induction over the steps
   // as bicycle_lateral: the speed on a step is bounded a priori from its start, so the tubes
   // need nothing of the step's own longitudinal bounds).
-  if (!options.bicycle_remainders) {  // the LPV form's boxes
-    return vehicle_boxes(setup, track,
-                         predict_lateral_on(snapshot.vehicles[vehicle_index], track, snapshot.lanes,
-                                            snapshot.lane_width, setup.decisions, options, &cache));
-  }
+  if (!options.bicycle_remainders) return lpv_boxes(snapshot, setup, vehicle_index, track, options, cache);
+  const auto with_lag = [&](const std::vector<double>& lag) {
+    return vehicle_track(snapshot, setup, vehicle_index, fronts, overtaking_ego, options, cache, lag);
+  };
   BicycleLateral lateral = bicycle_lateral(snapshot, setup, vehicle_index, track, options, cache);
   if (!track.position_feedback) {
     // The lag does not enter the speed, so the lateral prediction stands, unless the lower x

@@ -14,7 +14,6 @@
 #include <Eigen/Core>
 
 #include <cstddef>
-#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -86,33 +85,46 @@ VehicleBoxes vehicle_boxes(const TrafficSetup& setup, const LongitudinalTrack& t
 /// The track's heading-rate fixed point for the nonlinear bicycle (issue 20; docs/highway.md,
 /// "The remainders of the nonlinear bicycle"): the lateral prediction with the remainders of the
 /// LPV form as inputs, widened until the remainders over its own a-priori tubes are within
-/// them, else the kinematic bound; and the cos remainder's lag per step over those tubes.
+/// them; a mode they cannot cover takes the nonlinear interval sweep, else the kinematic bound;
+/// and the cos remainder's lag per step and mode over those tubes.
 struct BicycleLateral {
   LateralTrack lateral;
   std::vector<double> lag_rate;
   std::vector<std::vector<double>> mode_lag_rate;  ///< per mode (lag_rate: their maximum)
-  int attempts = 0;                                ///< lateral predictions run
-  bool kinematic = false;                          ///< the fixed point failed: the kinematic bound
 };
 BicycleLateral bicycle_lateral(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
                                std::size_t vehicle_index, const LongitudinalTrack& track,
                                const HighwayPredictionOptions& options, HighwayCache& cache);
 
-/// Recomputes a vehicle's track with a lag in its model (called only for a track with
-/// position_feedback).
-using TrackWithLag = std::function<LongitudinalTrack(const std::vector<double>& lag_rate)>;
+/// One vehicle's track from its candidate `fronts`: predict_track(), then, with an
+/// `overtaking_ego` (null: the ego cannot overtake the vehicle, ego_may_overtake()), the
+/// overtaking fixed point; `lag_rate` as predict_track(). `without_ego`: that vehicle's
+/// predict_track() result from `fronts` for lag 0, already at hand (null: computed here).
+LongitudinalTrack vehicle_track(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                                std::size_t vehicle_index,
+                                const std::vector<const LongitudinalTrack*>& fronts,
+                                const EgoFront* overtaking_ego,
+                                const HighwayPredictionOptions& options, HighwayCache& cache,
+                                const std::vector<double>& lag_rate = {},
+                                const LongitudinalTrack* without_ego = nullptr);
 
-/// One vehicle's final track and boxes for the nonlinear bicycle: `track` (in: the track of the
-/// LPV form, lag 0; out: the final track) and its lateral prediction, by the fixed point on the
+/// The boxes of the LPV form from a vehicle's final track: its lateral prediction with the
+/// track's speeds (vehicle_boxes()).
+VehicleBoxes lpv_boxes(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
+                       std::size_t vehicle_index, const LongitudinalTrack& track,
+                       const HighwayPredictionOptions& options, HighwayCache& cache);
+
+/// One vehicle's final track and boxes: `track` is vehicle_track()'s for lag 0 (in) and the
+/// final track (out). Without `bicycle_remainders`, lpv_boxes(). With it, the fixed point on the
 /// lag of the cos remainder: the lag is applied after the fact when the track has no position
-/// feedback and the lagged track leaves `overtaking_ego` (null: the ego cannot overtake the
-/// vehicle) behind on every step, else the track is recomputed with it (`with_lag`) and its
-/// lateral prediction again,
-/// until the lateral tubes' lag is within the lag used; after a few rounds, the a-priori lag
-/// (|psi| <= max(|psi(0)|, pi/2)) and no fixed point.
+/// feedback and the lagged track leaves `overtaking_ego` behind on every step, else the track is
+/// computed again with it (vehicle_track() from the same fronts) and its lateral prediction
+/// again, until the lateral tubes' lag is within the lag used; after a few rounds, the a-priori
+/// lag (|psi| <= max(|psi(0)|, pi/2)) and no fixed point.
 VehicleBoxes bicycle_vehicle(const TrafficSnapshot& snapshot, const TrafficSetup& setup,
-                             std::size_t vehicle_index, LongitudinalTrack& track,
-                             const TrackWithLag& with_lag, const EgoFront* overtaking_ego,
+                             std::size_t vehicle_index,
+                             const std::vector<const LongitudinalTrack*>& fronts,
+                             const EgoFront* overtaking_ego, LongitudinalTrack& track,
                              const HighwayPredictionOptions& options, HighwayCache& cache);
 
 /// Whether the ego, behind the vehicle at t0 (so not among candidate_fronts()), may become its

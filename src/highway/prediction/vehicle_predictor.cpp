@@ -73,21 +73,11 @@ TrafficPrediction predict_traffic(const TrafficSnapshot& snapshot, const Highway
       fronts.push_back(j == n ? &ego->track : &tracks[j]);
     }
     out.ids[i] = snapshot.vehicles[i].id;
-    tracks[i] = detail::predict_track(snapshot, setup, i, fronts, options, cache);
-    const bool overtake = ego && detail::ego_may_overtake(snapshot, setup, i, *ego);
-    if (overtake) {
-      detail::overtaking_fixed_point(snapshot, setup, i, fronts, *ego, options, cache, tracks[i]);
-    }
-    const auto with_lag = [&](const std::vector<double>& lag) {
-      LongitudinalTrack track =
-          detail::predict_track(snapshot, setup, i, fronts, options, cache, {}, lag);
-      if (overtake)
-        detail::overtaking_fixed_point(snapshot, setup, i, fronts, *ego, options, cache, track,
-                                       lag);
-      return track;
-    };
-    detail::VehicleBoxes boxes = detail::bicycle_vehicle(
-        snapshot, setup, i, tracks[i], with_lag, overtake ? &*ego : nullptr, options, cache);
+    const detail::EgoFront* overtaking =
+        ego && detail::ego_may_overtake(snapshot, setup, i, *ego) ? &*ego : nullptr;
+    tracks[i] = detail::vehicle_track(snapshot, setup, i, fronts, overtaking, options, cache);
+    detail::VehicleBoxes boxes =
+        detail::bicycle_vehicle(snapshot, setup, i, fronts, overtaking, tracks[i], options, cache);
     out.boxes[i] = std::move(boxes.boxes);
     out.modes[i] = std::move(boxes.modes);
   }

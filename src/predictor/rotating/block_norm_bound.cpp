@@ -1,5 +1,7 @@
 #include "block_norm_bound.hpp"
 
+#include "../../numerics/grid_time_enclosure.hpp"
+
 #include <lpvbox/errors.hpp>
 #include <lpvbox/interval/rounding.hpp>
 
@@ -108,7 +110,7 @@ void BlockNormBound::advance(double t0, double h, Eigen::Ref<Eigen::VectorXd> rh
     phi_step_ = h;
   }
   // The real step is [t0, t0 + h] with t0 = k dt + j h exactly; the computed times widened.
-  const double t_begin = t0 - 64.0 * u * std::abs(t0), t_end = (t0 + h) + 64.0 * u * std::abs(t0 + h);
+  const double t_begin = time_below(t0), t_end = time_above(t0 + h);
   // g: the largest ||(B d)_p|| over the step, from the box of B d (rounding included).
   input_term_.enclose(t_begin, t_end, input_lower_, input_upper_);
   norms_of_box(input_lower_, input_upper_, forcing_);

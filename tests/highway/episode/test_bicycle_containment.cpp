@@ -375,6 +375,10 @@ TEST(BicycleContainment, WithTheRemaindersTheLoneTargetOfAKeepsItsWidths) {
     EXPECT_LE(with[k].x[0], without[k].x[0]) << "k " << k;  // contains the LPV form's
     EXPECT_EQ(with[k].x[1], without[k].x[1]) << "k " << k;  // the lag only lowers x
     EXPECT_EQ(with[k].v[0], without[k].v[0]) << "k " << k;
+    // Within a step the heading moves by at most dt |psi'| <= (1/15) theta5 (|target| + |psi|)
+    // <= (5.07/15) (asin(2 * 0.5 / 23) + 0.051) < 0.04 rad beyond the rows (|y - y_L| < 0.5 m,
+    // theta4 < 2, |psi| <= 0.051 on these rows): 0.05 rad covers it; the speed is 23 m/s plus
+    // a_max dt.
     const double lag_bound =
         (23.0 + 6.0 / 15.0) * (1.0 - std::cos(std::min(psi_max + 0.05, 1.0))) * t;
     EXPECT_LE(without[k].x[0] - with[k].x[0], lag_bound + 1e-9) << "k " << k;
