@@ -75,6 +75,10 @@ lpvbox_set_warnings(measure_extreme_models)
 # Issue 18: the rotating change of coordinates (the oscillatory example: static, rotation alone,
 # rotation + block norms against the sampled hull; the oscillatory random family's ratios).
 # Prints tables (docs/benchmarks.md); not a Google Benchmark program, not run in CI.
+add_executable(measure_generic measure_generic.cpp)
+target_link_libraries(measure_generic PRIVATE lpvbox::lpvbox)
+lpvbox_set_warnings(measure_generic)
+
 add_executable(measure_rotating measure_rotating.cpp)
 target_link_libraries(measure_rotating PRIVATE lpvbox::lpvbox)
 target_compile_definitions(measure_rotating PRIVATE LPVBOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -23,6 +23,7 @@ add_library(lpvbox
   prediction.cpp
   prediction_subdivision.cpp
   prediction_rotating.cpp
+  prediction_intersect.cpp
   two_state/coordinate_error_2.cpp
   two_state/fixed_basis_runner.cpp
   two_state/affine_model_runner.cpp

@@ -35,10 +35,11 @@ Enum parse_enum(std::string_view text, std::string_view field, const Enum (&valu
                    std::string(text) + "'");
 }
 
+}  // namespace
 
-/// coordinate_error() for one system: |A(theta)| <= |A0| + max_i |Delta A_i| elementwise (or the
-/// hull's for the interval form), and the largest |d| of its input samples.
-detail::CoordinateError coordinate_error(const MetzlerTransform& transform, const LpvSystem& system) {
+namespace detail {
+
+CoordinateError coordinate_error(const MetzlerTransform& transform, const LpvSystem& system) {
   const Eigen::Index n = transform.S.rows();
   const detail::TransformError own =
       detail::transform_error(transform, detail::ill_conditioned_hint);
@@ -58,10 +59,6 @@ detail::CoordinateError coordinate_error(const MetzlerTransform& transform, cons
     d_max = std::max(d_max, upper.col(k).cwiseAbs().maxCoeff());
   return detail::coordinate_error(transform, own, A_abs, system.B().cwiseAbs(), d_max);
 }
-
-}  // namespace
-
-namespace detail {
 
 void map_rows(const Eigen::MatrixXd& S, const TimeSeries& z_lower, const TimeSeries& z_upper,
               TimeSeries& lower, TimeSeries& upper) {
@@ -173,6 +170,25 @@ Trajectory integrate(const IntervalPredictor& predictor, Integrator& integrator,
 
 }  // namespace detail
 
+namespace {
+
+/// Whether a kept (A0, options) is the one asked for, by the exact bits of A0.
+bool same_key(const Eigen::MatrixXd& kept_A0, const TransformOptions& kept, const Eigen::MatrixXd& A0,
+              const TransformOptions& options) {
+  return kept_A0.rows() == A0.rows() && kept_A0.cols() == A0.cols() &&
+         std::memcmp(kept_A0.data(), A0.data(), static_cast<std::size_t>(A0.size()) * sizeof(double)) == 0 &&
+         kept.max_condition_number == options.max_condition_number &&
+         kept.tolerance == options.tolerance && kept.time_varying == options.time_varying;
+}
+
+detail::BitsKey transform_key(const Eigen::MatrixXd& A0, const TransformOptions& options) {
+  detail::BitsKey key;
+  key.add(options.max_condition_number).add(options.tolerance).add(options.time_varying ? 1.0 : 0.0).add(A0);
+  return key;
+}
+
+}  // namespace
+
 struct PredictionCache::Impl {
   struct Transform {
     Eigen::MatrixXd A0;
@@ -184,8 +200,14 @@ struct PredictionCache::Impl {
     Eigen::Index dimension;
     std::unique_ptr<Integrator> integrator;
   };
+  struct Bases {
+    Eigen::MatrixXd A0;
+    TransformOptions options;
+    std::shared_ptr<const std::vector<MetzlerTransform>> bases;
+  };
   static constexpr std::size_t max_transforms = 256;
   std::vector<Transform> transforms;
+  std::vector<Bases> bases;
   std::vector<Kept> integrators;
 };
 
@@ -196,21 +218,14 @@ PredictionCache& PredictionCache::operator=(PredictionCache&&) noexcept = defaul
 
 std::shared_ptr<const MetzlerTransform> PredictionCache::metzler_transform(const Eigen::MatrixXd& A0,
                                                                            const TransformOptions& options) {
-  const auto same = [&](const Impl::Transform& t) {
-    return t.A0.rows() == A0.rows() && t.A0.cols() == A0.cols() &&
-           std::memcmp(t.A0.data(), A0.data(), static_cast<std::size_t>(A0.size()) * sizeof(double)) == 0 &&
-           t.options.max_condition_number == options.max_condition_number &&
-           t.options.tolerance == options.tolerance && t.options.time_varying == options.time_varying;
-  };
   for (const Impl::Transform& t : impl_->transforms) {
-    if (same(t)) return t.transform;
+    if (same_key(t.A0, t.options, A0, options)) return t.transform;
   }
   // Then the process's: choose_metzler_transform is a function of A0 and the options alone,
   // so every cache (every thread, every call of predict_traffic) shares what was chosen, by
   // the exact bits.
   static detail::SharedMemo<MetzlerTransform> shared(4096);
-  detail::BitsKey key;
-  key.add(options.max_condition_number).add(options.tolerance).add(options.time_varying ? 1.0 : 0.0).add(A0);
+  detail::BitsKey key = transform_key(A0, options);
   std::shared_ptr<const MetzlerTransform> transform = shared.find(key);
   if (!transform) {
     transform = std::make_shared<const MetzlerTransform>(choose_metzler_transform(A0, options));
@@ -219,6 +234,23 @@ std::shared_ptr<const MetzlerTransform> PredictionCache::metzler_transform(const
   if (impl_->transforms.size() == Impl::max_transforms) impl_->transforms.clear();
   impl_->transforms.push_back({A0, options, transform});
   return transform;
+}
+
+std::shared_ptr<const std::vector<MetzlerTransform>> PredictionCache::intersection_bases(
+    const Eigen::MatrixXd& A0, const TransformOptions& options) {
+  for (const Impl::Bases& b : impl_->bases) {
+    if (same_key(b.A0, b.options, A0, options)) return b.bases;
+  }
+  static detail::SharedMemo<std::vector<MetzlerTransform>> shared(1024);
+  detail::BitsKey key = transform_key(A0, options);
+  std::shared_ptr<const std::vector<MetzlerTransform>> bases = shared.find(key);
+  if (!bases) {
+    bases = std::make_shared<const std::vector<MetzlerTransform>>(lpvbox::intersection_bases(A0, options));
+    shared.insert(std::move(key), bases);
+  }
+  if (impl_->bases.size() == Impl::max_transforms) impl_->bases.clear();
+  impl_->bases.push_back({A0, options, bases});
+  return bases;
 }
 
 Integrator& PredictionCache::integrator(IntegratorKind kind, Eigen::Index dimension) {
@@ -253,6 +285,19 @@ std::string_view to_string(Aggregation aggregation) {
     case Aggregation::max_lemma1: return "max-lemma1";
   }
   return "unknown";
+}
+
+std::string_view to_string(Coordinates coordinates) {
+  switch (coordinates) {
+    case Coordinates::intersect: return "intersect";
+    case Coordinates::single: return "single";
+  }
+  return "unknown";
+}
+
+Coordinates parse_coordinates(std::string_view text, std::string_view field) {
+  static constexpr Coordinates values[] = {Coordinates::intersect, Coordinates::single};
+  return parse_enum(text, field, values);
 }
 
 Method parse_method(std::string_view text, std::string_view field) {
@@ -328,12 +373,29 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
     const NaivePredictor predictor(system.dynamics().hull(), system.B(), system.input());
     run = detail::integrate(predictor, *integrator, shifted_x0, p.dt, steps);
   } else {
+    // With Coordinates::intersect (guaranteed only: euler's boxes are not sound, so they
+    // need not intersect) the bases come with the chosen one first.
+    const bool intersect =
+        options.coordinates == Coordinates::intersect && options.integrator == IntegratorKind::guaranteed;
+    std::shared_ptr<const std::vector<MetzlerTransform>> bases;
     std::shared_ptr<const MetzlerTransform> kept;
-    if (cache != nullptr) kept = cache->metzler_transform(system.dynamics().A0(), options.transform);
     MetzlerTransform computed;
-    if (cache == nullptr) computed = choose_metzler_transform(system.dynamics().A0(), options.transform);
-    const MetzlerTransform& transform = cache != nullptr ? *kept : computed;
-    if (transform.changes_coordinates()) {
+    const Eigen::MatrixXd& A0 = system.dynamics().A0();
+    if (intersect) {
+      bases = cache != nullptr ? cache->intersection_bases(A0, options.transform)
+                               : std::make_shared<const std::vector<MetzlerTransform>>(
+                                     intersection_bases(A0, options.transform));
+    } else if (cache != nullptr) {
+      kept = cache->metzler_transform(A0, options.transform);
+    } else {
+      computed = choose_metzler_transform(A0, options.transform);
+    }
+    const MetzlerTransform& transform = bases ? bases->front() : kept ? *kept : computed;
+    if (bases && bases->size() > 1) {
+      run = detail::integrate_intersected(*bases, system, options.aggregation, *integrator,
+                                          shifted_x0, p.dt, steps);
+      for (std::size_t j = 1; j < bases->size(); ++j) p.intersected_with.push_back((*bases)[j].method);
+    } else if (transform.changes_coordinates()) {
       // z = S^-1 (x - x_c): A0, every Delta A_i and B are transformed; the initial box by
       // eq. (Interval1), which is exact for each coordinate (mapping two corners is not).
       const UncertainDynamics dynamics = transform.apply(system.dynamics());
@@ -342,7 +404,7 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
       detail::require_finite_predictor_data(dynamics, B, z0, /*transformed=*/true);
       std::optional<detail::CoordinateError> error;
       if (outward) {
-        error = coordinate_error(transform, system);
+        error = detail::coordinate_error(transform, system);
         detail::pad_initial_z_box(error->forward_rows, shifted_x0, z0.lower, z0.upper);
       }
       if (transform.is_time_varying()) {
@@ -369,7 +431,7 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
                                          options.aggregation);
       run = detail::integrate(predictor, *integrator, shifted_x0, p.dt, steps);
     }
-    p.transform = cache != nullptr ? transform : std::move(computed);
+    p.transform = transform;
   }
   p.lower = std::move(run.lower);
   p.upper = std::move(run.upper);

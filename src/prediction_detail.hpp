@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace lpvbox::detail {
 
@@ -58,6 +59,18 @@ TransformError transform_error(const MetzlerTransform& transform, const std::str
 CoordinateError coordinate_error(const MetzlerTransform& transform, const TransformError& own,
                                  const Eigen::MatrixXd& A_abs, const Eigen::MatrixXd& B_abs,
                                  double d_max);
+
+/// coordinate_error() for one system: |A(theta)| <= |A0| + max_i |Delta A_i| elementwise (or the
+/// hull's for the interval form), and the largest |d| of its input samples.
+CoordinateError coordinate_error(const MetzlerTransform& transform, const LpvSystem& system);
+
+/// The novel method in every basis of `bases` at once (src/prediction_intersect.cpp, issue 23):
+/// the rows and tubes of x - x_c, each the intersection over the bases of their boxes mapped
+/// back by Lemma 1 (with the coordinates' error), fed back into every basis after each step.
+/// The guaranteed integrator only: `first_integrator` runs the first basis, fresh ones the others.
+Trajectory integrate_intersected(const std::vector<MetzlerTransform>& bases, const LpvSystem& system,
+                                 Aggregation aggregation, Integrator& first_integrator,
+                                 const Box& x0, double dt, Eigen::Index steps);
 
 /// Runs `predictor` from z0 over `steps` steps of `dt` and stores every row.
 Trajectory integrate(const IntervalPredictor& predictor, Integrator& integrator, const Box& z0,

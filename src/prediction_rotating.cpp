@@ -9,6 +9,7 @@
 #include "numerical_checks.hpp"
 #include "numerics/grid_time_enclosure.hpp"
 #include "prediction_detail.hpp"
+#include "rotating_run.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -65,92 +66,133 @@ void intersect(const RotatingFrame& frame, const BlockNormBound& norms, Eigen::V
 
 }  // namespace
 
-Trajectory integrate_rotating(const MetzlerTransform& transform, const UncertainDynamics& dynamics,
-                              const Eigen::MatrixXd& B, const InputBounds& input,
-                              Aggregation aggregation, const CoordinateError* error,
-                              Integrator& box_integrator, const Box& z0,
-                              double dt, Eigen::Index steps) {
+RotatingRun::RotatingRun(const MetzlerTransform& transform, const UncertainDynamics& dynamics,
+                         const Eigen::MatrixXd& B, const InputBounds& input, Aggregation aggregation,
+                         const CoordinateError* error, Integrator& box_integrator, const Box& z0,
+                         double dt, Eigen::Index steps)
+    : frame_(transform.frame),
+      predictor_(dynamics, B, input, frame_, aggregation),
+      norms_(dynamics, B, input, frame_),
+      integrator_(box_integrator),
+      dt_(dt) {
   LPVBOX_DEMAND(transform.is_time_varying());
-  const RotatingFrame& frame = transform.frame;
   const Eigen::Index n = z0.size();
-  const auto m = static_cast<Eigen::Index>(frame.blocks().size());
-  RotatingPredictor predictor(dynamics, B, input, frame, aggregation);
-  BlockNormBound norms(dynamics, B, input, frame);
+  const auto m = static_cast<Eigen::Index>(frame_.blocks().size());
   if (error != nullptr) {
-    predictor.widen_for_model_error(error->state_rows, error->input_pad);
-    norms.widen_for_model_error(error->state_rows, error->input_pad);
+    predictor_.widen_for_model_error(error->state_rows, error->input_pad);
+    norms_.widen_for_model_error(error->state_rows, error->input_pad);
   }
   // Extreme entries (issue 24): the norms' coupling may overflow where the model does not.
-  require_finite(norms.linear(), "the coupling of the rotating blocks' norms",
+  require_finite(norms_.linear(), "the coupling of the rotating blocks' norms",
                  "rescale the model (units that bring its entries nearer 1)");
-  box_integrator.reset();
-  const bool tubes = box_integrator.encloses_steps();
-
-  Trajectory out;
-  out.lower.resize(steps + 1, n);
-  out.upper.resize(steps + 1, n);
-  if (tubes) {
-    out.tube_lower.emplace(steps, n);
-    out.tube_upper.emplace(steps, n);
-  }
+  integrator_.reset();
+  tubes_ = integrator_.encloses_steps();
   // w(0) = z(0): R(0) = I.
-  Eigen::VectorXd lo = z0.lower, hi = z0.upper, tube_lo(n), tube_hi(n);
-  Eigen::VectorXd rho_hi(m), rho_tube_hi(m), scratch(m);
-  norms.norms_of_box(lo, hi, rho_hi);
-  out.lower.row(0) = lo.transpose();
-  out.upper.row(0) = hi.transpose();
-  Eigen::MatrixXd mid(n, n), radius(n, n);
-  Eigen::VectorXd z_lo(n), z_hi(n);
+  lo_ = z0.lower;
+  hi_ = z0.upper;
+  tube_lo_.resize(n);
+  tube_hi_.resize(n);
+  rho_hi_.resize(m);
+  rho_tube_hi_.resize(m);
+  scratch_.resize(m);
+  norms_.norms_of_box(lo_, hi_, rho_hi_);
+  mid_.resize(n, n);
+  radius_.resize(n, n);
   // The guaranteed step bounds the remainder over the whole step, and the vertex matrices turn
   // by up to b h in it: that loss is first order in b h, so a step turns by at most
   // max_turn (substeps of dt / 2^j, exact).
   constexpr double max_turn = 0.05;
   double frequency = 0.0;
-  for (const RotatingBlock& b : frame.blocks()) frequency = std::max(frequency, b.frequency);
+  for (const RotatingBlock& b : frame_.blocks()) frequency = std::max(frequency, b.frequency);
   // At most 2^16 substeps per step and a million in all: beyond, the steps stay longer (looser,
   // still sound) rather than the run taking minutes.
   constexpr double max_substeps = 1e6;
   int halvings = 0;
-  if (tubes) {
+  if (tubes_) {
     while (halvings < 16 && std::ldexp(dt, -halvings) * frequency > max_turn &&
            std::ldexp(static_cast<double>(steps), halvings + 1) <= max_substeps) {
       ++halvings;
     }
   }
-  const double h = std::ldexp(dt, -halvings);
-  const int substeps = 1 << halvings;
-  Eigen::VectorXd sub_lo(n), sub_hi(n), rho_sub_hi(m);
-  for (Eigen::Index k = 0; k < steps; ++k) {
-    const double t = static_cast<double>(k) * dt, t_next = static_cast<double>(k + 1) * dt;
-    if (tubes) {
-      for (int j = 0; j < substeps; ++j) {
-        const double t_sub = t + static_cast<double>(j) * h;
-        box_integrator.step_enclosed(predictor, t_sub, h, lo, hi, sub_lo, sub_hi);
-        norms.advance(t_sub, h, rho_hi, rho_sub_hi);
-        if (j + 1 < substeps) intersect(frame, norms, lo, hi, rho_hi, scratch);
-        if (j == 0) {
-          tube_lo = sub_lo;
-          tube_hi = sub_hi;
-          rho_tube_hi = rho_sub_hi;
-        } else {
-          tube_lo = tube_lo.cwiseMin(sub_lo);
-          tube_hi = tube_hi.cwiseMax(sub_hi);
-          rho_tube_hi = rho_tube_hi.cwiseMax(rho_sub_hi);
-        }
+  h_ = std::ldexp(dt, -halvings);
+  substeps_ = 1 << halvings;
+  sub_lo_.resize(n);
+  sub_hi_.resize(n);
+  rho_sub_hi_.resize(m);
+}
+
+void RotatingRun::step(Eigen::Index k, Eigen::VectorXd& z_lower, Eigen::VectorXd& z_upper,
+                       Eigen::VectorXd* tube_lower, Eigen::VectorXd* tube_upper) {
+  const double t = static_cast<double>(k) * dt_, t_next = static_cast<double>(k + 1) * dt_;
+  if (tubes_) {
+    LPVBOX_DEMAND(tube_lower != nullptr && tube_upper != nullptr);
+    for (int j = 0; j < substeps_; ++j) {
+      const double t_sub = t + static_cast<double>(j) * h_;
+      integrator_.step_enclosed(predictor_, t_sub, h_, lo_, hi_, sub_lo_, sub_hi_);
+      norms_.advance(t_sub, h_, rho_hi_, rho_sub_hi_);
+      if (j + 1 < substeps_) intersect(frame_, norms_, lo_, hi_, rho_hi_, scratch_);
+      if (j == 0) {
+        tube_lo_ = sub_lo_;
+        tube_hi_ = sub_hi_;
+        rho_tube_hi_ = rho_sub_hi_;
+      } else {
+        tube_lo_ = tube_lo_.cwiseMin(sub_lo_);
+        tube_hi_ = tube_hi_.cwiseMax(sub_hi_);
+        rho_tube_hi_ = rho_tube_hi_.cwiseMax(rho_sub_hi_);
       }
-      intersect(frame, norms, tube_lo, tube_hi, rho_tube_hi, scratch);
-      // The tube over [t_k, t_k+1] in z: R over the step's times.
-      frame.enclose(time_below(t), time_above(t_next), mid, radius);
-      rotate_box(frame, mid, radius, rho_tube_hi, tube_lo.data(), tube_hi.data(), z_lo.data(), z_hi.data());
-      out.tube_lower->row(k) = z_lo.transpose();
-      out.tube_upper->row(k) = z_hi.transpose();
-    } else {
-      box_integrator.step(predictor, t, dt, lo, hi);
-      norms.advance(t, dt, rho_hi, rho_tube_hi);
     }
-    intersect(frame, norms, lo, hi, rho_hi, scratch);
-    frame.enclose(time_below(t_next), time_above(t_next), mid, radius);
-    rotate_box(frame, mid, radius, rho_hi, lo.data(), hi.data(), z_lo.data(), z_hi.data());
+    intersect(frame_, norms_, tube_lo_, tube_hi_, rho_tube_hi_, scratch_);
+    // The tube over [t_k, t_k+1] in z: R over the step's times.
+    frame_.enclose(time_below(t), time_above(t_next), mid_, radius_);
+    rotate_box(frame_, mid_, radius_, rho_tube_hi_, tube_lo_.data(), tube_hi_.data(), tube_lower->data(),
+               tube_upper->data());
+  } else {
+    integrator_.step(predictor_, t, dt_, lo_, hi_);
+    norms_.advance(t, dt_, rho_hi_, rho_tube_hi_);
+  }
+  intersect(frame_, norms_, lo_, hi_, rho_hi_, scratch_);
+  frame_.enclose(time_below(t_next), time_above(t_next), mid_, radius_);
+  rotate_box(frame_, mid_, radius_, rho_hi_, lo_.data(), hi_.data(), z_lower.data(), z_upper.data());
+}
+
+void RotatingRun::narrow(Eigen::Index k, const Eigen::VectorXd& z_lower, const Eigen::VectorXd& z_upper) {
+  // The norms are those of z as much as of w (R(t) is orthogonal); the box of w = R(t_k)^T z
+  // by Lemma 1 around the box's centre, R(t_k)^T within radius^T of mid^T.
+  norms_.norms_of_box(z_lower, z_upper, scratch_);
+  rho_hi_ = rho_hi_.cwiseMin(scratch_);
+  const double t = static_cast<double>(k) * dt_;
+  frame_.enclose(time_below(t), time_above(t), mid_, radius_);
+  mid_.transposeInPlace();
+  radius_.transposeInPlace();
+  rotate_box(frame_, mid_, radius_, rho_hi_, z_lower.data(), z_upper.data(), sub_lo_.data(), sub_hi_.data());
+  lo_ = lo_.cwiseMax(sub_lo_);
+  hi_ = hi_.cwiseMin(sub_hi_);
+}
+
+Trajectory integrate_rotating(const MetzlerTransform& transform, const UncertainDynamics& dynamics,
+                              const Eigen::MatrixXd& B, const InputBounds& input,
+                              Aggregation aggregation, const CoordinateError* error,
+                              Integrator& box_integrator, const Box& z0,
+                              double dt, Eigen::Index steps) {
+  RotatingRun run(transform, dynamics, B, input, aggregation, error, box_integrator, z0, dt, steps);
+  const Eigen::Index n = z0.size();
+  Trajectory out;
+  out.lower.resize(steps + 1, n);
+  out.upper.resize(steps + 1, n);
+  const bool tubes = box_integrator.encloses_steps();
+  if (tubes) {
+    out.tube_lower.emplace(steps, n);
+    out.tube_upper.emplace(steps, n);
+  }
+  out.lower.row(0) = z0.lower.transpose();
+  out.upper.row(0) = z0.upper.transpose();
+  Eigen::VectorXd z_lo(n), z_hi(n), tube_lo(n), tube_hi(n);
+  for (Eigen::Index k = 0; k < steps; ++k) {
+    run.step(k, z_lo, z_hi, tubes ? &tube_lo : nullptr, tubes ? &tube_hi : nullptr);
+    if (tubes) {
+      out.tube_lower->row(k) = tube_lo.transpose();
+      out.tube_upper->row(k) = tube_hi.transpose();
+    }
     out.lower.row(k + 1) = z_lo.transpose();
     out.upper.row(k + 1) = z_hi.transpose();
   }

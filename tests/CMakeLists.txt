@@ -22,6 +22,7 @@ add_executable(lpvbox_tests
   test_prediction.cpp
   test_prediction_subdivision.cpp
   test_prediction_rotating.cpp
+  test_prediction_intersect.cpp
   test_extreme_models.cpp  # issue 24 (tests/support/extreme_models.hpp)
   test_shared_memo.cpp  # src/shared_memo.hpp (internal)
   test_message_names.cpp

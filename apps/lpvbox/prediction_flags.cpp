@@ -30,6 +30,14 @@ void PredictionFlags::add_to(CLI::App& command) {
                   "vertices of Lemma 1's exact bound per vertex; never looser than max)")
       ->check(CLI::IsMember({"sum", "max", "max-lemma1"}))
       ->capture_default_str();
+  command
+      .add_option("--coordinates", coordinates,
+                  "which coordinates the novel method runs in: intersect (every stable change of "
+                  "coordinates at once -- split, eigen, real-jordan, schur, rotating -- the boxes "
+                  "intersected after every step; guaranteed integrator only), single (the one "
+                  "basis of `lpvbox transform`)")
+      ->check(CLI::IsMember({"intersect", "single"}))
+      ->capture_default_str();
   command.add_option("--dt", dt, "time step [s] (default: the model's dt)")
       ->check(CLI::PositiveNumber);
   command.add_option("--horizon", horizon, "prediction horizon [s] (default: the model's)")
@@ -47,6 +55,7 @@ PredictionOptions PredictionFlags::to_options() const {
   options.dt = dt;
   options.horizon = horizon;
   options.split = split;
+  options.coordinates = parse_coordinates(coordinates, "--coordinates");
   return options;
 }
 

@@ -17,10 +17,12 @@ struct PredictionFlags {
   std::optional<double> dt;
   std::optional<double> horizon;
   int split = 2;
+  std::string coordinates = "intersect";
 
-  /// Registers --method, --integrator, --aggregation, --dt, --horizon, --split on `command`.
+  /// Registers --method, --integrator, --aggregation, --dt, --horizon, --split, --coordinates
+  /// on `command`.
   void add_to(CLI::App& command);
-  /// @throws InputError for an unknown method, integrator or aggregation.
+  /// @throws InputError for an unknown method, integrator, aggregation or coordinates.
   PredictionOptions to_options() const;
 };
 

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace lpvbox::cli {
 
@@ -18,7 +19,11 @@ Command add_transform_command(CLI::App& app) {
   sub->add_option("MODEL", *model, "model file (JSON, spec/model-format.md)")->required();
   return [model] {
     const LpvSystem system = io::read_model_file(*model);
-    std::cout << io::transform_to_json(choose_metzler_transform(system.dynamics().A0()));
+    // The chosen basis, and the further ones predict's default (--coordinates intersect) runs.
+    const std::vector<MetzlerTransform> bases = intersection_bases(system.dynamics().A0());
+    std::vector<TransformMethod> further;
+    for (std::size_t j = 1; j < bases.size(); ++j) further.push_back(bases[j].method);
+    std::cout << io::transform_to_json(bases.front(), further);
     return 0;
   };
 }

@@ -23,6 +23,7 @@ struct ValidateArguments {
   int runs = 200;
   std::uint64_t seed = 1;
   int interior_points = 3;
+  bool extremal_runs = false;
 };
 
 int run_validate(const ValidateArguments& args) {
@@ -40,6 +41,7 @@ int run_validate(const ValidateArguments& args) {
   validation.runs = args.runs;
   validation.seed = args.seed;
   validation.interior_points = args.interior_points;
+  validation.extremal_runs = args.extremal_runs;
   const bool show_progress = isatty(STDERR_FILENO) == 1;
   if (show_progress) {
     validation.progress = [](int done, int total) {
@@ -70,6 +72,9 @@ Command add_validate_command(CLI::App& app) {
   sub->add_option("--interior-points", args->interior_points,
                   "points inside each step where the tube is checked (guaranteed integrator)")
       ->capture_default_str();
+  sub->add_flag("--extremal-runs", args->extremal_runs,
+               "add two runs per state that push it farthest at the final time (a forward-backward "
+               "sweep of Pontryagin's principle): a hull nearer the true reachable set");
   return [args] { return run_validate(*args); };
 }
 

@@ -33,15 +33,26 @@ enum class IntegratorKind {
   euler,       ///< explicit Euler (spec/cli.md); not sound for the continuous-time system
 };
 
+/// Which coordinates the novel method runs in (issue 23).
+enum class Coordinates {
+  /// Every basis of intersection_bases() at once: each step in each basis, the boxes mapped
+  /// back to x by Lemma 1 and intersected, and each basis's box replaced by its intersection
+  /// with the Lemma 1 image of that intersection before the next step (sound: every
+  /// admissible x(t_k) lies in each of them). Guaranteed integrator only; with euler, `single`.
+  intersect,
+  single,  ///< the one basis of choose_metzler_transform
+};
 
 std::string_view to_string(Method method);
 std::string_view to_string(IntegratorKind integrator);
 std::string_view to_string(Aggregation aggregation);
+std::string_view to_string(Coordinates coordinates);
 /// Inverses of to_string, shared by the command line and the Python bindings.
 /// @throws InputError naming `field` and the accepted values.
 Method parse_method(std::string_view text, std::string_view field = "method");
 IntegratorKind parse_integrator(std::string_view text, std::string_view field = "integrator");
 Aggregation parse_aggregation(std::string_view text, std::string_view field = "aggregation");
+Coordinates parse_coordinates(std::string_view text, std::string_view field = "coordinates");
 
 struct PredictionOptions {
   Method method = Method::novel;
@@ -50,6 +61,7 @@ struct PredictionOptions {
   std::optional<double> dt;       ///< step [s]; default: the system's
   std::optional<double> horizon;  ///< [s]; default: the system's
   int split = 2;                  ///< sub-boxes per uncertain dimension (subdivision)
+  Coordinates coordinates = Coordinates::intersect;  ///< novel method only
   TransformOptions transform;
 };
 
@@ -70,8 +82,12 @@ struct Prediction {
   /// Guaranteed integrator only: row k bounds x(t) for every t in [t_k, t_{k+1}] (K rows).
   std::optional<TimeSeries> tube_lower, tube_upper;
   Aggregation aggregation = Aggregation::sum;  ///< novel method only
-  /// The change of coordinates used (novel method only).
+  /// The change of coordinates used (novel method only); with Coordinates::intersect, the
+  /// chosen one of the bases.
   std::optional<MetzlerTransform> transform;
+  /// Coordinates::intersect: the methods of the further bases intersected with `transform`
+  /// (empty when it ran alone).
+  std::vector<TransformMethod> intersected_with;
 
   Eigen::Index steps() const { return t.size() - 1; }
   /// Index of the grid time nearest to `time` (clamped to the grid).
@@ -101,6 +117,9 @@ class PredictionCache {
   /// @throws as choose_metzler_transform (nothing is kept then).
   std::shared_ptr<const MetzlerTransform> metzler_transform(const Eigen::MatrixXd& A0,
                                                             const TransformOptions& options = {});
+  /// intersection_bases(A0, options), kept as metzler_transform() keeps its transforms.
+  std::shared_ptr<const std::vector<MetzlerTransform>> intersection_bases(
+      const Eigen::MatrixXd& A0, const TransformOptions& options = {});
   /// The integrator of this kind and dimension, kept across calls (reset() it before a run).
   Integrator& integrator(IntegratorKind kind, Eigen::Index dimension);
 

@@ -106,24 +106,27 @@ lpvbox::LpvSystem make_system(lpvbox::UncertainDynamics dynamics, SystemArgs arg
 }
 
 /// The keyword argument of predict() for each option field that messages name.
-constexpr std::array<lpvbox::FrontEndName, 6> kKeywordNames{{
+constexpr std::array<lpvbox::FrontEndName, 7> kKeywordNames{{
     {"PredictionOptions::method", "method"},
     {"PredictionOptions::integrator", "integrator"},
     {"PredictionOptions::aggregation", "aggregation"},
     {"PredictionOptions::dt", "dt"},
     {"PredictionOptions::horizon", "horizon"},
     {"PredictionOptions::split", "split"},
+    {"PredictionOptions::coordinates", "coordinates"},
 }};
 
 lpvbox::PredictionOptions make_options(const std::string& method, const std::string& integrator,
                                        const std::string& aggregation, int split,
-                                       std::optional<double> dt, std::optional<double> horizon) {
+                                       std::optional<double> dt, std::optional<double> horizon,
+                                       const std::string& coordinates = "intersect") {
   // The library's parsers; their messages name the fields, which the exception translator
   // renames to the keyword arguments (kKeywordNames).
   lpvbox::PredictionOptions options;
   options.method = lpvbox::parse_method(method, "PredictionOptions::method");
   options.integrator = lpvbox::parse_integrator(integrator, "PredictionOptions::integrator");
   options.aggregation = lpvbox::parse_aggregation(aggregation, "PredictionOptions::aggregation");
+  options.coordinates = lpvbox::parse_coordinates(coordinates, "PredictionOptions::coordinates");
   if (split < 1) {
     throw lpvbox::InputError("split: expected a number >= 1, got " + std::to_string(split));
   }
@@ -217,6 +220,10 @@ const std::string kPredictDoc =
     "    \"max-lemma1\" (default), each never looser than the one before.\n"
     "split : int\n"
     "    Sub-boxes per uncertain dimension for \"subdivision\" (default 2).\n"
+    "coordinates : str\n"
+    "    \"intersect\" (default): the novel method runs in every stable change of coordinates\n"
+    "    at once and intersects the boxes after every step (guaranteed integrator only);\n"
+    "    \"single\": the one basis of transform().\n"
     "dt : float or None\n"
     "    Time step in seconds (" +
     lpvbox_docs::option_dt +
@@ -445,6 +452,15 @@ PYBIND11_MODULE(_lpvbox, m) {
           "aggregation",
           [](const lpvbox::Prediction& p) { return std::string(lpvbox::to_string(p.aggregation)); })
       .def_readonly("transform", &lpvbox::Prediction::transform, lpvbox_docs::prediction_transform)
+      .def_property_readonly(
+          "intersected_with",
+          [](const lpvbox::Prediction& p) {
+            std::vector<std::string> out;
+            for (const auto method : p.intersected_with) out.emplace_back(lpvbox::to_string(method));
+            return out;
+          },
+          "methods of the further bases intersected with `transform` (coordinates=\"intersect\"); "
+          "empty when it ran alone")
       .def_readonly("name", &lpvbox::Prediction::name)
       .def_readonly("state_names", &lpvbox::Prediction::state_names)
       .def_readonly("dt", &lpvbox::Prediction::dt, "time step [s]")
@@ -468,14 +484,15 @@ PYBIND11_MODULE(_lpvbox, m) {
       "predict",
       [](const lpvbox::LpvSystem& system, const std::string& method, const std::string& integrator,
          std::optional<double> dt, std::optional<double> horizon, const std::string& aggregation,
-         int split) {
+         int split, const std::string& coordinates) {
         const lpvbox::PredictionOptions options =
-            make_options(method, integrator, aggregation, split, dt, horizon);
+            make_options(method, integrator, aggregation, split, dt, horizon, coordinates);
         py::gil_scoped_release release;
         return lpvbox::predict(system, options);
       },
       "system"_a, "method"_a = "novel", "integrator"_a = "guaranteed", "dt"_a = py::none(),
-      "horizon"_a = py::none(), "aggregation"_a = "max-lemma1", "split"_a = 2, doc(lpvbox_docs::predict, kPredictDoc).c_str());
+      "horizon"_a = py::none(), "aggregation"_a = "max-lemma1", "split"_a = 2,
+      "coordinates"_a = "intersect", doc(lpvbox_docs::predict, kPredictDoc).c_str());
 
   m.def(
       "transform",
@@ -494,6 +511,18 @@ PYBIND11_MODULE(_lpvbox, m) {
         return lpvbox::choose_metzler_transform(A0, {max_condition_number, tolerance, time_varying});
       },
       "A0"_a, "max_condition_number"_a = 1e8, "tolerance"_a = 1e-9, "time_varying"_a = true);
+
+  m.def(
+      "intersection_bases",
+      [](const lpvbox::LpvSystem& system, double max_condition_number, double tolerance,
+         bool time_varying) {
+        return lpvbox::intersection_bases(system.dynamics().A0(),
+                                          {max_condition_number, tolerance, time_varying});
+      },
+      "system"_a, "max_condition_number"_a = 1e8, "tolerance"_a = 1e-9, "time_varying"_a = true,
+      "The bases predict(coordinates=\"intersect\") runs in at once, the chosen one (transform()) "
+      "first, then every other change of coordinates whose symmetric mode is Hurwitz; a list of "
+      "Transform.");
 
   m.def(
       "load_model",

@@ -55,6 +55,12 @@ std::string prediction_to_json(const Prediction& prediction) {
     // What turns, for the time-varying coordinates (issue 18; static outputs unchanged).
     if (prediction.transform->is_time_varying())
       j["transform"]["frequencies"] = prediction.transform->frame.frequencies();
+    // The further bases of PredictionOptions::coordinates intersect (issue 23).
+    if (!prediction.intersected_with.empty()) {
+      nlohmann::json bases = nlohmann::json::array();
+      for (const TransformMethod m : prediction.intersected_with) bases.push_back(std::string(to_string(m)));
+      j["transform"]["intersected_with"] = std::move(bases);
+    }
   }
   return j.dump() + "\n";
 }

@@ -19,7 +19,8 @@ nlohmann::json matrix(const Eigen::MatrixXd& M) {
 
 }  // namespace
 
-std::string transform_to_json(const MetzlerTransform& transform) {
+std::string transform_to_json(const MetzlerTransform& transform,
+                              const std::vector<TransformMethod>& intersected_with) {
   nlohmann::json j;
   j["method"] = std::string(to_string(transform.method));
   j["metzler"] = transform.is_metzler();
@@ -44,6 +45,11 @@ std::string transform_to_json(const MetzlerTransform& transform) {
     j["blocks"] = std::move(blocks);
     j["abscissa"] = transform.frame.abscissa();
     j["rotation"] = "w = R(t)^T S^-1 (x - x_c); R(t) turns each pair's coordinates by frequency * t";
+  }
+  if (!intersected_with.empty()) {
+    nlohmann::json bases = nlohmann::json::array();
+    for (const TransformMethod m : intersected_with) bases.push_back(std::string(to_string(m)));
+    j["intersected_with"] = std::move(bases);
   }
   return j.dump(2) + "\n";
 }

@@ -125,6 +125,39 @@ Candidate spectral_candidate(const Eigen::MatrixXd& A0, TransformMethod method,
   return {finish(method, std::move(S), std::move(S_inverse), A0), {}, std::move(sizes)};
 }
 
+/// The real Schur basis S = U G: A0 = U T U^T (Eigen's RealSchur), G block diagonal, I on the
+/// real eigenvalues and, on each 2x2 block of a pair, the block's own (Re v, Im v) (phase chosen
+/// as in spectral_candidate), which makes it [[a, b], [-b, a]] and leaves T block triangular.
+Candidate schur_candidate(const Eigen::MatrixXd& A0, const TransformOptions& options) {
+  const Eigen::Index n = A0.rows();
+  const Eigen::RealSchur<Eigen::MatrixXd> schur(A0);
+  if (schur.info() != Eigen::Success) return {std::nullopt, "the real Schur decomposition failed"};
+  const Eigen::MatrixXd& T = schur.matrixT();
+  Eigen::MatrixXd G = Eigen::MatrixXd::Identity(n, n);
+  for (Eigen::Index i = 0; i + 1 < n; ++i) {
+    if (T(i + 1, i) == 0.0) continue;
+    const Eigen::EigenSolver<Eigen::Matrix2d> block(T.block<2, 2>(i, i));
+    if (block.info() != Eigen::Success) return {std::nullopt, "a 2x2 block's eigenvalues failed"};
+    const Eigen::Index k = block.eigenvalues()(0).imag() > 0.0 ? 0 : 1;
+    if (block.eigenvalues()(k).imag() > 0.0) {
+      Eigen::Vector2cd v = block.eigenvectors().col(k);
+      const Complex vv = v.transpose() * v;
+      v *= std::polar(1.0, -0.5 * std::arg(vv));
+      const double scale = v.norm();
+      G.block<2, 1>(i, i) = v.real() / scale;
+      G.block<2, 1>(i, i + 1) = v.imag() / scale;
+    }
+    ++i;  // the block's second row
+  }
+  Eigen::MatrixXd S = schur.matrixU() * G;
+  const double cond = detail::condition_number(S);
+  if (!(cond <= options.max_condition_number)) {
+    return {std::nullopt, "its basis S is ill-conditioned (cond(S) = " + format_number(cond) + ")"};
+  }
+  Eigen::MatrixXd S_inverse = S.partialPivLu().inverse();
+  return {finish(TransformMethod::schur, std::move(S), std::move(S_inverse), A0), {}};
+}
+
 /// The rotating candidate from the real Jordan one: the frame read off S^-1 A0 S (the block
 /// [[a, b], [-b, a]] of each pair, up to rounding), its D as the linear part.
 Candidate rotating_candidate(const Eigen::MatrixXd& A0, const TransformOptions& options) {
@@ -173,6 +206,8 @@ Candidate build(const Eigen::MatrixXd& A0, TransformMethod method, const Transfo
       return spectral_candidate(A0, method, options);
     case TransformMethod::rotating:
       return rotating_candidate(A0, options);
+    case TransformMethod::schur:
+      return schur_candidate(A0, options);
   }
   LPVBOX_DEMAND(false);
 }
@@ -193,13 +228,14 @@ std::string_view to_string(TransformMethod method) {
     case TransformMethod::real_jordan: return "real-jordan";
     case TransformMethod::split: return "split";
     case TransformMethod::rotating: return "rotating";
+    case TransformMethod::schur: return "schur";
   }
   return "unknown";
 }
 
 bool MetzlerTransform::changes_coordinates() const {
   return method == TransformMethod::eigen || method == TransformMethod::real_jordan ||
-         method == TransformMethod::rotating;
+         method == TransformMethod::rotating || method == TransformMethod::schur;
 }
 
 UncertainDynamics MetzlerTransform::apply(const UncertainDynamics& dynamics) const {
@@ -326,6 +362,32 @@ MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
     throw detail::ScaleError::with_message(message, cause);
   }
   throw NumericalError(message);
+}
+
+std::vector<MetzlerTransform> intersection_bases(const Eigen::MatrixXd& A0,
+                                                 const TransformOptions& options) {
+  std::vector<MetzlerTransform> bases{choose_metzler_transform(A0, options)};
+  const MetzlerTransform& chosen = bases.front();
+  if (chosen.method == TransformMethod::identity || !(chosen.symmetric_mode_abscissa < 0.0)) {
+    return bases;
+  }
+  const TransformMethod first = chosen.method;
+  for (const TransformMethod method :
+       {TransformMethod::split, TransformMethod::eigen, TransformMethod::real_jordan,
+        TransformMethod::schur, TransformMethod::rotating}) {
+    if (method == first || (method == TransformMethod::rotating && !options.time_varying)) continue;
+    Candidate c = build(A0, method, options);
+    if (!c.transform || !detail::is_finite(*c.transform) ||
+        !(c.transform->symmetric_mode_abscissa < 0.0)) {
+      continue;
+    }
+    c.transform->rationale = std::string(to_string(method)) +
+                             ": a further stable basis, intersected with the chosen one "
+                             "(alpha = " + format_number(c.transform->symmetric_mode_abscissa) +
+                             ", cond(S) = " + format_number(c.transform->condition_number) + ")";
+    bases.push_back(*std::move(c.transform));
+  }
+  return bases;
 }
 
 }  // namespace lpvbox

@@ -5,6 +5,7 @@
 #include "../numerics/portable_uniform.hpp"
 
 #include <nlohmann/json.hpp>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include <algorithm>
 #include <cmath>
@@ -68,6 +69,28 @@ class AdmissibleSet {
       const auto [i, j] = uncertain_entries_[b];
       if ((index >> b) & 1U) A(i, j) = dynamics_.hull().upper(i, j);
     }
+    return A;
+  }
+
+  /// An extreme maximising \f$c^T A y\f$ over the admissible set (linear in A: attained at an
+  /// extreme; entrywise for the interval form).
+  Eigen::MatrixXd maximizer(const Eigen::VectorXd& c, const Eigen::VectorXd& y) const {
+    if (dynamics_.form() != DynamicsForm::interval) {
+      const auto& vertices = dynamics_.vertices();
+      std::size_t best = 0;
+      double best_value = -std::numeric_limits<double>::infinity();
+      for (std::size_t v = 0; v < vertices.size(); ++v) {
+        const double value = c.dot(vertices[v] * y);
+        if (value > best_value) {
+          best_value = value;
+          best = v;
+        }
+      }
+      return extreme(best);
+    }
+    Eigen::MatrixXd A = dynamics_.hull().lower;
+    for (const auto& [i, j] : uncertain_entries_)
+      if (c(i) * y(j) > 0.0) A(i, j) = dynamics_.hull().upper(i, j);
     return A;
   }
 
@@ -139,6 +162,7 @@ class RunSampler {
   }
 
   int hold_runs() const { return hold_runs_; }
+  const AdmissibleSet& admissible_set() const { return set_; }
 
   Run next(int index) {
     Run run;
@@ -235,10 +259,65 @@ class RunSampler {
   bool enumerate_ = false;
 };
 
+/// An extremal run (ValidationOptions::extremal_runs): a piecewise-constant scenario on `pieces`
+/// equal pieces of [0, T] that pushes sign * x_state(T) as far as it can, found by the forward-
+/// backward sweep of Pontryagin's principle. With the costate \f$c(T) = \pm e_i\f$,
+/// \f$\dot c = -A^T c\f$, each piece takes the extreme maximising \f$c^T A (x - x_c)\f$ and
+/// the input bound maximising \f$c^T B d\f$ (both at the piece's midpoint), and x(0) the corner
+/// maximising \f$c(0)^T x(0)\f$; a few sweeps from the centre's costate. For a held parameter
+/// (one extreme throughout) the input and corner choices are optimal up to the pieces; with a
+/// switching parameter it is a local search. Whatever it finds is an admissible trajectory.
+Run extremal_run(const LpvSystem& system, const AdmissibleSet& set, double final_time,
+                 Eigen::Index state, double sign, int pieces, int sweeps) {
+  const Eigen::Index n = system.state_dimension();
+  const double h = final_time / static_cast<double>(pieces);
+  const auto count = static_cast<std::size_t>(pieces);
+  std::vector<Eigen::MatrixXd> A(count, system.dynamics().A0());
+  std::vector<double> midpoints(count);
+  for (std::size_t j = 0; j < count; ++j) midpoints[j] = (static_cast<double>(j) + 0.5) * h;
+  std::vector<Eigen::VectorXd> c_mid(count);
+  Run run;
+  for (int sweep = 0; sweep <= sweeps; ++sweep) {
+    // Backward: the costate at each piece's midpoint and at 0.
+    Eigen::VectorXd c = Eigen::VectorXd::Zero(n);
+    c(state) = sign;
+    for (std::size_t j = count; j-- > 0;) {
+      const Eigen::MatrixXd At = A[j].transpose();
+      c_mid[j] = (At * (0.5 * h)).exp() * c;
+      c = (At * h).exp() * c;
+    }
+    const Box& box = system.x0();
+    run.x0.resize(n);
+    for (Eigen::Index i = 0; i < n; ++i) run.x0(i) = c(i) > 0.0 ? box.upper(i) : box.lower(i);
+    const Eigen::MatrixXd Bt = system.B().transpose();
+    run.scenario = {};
+    for (std::size_t j = 0; j < count; ++j) {
+      Mode mode;
+      mode.A = A[j];
+      const Eigen::VectorXd g = Bt * c_mid[j];
+      mode.input_weight = (g.array() > 0.0).cast<double>().matrix();
+      run.scenario.modes.push_back(std::move(mode));
+      if (j + 1 < count) run.scenario.switch_times.push_back(static_cast<double>(j + 1) * h);
+    }
+    // Forward: x at the midpoints under the current modes (sweep 0: A0, a guess only), then
+    // the maximising extremes, which the run keeps.
+    const TimeSeries x = exact_trajectory(system, run.scenario, run.x0, midpoints);
+    for (std::size_t j = 0; j < count; ++j) {
+      A[j] = set.maximizer(c_mid[j], x.row(static_cast<Eigen::Index>(j)).transpose() - system.center());
+      run.scenario.modes[j].A = A[j];
+    }
+  }
+  return run;
+}
+
 void check_options(const ValidationOptions& options) {
   if (options.runs < 1) {
     throw InputError("ValidationOptions::runs: expected an integer >= 1, got " +
                      std::to_string(options.runs));
+  }
+  if (options.extremal_pieces < 1) {
+    throw InputError("ValidationOptions::extremal_pieces: expected an integer >= 1, got " +
+                     std::to_string(options.extremal_pieces));
   }
   if (options.interior_points < 0) {
     throw InputError("ValidationOptions::interior_points: expected an integer >= 0, got " +
@@ -355,8 +434,15 @@ std::vector<ValidationReport> check_predictions(const LpvSystem& system,
   TimeSeries hull_upper = -hull_lower;
 
   RunSampler sampler(system, grid(steps), options);
-  for (int run = 0; run < options.runs; ++run) {
-    const Run drawn = sampler.next(run);
+  // The extremal runs follow the random ones: two per state (each bound at the final time).
+  const int extremal = options.extremal_runs ? static_cast<int>(2 * n) : 0;
+  const int total_runs = options.runs + extremal;
+  for (int run = 0; run < total_runs; ++run) {
+    const Run drawn =
+        run < options.runs
+            ? sampler.next(run)
+            : extremal_run(system, sampler.admissible_set(), grid(steps), (run - options.runs) / 2,
+                           (run - options.runs) % 2 == 0 ? 1.0 : -1.0, options.extremal_pieces, 3);
     const TimeSeries x = exact_trajectory(system, drawn.scenario, drawn.x0, times);
     const double tolerance = options.tolerance * (1.0 + x.cwiseAbs().maxCoeff());
     for (Eigen::Index k = 0; k <= steps; ++k) {
@@ -387,14 +473,15 @@ std::vector<ValidationReport> check_predictions(const LpvSystem& system,
       }
       if (tally.run_violated) ++tally.report.violating_runs;
     }
-    if (options.progress) options.progress(run + 1, options.runs);
+    if (options.progress) options.progress(run + 1, total_runs);
   }
 
   std::vector<ValidationReport> reports;
   for (std::size_t p = 0; p < predictions.size(); ++p) {
     const Prediction& prediction = predictions[p];
     ValidationReport report = std::move(tallies[p].report);
-    report.runs = options.runs;
+    report.runs = total_runs;
+    report.extremal_runs = extremal;
     report.hold_runs = sampler.hold_runs();
     report.violations = report.grid_violations + report.tube_violations;
     report.tolerance = options.tolerance;

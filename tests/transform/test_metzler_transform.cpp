@@ -7,7 +7,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace lpvbox {
 namespace {
@@ -198,6 +200,89 @@ TEST(MetzlerTransform, RandomDiagonalisableCentresAreTransformedConsistently) {
         Eigen::EigenSolver<MatrixXd>(A0, false).eigenvalues().real().maxCoeff();
     EXPECT_GE(t.symmetric_mode_abscissa, alpha_A0 - 1e-9);
   }
+}
+
+TEST(MetzlerTransform, SchurBasisOfARealSpectrumIsOrthogonalAndTriangular) {
+  // A0 = V diag(-0.5, -1, -2) V^-1 with a V far from orthogonal (not Metzler): the real Schur
+  // basis is orthogonal (cond 1), S^-1 A0 S is upper triangular with the eigenvalues on its
+  // diagonal, so M + N is too and its abscissa is the largest eigenvalue, -0.5 (by hand).
+  MatrixXd V(3, 3);
+  V << 1.0, 0.9, -0.3, 0.2, 1.0, 0.8, -0.7, 0.1, 1.0;
+  const Eigen::Vector3d d(-0.5, -1.0, -2.0);
+  const MatrixXd A0 = V * d.asDiagonal() * V.inverse();
+  const MetzlerTransform t = make_metzler_transform(A0, TransformMethod::schur);
+  expect_consistent(t, A0);
+  EXPECT_NEAR(t.condition_number, 1.0, 1e-12);
+  EXPECT_TRUE((t.S.transpose() * t.S).isApprox(MatrixXd::Identity(3, 3), 1e-12));
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < i; ++j) EXPECT_NEAR(t.transformed_A0(i, j), 0.0, 1e-12);
+  std::vector<double> diagonal{t.transformed_A0(0, 0), t.transformed_A0(1, 1), t.transformed_A0(2, 2)};
+  std::sort(diagonal.begin(), diagonal.end());
+  EXPECT_NEAR(diagonal[0], -2.0, 1e-10);
+  EXPECT_NEAR(diagonal[1], -1.0, 1e-10);
+  EXPECT_NEAR(diagonal[2], -0.5, 1e-10);
+  EXPECT_NEAR(t.symmetric_mode_abscissa, -0.5, 1e-10);
+}
+
+TEST(MetzlerTransform, SchurBasisBringsEachPairToItsRotationBlock) {
+  // A0 = V (J(-1, 2) + [-3]) V^-1, J(a, b) = [[a, b], [-b, a]]: in the Schur basis the pair's
+  // 2x2 block is [[a, b'], [-b', a]] with |b'| = 2 and a = -1 (its eigenvalues -1 +- 2i), and
+  // the entries below the blocks vanish.
+  MatrixXd V(3, 3);
+  V << 1.0, 0.4, 0.2, -0.3, 1.0, 0.5, 0.6, -0.2, 1.0;
+  MatrixXd J = MatrixXd::Zero(3, 3);
+  J << -1.0, 2.0, 0.0, -2.0, -1.0, 0.0, 0.0, 0.0, -3.0;
+  const MatrixXd A0 = V * J * V.inverse();
+  const MetzlerTransform t = make_metzler_transform(A0, TransformMethod::schur);
+  expect_consistent(t, A0);
+  const MatrixXd& T = t.transformed_A0;
+  // Where the pair's block sits (first or last) is Eigen's choice.
+  const Eigen::Index p = std::abs(T(1, 0)) > 1e-9 ? 0 : 1;
+  const Eigen::Index r = p == 0 ? 2 : 0;
+  EXPECT_NEAR(T(p, p), -1.0, 1e-10);
+  EXPECT_NEAR(T(p + 1, p + 1), -1.0, 1e-10);
+  EXPECT_NEAR(std::abs(T(p, p + 1)), 2.0, 1e-10);
+  EXPECT_NEAR(T(p, p + 1), -T(p + 1, p), 1e-10);
+  EXPECT_NEAR(T(r, r), -3.0, 1e-10);
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    for (Eigen::Index j = 0; j < i; ++j) {
+      if (i == p + 1 && j == p) continue;  // inside the pair's block
+      EXPECT_NEAR(T(i, j), 0.0, 1e-12) << i << ", " << j;
+    }
+  }
+}
+
+TEST(MetzlerTransform, IntersectionBasesAreTheStableCandidates) {
+  // Metzler: the identity alone. Real eigenvalues -1, -3 with a stable split (M + N =
+  // [[-2, 1], [1, -2]], abscissa -1): split, eigen and schur, the rule's choice first.
+  EXPECT_EQ(intersection_bases(mat2(-2.0, 1.0, 0.5, -3.0)).size(), 1u);
+  const MatrixXd real_A0 = mat2(-2.0, -1.0, -1.0, -2.0);
+  const auto real = intersection_bases(real_A0);
+  ASSERT_EQ(real.size(), 3u);
+  EXPECT_EQ(real[0].method, choose_metzler_transform(real_A0).method);
+  std::vector<TransformMethod> real_methods{real[0].method, real[1].method, real[2].method};
+  std::sort(real_methods.begin(), real_methods.end());
+  EXPECT_EQ(real_methods, (std::vector<TransformMethod>{TransformMethod::eigen, TransformMethod::split,
+                                                        TransformMethod::schur}));
+  // [[-0.5, 2], [-5, -5.5]]: eigenvalues -3 +- 1.94i (by hand: mean -3, half-difference 2.5,
+  // product of the off-diagonals -10), so a + |b| = -1.06 < 0 while the split's symmetric mode
+  // -3 + sqrt(2.5^2 + 10) = 1.03 > 0.
+  const MatrixXd A0 = mat2(-0.5, 2.0, -5.0, -5.5);
+  const auto pair = intersection_bases(A0);
+  ASSERT_EQ(pair.size(), 3u);
+  EXPECT_EQ(pair[0].method, choose_metzler_transform(A0).method);
+  std::vector<TransformMethod> methods;
+  for (const auto& t : pair) {
+    methods.push_back(t.method);
+    EXPECT_LT(t.symmetric_mode_abscissa, 0.0);
+  }
+  std::sort(methods.begin(), methods.end());
+  EXPECT_EQ(methods, (std::vector<TransformMethod>{TransformMethod::real_jordan,
+                                                   TransformMethod::rotating, TransformMethod::schur}));
+  // Without time-varying coordinates, no rotating basis.
+  TransformOptions fixed;
+  fixed.time_varying = false;
+  EXPECT_EQ(intersection_bases(A0, fixed).size(), 2u);
 }
 
 TEST(MetzlerTransform, RejectsANonSquareCentre) {

@@ -120,6 +120,53 @@ Prediction hand_made(const LpvSystem& system, int steps, double dt, bool tube) {
   return p;
 }
 
+TEST(Validate, ExtremalRunsReachTheBangBangExtremeOfAnLtiSystem) {
+  // x' = [[-1, 0], [1, -3]] x + (1, -1) d, |d| <= 1, x(0) = 0. The response of x2 to an impulse
+  // is g(s) = e^{-s}/2 - 3/2 e^{-3s} (by hand), which changes sign at s* = ln(3)/2, so no
+  // constant d reaches the extreme: max x2(2) = int_0^2 |g| with G(s) = (e^{-3s} - e^{-s})/2,
+  // = G(2) - 2 G(s*) = (3^{-1/2} - 3^{-3/2}) + (e^{-6} - e^{-2})/2 = 0.318472,
+  // reached by d = -sign(g(2 - t)) (one switch, at 2 - s* = 1.4507 s). A constant d gives
+  // |G(2)| = 0.066428 only. The hull of x2 at 2 s is then 2 x 0.318472 wide.
+  MatrixXd A(2, 2);
+  A << -1.0, 0.0, 1.0, -3.0;
+  MatrixXd B(2, 1);
+  B << 1.0, -1.0;
+  const LpvSystem system(UncertainDynamics::polytope(A, {MatrixXd::Zero(2, 2)}), B,
+                         InputBounds::constant(VectorXd::Constant(1, -1.0), VectorXd::Constant(1, 1.0)),
+                         Box(VectorXd::Zero(2), VectorXd::Zero(2)));
+  PredictionOptions po;
+  po.horizon = 2.0;
+  po.dt = 0.05;
+  const Prediction p = predict(system, po);
+  ValidationOptions options;
+  options.runs = 2;  // one hold run and one random run
+  options.extremal_runs = true;
+  const ValidationReport report = check_prediction(system, p, options);
+  EXPECT_EQ(report.violations, 0) << describe(report);
+  EXPECT_EQ(report.extremal_runs, 4);
+  EXPECT_EQ(report.runs, 6);
+  const Eigen::Index K = p.steps();
+  const double hull = (p.upper(K, 1) - p.lower(K, 1)) / report.final_width_ratio(1);
+  const double exact = 2.0 * ((std::pow(3.0, -0.5) - std::pow(3.0, -1.5)) +
+                              0.5 * (std::exp(-6.0) - std::exp(-2.0)));
+  EXPECT_NEAR(exact, 0.636944, 1e-6);
+  EXPECT_LE(hull, exact + 1e-9);
+  // 40 pieces of 0.05 s: the switch falls 0.0007 s from its exact time, where |g| ~ 0.4 s.
+  EXPECT_GE(hull, exact - 1e-3);
+  // Without them the same seed's two runs span far less.
+  options.extremal_runs = false;
+  const ValidationReport plain = check_prediction(system, p, options);
+  EXPECT_EQ(plain.extremal_runs, 0);
+  EXPECT_LT((p.upper(K, 1) - p.lower(K, 1)) / plain.final_width_ratio(1), exact - 0.1);
+}
+
+TEST(Validate, ExtremalPiecesMustBePositive) {
+  const LpvSystem system = decay_system();
+  ValidationOptions options;
+  options.extremal_pieces = 0;
+  EXPECT_THROW(validate(system, {}, options), InputError);
+}
+
 TEST(Validate, ExactBoundsPassAndTheirWidthRatioIsOne) {
   const LpvSystem system = decay_system();
   const Prediction p = hand_made(system, 10, 0.1, true);

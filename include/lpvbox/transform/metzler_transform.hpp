@@ -10,6 +10,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace lpvbox {
 
@@ -22,6 +23,12 @@ enum class TransformMethod {
   /// The real Jordan basis S followed by the rotation R(t) of each pair (time-varying,
   /// issue 18): \f$w = R(t)^T S^{-1} (x - x_c)\f$ has the centre D, the diagonal of real parts.
   rotating,
+  /// The real Schur basis (issue 23): \f$A_0 = U T U^T\f$, U orthogonal, T quasi-upper-
+  /// triangular, each 2x2 block of a pair brought to [[a, b], [-b, a]] by its own real
+  /// Jordan basis. Its symmetric mode has abscissa max Re(lambda) for real eigenvalues and
+  /// cond(S) = 1 then; only among intersection_bases() (choose_metzler_transform does not
+  /// pick it).
+  schur,
 };
 
 std::string_view to_string(TransformMethod method);
@@ -57,7 +64,8 @@ struct MetzlerTransform {
 
   /// True when R(t) varies (method rotating).
   bool is_time_varying() const { return method == TransformMethod::rotating; }
-  /// True for eigen, real_jordan and rotating (S != I); identity and split keep the coordinates.
+  /// True for eigen, real_jordan, rotating and schur (S != I); identity and split keep the
+  /// coordinates.
   bool changes_coordinates() const;
   /// The admissible set in the predictor's coordinates: \f$S^{-1} A(\theta) S\f$ when the
   /// coordinates change, the set itself otherwise (no rounding from multiplying by I).
@@ -97,6 +105,16 @@ struct TransformOptions {
 ///   ill-conditioned A0) and the direct split is unstable; the message says what to try.
 MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
                                           const TransformOptions& options = {});
+
+/// The bases that PredictionOptions::coordinates `intersect` runs in at once (issue 23): the
+/// chosen one (choose_metzler_transform) first, then every other candidate whose symmetric
+/// mode (for `rotating`: its centre D) is Hurwitz, in the order `split`, `eigen`,
+/// `real_jordan`, `schur`, `rotating` (with `time_varying` only), each with its cond(S)
+/// within `max_condition_number`. Only the chosen one when it is `identity` (A0 Metzler) or
+/// not Hurwitz.
+/// @throws as choose_metzler_transform.
+std::vector<MetzlerTransform> intersection_bases(const Eigen::MatrixXd& A0,
+                                                 const TransformOptions& options = {});
 
 /// Builds one specific candidate (for tests and for users who want to force a method).
 /// @throws NumericalError when that method does not apply to A0.

@@ -36,6 +36,14 @@ struct ValidationOptions {
   /// Hold \f$\theta\f$ constant in every run (the input still switches). validate() sets it for
   /// the subdivision method, which is valid only for a constant parameter.
   bool constant_parameter = false;
+  /// Besides `runs`, two extremal runs per state (issue 23): for each state and sign, the
+  /// piecewise-constant scenario that a forward-backward (Pontryagin) sweep finds to push the
+  /// state farthest at the final time. Exact admissible trajectories like the others, they
+  /// bring the sampled hull nearer the true reachable set (its width at the final time is
+  /// what final_width_ratio divides by) and search for violations where random runs rarely go.
+  bool extremal_runs = false;
+  /// Equal pieces of the horizon on which an extremal run's parameter and input are constant.
+  int extremal_pieces = 40;
   /// Called after each run with (runs done, runs in all); for a progress display only: the
   /// results do not depend on it.
   std::function<void(int, int)> progress;
@@ -55,8 +63,9 @@ struct Violation {
 
 /// The outcome of a validation.
 struct ValidationReport {
-  int runs = 0;
+  int runs = 0;  ///< ValidationOptions::runs plus the extremal runs
   int hold_runs = 0;               ///< of which one extreme held throughout (no switch)
+  int extremal_runs = 0;           ///< of which extremal (ValidationOptions::extremal_runs)
   long long violations = 0;        ///< grid_violations + tube_violations
   long long grid_violations = 0;   ///< (run, grid time, state) with x outside [lower, upper]
   long long tube_violations = 0;   ///< (run, point of a step, state) with x outside the tube row

@@ -17,6 +17,9 @@ ModelRun run_model(const LpvSystem& system, const HighwayPredictionOptions& opti
   po.dt = dt;
   po.horizon = static_cast<double>(steps) * dt;
   po.split = options.split;
+  // One basis: the highway's models are Metzler or have their own lateral treatment, and the
+  // planner's latency pays for every extra basis (issue 23).
+  po.coordinates = Coordinates::single;
   Prediction p = cache != nullptr ? predict(system, po, *cache) : predict(system, po);
   LPVBOX_DEMAND(p.steps() == steps);
   ModelRun run;

@@ -1,0 +1,185 @@
+// The novel method in several bases at once (issue 23, PredictionOptions::coordinates
+// intersect): one polytopic predictor per basis, their boxes mapped back to x - x_c and
+// intersected after every step, and the intersection fed back into every basis.
+//
+// Why it is sound: each basis's predictor bounds z_j(t_{k+1}) = S_j^{-1} x(t_{k+1}) for every
+// trajectory whose z_j(t_k) lies in its box at t_k (Theorem 1 over one step, the guaranteed
+// integrator's enclosure). Every box mapped back by Lemma 1 (with the coordinates' error)
+// contains x(t_{k+1}), so their intersection does; its Lemma 1 image in basis j (with the
+// rounding of the forward map, as for z0) contains z_j(t_{k+1}), so the box of basis j may be
+// intersected with it before the next step. The tubes are intersected the same way (not fed
+// back). docs/soundness.md section 9.
+
+#include <lpvbox/integrator/integrator.hpp>
+#include <lpvbox/interval/interval_arithmetic.hpp>
+#include <lpvbox/interval/rounding.hpp>
+#include <lpvbox/predictor/polytopic_predictor.hpp>
+
+#include "numerical_checks.hpp"
+#include "prediction_detail.hpp"
+#include "rotating_run.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace lpvbox::detail {
+namespace {
+
+/// One basis of the run: its predictor, integrator and box, and the maps to and from x.
+struct Basis {
+  const MetzlerTransform* transform = nullptr;
+  bool changes = false;  // S != I: the maps round and carry the coordinates' error
+  Eigen::MatrixXd S_positive, S_negative, P_positive, P_negative;
+  std::optional<CoordinateError> error;
+  std::unique_ptr<PolytopicPredictor> predictor;  // static bases
+  std::unique_ptr<Integrator> own_integrator;      // all but the first basis
+  std::unique_ptr<RotatingRun> rotating;           // the rotating basis (issue 18)
+  Integrator* integrator = nullptr;
+  Eigen::VectorXd lower, upper, tube_lower, tube_upper;
+};
+
+double box_norm(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  return std::max(lower.cwiseAbs().maxCoeff(), upper.cwiseAbs().maxCoeff());
+}
+
+/// Lemma 1 (eq. Interval1) with the split P = P+ - P-, widened outward by `rows`(i) |box|_inf
+/// + underflow(8) (the rounding of the products and the coordinates' error).
+void map_box(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& negative,
+             const Eigen::VectorXd& rows, const Eigen::VectorXd& lower,
+             const Eigen::VectorXd& upper, Eigen::VectorXd& out_lower, Eigen::VectorXd& out_upper) {
+  out_lower.noalias() = positive * lower;
+  out_lower.noalias() -= negative * upper;
+  out_upper.noalias() = positive * upper;
+  out_upper.noalias() -= negative * lower;
+  const double norm = box_norm(lower, upper);
+  for (Eigen::Index i = 0; i < rows.size(); ++i) {
+    const double pad = rows(i) * norm + rounding::underflow(8);
+    out_lower(i) = rounding::down(out_lower(i) - pad);
+    out_upper(i) = rounding::up(out_upper(i) + pad);
+  }
+}
+
+}  // namespace
+
+Trajectory integrate_intersected(const std::vector<MetzlerTransform>& bases, const LpvSystem& system,
+                                 Aggregation aggregation, Integrator& first_integrator,
+                                 const Box& x0, double dt, Eigen::Index steps) {
+  LPVBOX_DEMAND(!bases.empty() && first_integrator.encloses_steps());
+  const Eigen::Index n = x0.size();
+  std::vector<Basis> runs(bases.size());
+  for (std::size_t j = 0; j < bases.size(); ++j) {
+    const MetzlerTransform& t = bases[j];
+    Basis& b = runs[j];
+    b.transform = &t;
+    b.changes = t.changes_coordinates();
+    if (j == 0) {
+      b.integrator = &first_integrator;
+    } else {
+      b.own_integrator = make_integrator(IntegratorKind::guaranteed, n);
+      b.integrator = b.own_integrator.get();
+    }
+    b.integrator->reset();
+    if (b.changes) {
+      const UncertainDynamics dynamics = t.apply(system.dynamics());
+      const Eigen::MatrixXd B = t.S_inverse * system.B();
+      Box z0 = multiply(t.S_inverse, x0);
+      require_finite_predictor_data(dynamics, B, z0, /*transformed=*/true);
+      b.error = coordinate_error(t, system);
+      b.S_positive = positive_part(t.S);
+      b.S_negative = negative_part(t.S);
+      b.P_positive = positive_part(t.S_inverse);
+      b.P_negative = negative_part(t.S_inverse);
+      // z0 = S^-1 x0 is rounded (pad_initial_z_box's widening, written for one box here).
+      const double norm = box_norm(x0.lower, x0.upper);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double pad = b.error->forward_rows(i) * norm + rounding::underflow(8);
+        z0.lower(i) = rounding::down(z0.lower(i) - pad);
+        z0.upper(i) = rounding::up(z0.upper(i) + pad);
+      }
+      b.lower = z0.lower;
+      b.upper = z0.upper;
+      if (t.is_time_varying()) {
+        b.rotating = std::make_unique<RotatingRun>(t, dynamics, B, system.input(), aggregation,
+                                                   &*b.error, *b.integrator, z0, dt, steps);
+      } else {
+        b.predictor = std::make_unique<PolytopicPredictor>(dynamics, B, system.input(), aggregation);
+        b.predictor->widen_for_model_error(b.error->state_rows, b.error->input_pad);
+      }
+    } else {
+      b.predictor = std::make_unique<PolytopicPredictor>(system.dynamics(), system.B(), system.input(),
+                                                         aggregation);
+      b.lower = x0.lower;
+      b.upper = x0.upper;
+    }
+    b.tube_lower.resize(n);
+    b.tube_upper.resize(n);
+  }
+
+  Trajectory out;
+  out.lower.resize(steps + 1, n);
+  out.upper.resize(steps + 1, n);
+  out.tube_lower.emplace(steps, n);
+  out.tube_upper.emplace(steps, n);
+  Eigen::VectorXd lower(n), upper(n), tube_lower(n), tube_upper(n), mapped_lower(n), mapped_upper(n);
+  // The rows at t_0: the intersection of the bases' initial boxes mapped back.
+  const auto intersect_back = [&](bool tube, Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
+    lo.setConstant(-std::numeric_limits<double>::infinity());
+    hi.setConstant(std::numeric_limits<double>::infinity());
+    for (const Basis& b : runs) {
+      const Eigen::VectorXd& bl = tube ? b.tube_lower : b.lower;
+      const Eigen::VectorXd& bu = tube ? b.tube_upper : b.upper;
+      if (b.changes) {
+        map_box(b.S_positive, b.S_negative, b.error->back_rows, bl, bu, mapped_lower, mapped_upper);
+      } else {
+        mapped_lower = bl;
+        mapped_upper = bu;
+      }
+      // A basis whose box overflowed bounds nothing (and its NaNs must not enter cwiseMax).
+      if (!mapped_lower.allFinite() || !mapped_upper.allFinite()) continue;
+      lo = lo.cwiseMax(mapped_lower);
+      hi = hi.cwiseMin(mapped_upper);
+    }
+  };
+  const auto feed_back = [&](Eigen::Index k) {
+    if (!lower.allFinite() || !upper.allFinite()) return;  // every basis overflowed
+    for (Basis& b : runs) {
+      if (b.changes) {
+        map_box(b.P_positive, b.P_negative, b.error->forward_rows, lower, upper, mapped_lower,
+                mapped_upper);
+        b.lower = b.lower.cwiseMax(mapped_lower);
+        b.upper = b.upper.cwiseMin(mapped_upper);
+        if (b.rotating) b.rotating->narrow(k, b.lower, b.upper);
+      } else {
+        b.lower = b.lower.cwiseMax(lower);
+        b.upper = b.upper.cwiseMin(upper);
+      }
+    }
+  };
+  intersect_back(false, lower, upper);
+  out.lower.row(0) = lower.transpose();
+  out.upper.row(0) = upper.transpose();
+  feed_back(0);
+  for (Eigen::Index k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    for (Basis& b : runs) {
+      if (b.rotating) {
+        b.rotating->step(k, b.lower, b.upper, &b.tube_lower, &b.tube_upper);
+      } else {
+        b.integrator->step_enclosed(*b.predictor, t, dt, b.lower, b.upper, b.tube_lower, b.tube_upper);
+      }
+    }
+    intersect_back(false, lower, upper);
+    intersect_back(true, tube_lower, tube_upper);
+    out.lower.row(k + 1) = lower.transpose();
+    out.upper.row(k + 1) = upper.transpose();
+    out.tube_lower->row(k) = tube_lower.transpose();
+    out.tube_upper->row(k) = tube_upper.transpose();
+    feed_back(k + 1);
+  }
+  return out;
+}
+
+}  // namespace lpvbox::detail

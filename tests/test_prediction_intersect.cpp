@@ -1,0 +1,166 @@
+// The novel method in several bases at once (src/prediction_intersect.cpp, issue 23): the
+// random static families against exact trajectories (over a thousand validate runs, extremal
+// runs included), never wider than the chosen basis alone, a closed form, which bases run, and
+// Euler in one basis.
+
+#include <lpvbox/errors.hpp>
+#include <lpvbox/examples.hpp>
+#include <lpvbox/io/model_reader.hpp>
+#include <lpvbox/prediction.hpp>
+#include <lpvbox/validation/random_systems.hpp>
+#include <lpvbox/validation/validate.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace lpvbox {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+/// The measurement's family (bench/measure_generic.cpp) on other seeds: Metzler, real and
+/// complex eigenvalues, every form, n = 2..8, constant and time-varying inputs, horizon 3 s.
+LpvSystem family_member(int s) {
+  validation::RandomSystemSpec spec;
+  spec.family = static_cast<validation::SystemFamily>(s % 3);
+  spec.form = static_cast<DynamicsForm>((s / 3) % 3);
+  spec.dimension = 2 + s % 7;
+  spec.time_varying_input = (s / 9) % 2 == 1;
+  LpvSystem system = validation::random_system(spec, 2300 + static_cast<std::uint64_t>(s));
+  system.horizon = 3.0;
+  return system;
+}
+
+TEST(IntersectedPrediction, RandomFamilyHasNoViolationInOverAThousandRuns) {
+  // 63 systems x (16 random runs + 2 extremal runs per state) exact trajectories, grid and
+  // tubes checked; most of the non-Metzler ones run in two bases or more.
+  long long runs = 0, violations = 0;
+  int intersected = 0;
+  for (int s = 0; s < 63; ++s) {
+    const LpvSystem system = family_member(s);
+    SCOPED_TRACE(system.name);
+    const Prediction p = predict(system);
+    if (!p.intersected_with.empty()) ++intersected;
+    validation::ValidationOptions options;
+    options.runs = 16;
+    options.seed = static_cast<std::uint64_t>(s) + 3;
+    options.extremal_runs = true;
+    const validation::ValidationReport report = validation::check_prediction(system, p, options);
+    EXPECT_EQ(report.violations, 0);
+    EXPECT_EQ(report.extremal_runs, 2 * system.state_dimension());
+    runs += report.runs;
+    violations += report.violations;
+  }
+  EXPECT_GE(runs, 1000);
+  EXPECT_EQ(violations, 0);
+  EXPECT_GE(intersected, 30);  // of the 42 non-Metzler centres
+}
+
+TEST(IntersectedPrediction, NeverWiderThanTheChosenBasisAlone) {
+  // The chosen basis runs in both, and the intersection only narrows its boxes; the
+  // guaranteed step from a smaller box gives a smaller box (up to its own tube search, whose
+  // rounding is far below this tolerance).
+  for (int s = 0; s < 42; ++s) {
+    const LpvSystem system = family_member(s);
+    SCOPED_TRACE(system.name);
+    PredictionOptions single;
+    single.coordinates = Coordinates::single;
+    const Prediction alone = predict(system, single);
+    const Prediction both = predict(system);
+    ASSERT_EQ(alone.transform->method, both.transform->method);
+    for (Eigen::Index k = 0; k <= alone.steps(); k += 10) {
+      for (Eigen::Index i = 0; i < system.state_dimension(); ++i) {
+        const double slack = 1e-9 * (1.0 + std::abs(alone.upper(k, i)) + std::abs(alone.lower(k, i)));
+        EXPECT_GE(both.lower(k, i), alone.lower(k, i) - slack) << "k " << k << " state " << i;
+        EXPECT_LE(both.upper(k, i), alone.upper(k, i) + slack) << "k " << k << " state " << i;
+      }
+    }
+  }
+}
+
+TEST(IntersectedPrediction, ContainsTheClosedFormOfANonMetzlerSystem) {
+  // A0 = [[-2, -1], [-1, -2]] (not Metzler) has the eigenvectors (1, 1) for -3 and (1, -1) for
+  // -1; no uncertainty, no input. From x(0) = c, x(t) = (c_1 + c_2)/2 e^{-3t} (1, 1) +
+  // (c_1 - c_2)/2 e^{-t} (1, -1) (by hand): linear in c, so the box hull at t of x(0) in
+  // [0.9, 1.1] x [-0.1, 0.1] is spanned by the four corners.
+  MatrixXd A0(2, 2);
+  A0 << -2.0, -1.0, -1.0, -2.0;
+  const Box x0(VectorXd((VectorXd(2) << 0.9, -0.1).finished()), VectorXd((VectorXd(2) << 1.1, 0.1).finished()));
+  LpvSystem system(UncertainDynamics::polytope(A0, {MatrixXd::Zero(2, 2)}), MatrixXd::Zero(2, 1),
+                   InputBounds::zero(1), x0);
+  PredictionOptions options;
+  options.horizon = 2.0;
+  options.dt = 0.01;
+  const Prediction p = predict(system, options);
+  EXPECT_FALSE(p.intersected_with.empty());
+  for (Eigen::Index k = 0; k <= p.steps(); k += 20) {
+    const double t = p.t(k);
+    double hull_lo[2] = {INFINITY, INFINITY}, hull_hi[2] = {-INFINITY, -INFINITY};
+    for (const double c1 : {0.9, 1.1}) {
+      for (const double c2 : {-0.1, 0.1}) {
+        const double slow = 0.5 * (c1 - c2) * std::exp(-t), fast = 0.5 * (c1 + c2) * std::exp(-3.0 * t);
+        const double x[2] = {fast + slow, fast - slow};
+        for (int i = 0; i < 2; ++i) {
+          // (The closed form's own rounding: a few ulps.)
+          EXPECT_LE(p.lower(k, i), x[i] + 1e-15) << "t " << t;
+          EXPECT_GE(p.upper(k, i), x[i] - 1e-15) << "t " << t;
+          hull_lo[i] = std::min(hull_lo[i], x[i]);
+          hull_hi[i] = std::max(hull_hi[i], x[i]);
+        }
+      }
+    }
+    // In the eigenvector basis the run is exact but for the step's error, and mapped back it
+    // is |V| e^{Dt} |V^-1| r against the hull's |V e^{Dt} V^-1| r: by hand their ratio is
+    // 1 + e^{-2t} <= 2 for r = (0.1, 0.1).
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_LE(p.upper(k, i) - p.lower(k, i), 2.0 * (hull_hi[i] - hull_lo[i]) + 1e-6) << "t " << t;
+    }
+  }
+}
+
+TEST(IntersectedPrediction, ReportsWhichBasesRan) {
+  const LpvSystem complex =
+      io::read_model_file(LPVBOX_SOURCE_DIR "/examples/models/complex-eigenvalues.json");
+  const Prediction p = predict(complex);
+  EXPECT_EQ(p.transform->method, TransformMethod::real_jordan);
+  ASSERT_EQ(p.intersected_with.size(), 2u);
+  EXPECT_EQ(p.intersected_with[0], TransformMethod::schur);
+  EXPECT_EQ(p.intersected_with[1], TransformMethod::rotating);
+  // Metzler: the identity alone (bit for bit as with one basis).
+  PredictionOptions single;
+  single.coordinates = Coordinates::single;
+  const Prediction metzler = predict(examples::motivating_example());
+  EXPECT_TRUE(metzler.intersected_with.empty());
+  EXPECT_EQ(metzler.upper, predict(examples::motivating_example(), single).upper);
+  EXPECT_TRUE(predict(complex, single).intersected_with.empty());
+}
+
+TEST(IntersectedPrediction, EulerRunsInOneBasis) {
+  // Euler's boxes are not sound, so they need not meet: intersect falls back to one basis.
+  const LpvSystem complex =
+      io::read_model_file(LPVBOX_SOURCE_DIR "/examples/models/complex-eigenvalues.json");
+  PredictionOptions euler;
+  euler.integrator = IntegratorKind::euler;
+  PredictionOptions euler_single = euler;
+  euler_single.coordinates = Coordinates::single;
+  const Prediction a = predict(complex, euler), b = predict(complex, euler_single);
+  EXPECT_TRUE(a.intersected_with.empty());
+  EXPECT_EQ(a.lower, b.lower);
+  EXPECT_EQ(a.upper, b.upper);
+}
+
+TEST(IntersectedPrediction, CoordinatesParseAndNameTheField) {
+  EXPECT_EQ(parse_coordinates("intersect"), Coordinates::intersect);
+  EXPECT_EQ(parse_coordinates("single"), Coordinates::single);
+  try {
+    parse_coordinates("both", "--coordinates");
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "--coordinates: expected one of intersect, single, got 'both'");
+  }
+}
+
+}  // namespace
+}  // namespace lpvbox
