@@ -86,6 +86,10 @@ lpvbox_set_warnings(measure_rotating)
 
 # Issue 18: one guaranteed step in rotating coordinates against the static one, n = 4 with 8
 # vertices, paired in one run (target ratio <= 2).
+add_executable(bench_coordinates bench_coordinates.cpp)
+target_link_libraries(bench_coordinates PRIVATE lpvbox::lpvbox benchmark::benchmark)
+lpvbox_set_warnings(bench_coordinates)
+
 add_executable(bench_rotating_step bench_rotating_step.cpp)
 target_link_libraries(bench_rotating_step PRIVATE lpvbox::lpvbox benchmark::benchmark)
 target_include_directories(bench_rotating_step PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the block norms

@@ -198,6 +198,7 @@ struct PredictionCache::Impl {
   struct Kept {
     IntegratorKind kind;
     Eigen::Index dimension;
+    int slot;
     std::unique_ptr<Integrator> integrator;
   };
   struct Bases {
@@ -253,11 +254,11 @@ std::shared_ptr<const std::vector<MetzlerTransform>> PredictionCache::intersecti
   return bases;
 }
 
-Integrator& PredictionCache::integrator(IntegratorKind kind, Eigen::Index dimension) {
+Integrator& PredictionCache::integrator(IntegratorKind kind, Eigen::Index dimension, int slot) {
   for (const Impl::Kept& k : impl_->integrators) {
-    if (k.kind == kind && k.dimension == dimension) return *k.integrator;
+    if (k.kind == kind && k.dimension == dimension && k.slot == slot) return *k.integrator;
   }
-  impl_->integrators.push_back({kind, dimension, detail::make_integrator(kind, dimension)});
+  impl_->integrators.push_back({kind, dimension, slot, detail::make_integrator(kind, dimension)});
   return *impl_->integrators.back().integrator;
 }
 
@@ -392,7 +393,17 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
     }
     const MetzlerTransform& transform = bases ? bases->front() : kept ? *kept : computed;
     if (bases && bases->size() > 1) {
-      run = detail::integrate_intersected(*bases, system, options.aggregation, *integrator,
+      std::vector<std::unique_ptr<Integrator>> fresh_extra;
+      std::vector<Integrator*> integrators{integrator};
+      for (std::size_t j = 1; j < bases->size(); ++j) {
+        if (cache != nullptr) {
+          integrators.push_back(&cache->integrator(options.integrator, n, static_cast<int>(j)));
+        } else {
+          fresh_extra.push_back(detail::make_integrator(options.integrator, n));
+          integrators.push_back(fresh_extra.back().get());
+        }
+      }
+      run = detail::integrate_intersected(*bases, system, options.aggregation, integrators,
                                           shifted_x0, p.dt, steps);
       for (std::size_t j = 1; j < bases->size(); ++j) p.intersected_with.push_back((*bases)[j].method);
     } else if (transform.changes_coordinates()) {

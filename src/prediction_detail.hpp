@@ -67,9 +67,9 @@ CoordinateError coordinate_error(const MetzlerTransform& transform, const LpvSys
 /// The novel method in every basis of `bases` at once (src/prediction_intersect.cpp, issue 23):
 /// the rows and tubes of x - x_c, each the intersection over the bases of their boxes mapped
 /// back by Lemma 1 (with the coordinates' error), fed back into every basis after each step.
-/// The guaranteed integrator only: `first_integrator` runs the first basis, fresh ones the others.
+/// The guaranteed integrator only: `integrators`[j] runs basis j (reset first).
 Trajectory integrate_intersected(const std::vector<MetzlerTransform>& bases, const LpvSystem& system,
-                                 Aggregation aggregation, Integrator& first_integrator,
+                                 Aggregation aggregation, const std::vector<Integrator*>& integrators,
                                  const Box& x0, double dt, Eigen::Index steps);
 
 /// Runs `predictor` from z0 over `steps` steps of `dt` and stores every row.

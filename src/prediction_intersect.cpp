@@ -35,7 +35,6 @@ struct Basis {
   Eigen::MatrixXd S_positive, S_negative, P_positive, P_negative;
   std::optional<CoordinateError> error;
   std::unique_ptr<PolytopicPredictor> predictor;  // static bases
-  std::unique_ptr<Integrator> own_integrator;      // all but the first basis
   std::unique_ptr<RotatingRun> rotating;           // the rotating basis (issue 18)
   Integrator* integrator = nullptr;
   Eigen::VectorXd lower, upper, tube_lower, tube_upper;
@@ -50,24 +49,30 @@ double box_norm(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
 void map_box(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& negative,
              const Eigen::VectorXd& rows, const Eigen::VectorXd& lower,
              const Eigen::VectorXd& upper, Eigen::VectorXd& out_lower, Eigen::VectorXd& out_upper) {
-  out_lower.noalias() = positive * lower;
-  out_lower.noalias() -= negative * upper;
-  out_upper.noalias() = positive * upper;
-  out_upper.noalias() -= negative * lower;
+  // Plain loops: at these sizes Eigen's matrix-vector kernels cost more than the products.
+  const Eigen::Index n = lower.size();
   const double norm = box_norm(lower, upper);
-  for (Eigen::Index i = 0; i < rows.size(); ++i) {
+  const double* p = positive.data();
+  const double* m = negative.data();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double lo = 0.0, hi = 0.0;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double pij = p[j * n + i], mij = m[j * n + i];  // column-major
+      lo += pij * lower(j) - mij * upper(j);
+      hi += pij * upper(j) - mij * lower(j);
+    }
     const double pad = rows(i) * norm + rounding::underflow(8);
-    out_lower(i) = rounding::down(out_lower(i) - pad);
-    out_upper(i) = rounding::up(out_upper(i) + pad);
+    out_lower(i) = rounding::down(lo - pad);
+    out_upper(i) = rounding::up(hi + pad);
   }
 }
 
 }  // namespace
 
 Trajectory integrate_intersected(const std::vector<MetzlerTransform>& bases, const LpvSystem& system,
-                                 Aggregation aggregation, Integrator& first_integrator,
+                                 Aggregation aggregation, const std::vector<Integrator*>& integrators,
                                  const Box& x0, double dt, Eigen::Index steps) {
-  LPVBOX_DEMAND(!bases.empty() && first_integrator.encloses_steps());
+  LPVBOX_DEMAND(!bases.empty() && integrators.size() == bases.size());
   const Eigen::Index n = x0.size();
   std::vector<Basis> runs(bases.size());
   for (std::size_t j = 0; j < bases.size(); ++j) {
@@ -75,12 +80,8 @@ Trajectory integrate_intersected(const std::vector<MetzlerTransform>& bases, con
     Basis& b = runs[j];
     b.transform = &t;
     b.changes = t.changes_coordinates();
-    if (j == 0) {
-      b.integrator = &first_integrator;
-    } else {
-      b.own_integrator = make_integrator(IntegratorKind::guaranteed, n);
-      b.integrator = b.own_integrator.get();
-    }
+    b.integrator = integrators[j];
+    LPVBOX_DEMAND(b.integrator->encloses_steps());
     b.integrator->reset();
     if (b.changes) {
       const UncertainDynamics dynamics = t.apply(system.dynamics());

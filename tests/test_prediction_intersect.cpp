@@ -125,9 +125,8 @@ TEST(IntersectedPrediction, ReportsWhichBasesRan) {
       io::read_model_file(LPVBOX_SOURCE_DIR "/examples/models/complex-eigenvalues.json");
   const Prediction p = predict(complex);
   EXPECT_EQ(p.transform->method, TransformMethod::real_jordan);
-  ASSERT_EQ(p.intersected_with.size(), 2u);
-  EXPECT_EQ(p.intersected_with[0], TransformMethod::schur);
-  EXPECT_EQ(p.intersected_with[1], TransformMethod::rotating);
+  ASSERT_EQ(p.intersected_with.size(), 1u);
+  EXPECT_EQ(p.intersected_with[0], TransformMethod::rotating);
   // Metzler: the identity alone (bit for bit as with one basis).
   PredictionOptions single;
   single.coordinates = Coordinates::single;

@@ -120,8 +120,9 @@ class PredictionCache {
   /// intersection_bases(A0, options), kept as metzler_transform() keeps its transforms.
   std::shared_ptr<const std::vector<MetzlerTransform>> intersection_bases(
       const Eigen::MatrixXd& A0, const TransformOptions& options = {});
-  /// The integrator of this kind and dimension, kept across calls (reset() it before a run).
-  Integrator& integrator(IntegratorKind kind, Eigen::Index dimension);
+  /// The integrator of this kind and dimension, kept across calls (reset() it before a run);
+  /// `slot` > 0 keeps further ones (a basis each, Coordinates::intersect).
+  Integrator& integrator(IntegratorKind kind, Eigen::Index dimension, int slot = 0);
 
  private:
   struct Impl;

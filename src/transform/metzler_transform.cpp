@@ -376,6 +376,15 @@ std::vector<MetzlerTransform> intersection_bases(const Eigen::MatrixXd& A0,
        {TransformMethod::split, TransformMethod::eigen, TransformMethod::real_jordan,
         TransformMethod::schur, TransformMethod::rotating}) {
     if (method == first || (method == TransformMethod::rotating && !options.time_varying)) continue;
+    // The Schur basis stands in for an eigenbasis that is missing or ill-conditioned (cond(S) >
+    // 10): beside a well-conditioned one it adds nothing measurable (docs/benchmarks.md).
+    if (method == TransformMethod::schur &&
+        std::any_of(bases.begin(), bases.end(), [](const MetzlerTransform& t) {
+          return (t.method == TransformMethod::eigen || t.method == TransformMethod::real_jordan) &&
+                 t.condition_number <= 10.0;
+        })) {
+      continue;
+    }
     Candidate c = build(A0, method, options);
     if (!c.transform || !detail::is_finite(*c.transform) ||
         !(c.transform->symmetric_mode_abscissa < 0.0)) {

@@ -254,22 +254,30 @@ TEST(MetzlerTransform, SchurBasisBringsEachPairToItsRotationBlock) {
 
 TEST(MetzlerTransform, IntersectionBasesAreTheStableCandidates) {
   // Metzler: the identity alone. Real eigenvalues -1, -3 with a stable split (M + N =
-  // [[-2, 1], [1, -2]], abscissa -1): split, eigen and schur, the rule's choice first.
+  // [[-2, 1], [1, -2]], abscissa -1) and an orthogonal eigenbasis: split and eigen, the rule's
+  // choice first (the Schur basis only stands in for an ill-conditioned eigenbasis).
   EXPECT_EQ(intersection_bases(mat2(-2.0, 1.0, 0.5, -3.0)).size(), 1u);
   const MatrixXd real_A0 = mat2(-2.0, -1.0, -1.0, -2.0);
   const auto real = intersection_bases(real_A0);
-  ASSERT_EQ(real.size(), 3u);
+  ASSERT_EQ(real.size(), 2u);
   EXPECT_EQ(real[0].method, choose_metzler_transform(real_A0).method);
-  std::vector<TransformMethod> real_methods{real[0].method, real[1].method, real[2].method};
+  std::vector<TransformMethod> real_methods{real[0].method, real[1].method};
   std::sort(real_methods.begin(), real_methods.end());
-  EXPECT_EQ(real_methods, (std::vector<TransformMethod>{TransformMethod::eigen, TransformMethod::split,
-                                                        TransformMethod::schur}));
+  EXPECT_EQ(real_methods, (std::vector<TransformMethod>{TransformMethod::eigen, TransformMethod::split}));
+  // [[-1, -20], [0, -2]] = V diag(-1, -2) V^-1 with V = [[1, 1], [0, 0.05]] (by hand): the
+  // eigenbasis has cond(S) ~ 40 > 10, so the Schur basis joins.
+  const auto skewed = intersection_bases(mat2(-1.0, -20.0, 0.0, -2.0));
+  std::vector<TransformMethod> skewed_methods;
+  for (const auto& t : skewed) skewed_methods.push_back(t.method);
+  std::sort(skewed_methods.begin(), skewed_methods.end());
+  EXPECT_EQ(skewed_methods, (std::vector<TransformMethod>{TransformMethod::eigen, TransformMethod::split,
+                                                          TransformMethod::schur}));
   // [[-0.5, 2], [-5, -5.5]]: eigenvalues -3 +- 1.94i (by hand: mean -3, half-difference 2.5,
   // product of the off-diagonals -10), so a + |b| = -1.06 < 0 while the split's symmetric mode
   // -3 + sqrt(2.5^2 + 10) = 1.03 > 0.
   const MatrixXd A0 = mat2(-0.5, 2.0, -5.0, -5.5);
   const auto pair = intersection_bases(A0);
-  ASSERT_EQ(pair.size(), 3u);
+  ASSERT_EQ(pair.size(), 2u);
   EXPECT_EQ(pair[0].method, choose_metzler_transform(A0).method);
   std::vector<TransformMethod> methods;
   for (const auto& t : pair) {
@@ -277,12 +285,11 @@ TEST(MetzlerTransform, IntersectionBasesAreTheStableCandidates) {
     EXPECT_LT(t.symmetric_mode_abscissa, 0.0);
   }
   std::sort(methods.begin(), methods.end());
-  EXPECT_EQ(methods, (std::vector<TransformMethod>{TransformMethod::real_jordan,
-                                                   TransformMethod::rotating, TransformMethod::schur}));
+  EXPECT_EQ(methods, (std::vector<TransformMethod>{TransformMethod::real_jordan, TransformMethod::rotating}));
   // Without time-varying coordinates, no rotating basis.
   TransformOptions fixed;
   fixed.time_varying = false;
-  EXPECT_EQ(intersection_bases(A0, fixed).size(), 2u);
+  EXPECT_EQ(intersection_bases(A0, fixed).size(), 1u);
 }
 
 TEST(MetzlerTransform, RejectsANonSquareCentre) {
