@@ -70,6 +70,22 @@ def test_oscillatory_example_rotating():
     assert lpvbox.certify(system).feasible
 
 
+def test_complex_example_intersected():
+    system = lpvbox.load_model(SOURCE_DIR / "examples" / "models" / "complex-eigenvalues.json")
+    bases = [b.method for b in lpvbox.intersection_bases(system)]
+    assert bases == ["real-jordan", "rotating"]
+    both = lpvbox.predict(system)
+    alone = lpvbox.predict(system, coordinates="single")
+    assert both.transform.method == "real-jordan"
+    assert both.intersected_with == ["rotating"]
+    assert alone.intersected_with == []
+    slack = 1e-9 * (1.0 + np.abs(alone.lower) + np.abs(alone.upper))
+    assert np.all(both.lower >= alone.lower - slack)
+    assert np.all(both.upper <= alone.upper + slack)
+    with pytest.raises(ValueError, match="coordinates: expected one of intersect, single, got 'both'"):
+        lpvbox.predict(system, coordinates="both")
+
+
 def test_vehicle_size_system():
     system = vehicle_system()
     p = lpvbox.predict(system, method="novel", dt=0.01, horizon=2.0)

@@ -546,6 +546,7 @@ std::string validation_to_json(const ValidationReport& report) {
   out["tube_violations"] = report.tube_violations;
   out["violating_runs"] = report.violating_runs;
   out["hold_runs"] = report.hold_runs;
+  out["extremal_runs"] = report.extremal_runs;
   out["checked_points"] = report.checked_points;
   out["checked_tube_points"] = report.checked_tube_points;
   out["tolerance"] = report.tolerance;

@@ -421,6 +421,29 @@ expect_python "oscillatory example: certified through the dominating predictor" 
 d = json.load(open(path))
 assert d["feasible"] is True, d'
 
+# Several bases at once (issue 23): the complex-eigenvalue model's stable bases are the real
+# Jordan one and the rotating one; the default intersects them, --coordinates single does not.
+cp "$SOURCE_DIR/examples/models/complex-eigenvalues.json" complex.json
+expect_exit 0 transform complex.json
+expect_python "complex A0: transform lists the further basis predict intersects" "$OUT" '
+d = json.load(open(path))
+assert d["method"] == "real-jordan" and d["intersected_with"] == ["rotating"], d'
+expect_exit 0 predict complex.json --output both.json
+expect_exit 0 predict complex.json --coordinates single --output alone.json
+expect_python_files "--coordinates intersect (default) is reported and nowhere wider than single" '
+both, alone = (json.load(open(p)) for p in paths)
+assert both["transform"]["intersected_with"] == ["rotating"], both["transform"]
+assert "intersected_with" not in alone["transform"], alone["transform"]
+for key, sign in (("lower", 1), ("upper", -1)):
+    for rb, ra in zip(both[key], alone[key]):
+        assert all(sign * (b - a) >= -1e-9 * (1 + abs(a)) for b, a in zip(rb, ra)), (rb, ra)' both.json alone.json
+expect_exit 2 predict complex.json --coordinates both
+expect_stderr_matches 'coordinates' "--coordinates both: the message names the option"
+expect_exit 0 validate complex.json --runs 20 --extremal-runs
+expect_python "validate --extremal-runs adds two runs per state" "$OUT" '
+d = json.load(open(path))
+assert d["violations"] == 0 and d["runs"] == 24 and d["extremal_runs"] == 4, d'
+
 expect_exit 3 transform defective.json
 expect_stderr_matches 'What to try' "defective A0 with an unstable split: stderr says what to try"
 expect_stderr_matches 'Metzler' "defective A0: stderr gives the reason"

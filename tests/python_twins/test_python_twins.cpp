@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include <string>
+#include <vector>
 #include <cmath>
 #include <vector>
 
@@ -110,6 +111,38 @@ TEST(PythonTwins, test_oscillatory_example_rotating) {
   EXPECT_LT(p.upper(k, 0) - p.lower(k, 0), 1.08);
   EXPECT_LT(p.upper(k, 1) - p.lower(k, 1), 1.08);
   EXPECT_TRUE(certify(system).feasible);
+}
+
+TEST(PythonTwins, test_complex_example_intersected) {
+  // examples/models/complex-eigenvalues.json: the stable bases are the real Jordan one (chosen)
+  // and the rotating one; the default runs both and is nowhere wider than the chosen alone.
+  const LpvSystem system =
+      io::read_model_file(LPVBOX_SOURCE_DIR "/examples/models/complex-eigenvalues.json");
+  const std::vector<MetzlerTransform> bases = intersection_bases(system.dynamics().A0());
+  ASSERT_EQ(bases.size(), 2u);
+  EXPECT_EQ(to_string(bases[0].method), "real-jordan");
+  EXPECT_EQ(to_string(bases[1].method), "rotating");
+  const Prediction both = predict(system);
+  PredictionOptions single;
+  single.coordinates = Coordinates::single;
+  const Prediction alone = predict(system, single);
+  EXPECT_EQ(to_string(both.transform->method), "real-jordan");
+  ASSERT_EQ(both.intersected_with.size(), 1u);
+  EXPECT_EQ(to_string(both.intersected_with[0]), "rotating");
+  EXPECT_TRUE(alone.intersected_with.empty());
+  for (Eigen::Index k = 0; k <= alone.steps(); ++k) {
+    for (Eigen::Index i = 0; i < alone.lower.cols(); ++i) {
+      const double slack = 1e-9 * (1.0 + std::abs(alone.lower(k, i)) + std::abs(alone.upper(k, i)));
+      EXPECT_GE(both.lower(k, i), alone.lower(k, i) - slack);
+      EXPECT_LE(both.upper(k, i), alone.upper(k, i) + slack);
+    }
+  }
+  try {
+    parse_coordinates("both", "PredictionOptions::coordinates");
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected one of intersect, single, got 'both'"), std::string::npos);
+  }
 }
 
 TEST(PythonTwins, test_vehicle_size_system) {
