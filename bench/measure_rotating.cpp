@@ -9,7 +9,9 @@
 ///     horizon (predicted width / sampled hull), its distribution.
 /// Prints tables (docs/benchmarks.md); not a Google Benchmark program, not run in CI.
 ///
-/// Usage: measure_rotating [SEEDS_PER_DIMENSION [RUNS]]   (defaults 40 and 100)
+/// With `extremal`, the family's validations add the extremal runs (two per state, issue 23).
+///
+/// Usage: measure_rotating [SEEDS_PER_DIMENSION [RUNS [extremal]]]   (defaults 40 and 100)
 
 #include <lpvbox/integrator/guaranteed_integrator.hpp>
 #include <lpvbox/interval/interval_arithmetic.hpp>
@@ -24,6 +26,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 namespace {
@@ -69,6 +72,7 @@ double quantile(std::vector<double> v, double q) {
 int main(int argc, char** argv) {
   const int seeds = argc > 1 ? std::atoi(argv[1]) : 40;
   const int runs = argc > 2 ? std::atoi(argv[2]) : 100;
+  const bool extremal = argc > 3 && std::string(argv[3]) == "extremal";
 
   // 1. The example.
   const lpvbox::LpvSystem example =
@@ -123,6 +127,7 @@ int main(int argc, char** argv) {
       lpvbox::validation::ValidationOptions o;
       o.runs = runs;
       o.seed = static_cast<std::uint64_t>(s) + 1;
+      o.extremal_runs = extremal;
       const auto rep = lpvbox::validation::validate(system, {}, o);
       violations += rep.violations;
       for (Eigen::Index i = 0; i < rep.final_width_ratio.size(); ++i) {
