@@ -8,6 +8,7 @@
 #include <lpvbox/predictor/polytopic_predictor.hpp>
 
 #include "novel_path.hpp"
+#include "transform/intersection_bases.hpp"
 #include "numerical_checks.hpp"
 #include "prediction_detail.hpp"
 #include "shared_memo.hpp"
@@ -382,14 +383,21 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
     std::shared_ptr<const MetzlerTransform> kept;
     MetzlerTransform computed;
     const Eigen::MatrixXd& A0 = system.dynamics().A0();
-    if (intersect) {
-      bases = cache != nullptr ? cache->intersection_bases(A0, options.transform)
-                               : std::make_shared<const std::vector<MetzlerTransform>>(
-                                     intersection_bases(A0, options.transform));
+    if (intersect && cache != nullptr) {
+      bases = cache->intersection_bases(A0, options.transform);
     } else if (cache != nullptr) {
       kept = cache->metzler_transform(A0, options.transform);
     } else {
+      // Without a cache the further bases are built only where they apply (no copy of the
+      // chosen transform for a Metzler A0: predict() stays as cheap as with one basis).
       computed = choose_metzler_transform(A0, options.transform);
+      if (intersect) {
+        std::vector<MetzlerTransform> further = detail::further_bases(A0, computed, options.transform);
+        if (!further.empty()) {
+          further.insert(further.begin(), computed);
+          bases = std::make_shared<const std::vector<MetzlerTransform>>(std::move(further));
+        }
+      }
     }
     const MetzlerTransform& transform = bases ? bases->front() : kept ? *kept : computed;
     if (bases && bases->size() > 1) {
@@ -442,7 +450,11 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
                                          options.aggregation);
       run = detail::integrate(predictor, *integrator, shifted_x0, p.dt, steps);
     }
-    p.transform = transform;
+    if (bases || kept) {
+      p.transform = transform;
+    } else {
+      p.transform = std::move(computed);
+    }
   }
   p.lower = std::move(run.lower);
   p.upper = std::move(run.upper);

@@ -5,6 +5,7 @@
 #include "../numerics/condition_number.hpp"
 #include "../numerics/spectral_abscissa.hpp"
 #include "../numerical_checks.hpp"
+#include "intersection_bases.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -364,25 +365,26 @@ MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
   throw NumericalError(message);
 }
 
-std::vector<MetzlerTransform> intersection_bases(const Eigen::MatrixXd& A0,
-                                                 const TransformOptions& options) {
-  std::vector<MetzlerTransform> bases{choose_metzler_transform(A0, options)};
-  const MetzlerTransform& chosen = bases.front();
+namespace detail {
+
+std::vector<MetzlerTransform> further_bases(const Eigen::MatrixXd& A0, const MetzlerTransform& chosen,
+                                            const TransformOptions& options) {
+  std::vector<MetzlerTransform> bases;
   if (chosen.method == TransformMethod::identity || !(chosen.symmetric_mode_abscissa < 0.0)) {
     return bases;
   }
-  const TransformMethod first = chosen.method;
   for (const TransformMethod method :
        {TransformMethod::split, TransformMethod::eigen, TransformMethod::real_jordan,
         TransformMethod::schur, TransformMethod::rotating}) {
-    if (method == first || (method == TransformMethod::rotating && !options.time_varying)) continue;
+    if (method == chosen.method || (method == TransformMethod::rotating && !options.time_varying)) continue;
     // The Schur basis stands in for an eigenbasis that is missing or ill-conditioned (cond(S) >
     // 10): beside a well-conditioned one it adds nothing measurable (docs/benchmarks.md).
+    const auto good_eigenbasis = [](const MetzlerTransform& t) {
+      return (t.method == TransformMethod::eigen || t.method == TransformMethod::real_jordan) &&
+             t.condition_number <= 10.0;
+    };
     if (method == TransformMethod::schur &&
-        std::any_of(bases.begin(), bases.end(), [](const MetzlerTransform& t) {
-          return (t.method == TransformMethod::eigen || t.method == TransformMethod::real_jordan) &&
-                 t.condition_number <= 10.0;
-        })) {
+        (good_eigenbasis(chosen) || std::any_of(bases.begin(), bases.end(), good_eigenbasis))) {
       continue;
     }
     Candidate c = build(A0, method, options);
@@ -396,6 +398,16 @@ std::vector<MetzlerTransform> intersection_bases(const Eigen::MatrixXd& A0,
                              ", cond(S) = " + format_number(c.transform->condition_number) + ")";
     bases.push_back(*std::move(c.transform));
   }
+  return bases;
+}
+
+}  // namespace detail
+
+std::vector<MetzlerTransform> intersection_bases(const Eigen::MatrixXd& A0,
+                                                 const TransformOptions& options) {
+  std::vector<MetzlerTransform> bases{choose_metzler_transform(A0, options)};
+  std::vector<MetzlerTransform> further = detail::further_bases(A0, bases.front(), options);
+  for (MetzlerTransform& t : further) bases.push_back(std::move(t));
   return bases;
 }
 
