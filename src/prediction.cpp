@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,11 +41,12 @@ Enum parse_enum(std::string_view text, std::string_view field, const Enum (&valu
 
 namespace detail {
 
-CoordinateError coordinate_error(const MetzlerTransform& transform, const LpvSystem& system) {
+CoordinateError coordinate_error(const MetzlerTransform& transform, const LpvSystem& system,
+                                 const UncertainDynamics* dynamics) {
   const Eigen::Index n = transform.S.rows();
   const detail::TransformError own =
       detail::transform_error(transform, detail::ill_conditioned_hint);
-  const UncertainDynamics& d = system.dynamics();
+  const UncertainDynamics& d = dynamics != nullptr ? *dynamics : system.dynamics();
   Eigen::MatrixXd A_abs = d.hull().lower.cwiseAbs().cwiseMax(d.hull().upper.cwiseAbs());
   if (!d.vertices().empty()) {
     Eigen::MatrixXd vertex_abs = Eigen::MatrixXd::Zero(n, n);
@@ -59,6 +61,27 @@ CoordinateError coordinate_error(const MetzlerTransform& transform, const LpvSys
   for (Eigen::Index k = 0; k < upper.cols(); ++k)
     d_max = std::max(d_max, upper.col(k).cwiseAbs().maxCoeff());
   return detail::coordinate_error(transform, own, A_abs, system.B().cwiseAbs(), d_max);
+}
+
+std::optional<Recentred> recentred_at_centroid(const UncertainDynamics& dynamics) {
+  if (dynamics.form() == DynamicsForm::interval || dynamics.vertices().empty()) return std::nullopt;
+  const std::vector<Eigen::MatrixXd>& vertices = dynamics.vertices();
+  Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(dynamics.A0().rows(), dynamics.A0().cols());
+  for (const Eigen::MatrixXd& v : vertices) mean += v;
+  mean /= static_cast<double>(vertices.size());  // any matrix: it cancels exactly
+  if (mean.isZero(0.0)) return std::nullopt;
+  Eigen::MatrixXd centre = dynamics.A0() + mean;
+  std::vector<Eigen::MatrixXd> moved;
+  Eigen::MatrixXd largest = Eigen::MatrixXd::Zero(centre.rows(), centre.cols());
+  for (const Eigen::MatrixXd& v : vertices) {
+    moved.push_back(v - mean);
+    largest = largest.cwiseMax(moved.back().cwiseAbs());
+  }
+  // Each of the two sums is rounded once: fl(a + b) = (a + b)(1 + e), |e| <= u, so the
+  // computed vertex is within u/(1 - u) (|A_c| + |Delta A_i'|) of the exact one; 2u covers it
+  // (additions are exact in the subnormal range, so no underflow term).
+  Eigen::MatrixXd error = (2.0 * rounding::unit) * (centre.cwiseAbs() + largest);
+  return Recentred{UncertainDynamics::polytope(std::move(centre), std::move(moved)), std::move(error)};
 }
 
 void map_rows(const Eigen::MatrixXd& S, const TimeSeries& z_lower, const TimeSeries& z_upper,
@@ -379,17 +402,21 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
     // need not intersect) the bases come with the chosen one first.
     const bool intersect =
         options.coordinates == Coordinates::intersect && options.integrator == IntegratorKind::guaranteed;
-    std::shared_ptr<const std::vector<MetzlerTransform>> bases;
+    std::shared_ptr<const std::vector<MetzlerTransform>> bases, centred_bases;
     std::shared_ptr<const MetzlerTransform> kept;
     MetzlerTransform computed;
     const Eigen::MatrixXd& A0 = system.dynamics().A0();
+    // The polytope about its centroid as a second decomposition (issue 23): A0 may be far from
+    // the middle of the set (a vertex, or outside it), which the vertex term then pays for.
+    std::optional<detail::Recentred> centred;
+    if (intersect) centred = detail::recentred_at_centroid(system.dynamics());
     if (intersect && cache != nullptr) {
       bases = cache->intersection_bases(A0, options.transform);
     } else if (cache != nullptr) {
       kept = cache->metzler_transform(A0, options.transform);
     } else {
       // Without a cache the further bases are built only where they apply (no copy of the
-      // chosen transform for a Metzler A0: predict() stays as cheap as with one basis).
+      // chosen transform when it runs alone: predict() stays as cheap as with one basis).
       computed = choose_metzler_transform(A0, options.transform);
       if (intersect) {
         std::vector<MetzlerTransform> further = detail::further_bases(A0, computed, options.transform);
@@ -399,11 +426,33 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
         }
       }
     }
+    if (centred) {
+      const Eigen::MatrixXd& centre = centred->dynamics.A0();
+      centred_bases = cache != nullptr ? cache->intersection_bases(centre, options.transform)
+                                       : std::make_shared<const std::vector<MetzlerTransform>>(
+                                             intersection_bases(centre, options.transform));
+      if (!bases) {
+        bases = std::make_shared<const std::vector<MetzlerTransform>>(1, computed);
+      }
+    }
     const MetzlerTransform& transform = bases ? bases->front() : kept ? *kept : computed;
-    if (bases && bases->size() > 1) {
+    if (bases && (bases->size() > 1 || centred_bases)) {
+      // The model's own bases, then those of the centroid's decomposition; beside the
+      // centroid's, the model's own further bases changed no measured width, so only its
+      // chosen one runs then (which keeps the result within the one-basis prediction).
+      std::vector<detail::IntersectionBasis> runs;
+      for (const MetzlerTransform& t : *bases) {
+        runs.push_back({&t, nullptr, nullptr});
+        if (centred_bases) break;
+      }
+      if (centred_bases) {
+        for (const MetzlerTransform& t : *centred_bases) {
+          runs.push_back({&t, &centred->dynamics, &centred->model_error});
+        }
+      }
       std::vector<std::unique_ptr<Integrator>> fresh_extra;
       std::vector<Integrator*> integrators{integrator};
-      for (std::size_t j = 1; j < bases->size(); ++j) {
+      for (std::size_t j = 1; j < runs.size(); ++j) {
         if (cache != nullptr) {
           integrators.push_back(&cache->integrator(options.integrator, n, static_cast<int>(j)));
         } else {
@@ -411,9 +460,10 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
           integrators.push_back(fresh_extra.back().get());
         }
       }
-      run = detail::integrate_intersected(*bases, system, options.aggregation, integrators,
+      run = detail::integrate_intersected(runs, system, options.aggregation, integrators,
                                           shifted_x0, p.dt, steps);
-      for (std::size_t j = 1; j < bases->size(); ++j) p.intersected_with.push_back((*bases)[j].method);
+      for (std::size_t j = 1; j < runs.size(); ++j) p.intersected_with.push_back(runs[j].transform->method);
+      p.recentred = centred_bases != nullptr;
     } else if (transform.changes_coordinates()) {
       // z = S^-1 (x - x_c): A0, every Delta A_i and B are transformed; the initial box by
       // eq. (Interval1), which is exact for each coordinate (mapping two corners is not).

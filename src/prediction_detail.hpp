@@ -61,14 +61,37 @@ CoordinateError coordinate_error(const MetzlerTransform& transform, const Transf
                                  double d_max);
 
 /// coordinate_error() for one system: |A(theta)| <= |A0| + max_i |Delta A_i| elementwise (or the
-/// hull's for the interval form), and the largest |d| of its input samples.
-CoordinateError coordinate_error(const MetzlerTransform& transform, const LpvSystem& system);
+/// hull's for the interval form), and the largest |d| of its input samples; with `dynamics`,
+/// for that decomposition of the system's admissible set instead of the system's own.
+CoordinateError coordinate_error(const MetzlerTransform& transform, const LpvSystem& system,
+                                 const UncertainDynamics* dynamics = nullptr);
 
-/// The novel method in every basis of `bases` at once (src/prediction_intersect.cpp, issue 23):
+/// The polytope (or affine form) about its centroid (issue 23): \f$A_c = A_0 + \bar{\Delta}\f$,
+/// \f$\Delta A_i' = \Delta A_i - \bar{\Delta}\f$, \f$\bar{\Delta}\f$ the mean vertex, the same set
+/// for \f$\lambda\f$ in the simplex; `model_error` bounds, entrywise, what the rounding of the
+/// two sums moves each vertex: \f$|(A_c + \Delta A_i') - (A_0 + \Delta A_i)| \le\f$ 2u
+/// \f$(|A_c| + |\Delta A_i'|)\f$, maximised over i.
+struct Recentred {
+  UncertainDynamics dynamics;
+  Eigen::MatrixXd model_error;
+};
+/// std::nullopt for the interval form and when the mean vertex is 0 (nothing moves).
+std::optional<Recentred> recentred_at_centroid(const UncertainDynamics& dynamics);
+
+/// One basis of an intersected run: a change of coordinates of one decomposition of the
+/// admissible set (the model's, or the recentred one with its model error).
+struct IntersectionBasis {
+  const MetzlerTransform* transform = nullptr;
+  const UncertainDynamics* dynamics = nullptr;   ///< null: the system's own
+  const Eigen::MatrixXd* model_error = nullptr;  ///< entrywise bound of A(theta) - its matrix
+};
+
+/// The novel method in every basis of `bases` at once (src/prediction_intersect.cpp, issue 23),
+/// each on its decomposition of the admissible set:
 /// the rows and tubes of x - x_c, each the intersection over the bases of their boxes mapped
 /// back by Lemma 1 (with the coordinates' error), fed back into every basis after each step.
 /// The guaranteed integrator only: `integrators`[j] runs basis j (reset first).
-Trajectory integrate_intersected(const std::vector<MetzlerTransform>& bases, const LpvSystem& system,
+Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, const LpvSystem& system,
                                  Aggregation aggregation, const std::vector<Integrator*>& integrators,
                                  const Box& x0, double dt, Eigen::Index steps);
 

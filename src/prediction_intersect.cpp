@@ -15,6 +15,7 @@
 #include <lpvbox/interval/rounding.hpp>
 #include <lpvbox/predictor/polytopic_predictor.hpp>
 
+#include "novel_path.hpp"
 #include "numerical_checks.hpp"
 #include "prediction_detail.hpp"
 #include "rotating_run.hpp"
@@ -69,14 +70,16 @@ void map_box(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& negative,
 
 }  // namespace
 
-Trajectory integrate_intersected(const std::vector<MetzlerTransform>& bases, const LpvSystem& system,
+Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, const LpvSystem& system,
                                  Aggregation aggregation, const std::vector<Integrator*>& integrators,
                                  const Box& x0, double dt, Eigen::Index steps) {
   LPVBOX_DEMAND(!bases.empty() && integrators.size() == bases.size());
   const Eigen::Index n = x0.size();
   std::vector<Basis> runs(bases.size());
   for (std::size_t j = 0; j < bases.size(); ++j) {
-    const MetzlerTransform& t = bases[j];
+    const MetzlerTransform& t = *bases[j].transform;
+    const UncertainDynamics& own = bases[j].dynamics != nullptr ? *bases[j].dynamics : system.dynamics();
+    const Eigen::MatrixXd* model_error = bases[j].model_error;
     Basis& b = runs[j];
     b.transform = &t;
     b.changes = t.changes_coordinates();
@@ -84,11 +87,20 @@ Trajectory integrate_intersected(const std::vector<MetzlerTransform>& bases, con
     LPVBOX_DEMAND(b.integrator->encloses_steps());
     b.integrator->reset();
     if (b.changes) {
-      const UncertainDynamics dynamics = t.apply(system.dynamics());
+      const UncertainDynamics dynamics = t.apply(own);
       const Eigen::MatrixXd B = t.S_inverse * system.B();
       Box z0 = multiply(t.S_inverse, x0);
       require_finite_predictor_data(dynamics, B, z0, /*transformed=*/true);
-      b.error = coordinate_error(t, system);
+      b.error = coordinate_error(t, system, &own);
+      if (model_error != nullptr) {
+        // A(theta) = (this decomposition's matrix) + E, |E| <= model_error: in z, P E Q with
+        // |Q| <= |S| + delta (section 5), a row pad per ||z||_inf.
+        const TransformError te = transform_error(t, ill_conditioned_hint);
+        const Eigen::MatrixXd PE = t.S_inverse.cwiseAbs() * *model_error;
+        b.error->state_rows +=
+            ((PE * t.S.cwiseAbs()).rowwise().sum() + te.delta * static_cast<double>(n) * PE.rowwise().sum()) *
+            (1.0 + 1e-10);
+      }
       b.S_positive = positive_part(t.S);
       b.S_negative = negative_part(t.S);
       b.P_positive = positive_part(t.S_inverse);
@@ -110,8 +122,11 @@ Trajectory integrate_intersected(const std::vector<MetzlerTransform>& bases, con
         b.predictor->widen_for_model_error(b.error->state_rows, b.error->input_pad);
       }
     } else {
-      b.predictor = std::make_unique<PolytopicPredictor>(system.dynamics(), system.B(), system.input(),
-                                                         aggregation);
+      b.predictor = std::make_unique<PolytopicPredictor>(own, system.B(), system.input(), aggregation);
+      if (model_error != nullptr) {
+        b.predictor->widen_for_model_error(model_error->rowwise().sum() * (1.0 + 1e-10),
+                                           Eigen::VectorXd::Zero(n));
+      }
       b.lower = x0.lower;
       b.upper = x0.upper;
     }

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace lpvbox {
 namespace {
@@ -127,13 +128,60 @@ TEST(IntersectedPrediction, ReportsWhichBasesRan) {
   EXPECT_EQ(p.transform->method, TransformMethod::real_jordan);
   ASSERT_EQ(p.intersected_with.size(), 1u);
   EXPECT_EQ(p.intersected_with[0], TransformMethod::rotating);
-  // Metzler: the identity alone (bit for bit as with one basis).
+  // The motivating example is Metzler and its A0 a vertex: the identity on the model's A0 and,
+  // about the centroid, the identity again (never wider than the one basis).
   PredictionOptions single;
   single.coordinates = Coordinates::single;
   const Prediction metzler = predict(examples::motivating_example());
-  EXPECT_TRUE(metzler.intersected_with.empty());
-  EXPECT_EQ(metzler.upper, predict(examples::motivating_example(), single).upper);
-  EXPECT_TRUE(predict(complex, single).intersected_with.empty());
+  const Prediction metzler_alone = predict(examples::motivating_example(), single);
+  EXPECT_TRUE(metzler.recentred);
+  EXPECT_EQ(metzler.intersected_with, (std::vector<TransformMethod>{TransformMethod::identity}));
+  EXPECT_TRUE((metzler.upper.array() <= metzler_alone.upper.array() + 1e-12).all());
+  EXPECT_TRUE((metzler.lower.array() >= metzler_alone.lower.array() - 1e-12).all());
+  const Prediction complex_alone = predict(complex, single);
+  EXPECT_TRUE(complex_alone.intersected_with.empty());
+  EXPECT_FALSE(complex_alone.recentred);
+}
+
+TEST(IntersectedPrediction, AOneVertexPolytopeIsPredictedAsItsOneMatrix) {
+  // A0 = -2 I (Metzler) and the one vertex Delta A = [[0, -1], [-1, 0]]: lambda = 1 always, so
+  // the system is x' = [[-2, -1], [-1, -2]] x exactly, with the closed form of
+  // ContainsTheClosedFormOfANonMetzlerSystem. About its centroid the vertex term vanishes (up
+  // to the recentring's rounding) and the eigenbasis of that matrix runs: within the same 2x of
+  // the hull, which the model's own A0 with the vertex as uncertainty is far from.
+  const MatrixXd A0 = -2.0 * MatrixXd::Identity(2, 2);
+  MatrixXd dA(2, 2);
+  dA << 0.0, -1.0, -1.0, 0.0;
+  const Box x0(VectorXd((VectorXd(2) << 0.9, -0.1).finished()), VectorXd((VectorXd(2) << 1.1, 0.1).finished()));
+  LpvSystem system(UncertainDynamics::polytope(A0, {dA}), MatrixXd::Zero(2, 1), InputBounds::zero(1), x0);
+  PredictionOptions options;
+  options.horizon = 2.0;
+  options.dt = 0.01;
+  const Prediction p = predict(system, options);
+  EXPECT_TRUE(p.recentred);
+  EXPECT_EQ(p.transform->method, TransformMethod::identity);
+  const Eigen::Index K = p.steps();
+  const double t = p.t(K);
+  double hull_lo[2] = {INFINITY, INFINITY}, hull_hi[2] = {-INFINITY, -INFINITY};
+  for (const double c1 : {0.9, 1.1}) {
+    for (const double c2 : {-0.1, 0.1}) {
+      const double slow = 0.5 * (c1 - c2) * std::exp(-t), fast = 0.5 * (c1 + c2) * std::exp(-3.0 * t);
+      const double x[2] = {fast + slow, fast - slow};
+      for (int i = 0; i < 2; ++i) {
+        EXPECT_LE(p.lower(K, i), x[i] + 1e-15);
+        EXPECT_GE(p.upper(K, i), x[i] - 1e-15);
+        hull_lo[i] = std::min(hull_lo[i], x[i]);
+        hull_hi[i] = std::max(hull_hi[i], x[i]);
+      }
+    }
+  }
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LE(p.upper(K, i) - p.lower(K, i), 2.0 * (hull_hi[i] - hull_lo[i]) + 1e-6) << "state " << i;
+  }
+  validation::ValidationOptions vo;
+  vo.runs = 40;
+  vo.extremal_runs = true;
+  EXPECT_EQ(validation::check_prediction(system, p, vo).violations, 0);
 }
 
 TEST(IntersectedPrediction, EulerRunsInOneBasis) {

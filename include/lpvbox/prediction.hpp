@@ -38,7 +38,9 @@ enum class Coordinates {
   /// Every basis of intersection_bases() at once: each step in each basis, the boxes mapped
   /// back to x by Lemma 1 and intersected, and each basis's box replaced by its intersection
   /// with the Lemma 1 image of that intersection before the next step (sound: every
-  /// admissible x(t_k) lies in each of them). Guaranteed integrator only; with euler, `single`.
+  /// admissible x(t_k) lies in each of them). A polytope (or affine form) also runs about its
+  /// centroid \f$A_0 + \mathrm{mean}_i \Delta A_i\f$, in the bases of that centre, beside
+  /// the model's own A0. Guaranteed integrator only; with euler, `single`.
   intersect,
   single,  ///< the one basis of choose_metzler_transform
 };
@@ -86,8 +88,11 @@ struct Prediction {
   /// chosen one of the bases.
   std::optional<MetzlerTransform> transform;
   /// Coordinates::intersect: the methods of the further bases intersected with `transform`
-  /// (empty when it ran alone).
+  /// (empty when it ran alone): the model's own, then, with `recentred`, those of the
+  /// polytope about its centroid.
   std::vector<TransformMethod> intersected_with;
+  /// Coordinates::intersect: whether the polytope also ran about its centroid (issue 23).
+  bool recentred = false;
 
   Eigen::Index steps() const { return t.size() - 1; }
   /// Index of the grid time nearest to `time` (clamped to the grid).

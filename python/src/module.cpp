@@ -461,6 +461,8 @@ PYBIND11_MODULE(_lpvbox, m) {
           },
           "methods of the further bases intersected with `transform` (coordinates=\"intersect\"); "
           "empty when it ran alone")
+      .def_readonly("recentred", &lpvbox::Prediction::recentred,
+                    "whether the polytope also ran about its centroid (coordinates=\"intersect\")")
       .def_readonly("name", &lpvbox::Prediction::name)
       .def_readonly("state_names", &lpvbox::Prediction::state_names)
       .def_readonly("dt", &lpvbox::Prediction::dt, "time step [s]")

@@ -61,6 +61,7 @@ std::string prediction_to_json(const Prediction& prediction) {
       for (const TransformMethod m : prediction.intersected_with) bases.push_back(std::string(to_string(m)));
       j["transform"]["intersected_with"] = std::move(bases);
     }
+    if (prediction.recentred) j["transform"]["recentred"] = true;  // also about the centroid
   }
   return j.dump() + "\n";
 }
