@@ -64,7 +64,15 @@ CoordinateError coordinate_error(const MetzlerTransform& transform, const LpvSys
 }
 
 std::optional<Recentred> recentred_at_centroid(const UncertainDynamics& dynamics) {
-  if (dynamics.form() == DynamicsForm::interval || dynamics.vertices().empty()) return std::nullopt;
+  if (dynamics.form() == DynamicsForm::interval) {
+    // The same box about its midpoint: nothing is rounded but A0 (kept inside the box).
+    const IntervalMatrix& box = dynamics.hull();
+    Eigen::MatrixXd middle = (box.lower + 0.5 * (box.upper - box.lower)).cwiseMax(box.lower).cwiseMin(box.upper);
+    if (middle == dynamics.A0()) return std::nullopt;
+    Eigen::MatrixXd none = Eigen::MatrixXd::Zero(middle.rows(), middle.cols());
+    return Recentred{UncertainDynamics::interval(box.lower, box.upper, std::move(middle)), std::move(none)};
+  }
+  if (dynamics.vertices().empty()) return std::nullopt;
   const std::vector<Eigen::MatrixXd>& vertices = dynamics.vertices();
   Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(dynamics.A0().rows(), dynamics.A0().cols());
   for (const Eigen::MatrixXd& v : vertices) mean += v;

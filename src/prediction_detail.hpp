@@ -75,7 +75,8 @@ struct Recentred {
   UncertainDynamics dynamics;
   Eigen::MatrixXd model_error;
 };
-/// std::nullopt for the interval form and when the mean vertex is 0 (nothing moves).
+/// For the interval form, the same box about its midpoint (`model_error` 0). std::nullopt when
+/// A0 is the centroid already.
 std::optional<Recentred> recentred_at_centroid(const UncertainDynamics& dynamics);
 
 /// One basis of an intersected run: a change of coordinates of one decomposition of the

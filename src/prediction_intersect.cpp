@@ -79,7 +79,8 @@ Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, co
   for (std::size_t j = 0; j < bases.size(); ++j) {
     const MetzlerTransform& t = *bases[j].transform;
     const UncertainDynamics& own = bases[j].dynamics != nullptr ? *bases[j].dynamics : system.dynamics();
-    const Eigen::MatrixXd* model_error = bases[j].model_error;
+    const Eigen::MatrixXd* model_error =
+        bases[j].model_error != nullptr && !bases[j].model_error->isZero(0.0) ? bases[j].model_error : nullptr;
     Basis& b = runs[j];
     b.transform = &t;
     b.changes = t.changes_coordinates();
