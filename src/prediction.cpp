@@ -79,16 +79,19 @@ std::optional<Recentred> recentred_at_centroid(const UncertainDynamics& dynamics
   mean /= static_cast<double>(vertices.size());  // any matrix: it cancels exactly
   if (mean.isZero(0.0)) return std::nullopt;
   Eigen::MatrixXd centre = dynamics.A0() + mean;
+  if (!centre.allFinite()) return std::nullopt;  // extreme entries (issue 24): the model's own only
   std::vector<Eigen::MatrixXd> moved;
   Eigen::MatrixXd largest = Eigen::MatrixXd::Zero(centre.rows(), centre.cols());
   for (const Eigen::MatrixXd& v : vertices) {
     moved.push_back(v - mean);
+    if (!moved.back().allFinite()) return std::nullopt;
     largest = largest.cwiseMax(moved.back().cwiseAbs());
   }
   // Each of the two sums is rounded once: fl(a + b) = (a + b)(1 + e), |e| <= u, so the
   // computed vertex is within u/(1 - u) (|A_c| + |Delta A_i'|) of the exact one; 2u covers it
   // (additions are exact in the subnormal range, so no underflow term).
   Eigen::MatrixXd error = (2.0 * rounding::unit) * (centre.cwiseAbs() + largest);
+  if (!error.allFinite()) return std::nullopt;
   return Recentred{UncertainDynamics::polytope(std::move(centre), std::move(moved)), std::move(error)};
 }
 
@@ -435,10 +438,21 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
       }
     }
     if (centred) {
+      // A second decomposition only adds: where its centre has no usable coordinates (defective,
+      // overflowing, or no stable basis), it is left out and the model's own runs as before.
       const Eigen::MatrixXd& centre = centred->dynamics.A0();
-      centred_bases = cache != nullptr ? cache->intersection_bases(centre, options.transform)
-                                       : std::make_shared<const std::vector<MetzlerTransform>>(
-                                             intersection_bases(centre, options.transform));
+      try {
+        centred_bases = cache != nullptr ? cache->intersection_bases(centre, options.transform)
+                                         : std::make_shared<const std::vector<MetzlerTransform>>(
+                                               intersection_bases(centre, options.transform));
+      } catch (const NumericalError&) {
+        centred_bases = nullptr;
+      } catch (const InputError&) {
+        centred_bases = nullptr;
+      }
+      if (centred_bases && !(centred_bases->front().symmetric_mode_abscissa < 0.0)) centred_bases = nullptr;
+    }
+    if (centred_bases) {
       if (!bases) {
         bases = std::make_shared<const std::vector<MetzlerTransform>>(1, computed);
       }
@@ -468,10 +482,14 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
           integrators.push_back(fresh_extra.back().get());
         }
       }
+      std::vector<std::size_t> used;
       run = detail::integrate_intersected(runs, system, options.aggregation, integrators,
-                                          shifted_x0, p.dt, steps);
-      for (std::size_t j = 1; j < runs.size(); ++j) p.intersected_with.push_back(runs[j].transform->method);
-      p.recentred = centred_bases != nullptr;
+                                          shifted_x0, p.dt, steps, &used);
+      const std::size_t own_count = runs.size() - (centred_bases ? centred_bases->size() : 0);
+      for (const std::size_t j : used) {
+        if (j > 0) p.intersected_with.push_back(runs[j].transform->method);
+        if (j >= own_count) p.recentred = true;
+      }
     } else if (transform.changes_coordinates()) {
       // z = S^-1 (x - x_c): A0, every Delta A_i and B are transformed; the initial box by
       // eq. (Interval1), which is exact for each coordinate (mapping two corners is not).

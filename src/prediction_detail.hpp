@@ -91,10 +91,13 @@ struct IntersectionBasis {
 /// each on its decomposition of the admissible set:
 /// the rows and tubes of x - x_c, each the intersection over the bases of their boxes mapped
 /// back by Lemma 1 (with the coordinates' error), fed back into every basis after each step.
-/// The guaranteed integrator only: `integrators`[j] runs basis j (reset first).
+/// The guaranteed integrator only: `integrators`[j] runs basis j (reset first). A basis after
+/// the first whose set-up throws NumericalError is dropped; `used` (when given) receives the
+/// indices of the bases that ran.
 Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, const LpvSystem& system,
                                  Aggregation aggregation, const std::vector<Integrator*>& integrators,
-                                 const Box& x0, double dt, Eigen::Index steps);
+                                 const Box& x0, double dt, Eigen::Index steps,
+                                 std::vector<std::size_t>* used = nullptr);
 
 /// Runs `predictor` from z0 over `steps` steps of `dt` and stores every row.
 Trajectory integrate(const IntervalPredictor& predictor, Integrator& integrator, const Box& z0,

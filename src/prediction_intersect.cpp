@@ -10,6 +10,7 @@
 // intersected with it before the next step. The tubes are intersected the same way (not fed
 // back). docs/soundness.md section 9.
 
+#include <lpvbox/errors.hpp>
 #include <lpvbox/integrator/integrator.hpp>
 #include <lpvbox/interval/interval_arithmetic.hpp>
 #include <lpvbox/interval/rounding.hpp>
@@ -39,6 +40,7 @@ struct Basis {
   std::unique_ptr<RotatingRun> rotating;           // the rotating basis (issue 18)
   Integrator* integrator = nullptr;
   Eigen::VectorXd lower, upper, tube_lower, tube_upper;
+  bool alive = true;  // a further basis whose step failed stops (it bounds nothing after)
 };
 
 double box_norm(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
@@ -72,11 +74,12 @@ void map_box(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& negative,
 
 Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, const LpvSystem& system,
                                  Aggregation aggregation, const std::vector<Integrator*>& integrators,
-                                 const Box& x0, double dt, Eigen::Index steps) {
+                                 const Box& x0, double dt, Eigen::Index steps,
+                                 std::vector<std::size_t>* used) {
   LPVBOX_DEMAND(!bases.empty() && integrators.size() == bases.size());
   const Eigen::Index n = x0.size();
   std::vector<Basis> runs(bases.size());
-  for (std::size_t j = 0; j < bases.size(); ++j) {
+  const auto set_up = [&](std::size_t j) {
     const MetzlerTransform& t = *bases[j].transform;
     const UncertainDynamics& own = bases[j].dynamics != nullptr ? *bases[j].dynamics : system.dynamics();
     const Eigen::MatrixXd* model_error =
@@ -133,6 +136,32 @@ Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, co
     }
     b.tube_lower.resize(n);
     b.tube_upper.resize(n);
+  };
+  // The first basis is the one predict() would run alone: its failures are predict()'s. A
+  // further basis that cannot run (its coordinates too ill-conditioned for guaranteed bounds,
+  // an overflow) only adds nothing, so it is dropped.
+  std::vector<bool> active(bases.size(), true);
+  for (std::size_t j = 0; j < bases.size(); ++j) {
+    if (j == 0) {
+      set_up(j);
+      continue;
+    }
+    try {
+      set_up(j);
+    } catch (const NumericalError&) {
+      active[j] = false;
+    }
+  }
+  if (used != nullptr) {
+    used->clear();
+    for (std::size_t j = 0; j < bases.size(); ++j)
+      if (active[j]) used->push_back(j);
+  }
+  {
+    std::vector<Basis> kept;
+    for (std::size_t j = 0; j < bases.size(); ++j)
+      if (active[j]) kept.push_back(std::move(runs[j]));
+    runs = std::move(kept);
   }
 
   Trajectory out;
@@ -146,6 +175,7 @@ Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, co
     lo.setConstant(-std::numeric_limits<double>::infinity());
     hi.setConstant(std::numeric_limits<double>::infinity());
     for (const Basis& b : runs) {
+      if (!b.alive) continue;
       const Eigen::VectorXd& bl = tube ? b.tube_lower : b.lower;
       const Eigen::VectorXd& bu = tube ? b.tube_upper : b.upper;
       if (b.changes) {
@@ -163,6 +193,7 @@ Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, co
   const auto feed_back = [&](Eigen::Index k) {
     if (!lower.allFinite() || !upper.allFinite()) return;  // every basis overflowed
     for (Basis& b : runs) {
+      if (!b.alive) continue;
       if (b.changes) {
         map_box(b.P_positive, b.P_negative, b.error->forward_rows, lower, upper, mapped_lower,
                 mapped_upper);
@@ -181,11 +212,18 @@ Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, co
   feed_back(0);
   for (Eigen::Index k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    for (Basis& b : runs) {
-      if (b.rotating) {
-        b.rotating->step(k, b.lower, b.upper, &b.tube_lower, &b.tube_upper);
-      } else {
-        b.integrator->step_enclosed(*b.predictor, t, dt, b.lower, b.upper, b.tube_lower, b.tube_upper);
+    for (std::size_t j = 0; j < runs.size(); ++j) {
+      Basis& b = runs[j];
+      if (!b.alive) continue;
+      try {
+        if (b.rotating) {
+          b.rotating->step(k, b.lower, b.upper, &b.tube_lower, &b.tube_upper);
+        } else {
+          b.integrator->step_enclosed(*b.predictor, t, dt, b.lower, b.upper, b.tube_lower, b.tube_upper);
+        }
+      } catch (const NumericalError&) {
+        if (j == 0) throw;  // predict()'s own basis: its failure is predict()'s
+        b.alive = false;
       }
     }
     intersect_back(false, lower, upper);
