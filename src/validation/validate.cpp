@@ -72,15 +72,16 @@ class AdmissibleSet {
     return A;
   }
 
-  /// An extreme maximising \f$c^T A y\f$ over the admissible set (linear in A: attained at an
-  /// extreme; entrywise for the interval form).
-  Eigen::MatrixXd maximizer(const Eigen::VectorXd& c, const Eigen::VectorXd& y) const {
+  /// An extreme maximising \f$\langle A, G\rangle = \sum_{ij} A_{ij} G_{ij}\f$ over the
+  /// admissible set (linear in A: attained at an extreme; entrywise for the interval form).
+  /// \f$G = c\,y^T\f$ gives the maximiser of \f$c^T A y\f$.
+  Eigen::MatrixXd maximizer(const Eigen::MatrixXd& G) const {
     if (dynamics_.form() != DynamicsForm::interval) {
       const auto& vertices = dynamics_.vertices();
       std::size_t best = 0;
       double best_value = -std::numeric_limits<double>::infinity();
       for (std::size_t v = 0; v < vertices.size(); ++v) {
-        const double value = c.dot(vertices[v] * y);
+        const double value = vertices[v].cwiseProduct(G).sum();
         if (value > best_value) {
           best_value = value;
           best = v;
@@ -90,7 +91,7 @@ class AdmissibleSet {
     }
     Eigen::MatrixXd A = dynamics_.hull().lower;
     for (const auto& [i, j] : uncertain_entries_)
-      if (c(i) * y(j) > 0.0) A(i, j) = dynamics_.hull().upper(i, j);
+      if (G(i, j) > 0.0) A(i, j) = dynamics_.hull().upper(i, j);
     return A;
   }
 
@@ -266,9 +267,10 @@ class RunSampler {
 /// the input bound maximising \f$c^T B d\f$ (both at the piece's midpoint), and x(0) the corner
 /// maximising \f$c(0)^T x(0)\f$; a few sweeps from the centre's costate. For a held parameter
 /// (one extreme throughout) the input and corner choices are optimal up to the pieces; with a
-/// switching parameter it is a local search. Whatever it finds is an admissible trajectory.
+/// switching parameter it is a local search. With `constant_parameter` one extreme holds on every
+/// piece. Whatever it finds is an admissible trajectory.
 Run extremal_run(const LpvSystem& system, const AdmissibleSet& set, double final_time,
-                 Eigen::Index state, double sign, int pieces, int sweeps) {
+                 Eigen::Index state, double sign, int pieces, int sweeps, bool constant_parameter) {
   const Eigen::Index n = system.state_dimension();
   const double h = final_time / static_cast<double>(pieces);
   const auto count = static_cast<std::size_t>(pieces);
@@ -301,11 +303,21 @@ Run extremal_run(const LpvSystem& system, const AdmissibleSet& set, double final
     }
     // Forward: x at the midpoints under the current modes (sweep 0: A0, a guess only), then
     // the maximising extremes, which the run keeps.
+    // With a constant parameter (the subdivision method's assumption) one extreme holds
+    // throughout: the one maximising the sum over the pieces.
     const TimeSeries x = exact_trajectory(system, run.scenario, run.x0, midpoints);
+    Eigen::MatrixXd total = Eigen::MatrixXd::Zero(n, n);
     for (std::size_t j = 0; j < count; ++j) {
-      A[j] = set.maximizer(c_mid[j], x.row(static_cast<Eigen::Index>(j)).transpose() - system.center());
-      run.scenario.modes[j].A = A[j];
+      const Eigen::MatrixXd G =
+          c_mid[j] * (x.row(static_cast<Eigen::Index>(j)).transpose() - system.center()).transpose();
+      if (constant_parameter) {
+        total += G;
+      } else {
+        A[j] = set.maximizer(G);
+      }
     }
+    if (constant_parameter) std::fill(A.begin(), A.end(), set.maximizer(total));
+    for (std::size_t j = 0; j < count; ++j) run.scenario.modes[j].A = A[j];
   }
   return run;
 }
@@ -442,7 +454,8 @@ std::vector<ValidationReport> check_predictions(const LpvSystem& system,
         run < options.runs
             ? sampler.next(run)
             : extremal_run(system, sampler.admissible_set(), grid(steps), (run - options.runs) / 2,
-                           (run - options.runs) % 2 == 0 ? 1.0 : -1.0, options.extremal_pieces, 3);
+                           (run - options.runs) % 2 == 0 ? 1.0 : -1.0, options.extremal_pieces, 3,
+                           options.constant_parameter);
     const TimeSeries x = exact_trajectory(system, drawn.scenario, drawn.x0, times);
     const double tolerance = options.tolerance * (1.0 + x.cwiseAbs().maxCoeff());
     for (Eigen::Index k = 0; k <= steps; ++k) {

@@ -160,6 +160,21 @@ TEST(Validate, ExtremalRunsReachTheBangBangExtremeOfAnLtiSystem) {
   EXPECT_LT((p.upper(K, 1) - p.lower(K, 1)) / plain.final_width_ratio(1), exact - 0.1);
 }
 
+TEST(Validate, ExtremalRunsHoldTheParameterForTheSubdivisionMethod) {
+  // The subdivision method is valid only for a constant theta, and validate() holds theta in
+  // every run for it: the extremal runs too, or they would report misses that are not.
+  const LpvSystem system = examples::motivating_example();
+  PredictionOptions options;
+  options.method = Method::subdivision;
+  options.horizon = 2.0;
+  ValidationOptions v;
+  v.runs = 10;
+  v.extremal_runs = true;
+  const ValidationReport report = validate(system, options, v);
+  EXPECT_EQ(report.extremal_runs, 2);
+  EXPECT_EQ(report.violations, 0) << describe(report);
+}
+
 TEST(Validate, ExtremalPiecesMustBePositive) {
   const LpvSystem system = decay_system();
   ValidationOptions options;
