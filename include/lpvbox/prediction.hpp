@@ -38,9 +38,11 @@ enum class Coordinates {
   /// Every basis of intersection_bases() at once: each step in each basis, the boxes mapped
   /// back to x by Lemma 1 and intersected, and each basis's box replaced by its intersection
   /// with the Lemma 1 image of that intersection before the next step (sound: every
-  /// admissible x(t_k) lies in each of them). A polytope (or affine form) also runs about its
-  /// centroid \f$A_0 + \mathrm{mean}_i \Delta A_i\f$, in the bases of that centre, beside
-  /// the model's own A0. Guaranteed integrator only; with euler, `single`.
+  /// admissible x(t_k) lies in each of them). A polytope (or affine form) whose A0 is not its
+  /// centroid \f$A_0 + \mathrm{mean}_i \Delta A_i\f$ also runs about it (an interval form:
+  /// about its box's midpoint), in the stable bases of that centre, beside the model's chosen
+  /// basis. A further basis that cannot run is left out. Guaranteed integrator only; with
+  /// euler, `single`.
   intersect,
   single,  ///< the one basis of choose_metzler_transform
 };
@@ -91,7 +93,7 @@ struct Prediction {
   /// (empty when it ran alone): the model's own, then, with `recentred`, those of the
   /// polytope about its centroid.
   std::vector<TransformMethod> intersected_with;
-  /// Coordinates::intersect: whether the polytope also ran about its centroid (issue 23).
+  /// Coordinates::intersect: whether the set also ran about its centroid (issue 23).
   bool recentred = false;
 
   Eigen::Index steps() const { return t.size() - 1; }
