@@ -76,7 +76,7 @@ struct Recentred {
   Eigen::MatrixXd model_error;
 };
 /// For the interval form, the same box about its midpoint (`model_error` 0). std::nullopt when
-/// A0 is the centroid already.
+/// A0 is the centroid already, up to 1e-9 of the largest entry.
 std::optional<Recentred> recentred_at_centroid(const UncertainDynamics& dynamics);
 
 /// One basis of an intersected run: a change of coordinates of one decomposition of the
