@@ -109,13 +109,7 @@ Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, co
       b.S_negative = negative_part(t.S);
       b.P_positive = positive_part(t.S_inverse);
       b.P_negative = negative_part(t.S_inverse);
-      // z0 = S^-1 x0 is rounded (pad_initial_z_box's widening, written for one box here).
-      const double norm = box_norm(x0.lower, x0.upper);
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const double pad = b.error->forward_rows(i) * norm + rounding::underflow(8);
-        z0.lower(i) = rounding::down(z0.lower(i) - pad);
-        z0.upper(i) = rounding::up(z0.upper(i) + pad);
-      }
+      pad_initial_z_box(b.error->forward_rows, x0, z0.lower, z0.upper);  // z0 = S^-1 x0 is rounded
       b.lower = z0.lower;
       b.upper = z0.upper;
       if (t.is_time_varying()) {

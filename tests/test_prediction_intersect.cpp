@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -32,6 +33,38 @@ LpvSystem family_member(int s) {
   LpvSystem system = validation::random_system(spec, 2300 + static_cast<std::uint64_t>(s));
   system.horizon = 3.0;
   return system;
+}
+
+/// The initial box [0.9, 1.1] x [-0.1, 0.1] of the closed-form tests.
+Box closed_form_box() {
+  return Box(VectorXd((VectorXd(2) << 0.9, -0.1).finished()), VectorXd((VectorXd(2) << 1.1, 0.1).finished()));
+}
+
+/// x' = [[-2, -1], [-1, -2]] x has the eigenvectors (1, 1) for -3 and (1, -1) for -1, so from
+/// x(0) = c, x(t) = (c_1 + c_2)/2 e^{-3t} (1, 1) + (c_1 - c_2)/2 e^{-t} (1, -1) (by hand): linear
+/// in c, so the box hull at t of x(0) in closed_form_box() is spanned by its four corners.
+/// Checks that row k of `p` contains them (up to the closed form's own rounding, a few ulps) and
+/// is at most twice the hull wide: in the eigenvector basis the run is exact but for the step's
+/// error, and mapped back it is |V| e^{Dt} |V^-1| r against the hull's |V e^{Dt} V^-1| r, whose
+/// ratio is 1 + e^{-2t} <= 2 for r = (0.1, 0.1) (by hand).
+void expect_closed_form_row(const Prediction& p, Eigen::Index k) {
+  const double t = p.t(k);
+  double hull_lo[2] = {INFINITY, INFINITY}, hull_hi[2] = {-INFINITY, -INFINITY};
+  for (const double c1 : {0.9, 1.1}) {
+    for (const double c2 : {-0.1, 0.1}) {
+      const double slow = 0.5 * (c1 - c2) * std::exp(-t), fast = 0.5 * (c1 + c2) * std::exp(-3.0 * t);
+      const double x[2] = {fast + slow, fast - slow};
+      for (int i = 0; i < 2; ++i) {
+        EXPECT_LE(p.lower(k, i), x[i] + 1e-15) << "t " << t;
+        EXPECT_GE(p.upper(k, i), x[i] - 1e-15) << "t " << t;
+        hull_lo[i] = std::min(hull_lo[i], x[i]);
+        hull_hi[i] = std::max(hull_hi[i], x[i]);
+      }
+    }
+  }
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LE(p.upper(k, i) - p.lower(k, i), 2.0 * (hull_hi[i] - hull_lo[i]) + 1e-6) << "t " << t;
+  }
 }
 
 TEST(IntersectedPrediction, RandomFamilyHasNoViolationInOverAThousandRuns) {
@@ -82,43 +115,17 @@ TEST(IntersectedPrediction, NeverWiderThanTheChosenBasisAlone) {
 }
 
 TEST(IntersectedPrediction, ContainsTheClosedFormOfANonMetzlerSystem) {
-  // A0 = [[-2, -1], [-1, -2]] (not Metzler) has the eigenvectors (1, 1) for -3 and (1, -1) for
-  // -1; no uncertainty, no input. From x(0) = c, x(t) = (c_1 + c_2)/2 e^{-3t} (1, 1) +
-  // (c_1 - c_2)/2 e^{-t} (1, -1) (by hand): linear in c, so the box hull at t of x(0) in
-  // [0.9, 1.1] x [-0.1, 0.1] is spanned by the four corners.
+  // A0 = [[-2, -1], [-1, -2]] (not Metzler), no uncertainty, no input (expect_closed_form_row).
   MatrixXd A0(2, 2);
   A0 << -2.0, -1.0, -1.0, -2.0;
-  const Box x0(VectorXd((VectorXd(2) << 0.9, -0.1).finished()), VectorXd((VectorXd(2) << 1.1, 0.1).finished()));
   LpvSystem system(UncertainDynamics::polytope(A0, {MatrixXd::Zero(2, 2)}), MatrixXd::Zero(2, 1),
-                   InputBounds::zero(1), x0);
+                   InputBounds::zero(1), closed_form_box());
   PredictionOptions options;
   options.horizon = 2.0;
   options.dt = 0.01;
   const Prediction p = predict(system, options);
   EXPECT_FALSE(p.intersected_with.empty());
-  for (Eigen::Index k = 0; k <= p.steps(); k += 20) {
-    const double t = p.t(k);
-    double hull_lo[2] = {INFINITY, INFINITY}, hull_hi[2] = {-INFINITY, -INFINITY};
-    for (const double c1 : {0.9, 1.1}) {
-      for (const double c2 : {-0.1, 0.1}) {
-        const double slow = 0.5 * (c1 - c2) * std::exp(-t), fast = 0.5 * (c1 + c2) * std::exp(-3.0 * t);
-        const double x[2] = {fast + slow, fast - slow};
-        for (int i = 0; i < 2; ++i) {
-          // (The closed form's own rounding: a few ulps.)
-          EXPECT_LE(p.lower(k, i), x[i] + 1e-15) << "t " << t;
-          EXPECT_GE(p.upper(k, i), x[i] - 1e-15) << "t " << t;
-          hull_lo[i] = std::min(hull_lo[i], x[i]);
-          hull_hi[i] = std::max(hull_hi[i], x[i]);
-        }
-      }
-    }
-    // In the eigenvector basis the run is exact but for the step's error, and mapped back it
-    // is |V| e^{Dt} |V^-1| r against the hull's |V e^{Dt} V^-1| r: by hand their ratio is
-    // 1 + e^{-2t} <= 2 for r = (0.1, 0.1).
-    for (int i = 0; i < 2; ++i) {
-      EXPECT_LE(p.upper(k, i) - p.lower(k, i), 2.0 * (hull_hi[i] - hull_lo[i]) + 1e-6) << "t " << t;
-    }
-  }
+  for (Eigen::Index k = 0; k <= p.steps(); k += 20) expect_closed_form_row(p, k);
 }
 
 TEST(IntersectedPrediction, ReportsWhichBasesRan) {
@@ -145,39 +152,21 @@ TEST(IntersectedPrediction, ReportsWhichBasesRan) {
 
 TEST(IntersectedPrediction, AOneVertexPolytopeIsPredictedAsItsOneMatrix) {
   // A0 = -2 I (Metzler) and the one vertex Delta A = [[0, -1], [-1, 0]]: lambda = 1 always, so
-  // the system is x' = [[-2, -1], [-1, -2]] x exactly, with the closed form of
-  // ContainsTheClosedFormOfANonMetzlerSystem. About its centroid the vertex term vanishes (up
-  // to the recentring's rounding) and the eigenbasis of that matrix runs: within the same 2x of
-  // the hull, which the model's own A0 with the vertex as uncertainty is far from.
+  // the system is x' = [[-2, -1], [-1, -2]] x exactly (expect_closed_form_row). About its
+  // centroid the vertex term vanishes (up to the recentring's rounding) and the eigenbasis of
+  // that matrix runs, within the same 2x of the hull.
   const MatrixXd A0 = -2.0 * MatrixXd::Identity(2, 2);
   MatrixXd dA(2, 2);
   dA << 0.0, -1.0, -1.0, 0.0;
-  const Box x0(VectorXd((VectorXd(2) << 0.9, -0.1).finished()), VectorXd((VectorXd(2) << 1.1, 0.1).finished()));
-  LpvSystem system(UncertainDynamics::polytope(A0, {dA}), MatrixXd::Zero(2, 1), InputBounds::zero(1), x0);
+  LpvSystem system(UncertainDynamics::polytope(A0, {dA}), MatrixXd::Zero(2, 1), InputBounds::zero(1),
+                   closed_form_box());
   PredictionOptions options;
   options.horizon = 2.0;
   options.dt = 0.01;
   const Prediction p = predict(system, options);
   EXPECT_TRUE(p.recentred);
   EXPECT_EQ(p.transform->method, TransformMethod::identity);
-  const Eigen::Index K = p.steps();
-  const double t = p.t(K);
-  double hull_lo[2] = {INFINITY, INFINITY}, hull_hi[2] = {-INFINITY, -INFINITY};
-  for (const double c1 : {0.9, 1.1}) {
-    for (const double c2 : {-0.1, 0.1}) {
-      const double slow = 0.5 * (c1 - c2) * std::exp(-t), fast = 0.5 * (c1 + c2) * std::exp(-3.0 * t);
-      const double x[2] = {fast + slow, fast - slow};
-      for (int i = 0; i < 2; ++i) {
-        EXPECT_LE(p.lower(K, i), x[i] + 1e-15);
-        EXPECT_GE(p.upper(K, i), x[i] - 1e-15);
-        hull_lo[i] = std::min(hull_lo[i], x[i]);
-        hull_hi[i] = std::max(hull_hi[i], x[i]);
-      }
-    }
-  }
-  for (int i = 0; i < 2; ++i) {
-    EXPECT_LE(p.upper(K, i) - p.lower(K, i), 2.0 * (hull_hi[i] - hull_lo[i]) + 1e-6) << "state " << i;
-  }
+  expect_closed_form_row(p, p.steps());
   validation::ValidationOptions vo;
   vo.runs = 40;
   vo.extremal_runs = true;
