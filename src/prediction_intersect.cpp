@@ -48,12 +48,14 @@ double box_norm(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
 }
 
 /// Lemma 1 (eq. Interval1) with the split P = P+ - P-, widened outward by `rows`(i) |box|_inf
-/// + underflow(8) (the rounding of the products and the coordinates' error).
-void map_box(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& negative,
-             const Eigen::VectorXd& rows, const Eigen::VectorXd& lower,
-             const Eigen::VectorXd& upper, Eigen::VectorXd& out_lower, Eigen::VectorXd& out_upper) {
+/// + underflow(8) (the rounding of the products and the coordinates' error). `N` > 0 is n
+/// known when compiling (the same operations, unrolled).
+template <int N>
+void map_box_sized(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& negative,
+                   const Eigen::VectorXd& rows, const Eigen::VectorXd& lower,
+                   const Eigen::VectorXd& upper, Eigen::VectorXd& out_lower, Eigen::VectorXd& out_upper) {
   // Plain loops: at these sizes Eigen's matrix-vector kernels cost more than the products.
-  const Eigen::Index n = lower.size();
+  const Eigen::Index n = N > 0 ? N : lower.size();
   const double norm = box_norm(lower, upper);
   const double* p = positive.data();
   const double* m = negative.data();
@@ -67,6 +69,18 @@ void map_box(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& negative,
     const double pad = rows(i) * norm + rounding::underflow(8);
     out_lower(i) = rounding::down(lo - pad);
     out_upper(i) = rounding::up(hi + pad);
+  }
+}
+
+void map_box(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& negative,
+             const Eigen::VectorXd& rows, const Eigen::VectorXd& lower,
+             const Eigen::VectorXd& upper, Eigen::VectorXd& out_lower, Eigen::VectorXd& out_upper) {
+  switch (lower.size()) {
+    case 3: return map_box_sized<3>(positive, negative, rows, lower, upper, out_lower, out_upper);
+    case 4: return map_box_sized<4>(positive, negative, rows, lower, upper, out_lower, out_upper);
+    case 5: return map_box_sized<5>(positive, negative, rows, lower, upper, out_lower, out_upper);
+    case 6: return map_box_sized<6>(positive, negative, rows, lower, upper, out_lower, out_upper);
+    default: return map_box_sized<0>(positive, negative, rows, lower, upper, out_lower, out_upper);
   }
 }
 

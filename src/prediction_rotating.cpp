@@ -98,6 +98,8 @@ RotatingRun::RotatingRun(const MetzlerTransform& transform, const UncertainDynam
   norms_.norms_of_box(lo_, hi_, rho_hi_);
   mid_.resize(n, n);
   radius_.resize(n, n);
+  mid_transposed_.resize(n, n);
+  radius_transposed_.resize(n, n);
   // The guaranteed step bounds the remainder over the whole step, and the vertex matrices turn
   // by up to b h in it: that loss is first order in b h, so a step turns by at most
   // max_turn (substeps of dt / 2^j, exact).
@@ -144,6 +146,7 @@ void RotatingRun::step(Eigen::Index k, Eigen::VectorXd& z_lower, Eigen::VectorXd
     intersect(frame_, norms_, tube_lo_, tube_hi_, rho_tube_hi_, scratch_);
     // The tube over [t_k, t_k+1] in z: R over the step's times.
     frame_.enclose(time_below(t), time_above(t_next), mid_, radius_);
+    enclosed_at_ = -1;
     rotate_box(frame_, mid_, radius_, rho_tube_hi_, tube_lo_.data(), tube_hi_.data(), tube_lower->data(),
                tube_upper->data());
   } else {
@@ -152,6 +155,7 @@ void RotatingRun::step(Eigen::Index k, Eigen::VectorXd& z_lower, Eigen::VectorXd
   }
   intersect(frame_, norms_, lo_, hi_, rho_hi_, scratch_);
   frame_.enclose(time_below(t_next), time_above(t_next), mid_, radius_);
+  enclosed_at_ = k + 1;  // narrow(k + 1) needs this R(t_k+1) again
   rotate_box(frame_, mid_, radius_, rho_hi_, lo_.data(), hi_.data(), z_lower.data(), z_upper.data());
 }
 
@@ -160,11 +164,15 @@ void RotatingRun::narrow(Eigen::Index k, const Eigen::VectorXd& z_lower, const E
   // by Lemma 1 around the box's centre, R(t_k)^T within radius^T of mid^T.
   norms_.norms_of_box(z_lower, z_upper, scratch_);
   rho_hi_ = rho_hi_.cwiseMin(scratch_);
-  const double t = static_cast<double>(k) * dt_;
-  frame_.enclose(time_below(t), time_above(t), mid_, radius_);
-  mid_.transposeInPlace();
-  radius_.transposeInPlace();
-  rotate_box(frame_, mid_, radius_, rho_hi_, z_lower.data(), z_upper.data(), sub_lo_.data(), sub_hi_.data());
+  if (enclosed_at_ != k) {
+    const double t = static_cast<double>(k) * dt_;
+    frame_.enclose(time_below(t), time_above(t), mid_, radius_);
+    enclosed_at_ = k;
+  }
+  mid_transposed_ = mid_.transpose();
+  radius_transposed_ = radius_.transpose();
+  rotate_box(frame_, mid_transposed_, radius_transposed_, rho_hi_, z_lower.data(), z_upper.data(),
+             sub_lo_.data(), sub_hi_.data());
   lo_ = lo_.cwiseMax(sub_lo_);
   hi_ = hi_.cwiseMin(sub_hi_);
 }

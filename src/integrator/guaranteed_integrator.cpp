@@ -264,16 +264,27 @@ bool GuaranteedIntegrator::try_step(const IntervalPredictor& predictor, const Le
                                     double* tube_upper) {
   // The highway models are 2-state: their steps run on pairs (the same operations in the same
   // order, so the same values).
-  if (n_ == 2 && known_size_steps_) {
-    return try_step_2(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+  if (known_size_steps_) {
+    switch (n_) {
+      case 2: return try_step_2(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+      case 3: return try_step_general<3>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+      case 4: return try_step_general<4>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+      case 5: return try_step_general<5>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+      case 6: return try_step_general<6>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+      case 7: return try_step_general<7>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+      case 8: return try_step_general<8>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+      default: break;
+    }
   }
-  return try_step_general(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+  return try_step_general<0>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
 }
 
+template <int N>
 bool GuaranteedIntegrator::try_step_general(const IntervalPredictor& predictor, const Level& level,
                                             double t0, double* lower, double* upper,
                                             double* tube_lower, double* tube_upper) {
-  const Eigen::Index n = n_;
+  LPVBOX_DEMAND(N == 0 || n_ == N);
+  const Eigen::Index n = N > 0 ? N : n_;
   const int terms = 2 * static_cast<int>(n) + 2;
   const double g = rounding::gamma(terms), eta = rounding::underflow(terms);
   // The real step is [t0, t0 + h] with t0 = k dt exactly; the computed times are widened.

@@ -344,5 +344,72 @@ TEST(GuaranteedIntegrator, TwoStateStepGivesTheBitsOfTheGeneralStep) {
   EXPECT_LT(throwing_runs, 60);
 }
 
+TEST(GuaranteedIntegrator, SizedStepsGiveTheBitsOfTheGeneralStep) {
+  // n = 3 to 8 run a step compiled for their size (issue 23's cost): random predictors (polytopes
+  // with 1 to 3 vertices and every aggregation, Metzler centres and not, inputs, a model error,
+  // the naive predictor), steps that need no split, retries and splits; the same bits as the
+  // step for any n, and the same failures.
+  std::mt19937 rng(20261221);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const auto random_matrix = [&](Eigen::Index rows, Eigen::Index cols, double scale) {
+    MatrixXd m(rows, cols);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = scale * unit(rng);
+    return m;
+  };
+  const Aggregation aggregations[] = {Aggregation::sum, Aggregation::max, Aggregation::max_lemma1};
+  const double step_lengths[] = {0.01, 0.1, 0.7};
+  int compared_steps = 0;
+  for (int trial = 0; trial < 144; ++trial) {
+    const Eigen::Index n = 3 + trial % 6;
+    MatrixXd A0 = random_matrix(n, n, 1.0 / static_cast<double>(n));
+    for (Eigen::Index i = 0; i < n; ++i) A0(i, i) = -0.5 - std::abs(A0(i, i));
+    if (trial % 2 == 0) A0 = A0.cwiseAbs() - 2.0 * MatrixXd(A0.cwiseAbs().diagonal().asDiagonal());
+    const MatrixXd B = random_matrix(n, 1, 1.0);
+    const VectorXd d = random_matrix(1, 1, 0.2);
+    const InputBounds input = InputBounds::constant(d - VectorXd::Constant(1, 0.1), d + VectorXd::Constant(1, 0.1));
+    std::unique_ptr<IntervalPredictor> predictor;
+    if (trial % 7 == 6) {
+      const MatrixXd spread = random_matrix(n, n, 0.05).cwiseAbs();
+      predictor = std::make_unique<NaivePredictor>(IntervalMatrix{A0 - spread, A0 + spread}, B, input);
+    } else {
+      std::vector<MatrixXd> vertices;
+      for (int v = 0; v <= trial % 3; ++v) vertices.push_back(random_matrix(n, n, 0.2));
+      auto polytopic = PolytopicPredictor::from_vertices(A0, vertices, B, input, aggregations[(trial / 6) % 3]);
+      if (trial % 5 == 0)
+        polytopic->widen_for_model_error(VectorXd::Constant(n, 2e-12), VectorXd::Constant(n, 1e-14));
+      predictor = std::move(polytopic);
+    }
+    const double dt = step_lengths[(trial / 18) % 3];
+    GuaranteedIntegrator sized(n), general(n);
+    GuaranteedIntegratorTestAccess::use_general_steps(general);
+    const VectorXd x0 = random_matrix(n, 1, 2.0);
+    VectorXd lower[2], upper[2], tube_lower[2], tube_upper[2];
+    for (int i = 0; i < 2; ++i) {
+      lower[i] = x0 - VectorXd::Constant(n, 0.1);
+      upper[i] = x0 + VectorXd::Constant(n, 0.2);
+      tube_lower[i] = tube_upper[i] = VectorXd::Zero(n);
+    }
+    GuaranteedIntegrator* integrators[2] = {&sized, &general};
+    for (int k = 0; k < 12; ++k) {
+      bool threw[2] = {false, false};
+      for (int i = 0; i < 2; ++i) {
+        try {
+          integrators[i]->step_enclosed(*predictor, k * dt, dt, lower[i], upper[i], tube_lower[i], tube_upper[i]);
+        } catch (const NumericalError&) {
+          threw[i] = true;
+        }
+      }
+      ASSERT_EQ(threw[0], threw[1]) << "trial " << trial << ", step " << k;
+      if (threw[0]) break;
+      ASSERT_EQ(bits_of(lower[0]), bits_of(lower[1])) << trial << " " << k;
+      ASSERT_EQ(bits_of(upper[0]), bits_of(upper[1])) << trial << " " << k;
+      ASSERT_EQ(bits_of(tube_lower[0]), bits_of(tube_lower[1])) << trial << " " << k;
+      ASSERT_EQ(bits_of(tube_upper[0]), bits_of(tube_upper[1])) << trial << " " << k;
+      ++compared_steps;
+    }
+  }
+  EXPECT_GT(compared_steps, 1200);  // most runs are compared to the end
+}
+
 }  // namespace
 }  // namespace lpvbox

@@ -98,6 +98,9 @@ class GuaranteedIntegrator final : public Integrator {
   // The stepping core works on the n values behind raw pointers (step_enclosed checks the sizes).
   bool try_step(const IntervalPredictor& predictor, const Level& level, double t0, double* lower,
                 double* upper, double* tube_lower, double* tube_upper);
+  /// The step for any n. `N` > 0 is n known when compiling (3 to 8): the same operations in
+  /// the same order, so the same values, with the loops unrolled.
+  template <int N>
   bool try_step_general(const IntervalPredictor& predictor, const Level& level, double t0,
                         double* lower, double* upper, double* tube_lower, double* tube_upper);
   /// try_step_general for 2 states (the highway models), both components in the two lanes of
@@ -137,7 +140,7 @@ class GuaranteedIntegrator final : public Integrator {
   Eigen::VectorXd previous_fall_, previous_rise_;  // how far the last tube reached past its start
   bool have_previous_ = false;
   Eigen::VectorXd tube_lower_, tube_upper_;  // for step() without a tube
-  // try_step_2 for 2 states (tests compare it with the general step).
+  // try_step_2 for 2 states, the sized steps for 3 to 8 (tests compare them with the general step).
   bool known_size_steps_ = true;
   friend struct GuaranteedIntegratorTestAccess;
 };
