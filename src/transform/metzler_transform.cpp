@@ -398,6 +398,15 @@ std::vector<MetzlerTransform> further_bases(const Eigen::MatrixXd& A0, const Met
                              ", cond(S) = " + format_number(c.transform->condition_number) + ")";
     bases.push_back(*std::move(c.transform));
   }
+  // Beside the rotating basis, a further static real-Jordan one is left out: the same S, and
+  // its centre's coupling |b| is what the rotation removes (abscissa max(a + |b|) against max a).
+  // Over the 200 systems of measure_generic it set a bound of the intersection in 9 of 83 runs
+  // and moved two widths at 3 s by less than 1 %, at a basis's cost (docs/benchmarks.md).
+  const bool rotating = std::any_of(bases.begin(), bases.end(),
+                                    [](const MetzlerTransform& t) { return t.is_time_varying(); });
+  if (rotating) {
+    std::erase_if(bases, [](const MetzlerTransform& t) { return t.method == TransformMethod::real_jordan; });
+  }
   return bases;
 }
 

@@ -290,6 +290,18 @@ TEST(MetzlerTransform, IntersectionBasesAreTheStableCandidates) {
   TransformOptions fixed;
   fixed.time_varying = false;
   EXPECT_EQ(intersection_bases(A0, fixed).size(), 1u);
+  // [[-3, 1], [-1, -3]] = -3 I + a rotation: eigenvalues -3 +- i, already in real Jordan form
+  // (S = I). Split (M + N = [[-3, 1], [1, -3]], abscissa -2) and real-Jordan (a + |b| = -2) are
+  // stable, and so is the rotating basis (a = -3); beside the rotating one, the static real-
+  // Jordan basis is left out.
+  const MatrixXd turning = mat2(-3.0, 1.0, -1.0, -3.0);
+  std::vector<TransformMethod> turning_methods;
+  for (const auto& t : intersection_bases(turning)) turning_methods.push_back(t.method);
+  EXPECT_EQ(turning_methods, (std::vector<TransformMethod>{TransformMethod::split, TransformMethod::rotating}));
+  // Without the rotating basis, the real-Jordan one stays.
+  std::vector<TransformMethod> fixed_methods;
+  for (const auto& t : intersection_bases(turning, fixed)) fixed_methods.push_back(t.method);
+  EXPECT_EQ(fixed_methods, (std::vector<TransformMethod>{TransformMethod::split, TransformMethod::real_jordan}));
 }
 
 TEST(MetzlerTransform, RejectsANonSquareCentre) {

@@ -109,8 +109,9 @@ MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
 /// The bases that PredictionOptions::coordinates `intersect` runs in at once (issue 23): the
 /// chosen one (choose_metzler_transform) first, then every other candidate whose symmetric
 /// mode (for `rotating`: its centre D) is Hurwitz, in the order `split`, `eigen`,
-/// `real_jordan`, `schur` (only where the eigenbasis is missing or has cond(S) > 10),
-/// `rotating` (with `time_varying` only), each with its cond(S) within
+/// `real_jordan` (only where no `rotating` basis joins: the same S, whose rotation removes the
+/// coupling |b| that the static one pays), `schur` (only where the eigenbasis is missing or has
+/// cond(S) > 10), `rotating` (with `time_varying` only), each with its cond(S) within
 /// `max_condition_number`. Only the chosen one when it is `identity` (A0 Metzler) or not
 /// Hurwitz.
 /// @throws as choose_metzler_transform.
