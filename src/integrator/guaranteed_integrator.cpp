@@ -168,13 +168,25 @@ void GuaranteedIntegrator::step_enclosed(const IntervalPredictor& predictor, dou
 
 namespace {
 
-/// A predictor's 2-state remainder through its virtual interface.
+/// A predictor's remainder of N states through its virtual interface (N = 2: its 2-state entry).
 struct VirtualRemainder {
   const IntervalPredictor& predictor;
+  template <int N>
+  void call(double t0, double t1, const double* guess_lower, const double* guess_upper,
+            double* remainder_lower, double* remainder_upper) const {
+    if constexpr (N == 2) {
+      detail::PairStepAccess::remainder_bounds_2(predictor, t0, t1, guess_lower, guess_upper,
+                                                 remainder_lower, remainder_upper);
+    } else {
+      using In = Eigen::Map<const Eigen::VectorXd>;
+      using Out = Eigen::Map<Eigen::VectorXd>;
+      Out lower(remainder_lower, N), upper(remainder_upper, N);
+      predictor.remainder_bounds(t0, t1, In(guess_lower, N), In(guess_upper, N), lower, upper);
+    }
+  }
   void operator()(double t0, double t1, const double* guess_lower, const double* guess_upper,
                   double* remainder_lower, double* remainder_upper) const {
-    detail::PairStepAccess::remainder_bounds_2(predictor, t0, t1, guess_lower, guess_upper,
-                                               remainder_lower, remainder_upper);
+    call<2>(t0, t1, guess_lower, guess_upper, remainder_lower, remainder_upper);
   }
 };
 
@@ -213,7 +225,7 @@ void GuaranteedIntegrator::enter_pair_step(const IntervalPredictor& predictor, d
   const Level& here = !built.empty() ? built.front() : level(0);
   const bool done =
       known_size_steps_
-          ? try_pair_step(here, t, lower, upper, tube_lower, tube_upper, remainder)
+          ? try_lanes_step<2>(here, t, lower, upper, tube_lower, tube_upper, remainder)
           : try_step(predictor, here, t, lower, upper, tube_lower, tube_upper);
   if (!done) split(predictor, t, 0, lower, upper, tube_lower, tube_upper);
 }
@@ -267,24 +279,22 @@ bool GuaranteedIntegrator::try_step(const IntervalPredictor& predictor, const Le
   if (known_size_steps_) {
     switch (n_) {
       case 2: return try_step_2(predictor, level, t0, lower, upper, tube_lower, tube_upper);
-      case 3: return try_step_general<3>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
-      case 4: return try_step_general<4>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
-      case 5: return try_step_general<5>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
-      case 6: return try_step_general<6>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
-      case 7: return try_step_general<7>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
-      case 8: return try_step_general<8>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+      case 3: return try_lanes_step<3>(level, t0, lower, upper, tube_lower, tube_upper, VirtualRemainder{predictor});
+      case 4: return try_lanes_step<4>(level, t0, lower, upper, tube_lower, tube_upper, VirtualRemainder{predictor});
+      case 5: return try_lanes_step<5>(level, t0, lower, upper, tube_lower, tube_upper, VirtualRemainder{predictor});
+      case 6: return try_lanes_step<6>(level, t0, lower, upper, tube_lower, tube_upper, VirtualRemainder{predictor});
+      case 7: return try_lanes_step<7>(level, t0, lower, upper, tube_lower, tube_upper, VirtualRemainder{predictor});
+      case 8: return try_lanes_step<8>(level, t0, lower, upper, tube_lower, tube_upper, VirtualRemainder{predictor});
       default: break;
     }
   }
-  return try_step_general<0>(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+  return try_step_general(predictor, level, t0, lower, upper, tube_lower, tube_upper);
 }
 
-template <int N>
 bool GuaranteedIntegrator::try_step_general(const IntervalPredictor& predictor, const Level& level,
                                             double t0, double* lower, double* upper,
                                             double* tube_lower, double* tube_upper) {
-  LPVBOX_DEMAND(N == 0 || n_ == N);
-  const Eigen::Index n = N > 0 ? N : n_;
+  const Eigen::Index n = n_;
   const int terms = 2 * static_cast<int>(n) + 2;
   const double g = rounding::gamma(terms), eta = rounding::underflow(terms);
   // The real step is [t0, t0 + h] with t0 = k dt exactly; the computed times are widened.
@@ -442,24 +452,28 @@ bool GuaranteedIntegrator::try_step_general(const IntervalPredictor& predictor, 
 bool GuaranteedIntegrator::try_step_2(const IntervalPredictor& predictor, const Level& level,
                                       double t0, double* lower, double* upper, double* tube_lower,
                                       double* tube_upper) {
-  return try_pair_step(level, t0, lower, upper, tube_lower, tube_upper,
-                       VirtualRemainder{predictor});
+  return try_lanes_step<2>(level, t0, lower, upper, tube_lower, tube_upper,
+                           VirtualRemainder{predictor});
 }
 
-template <typename Remainder>
-bool GuaranteedIntegrator::try_pair_step(const Level& level, double t0, double* lower,
-                                         double* upper, double* tube_lower, double* tube_upper,
-                                         const Remainder& remainder) {
-  // try_step_general's step, line for line (see there for the why), on pairs: component i in
-  // lane i. Eigen's min/max of arrays are std::min/std::max per lane (the same argument order),
-  // and the norms are reduced over the lanes in the scalar loops' order.
-  using Pair = Eigen::Array2d;
+template <int N, typename Remainder>
+bool GuaranteedIntegrator::try_lanes_step(const Level& level, double t0, double* lower,
+                                          double* upper, double* tube_lower, double* tube_upper,
+                                          const Remainder& remainder) {
+  // try_step_general's step, line for line (see there for the why), on fixed-size arrays:
+  // component i in lane i (SSE2 pairs for N = 2, 4, ...). Eigen's min/max of arrays are
+  // std::min/std::max per lane (the same argument order), the column products run in the
+  // scalar loops' order, and the norms are reduced over the lanes in that order too.
+  static_assert(N >= 2);
+  LPVBOX_DEMAND(n_ == N);
+  using Pair = Eigen::Array<double, N, 1>;
   using In = Eigen::Map<const Pair>;
   using Out = Eigen::Map<Pair>;
-  constexpr int terms = 2 * 2 + 2;
+  constexpr int terms = 2 * N + 2;
   constexpr double g = rounding::gamma(terms), eta = rounding::underflow(terms);
   const auto fold = [](double start, const Pair& v) {
-    return std::max(std::max(start, v(0)), v(1));
+    for (int i = 0; i < N; ++i) start = std::max(start, v(i));
+    return start;
   };
   const double t_begin = time_below(t0), t_end = time_above(t0 + level.h);
   const Pair xl = In(lower), xu = In(upper);
@@ -478,16 +492,16 @@ bool GuaranteedIntegrator::try_pair_step(const Level& level, double t0, double* 
     // The bound set's copies of the predictor's M and N (the same bits, checked by bind()):
     // no virtual calls, around which the pairs would be spilled.
     const double* m = current_->M.data();
-    ll += In(m) * xl(0);
-    lu += In(m) * xu(0);
-    ll += In(m + 2) * xl(1);
-    lu += In(m + 2) * xu(1);
+    for (int j = 0; j < N; ++j) {
+      ll += In(m + N * j) * xl(j);
+      lu += In(m + N * j) * xu(j);
+    }
     if (has_cross_) {
       const double* c = current_->N.data();
-      ll -= In(c) * xu(0);
-      lu -= In(c) * xl(0);
-      ll -= In(c + 2) * xu(1);
-      lu -= In(c + 2) * xl(1);
+      for (int j = 0; j < N; ++j) {
+        ll -= In(c + N * j) * xu(j);
+        lu -= In(c + N * j) * xl(j);
+      }
     }
   }
   const Pair linear_rows = In(linear_rows_.data());
@@ -497,8 +511,12 @@ bool GuaranteedIntegrator::try_pair_step(const Level& level, double t0, double* 
   const double* pc = has_cross_ ? level.phi->cross.data() : nullptr;
   constexpr int attempts = 4;
   for (int attempt = 0; attempt < attempts; ++attempt) {
-    double w_lower[2], w_upper[2];
-    remainder(t_begin, t_end, gl.data(), gu.data(), w_lower, w_upper);
+    double w_lower[N], w_upper[N];
+    if constexpr (N == 2) {
+      remainder(t_begin, t_end, gl.data(), gu.data(), w_lower, w_upper);
+    } else {
+      remainder.template call<N>(t_begin, t_end, gl.data(), gu.data(), w_lower, w_upper);
+    }
     const Pair wl = In(w_lower), wu = In(w_upper);
     const Pair rl = ll + wl, ru = lu + wu;
     const Pair e = g * (linear_rows * state_norm + ll.abs() + lu.abs() + wl.abs() + wu.abs()) + eta;
@@ -507,16 +525,16 @@ bool GuaranteedIntegrator::try_pair_step(const Level& level, double t0, double* 
     const Pair fa = (e - rl).max(0.0), ri = (ru + e).max(0.0);
     const double fall_norm = fold(0.0, fa.max(ri));
     Pair el = xl, eu = xu, nl = xl, nu = xu;
-    for (int j = 0; j < 2; ++j) {
-      const In p(pd + 2 * j);
+    for (int j = 0; j < N; ++j) {
+      const In p(pd + N * j);
       el -= p * fa(j);
       eu += p * ri(j);
       nl += p * rl(j);
       nu += p * ru(j);
     }
     if (pc != nullptr) {
-      for (int j = 0; j < 2; ++j) {
-        const In p(pc + 2 * j);
+      for (int j = 0; j < N; ++j) {
+        const In p(pc + N * j);
         el -= p * ri(j);
         eu += p * fa(j);
         nl -= p * ru(j);

@@ -98,20 +98,19 @@ class GuaranteedIntegrator final : public Integrator {
   // The stepping core works on the n values behind raw pointers (step_enclosed checks the sizes).
   bool try_step(const IntervalPredictor& predictor, const Level& level, double t0, double* lower,
                 double* upper, double* tube_lower, double* tube_upper);
-  /// The step for any n. `N` > 0 is n known when compiling (3 to 8): the same operations in
-  /// the same order, so the same values, with the loops unrolled.
-  template <int N>
   bool try_step_general(const IntervalPredictor& predictor, const Level& level, double t0,
                         double* lower, double* upper, double* tube_lower, double* tube_upper);
   /// try_step_general for 2 states (the highway models), both components in the two lanes of
   /// one SSE2 register: each lane does the general step's operations in its order.
   bool try_step_2(const IntervalPredictor& predictor, const Level& level, double t0, double* lower,
                   double* upper, double* tube_lower, double* tube_upper);
-  /// try_step_2 with the remainder bounds of a guess from `remainder(t0, t1, guess_lower,
-  /// guess_upper, remainder_lower, remainder_upper)`.
-  template <typename Remainder>
-  bool try_pair_step(const Level& level, double t0, double* lower, double* upper,
-                     double* tube_lower, double* tube_upper, const Remainder& remainder);
+  /// try_step_general for N = n known when compiling (2 to 8): component i in lane i of
+  /// fixed-size arrays (SSE2 pairs), each lane doing the general step's operations in its
+  /// order, with the remainder bounds of a guess from `remainder(t0, t1, guess_lower,
+  /// guess_upper, remainder_lower, remainder_upper)` (N = 2) or `remainder.call<N>(...)`.
+  template <int N, typename Remainder>
+  bool try_lanes_step(const Level& level, double t0, double* lower, double* upper,
+                      double* tube_lower, double* tube_upper, const Remainder& remainder);
   /// The step_enclosed_2() entry points: advance() at depth 0 with its first try on pairs.
   template <typename Remainder>
   void enter_pair_step(const IntervalPredictor& predictor, double t, double dt, double* lower,
@@ -140,7 +139,7 @@ class GuaranteedIntegrator final : public Integrator {
   Eigen::VectorXd previous_fall_, previous_rise_;  // how far the last tube reached past its start
   bool have_previous_ = false;
   Eigen::VectorXd tube_lower_, tube_upper_;  // for step() without a tube
-  // try_step_2 for 2 states, the sized steps for 3 to 8 (tests compare them with the general step).
+  // The steps on fixed-size arrays for 2 to 8 states (tests compare them with the general step).
   bool known_size_steps_ = true;
   friend struct GuaranteedIntegratorTestAccess;
 };
