@@ -43,45 +43,64 @@ struct Basis {
   bool alive = true;  // a further basis whose step failed stops (it bounds nothing after)
 };
 
-double box_norm(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
-  return std::max(lower.cwiseAbs().maxCoeff(), upper.cwiseAbs().maxCoeff());
+double box_norm(const double* lower, const double* upper, Eigen::Index n) {
+  double norm = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) norm = std::max(norm, std::max(std::abs(lower[i]), std::abs(upper[i])));
+  return norm;
 }
 
 /// Lemma 1 (eq. Interval1) with the split P = P+ - P-, widened outward by `rows`(i) |box|_inf
-/// + underflow(8) (the rounding of the products and the coordinates' error). `N` > 0 is n
-/// known when compiling (the same operations, unrolled).
-template <int N>
-void map_box_sized(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& negative,
-                   const Eigen::VectorXd& rows, const Eigen::VectorXd& lower,
-                   const Eigen::VectorXd& upper, Eigen::VectorXd& out_lower, Eigen::VectorXd& out_upper) {
+/// + underflow(8) (the rounding of the products and the coordinates' error), for `Boxes` boxes
+/// at once (the state's and the tube's: one pass over P). `N` > 0 is n known when compiling
+/// (the same operations, unrolled).
+template <int N, int Boxes>
+void map_boxes_sized(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& negative,
+                     const Eigen::VectorXd& rows, const Eigen::VectorXd* const* in,
+                     Eigen::VectorXd* const* out) {
   // Plain loops: at these sizes Eigen's matrix-vector kernels cost more than the products.
-  const Eigen::Index n = N > 0 ? N : lower.size();
-  const double norm = box_norm(lower, upper);
+  const Eigen::Index n = N > 0 ? N : in[0]->size();
+  double norm[Boxes];
+  for (int b = 0; b < Boxes; ++b) norm[b] = box_norm(in[2 * b]->data(), in[2 * b + 1]->data(), n);
   const double* p = positive.data();
   const double* m = negative.data();
   for (Eigen::Index i = 0; i < n; ++i) {
-    double lo = 0.0, hi = 0.0;
+    double lo[Boxes], hi[Boxes];
+    for (int b = 0; b < Boxes; ++b) lo[b] = hi[b] = 0.0;
     for (Eigen::Index j = 0; j < n; ++j) {
       const double pij = p[j * n + i], mij = m[j * n + i];  // column-major
-      lo += pij * lower(j) - mij * upper(j);
-      hi += pij * upper(j) - mij * lower(j);
+      for (int b = 0; b < Boxes; ++b) {
+        const double l = (*in[2 * b])(j), u = (*in[2 * b + 1])(j);
+        lo[b] += pij * l - mij * u;
+        hi[b] += pij * u - mij * l;
+      }
     }
-    const double pad = rows(i) * norm + rounding::underflow(8);
-    out_lower(i) = rounding::down(lo - pad);
-    out_upper(i) = rounding::up(hi + pad);
+    for (int b = 0; b < Boxes; ++b) {
+      const double pad = rows(i) * norm[b] + rounding::underflow(8);
+      (*out[2 * b])(i) = rounding::down(lo[b] - pad);
+      (*out[2 * b + 1])(i) = rounding::up(hi[b] + pad);
+    }
   }
 }
 
+template <int Boxes>
+void map_boxes(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& negative,
+               const Eigen::VectorXd& rows, const Eigen::VectorXd* const* in, Eigen::VectorXd* const* out) {
+  switch (in[0]->size()) {
+    case 3: return map_boxes_sized<3, Boxes>(positive, negative, rows, in, out);
+    case 4: return map_boxes_sized<4, Boxes>(positive, negative, rows, in, out);
+    case 5: return map_boxes_sized<5, Boxes>(positive, negative, rows, in, out);
+    case 6: return map_boxes_sized<6, Boxes>(positive, negative, rows, in, out);
+    default: return map_boxes_sized<0, Boxes>(positive, negative, rows, in, out);
+  }
+}
+
+/// map_boxes for one box.
 void map_box(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& negative,
              const Eigen::VectorXd& rows, const Eigen::VectorXd& lower,
              const Eigen::VectorXd& upper, Eigen::VectorXd& out_lower, Eigen::VectorXd& out_upper) {
-  switch (lower.size()) {
-    case 3: return map_box_sized<3>(positive, negative, rows, lower, upper, out_lower, out_upper);
-    case 4: return map_box_sized<4>(positive, negative, rows, lower, upper, out_lower, out_upper);
-    case 5: return map_box_sized<5>(positive, negative, rows, lower, upper, out_lower, out_upper);
-    case 6: return map_box_sized<6>(positive, negative, rows, lower, upper, out_lower, out_upper);
-    default: return map_box_sized<0>(positive, negative, rows, lower, upper, out_lower, out_upper);
-  }
+  const Eigen::VectorXd* in[2] = {&lower, &upper};
+  Eigen::VectorXd* out[2] = {&out_lower, &out_upper};
+  map_boxes<1>(positive, negative, rows, in, out);
 }
 
 }  // namespace
@@ -198,6 +217,36 @@ Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, co
       hi = hi.cwiseMin(mapped_upper);
     }
   };
+  // After a step: intersect_back of the boxes and of the tubes, both mapped in one pass.
+  Eigen::VectorXd tube_mapped_lower(n), tube_mapped_upper(n);
+  const auto intersect_back_step = [&]() {
+    lower.setConstant(-std::numeric_limits<double>::infinity());
+    upper.setConstant(std::numeric_limits<double>::infinity());
+    tube_lower.setConstant(-std::numeric_limits<double>::infinity());
+    tube_upper.setConstant(std::numeric_limits<double>::infinity());
+    for (const Basis& b : runs) {
+      if (!b.alive) continue;
+      const Eigen::VectorXd *ml = &b.lower, *mu = &b.upper, *tl = &b.tube_lower, *tu = &b.tube_upper;
+      if (b.changes) {
+        const Eigen::VectorXd* in[4] = {&b.lower, &b.upper, &b.tube_lower, &b.tube_upper};
+        Eigen::VectorXd* mapped[4] = {&mapped_lower, &mapped_upper, &tube_mapped_lower, &tube_mapped_upper};
+        map_boxes<2>(b.S_positive, b.S_negative, b.error->back_rows, in, mapped);
+        ml = &mapped_lower;
+        mu = &mapped_upper;
+        tl = &tube_mapped_lower;
+        tu = &tube_mapped_upper;
+      }
+      // A basis whose box overflowed bounds nothing (and its NaNs must not enter cwiseMax).
+      if (ml->allFinite() && mu->allFinite()) {
+        lower = lower.cwiseMax(*ml);
+        upper = upper.cwiseMin(*mu);
+      }
+      if (tl->allFinite() && tu->allFinite()) {
+        tube_lower = tube_lower.cwiseMax(*tl);
+        tube_upper = tube_upper.cwiseMin(*tu);
+      }
+    }
+  };
   const auto feed_back = [&](Eigen::Index k) {
     if (!lower.allFinite() || !upper.allFinite()) return;  // every basis overflowed
     for (Basis& b : runs) {
@@ -234,8 +283,7 @@ Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, co
         b.alive = false;
       }
     }
-    intersect_back(false, lower, upper);
-    intersect_back(true, tube_lower, tube_upper);
+    intersect_back_step();
     out.lower.row(k + 1) = lower.transpose();
     out.upper.row(k + 1) = upper.transpose();
     out.tube_lower->row(k) = tube_lower.transpose();
