@@ -160,6 +160,42 @@ template void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd&,
 template void PolytopicPredictor::assign_vertices(const Eigen::MatrixXd&,
                                                   const std::vector<Eigen::Matrix2d>&);
 
+template <int N>
+void PolytopicPredictor::stacked_vertex_term(bool lemma1, const double* lower, const double* upper,
+                                             double* w_lower, double* w_upper) const {
+  // vertex_term()'s loops with n = N known: vertex by vertex, its n rows in the lanes of fixed-
+  // size arrays kept in registers over the columns. Each row sums over j in the same order as
+  // the stacked pass, and the vertices are folded in the same order: the same values.
+  using Lanes = Eigen::Array<double, N, 1>;
+  using Column = Eigen::Map<const Lanes>;
+  const Eigen::Index rows = vertex_count_ * N;
+  double a[N], b[N];
+  for (int j = 0; j < N; ++j) {
+    a[j] = lemma1 ? lower[j] : -std::max(-lower[j], 0.0);
+    b[j] = lemma1 ? upper[j] : std::max(upper[j], 0.0);
+  }
+  const auto vertex = [&](Eigen::Index v, Lanes& sl, Lanes& su) {
+    const double* dp = stacked_plus_.data() + v * N;
+    const double* dm = stacked_minus_.data() + v * N;
+    sl = Lanes::Zero();
+    su = Lanes::Zero();
+    for (int j = 0; j < N; ++j, dp += rows, dm += rows) {
+      const Column p(dp), m(dm);
+      sl += a[j] * p - b[j] * m;
+      su += b[j] * p - a[j] * m;
+    }
+  };
+  Lanes wl = Lanes::Zero(), wu = Lanes::Zero(), sl, su;
+  vertex(0, wl, wu);
+  for (Eigen::Index v = 1; v < vertex_count_; ++v) {
+    vertex(v, sl, su);
+    wl = wl.min(sl);
+    wu = wu.max(su);
+  }
+  Eigen::Map<Lanes>{w_lower} = wl;
+  Eigen::Map<Lanes>{w_upper} = wu;
+}
+
 void PolytopicPredictor::vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lower,
                                      const Eigen::Ref<const Eigen::VectorXd>& upper,
                                      Eigen::Ref<Eigen::VectorXd> w_lower,
@@ -210,6 +246,15 @@ void PolytopicPredictor::vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lo
   if (n == 2) {
     vertex_term_2(lower.data(), upper.data(), wl, wu);
     return;
+  }
+  switch (known_size_terms_ ? n : 0) {
+    case 3: return stacked_vertex_term<3>(lemma1, lower.data(), upper.data(), wl, wu);
+    case 4: return stacked_vertex_term<4>(lemma1, lower.data(), upper.data(), wl, wu);
+    case 5: return stacked_vertex_term<5>(lemma1, lower.data(), upper.data(), wl, wu);
+    case 6: return stacked_vertex_term<6>(lemma1, lower.data(), upper.data(), wl, wu);
+    case 7: return stacked_vertex_term<7>(lemma1, lower.data(), upper.data(), wl, wu);
+    case 8: return stacked_vertex_term<8>(lemma1, lower.data(), upper.data(), wl, wu);
+    default: break;
   }
   const Eigen::Index rows = vertex_count_ * n;
   double* __restrict sl = vertex_lower_.data();

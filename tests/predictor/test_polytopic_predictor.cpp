@@ -2,9 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <vector>
 
 namespace lpvbox {
+
+/// Switches a predictor's vertex term to its loops for any n, to compare them with the sized one.
+struct PolytopicPredictorTestAccess {
+  static void use_general_terms(PolytopicPredictor& predictor) { predictor.known_size_terms_ = false; }
+};
+
 namespace {
 
 using Eigen::MatrixXd;
@@ -112,6 +119,41 @@ std::vector<double> outputs(const PolytopicPredictor& p, Eigen::Index n) {
     out.insert(out.end(), u.data(), u.data() + n);
   }
   return out;
+}
+
+TEST(PolytopicPredictor, SizedVertexTermGivesTheBitsOfTheGeneralOne) {
+  // n = 3 to 8 compute the vertex term of a polytope (the max aggregations) on arrays of their
+  // size: the same bits as the loops for any n, in remainder_bounds() and derivative(), over
+  // boxes that straddle 0 and boxes on one side of it.
+  std::srand(23);
+  int compared = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    const Eigen::Index n = 3 + trial % 6, count = 1 + trial % 5;
+    const Aggregation aggregation = trial % 2 == 0 ? Aggregation::max : Aggregation::max_lemma1;
+    const MatrixXd A0 = MatrixXd::Random(n, n), B = MatrixXd::Random(n, 1);
+    std::vector<MatrixXd> vertices;
+    for (Eigen::Index v = 0; v < count; ++v) vertices.push_back(MatrixXd::Random(n, n));
+    const PolytopicPredictor sized(UncertainDynamics::polytope(A0, vertices), B, scalar_input(-0.1, 0.2),
+                                   aggregation);
+    PolytopicPredictor general = sized;
+    PolytopicPredictorTestAccess::use_general_terms(general);
+    for (int box = 0; box < 3; ++box) {
+      VectorXd lo = VectorXd::Random(n), hi = lo + VectorXd::Random(n).cwiseAbs();
+      if (box == 1) lo = lo.cwiseAbs(), hi = lo + VectorXd::Ones(n);  // x >= 0
+      if (box == 2) hi = -hi.cwiseAbs(), lo = hi - VectorXd::Ones(n);  // x <= 0
+      VectorXd l1(n), u1(n), l2(n), u2(n);
+      sized.remainder_bounds(0.0, 0.1, lo, hi, l1, u1);
+      general.remainder_bounds(0.0, 0.1, lo, hi, l2, u2);
+      EXPECT_EQ(0, std::memcmp(l1.data(), l2.data(), sizeof(double) * n)) << trial;
+      EXPECT_EQ(0, std::memcmp(u1.data(), u2.data(), sizeof(double) * n)) << trial;
+      sized.derivative(0.05, lo, hi, l1, u1);
+      general.derivative(0.05, lo, hi, l2, u2);
+      EXPECT_EQ(0, std::memcmp(l1.data(), l2.data(), sizeof(double) * n)) << trial;
+      EXPECT_EQ(0, std::memcmp(u1.data(), u2.data(), sizeof(double) * n)) << trial;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 360);
 }
 
 TEST(PolytopicPredictor, AssignedVerticesGiveTheBoundsOfAFreshPredictor) {

@@ -13,6 +13,8 @@
 
 namespace lpvbox {
 
+struct PolytopicPredictorTestAccess;  // tests/predictor/test_polytopic_predictor.cpp
+
 /// Eq. (IP_main) with the centre split \f$A_0 = M - N\f$ (\f$M\f$ Metzler, \f$N \ge 0\f$):
 /// \f[ \dot{\underline{x}} = M\underline{x} - N\overline{x} + \underline{w}(\underline{x},
 ///     \overline{x}) + B^+\underline{d} - B^-\overline{d}, \qquad
@@ -107,6 +109,11 @@ class PolytopicPredictor final : public IntervalPredictor {
                    const Eigen::Ref<const Eigen::VectorXd>& upper, Eigen::Ref<Eigen::VectorXd> w_lower,
                    Eigen::Ref<Eigen::VectorXd> w_upper) const;
 
+  /// vertex_term()'s polytope part (the max aggregations) for n = N known when compiling
+  /// (3 to 8): the same values.
+  template <int N>
+  void stacked_vertex_term(bool lemma1, const double* lower, const double* upper, double* w_lower,
+                           double* w_upper) const;
   /// vertex_term() for 2 states and a polytope (the max aggregations), on raw arrays.
   inline void vertex_term_2(const double* lower, const double* upper, double* w_lower,
                             double* w_upper) const;
@@ -136,6 +143,9 @@ class PolytopicPredictor final : public IntervalPredictor {
   InputTerm input_term_;
   mutable Eigen::VectorXd scratch_lower_, scratch_upper_;  // the vertex term's bounds
   mutable Eigen::VectorXd vertex_lower_, vertex_upper_;    // every vertex's, inside vertex_term
+  // stacked_vertex_term for 3 to 8 states (tests compare it with the loops for any n).
+  bool known_size_terms_ = true;
+  friend struct PolytopicPredictorTestAccess;
 };
 
 }  // namespace lpvbox
