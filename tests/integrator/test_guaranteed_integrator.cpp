@@ -233,6 +233,24 @@ std::vector<std::uint64_t> bits_of(const VectorXd& v) {
   return out;
 }
 
+/// Matrices with entries scale U(-1, 1) from one seeded generator (the bit-comparison tests).
+class RandomMatrices {
+ public:
+  explicit RandomMatrices(unsigned seed) : rng_(seed) {}
+  MatrixXd operator()(Eigen::Index rows, Eigen::Index cols, double scale) {
+    MatrixXd m(rows, cols);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = scale * unit_(rng_);
+    return m;
+  }
+
+ private:
+  std::mt19937 rng_;
+  std::uniform_real_distribution<double> unit_{-1.0, 1.0};
+};
+
+const Aggregation aggregations[] = {Aggregation::sum, Aggregation::max, Aggregation::max_lemma1};
+const double step_lengths[] = {0.01, 0.1, 0.7};  // no split, retries, splits
+
 TEST(GuaranteedIntegrator, TwoStateStepGivesTheBitsOfTheGeneralStep) {
   // Random 2-state predictors of every kind the 2-state step meets: polytopes with 1 to 4
   // vertices and every aggregation, Metzler centres and not (N = 0 and N != 0), constant and
@@ -240,15 +258,7 @@ TEST(GuaranteedIntegrator, TwoStateStepGivesTheBitsOfTheGeneralStep) {
   // that need no split, retries, and splits. Both steps, and the 2-state step entered on arrays
   // (detail::PairStepAccess::step_enclosed_2, for any predictor and for a PolytopicPredictor, whose
   // remainder it inlines), must give the same bits everywhere.
-  std::mt19937 rng(20261214);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  const auto random_matrix = [&](Eigen::Index rows, Eigen::Index cols, double scale) {
-    MatrixXd m(rows, cols);
-    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = scale * unit(rng);
-    return m;
-  };
-  const Aggregation aggregations[] = {Aggregation::sum, Aggregation::max, Aggregation::max_lemma1};
-  const double step_lengths[] = {0.01, 0.1, 0.7};
+  RandomMatrices random_matrix(20261214);
   int compared_steps = 0, throwing_runs = 0;
   for (int trial = 0; trial < 240; ++trial) {
     MatrixXd A0 = random_matrix(2, 2, 1.0);
@@ -349,15 +359,7 @@ TEST(GuaranteedIntegrator, SizedStepsGiveTheBitsOfTheGeneralStep) {
   // with 1 to 3 vertices and every aggregation, Metzler centres and not, inputs, a model error,
   // the naive predictor), steps that need no split, retries and splits; the same bits as the
   // step for any n, and the same failures.
-  std::mt19937 rng(20261221);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  const auto random_matrix = [&](Eigen::Index rows, Eigen::Index cols, double scale) {
-    MatrixXd m(rows, cols);
-    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = scale * unit(rng);
-    return m;
-  };
-  const Aggregation aggregations[] = {Aggregation::sum, Aggregation::max, Aggregation::max_lemma1};
-  const double step_lengths[] = {0.01, 0.1, 0.7};
+  RandomMatrices random_matrix(20261221);
   int compared_steps = 0;
   for (int trial = 0; trial < 144; ++trial) {
     const Eigen::Index n = 3 + trial % 6;
