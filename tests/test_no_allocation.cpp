@@ -72,7 +72,8 @@ TEST(NoAllocation, CounterSeesEigenAllocations) {
 }
 
 TEST(NoAllocation, PredictorStepsDoNotAllocate) {
-  for (const Eigen::Index n : {1, 4, 16}) {
+  // 3, 4 and 8: the steps and vertex terms compiled for their size; 1 and 16: the loops for any n.
+  for (const Eigen::Index n : {1, 3, 4, 8, 16}) {
     MatrixXd A0 = MatrixXd::Random(n, n);  // not Metzler: exercises the crosswise remainder
     std::vector<MatrixXd> vertices{MatrixXd::Random(n, n), MatrixXd::Random(n, n)};
     const auto dynamics = UncertainDynamics::polytope(A0, vertices);

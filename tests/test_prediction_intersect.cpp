@@ -150,6 +150,31 @@ TEST(IntersectedPrediction, ReportsWhichBasesRan) {
   EXPECT_FALSE(complex_alone.recentred);
 }
 
+TEST(IntersectedPrediction, AnAffineCentreIsNotRecentredButTheSamePolytopeFromAVertexIs) {
+  // A(theta) = A + theta_1 M_1 + theta_2 M_2, theta in [0, 1]^2, A not Metzler: the affine form
+  // stores A0 = A(theta_mean), the centroid of its four corners up to the rounding of the mean
+  // (a shift below 1e-9 of the largest entry), so no second decomposition runs. The same four
+  // corners as a polytope about the corner A are recentred.
+  MatrixXd A(2, 2), M1(2, 2), M2(2, 2);
+  A << -2.0, -1.0, -0.5, -3.0;
+  M1 << 0.3, 0.1, 0.0, 0.0;
+  M2 << 0.0, 0.0, 0.2, -0.3;
+  const UncertainDynamics affine = UncertainDynamics::affine(A, {{"a", 0.0, 1.0, M1}, {"b", 0.0, 1.0, M2}});
+  const LpvSystem affine_system(affine, MatrixXd::Identity(2, 1), InputBounds::zero(1), closed_form_box());
+  const Prediction p = predict(affine_system);
+  EXPECT_FALSE(p.intersected_with.empty());  // the intersection ran (A0 is not Metzler)
+  EXPECT_FALSE(p.recentred);
+  const UncertainDynamics from_corner = UncertainDynamics::polytope(A, {M1, M2, MatrixXd(M1 + M2)});
+  const LpvSystem corner_system(from_corner, MatrixXd::Identity(2, 1), InputBounds::zero(1), closed_form_box());
+  const Prediction q = predict(corner_system);
+  EXPECT_TRUE(q.recentred);
+  validation::ValidationOptions vo;
+  vo.runs = 40;
+  vo.extremal_runs = true;
+  EXPECT_EQ(validation::check_prediction(affine_system, p, vo).violations, 0);
+  EXPECT_EQ(validation::check_prediction(corner_system, q, vo).violations, 0);
+}
+
 TEST(IntersectedPrediction, AOneVertexPolytopeIsPredictedAsItsOneMatrix) {
   // A0 = -2 I (Metzler) and the one vertex Delta A = [[0, -1], [-1, 0]]: lambda = 1 always, so
   // the system is x' = [[-2, -1], [-1, -2]] x exactly (expect_closed_form_row). About its
