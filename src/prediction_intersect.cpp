@@ -45,7 +45,8 @@ struct Basis {
 
 double box_norm(const double* lower, const double* upper, Eigen::Index n) {
   double norm = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) norm = std::max(norm, std::max(std::abs(lower[i]), std::abs(upper[i])));
+  for (Eigen::Index i = 0; i < n; ++i)
+    norm = std::max(norm, std::max(std::abs(lower[i]), std::abs(upper[i])));
   return norm;
 }
 
@@ -84,13 +85,19 @@ void map_boxes_sized(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& neg
 
 template <int Boxes>
 void map_boxes(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& negative,
-               const Eigen::VectorXd& rows, const Eigen::VectorXd* const* in, Eigen::VectorXd* const* out) {
+               const Eigen::VectorXd& rows, const Eigen::VectorXd* const* in,
+               Eigen::VectorXd* const* out) {
   switch (in[0]->size()) {
-    case 3: return map_boxes_sized<3, Boxes>(positive, negative, rows, in, out);
-    case 4: return map_boxes_sized<4, Boxes>(positive, negative, rows, in, out);
-    case 5: return map_boxes_sized<5, Boxes>(positive, negative, rows, in, out);
-    case 6: return map_boxes_sized<6, Boxes>(positive, negative, rows, in, out);
-    default: return map_boxes_sized<0, Boxes>(positive, negative, rows, in, out);
+    case 3:
+      return map_boxes_sized<3, Boxes>(positive, negative, rows, in, out);
+    case 4:
+      return map_boxes_sized<4, Boxes>(positive, negative, rows, in, out);
+    case 5:
+      return map_boxes_sized<5, Boxes>(positive, negative, rows, in, out);
+    case 6:
+      return map_boxes_sized<6, Boxes>(positive, negative, rows, in, out);
+    default:
+      return map_boxes_sized<0, Boxes>(positive, negative, rows, in, out);
   }
 }
 
@@ -197,40 +204,28 @@ Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, co
   out.tube_lower.emplace(steps, n);
   out.tube_upper.emplace(steps, n);
   Eigen::VectorXd lower(n), upper(n), tube_lower(n), tube_upper(n), mapped_lower(n), mapped_upper(n);
-  // The rows at t_0: the intersection of the bases' initial boxes mapped back.
-  const auto intersect_back = [&](bool tube, Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
-    lo.setConstant(-std::numeric_limits<double>::infinity());
-    hi.setConstant(std::numeric_limits<double>::infinity());
-    for (const Basis& b : runs) {
-      if (!b.alive) continue;
-      const Eigen::VectorXd& bl = tube ? b.tube_lower : b.lower;
-      const Eigen::VectorXd& bu = tube ? b.tube_upper : b.upper;
-      if (b.changes) {
-        map_box(b.S_positive, b.S_negative, b.error->back_rows, bl, bu, mapped_lower, mapped_upper);
-      } else {
-        mapped_lower = bl;
-        mapped_upper = bu;
-      }
-      // A basis whose box overflowed bounds nothing (and its NaNs must not enter cwiseMax).
-      if (!mapped_lower.allFinite() || !mapped_upper.allFinite()) continue;
-      lo = lo.cwiseMax(mapped_lower);
-      hi = hi.cwiseMin(mapped_upper);
-    }
-  };
-  // After a step: intersect_back of the boxes and of the tubes, both mapped in one pass.
+  // The intersection of the bases' boxes mapped back (and of their tubes, after a step: both
+  // mapped in one pass over S).
   Eigen::VectorXd tube_mapped_lower(n), tube_mapped_upper(n);
-  const auto intersect_back_step = [&]() {
-    lower.setConstant(-std::numeric_limits<double>::infinity());
-    upper.setConstant(std::numeric_limits<double>::infinity());
-    tube_lower.setConstant(-std::numeric_limits<double>::infinity());
-    tube_upper.setConstant(std::numeric_limits<double>::infinity());
+  const auto intersect_back = [&](bool with_tubes) {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    lower.setConstant(-inf);
+    upper.setConstant(inf);
+    tube_lower.setConstant(-inf);
+    tube_upper.setConstant(inf);
     for (const Basis& b : runs) {
       if (!b.alive) continue;
-      const Eigen::VectorXd *ml = &b.lower, *mu = &b.upper, *tl = &b.tube_lower, *tu = &b.tube_upper;
+      const Eigen::VectorXd *ml = &b.lower, *mu = &b.upper, *tl = &b.tube_lower,
+                            *tu = &b.tube_upper;
       if (b.changes) {
         const Eigen::VectorXd* in[4] = {&b.lower, &b.upper, &b.tube_lower, &b.tube_upper};
-        Eigen::VectorXd* mapped[4] = {&mapped_lower, &mapped_upper, &tube_mapped_lower, &tube_mapped_upper};
-        map_boxes<2>(b.S_positive, b.S_negative, b.error->back_rows, in, mapped);
+        Eigen::VectorXd* mapped[4] = {&mapped_lower, &mapped_upper, &tube_mapped_lower,
+                                      &tube_mapped_upper};
+        if (with_tubes) {
+          map_boxes<2>(b.S_positive, b.S_negative, b.error->back_rows, in, mapped);
+        } else {
+          map_boxes<1>(b.S_positive, b.S_negative, b.error->back_rows, in, mapped);
+        }
         ml = &mapped_lower;
         mu = &mapped_upper;
         tl = &tube_mapped_lower;
@@ -241,7 +236,7 @@ Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, co
         lower = lower.cwiseMax(*ml);
         upper = upper.cwiseMin(*mu);
       }
-      if (tl->allFinite() && tu->allFinite()) {
+      if (with_tubes && tl->allFinite() && tu->allFinite()) {
         tube_lower = tube_lower.cwiseMax(*tl);
         tube_upper = tube_upper.cwiseMin(*tu);
       }
@@ -263,7 +258,7 @@ Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, co
       }
     }
   };
-  intersect_back(false, lower, upper);
+  intersect_back(false);
   out.lower.row(0) = lower.transpose();
   out.upper.row(0) = upper.transpose();
   feed_back(0);
@@ -283,7 +278,7 @@ Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, co
         b.alive = false;
       }
     }
-    intersect_back_step();
+    intersect_back(true);
     out.lower.row(k + 1) = lower.transpose();
     out.upper.row(k + 1) = upper.transpose();
     out.tube_lower->row(k) = tube_lower.transpose();

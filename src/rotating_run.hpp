@@ -43,7 +43,7 @@ class RotatingRun {
   bool tubes_ = false;
   Eigen::VectorXd lo_, hi_, tube_lo_, tube_hi_, sub_lo_, sub_hi_;
   Eigen::VectorXd rho_hi_, rho_tube_hi_, rho_sub_hi_, scratch_;
-  Eigen::MatrixXd mid_, radius_;  // R over the last enclosed times
+  Eigen::MatrixXd mid_, radius_;   // R over the last enclosed times
   Eigen::Index enclosed_at_ = -1;  // mid_, radius_ hold R(t_k) at this k (-1: an interval)
   Eigen::MatrixXd mid_transposed_, radius_transposed_;
 };

@@ -159,13 +159,16 @@ TEST(IntersectedPrediction, AnAffineCentreIsNotRecentredButTheSamePolytopeFromAV
   A << -2.0, -1.0, -0.5, -3.0;
   M1 << 0.3, 0.1, 0.0, 0.0;
   M2 << 0.0, 0.0, 0.2, -0.3;
-  const UncertainDynamics affine = UncertainDynamics::affine(A, {{"a", 0.0, 1.0, M1}, {"b", 0.0, 1.0, M2}});
-  const LpvSystem affine_system(affine, MatrixXd::Identity(2, 1), InputBounds::zero(1), closed_form_box());
+  const UncertainDynamics affine =
+      UncertainDynamics::affine(A, {{"a", 0.0, 1.0, M1}, {"b", 0.0, 1.0, M2}});
+  const LpvSystem affine_system(affine, MatrixXd::Identity(2, 1), InputBounds::zero(1),
+                                closed_form_box());
   const Prediction p = predict(affine_system);
   EXPECT_FALSE(p.intersected_with.empty());  // the intersection ran (A0 is not Metzler)
   EXPECT_FALSE(p.recentred);
   const UncertainDynamics from_corner = UncertainDynamics::polytope(A, {M1, M2, MatrixXd(M1 + M2)});
-  const LpvSystem corner_system(from_corner, MatrixXd::Identity(2, 1), InputBounds::zero(1), closed_form_box());
+  const LpvSystem corner_system(from_corner, MatrixXd::Identity(2, 1), InputBounds::zero(1),
+                                closed_form_box());
   const Prediction q = predict(corner_system);
   EXPECT_TRUE(q.recentred);
   validation::ValidationOptions vo;

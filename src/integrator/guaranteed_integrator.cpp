@@ -274,18 +274,32 @@ void GuaranteedIntegrator::split(const IntervalPredictor& predictor, double t0, 
 bool GuaranteedIntegrator::try_step(const IntervalPredictor& predictor, const Level& level,
                                     double t0, double* lower, double* upper, double* tube_lower,
                                     double* tube_upper) {
-  // The highway models are 2-state: their steps run on pairs (the same operations in the same
-  // order, so the same values).
+  // Up to 8 states (the highway models are 2-state) the step runs on fixed-size arrays: the same
+  // operations in the same order, so the same values, in about half the time.
   if (known_size_steps_) {
     switch (n_) {
-      case 2: return try_step_2(predictor, level, t0, lower, upper, tube_lower, tube_upper);
-      case 3: return try_lanes_step<3>(level, t0, lower, upper, tube_lower, tube_upper, VirtualRemainder{predictor});
-      case 4: return try_lanes_step<4>(level, t0, lower, upper, tube_lower, tube_upper, VirtualRemainder{predictor});
-      case 5: return try_lanes_step<5>(level, t0, lower, upper, tube_lower, tube_upper, VirtualRemainder{predictor});
-      case 6: return try_lanes_step<6>(level, t0, lower, upper, tube_lower, tube_upper, VirtualRemainder{predictor});
-      case 7: return try_lanes_step<7>(level, t0, lower, upper, tube_lower, tube_upper, VirtualRemainder{predictor});
-      case 8: return try_lanes_step<8>(level, t0, lower, upper, tube_lower, tube_upper, VirtualRemainder{predictor});
-      default: break;
+      case 2:
+        return try_step_2(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+      case 3:
+        return try_lanes_step<3>(level, t0, lower, upper, tube_lower, tube_upper,
+                                 VirtualRemainder{predictor});
+      case 4:
+        return try_lanes_step<4>(level, t0, lower, upper, tube_lower, tube_upper,
+                                 VirtualRemainder{predictor});
+      case 5:
+        return try_lanes_step<5>(level, t0, lower, upper, tube_lower, tube_upper,
+                                 VirtualRemainder{predictor});
+      case 6:
+        return try_lanes_step<6>(level, t0, lower, upper, tube_lower, tube_upper,
+                                 VirtualRemainder{predictor});
+      case 7:
+        return try_lanes_step<7>(level, t0, lower, upper, tube_lower, tube_upper,
+                                 VirtualRemainder{predictor});
+      case 8:
+        return try_lanes_step<8>(level, t0, lower, upper, tube_lower, tube_upper,
+                                 VirtualRemainder{predictor});
+      default:
+        break;
     }
   }
   return try_step_general(predictor, level, t0, lower, upper, tube_lower, tube_upper);

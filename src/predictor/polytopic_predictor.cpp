@@ -248,13 +248,20 @@ void PolytopicPredictor::vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lo
     return;
   }
   switch (known_size_terms_ ? n : 0) {
-    case 3: return stacked_vertex_term<3>(lemma1, lower.data(), upper.data(), wl, wu);
-    case 4: return stacked_vertex_term<4>(lemma1, lower.data(), upper.data(), wl, wu);
-    case 5: return stacked_vertex_term<5>(lemma1, lower.data(), upper.data(), wl, wu);
-    case 6: return stacked_vertex_term<6>(lemma1, lower.data(), upper.data(), wl, wu);
-    case 7: return stacked_vertex_term<7>(lemma1, lower.data(), upper.data(), wl, wu);
-    case 8: return stacked_vertex_term<8>(lemma1, lower.data(), upper.data(), wl, wu);
-    default: break;
+    case 3:
+      return stacked_vertex_term<3>(lemma1, lower.data(), upper.data(), wl, wu);
+    case 4:
+      return stacked_vertex_term<4>(lemma1, lower.data(), upper.data(), wl, wu);
+    case 5:
+      return stacked_vertex_term<5>(lemma1, lower.data(), upper.data(), wl, wu);
+    case 6:
+      return stacked_vertex_term<6>(lemma1, lower.data(), upper.data(), wl, wu);
+    case 7:
+      return stacked_vertex_term<7>(lemma1, lower.data(), upper.data(), wl, wu);
+    case 8:
+      return stacked_vertex_term<8>(lemma1, lower.data(), upper.data(), wl, wu);
+    default:
+      break;
   }
   const Eigen::Index rows = vertex_count_ * n;
   double* __restrict sl = vertex_lower_.data();

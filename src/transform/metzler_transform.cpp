@@ -405,7 +405,8 @@ std::vector<MetzlerTransform> further_bases(const Eigen::MatrixXd& A0, const Met
   const bool rotating = std::any_of(bases.begin(), bases.end(),
                                     [](const MetzlerTransform& t) { return t.is_time_varying(); });
   if (rotating) {
-    std::erase_if(bases, [](const MetzlerTransform& t) { return t.method == TransformMethod::real_jordan; });
+    std::erase_if(
+        bases, [](const MetzlerTransform& t) { return t.method == TransformMethod::real_jordan; });
   }
   return bases;
 }

@@ -368,17 +368,21 @@ TEST(GuaranteedIntegrator, SizedStepsGiveTheBitsOfTheGeneralStep) {
     if (trial % 2 == 0) A0 = A0.cwiseAbs() - 2.0 * MatrixXd(A0.cwiseAbs().diagonal().asDiagonal());
     const MatrixXd B = random_matrix(n, 1, 1.0);
     const VectorXd d = random_matrix(1, 1, 0.2);
-    const InputBounds input = InputBounds::constant(d - VectorXd::Constant(1, 0.1), d + VectorXd::Constant(1, 0.1));
+    const InputBounds input =
+        InputBounds::constant(d - VectorXd::Constant(1, 0.1), d + VectorXd::Constant(1, 0.1));
     std::unique_ptr<IntervalPredictor> predictor;
     if (trial % 7 == 6) {
       const MatrixXd spread = random_matrix(n, n, 0.05).cwiseAbs();
-      predictor = std::make_unique<NaivePredictor>(IntervalMatrix{A0 - spread, A0 + spread}, B, input);
+      predictor =
+          std::make_unique<NaivePredictor>(IntervalMatrix{A0 - spread, A0 + spread}, B, input);
     } else {
       std::vector<MatrixXd> vertices;
       for (int v = 0; v <= trial % 3; ++v) vertices.push_back(random_matrix(n, n, 0.2));
-      auto polytopic = PolytopicPredictor::from_vertices(A0, vertices, B, input, aggregations[(trial / 6) % 3]);
+      auto polytopic =
+          PolytopicPredictor::from_vertices(A0, vertices, B, input, aggregations[(trial / 6) % 3]);
       if (trial % 5 == 0)
-        polytopic->widen_for_model_error(VectorXd::Constant(n, 2e-12), VectorXd::Constant(n, 1e-14));
+        polytopic->widen_for_model_error(VectorXd::Constant(n, 2e-12),
+                                         VectorXd::Constant(n, 1e-14));
       predictor = std::move(polytopic);
     }
     const double dt = step_lengths[(trial / 18) % 3];
@@ -396,7 +400,8 @@ TEST(GuaranteedIntegrator, SizedStepsGiveTheBitsOfTheGeneralStep) {
       bool threw[2] = {false, false};
       for (int i = 0; i < 2; ++i) {
         try {
-          integrators[i]->step_enclosed(*predictor, k * dt, dt, lower[i], upper[i], tube_lower[i], tube_upper[i]);
+          integrators[i]->step_enclosed(*predictor, k * dt, dt, lower[i], upper[i], tube_lower[i],
+                                        tube_upper[i]);
         } catch (const NumericalError&) {
           threw[i] = true;
         }

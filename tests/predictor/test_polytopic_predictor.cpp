@@ -9,7 +9,9 @@ namespace lpvbox {
 
 /// Switches a predictor's vertex term to its loops for any n, to compare them with the sized one.
 struct PolytopicPredictorTestAccess {
-  static void use_general_terms(PolytopicPredictor& predictor) { predictor.known_size_terms_ = false; }
+  static void use_general_terms(PolytopicPredictor& predictor) {
+    predictor.known_size_terms_ = false;
+  }
 };
 
 namespace {
@@ -133,13 +135,13 @@ TEST(PolytopicPredictor, SizedVertexTermGivesTheBitsOfTheGeneralOne) {
     const MatrixXd A0 = MatrixXd::Random(n, n), B = MatrixXd::Random(n, 1);
     std::vector<MatrixXd> vertices;
     for (Eigen::Index v = 0; v < count; ++v) vertices.push_back(MatrixXd::Random(n, n));
-    const PolytopicPredictor sized(UncertainDynamics::polytope(A0, vertices), B, scalar_input(-0.1, 0.2),
-                                   aggregation);
+    const PolytopicPredictor sized(UncertainDynamics::polytope(A0, vertices), B,
+                                   scalar_input(-0.1, 0.2), aggregation);
     PolytopicPredictor general = sized;
     PolytopicPredictorTestAccess::use_general_terms(general);
     for (int box = 0; box < 3; ++box) {
       VectorXd lo = VectorXd::Random(n), hi = lo + VectorXd::Random(n).cwiseAbs();
-      if (box == 1) lo = lo.cwiseAbs(), hi = lo + VectorXd::Ones(n);  // x >= 0
+      if (box == 1) lo = lo.cwiseAbs(), hi = lo + VectorXd::Ones(n);   // x >= 0
       if (box == 2) hi = -hi.cwiseAbs(), lo = hi - VectorXd::Ones(n);  // x <= 0
       VectorXd l1(n), u1(n), l2(n), u2(n);
       sized.remainder_bounds(0.0, 0.1, lo, hi, l1, u1);

@@ -297,11 +297,13 @@ TEST(MetzlerTransform, IntersectionBasesAreTheStableCandidates) {
   const MatrixXd turning = mat2(-3.0, 1.0, -1.0, -3.0);
   std::vector<TransformMethod> turning_methods;
   for (const auto& t : intersection_bases(turning)) turning_methods.push_back(t.method);
-  EXPECT_EQ(turning_methods, (std::vector<TransformMethod>{TransformMethod::split, TransformMethod::rotating}));
+  EXPECT_EQ(turning_methods,
+            (std::vector<TransformMethod>{TransformMethod::split, TransformMethod::rotating}));
   // Without the rotating basis, the real-Jordan one stays.
   std::vector<TransformMethod> fixed_methods;
   for (const auto& t : intersection_bases(turning, fixed)) fixed_methods.push_back(t.method);
-  EXPECT_EQ(fixed_methods, (std::vector<TransformMethod>{TransformMethod::split, TransformMethod::real_jordan}));
+  EXPECT_EQ(fixed_methods,
+            (std::vector<TransformMethod>{TransformMethod::split, TransformMethod::real_jordan}));
 }
 
 TEST(MetzlerTransform, RejectsANonSquareCentre) {
