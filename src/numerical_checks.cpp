@@ -140,6 +140,13 @@ void require_finite(const Box& box, const std::string& what) {
 
 void require_finite_predictor_data(const UncertainDynamics& dynamics, const Eigen::MatrixXd& B,
                                    const Box& box, bool transformed) {
+  // The messages are built only for a failure: this runs in every prediction's set-up.
+  bool finite = dynamics.A0().allFinite() && dynamics.delta_plus().allFinite() &&
+                dynamics.delta_minus().allFinite() && dynamics.hull().lower.allFinite() &&
+                dynamics.hull().upper.allFinite() && B.allFinite() && box.lower.allFinite() &&
+                box.upper.allFinite();
+  for (const Eigen::MatrixXd& vertex : dynamics.vertices()) finite = finite && vertex.allFinite();
+  if (finite) return;
   const std::string of = transformed ? "the change of coordinates of " : "";
   const std::string remedy = transformed ? "use PredictionOptions::method naive (no "
                                            "change of coordinates)"

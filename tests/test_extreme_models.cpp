@@ -160,6 +160,29 @@ TEST(ExtremeModels, HugeEntriesNameTheFieldNotASmallerStep) {
   }
 }
 
+// What a predictor is built from: finite data passes; each non-finite part is named, with the
+// remedy of its coordinates (the messages are built only on a failure).
+TEST(ExtremeModels, PredictorDataChecksNameTheOverflowingPart) {
+  Eigen::MatrixXd A0(2, 2);
+  A0 << -1.0, 0.5, 0.5, -1.0;
+  const UncertainDynamics dynamics = UncertainDynamics::polytope(A0, {Eigen::MatrixXd::Identity(2, 2)});
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Ones(2, 1);
+  const Box box{Eigen::VectorXd::Zero(2), Eigen::VectorXd::Ones(2)};
+  EXPECT_NO_THROW(detail::require_finite_predictor_data(dynamics, B, box, false));
+  Eigen::MatrixXd bad_B = B;
+  bad_B(1, 0) = INFINITY;
+  const std::string own = message_of<NumericalError>(
+      [&] { detail::require_finite_predictor_data(dynamics, bad_B, box, false); });
+  EXPECT_THAT(own, HasSubstr("B overflows"));
+  EXPECT_THAT(own, HasSubstr("bring the model's entries nearer 1"));
+  Box bad_box = box;
+  bad_box.upper(0) = NAN;
+  const std::string transformed = message_of<NumericalError>(
+      [&] { detail::require_finite_predictor_data(dynamics, B, bad_box, true); });
+  EXPECT_THAT(transformed, HasSubstr("the change of coordinates of the initial box overflows"));
+  EXPECT_THAT(transformed, HasSubstr("PredictionOptions::method naive"));
+}
+
 // A step that is merely too long gets a smaller step that fits the budget.
 TEST(ExtremeModels, ExponentialOverflowSuggestsAStepThatFits) {
   const LpvSystem system = scalar(1000.0, 1.0, 1.0);
