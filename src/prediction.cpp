@@ -63,14 +63,23 @@ CoordinateError coordinate_error(const MetzlerTransform& transform, const LpvSys
   return detail::coordinate_error(transform, own, A_abs, system.B().cwiseAbs(), d_max);
 }
 
+namespace {
+
+/// A centre that moves by rounding only (a shift below 1e-9 of the largest entry, the affine
+/// form's A0 against its corners' mean) would double the cost for nothing.
+bool moves_by_rounding_only(const Eigen::MatrixXd& shift, double scale) {
+  return !(shift.cwiseAbs().maxCoeff() > 1e-9 * scale);
+}
+
+}  // namespace
+
 std::optional<Recentred> recentred_at_centroid(const UncertainDynamics& dynamics) {
   if (dynamics.form() == DynamicsForm::interval) {
     // The same box about its midpoint: nothing is rounded but A0 (kept inside the box).
     const IntervalMatrix& box = dynamics.hull();
     Eigen::MatrixXd middle = (box.lower + 0.5 * (box.upper - box.lower)).cwiseMax(box.lower).cwiseMin(box.upper);
-    // A centre that moves by rounding only (relative 1e-9) would double the cost for nothing.
     const double scale = std::max(box.lower.cwiseAbs().maxCoeff(), box.upper.cwiseAbs().maxCoeff());
-    if (!((middle - dynamics.A0()).cwiseAbs().maxCoeff() > 1e-9 * scale)) return std::nullopt;
+    if (moves_by_rounding_only(middle - dynamics.A0(), scale)) return std::nullopt;
     Eigen::MatrixXd none = Eigen::MatrixXd::Zero(middle.rows(), middle.cols());
     return Recentred{UncertainDynamics::interval(box.lower, box.upper, std::move(middle)), std::move(none)};
   }
@@ -79,11 +88,9 @@ std::optional<Recentred> recentred_at_centroid(const UncertainDynamics& dynamics
   Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(dynamics.A0().rows(), dynamics.A0().cols());
   for (const Eigen::MatrixXd& v : vertices) mean += v;
   mean /= static_cast<double>(vertices.size());  // any matrix: it cancels exactly
-  // The affine form's A0 is its centroid up to rounding: a shift below 1e-9 of the entries
-  // would double the cost for nothing.
   double scale = dynamics.A0().cwiseAbs().maxCoeff();
   for (const Eigen::MatrixXd& v : vertices) scale = std::max(scale, v.cwiseAbs().maxCoeff());
-  if (!(mean.cwiseAbs().maxCoeff() > 1e-9 * scale)) return std::nullopt;
+  if (moves_by_rounding_only(mean, scale)) return std::nullopt;
   Eigen::MatrixXd centre = dynamics.A0() + mean;
   if (!centre.allFinite()) return std::nullopt;  // extreme entries (issue 24): the model's own only
   std::vector<Eigen::MatrixXd> moved;

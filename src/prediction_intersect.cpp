@@ -17,6 +17,7 @@
 #include <lpvbox/predictor/polytopic_predictor.hpp>
 
 #include "novel_path.hpp"
+#include "numerics/sized_dispatch.hpp"
 #include "numerical_checks.hpp"
 #include "prediction_detail.hpp"
 #include "rotating_run.hpp"
@@ -87,18 +88,12 @@ template <int Boxes>
 void map_boxes(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& negative,
                const Eigen::VectorXd& rows, const Eigen::VectorXd* const* in,
                Eigen::VectorXd* const* out) {
-  switch (in[0]->size()) {
-    case 3:
-      return map_boxes_sized<3, Boxes>(positive, negative, rows, in, out);
-    case 4:
-      return map_boxes_sized<4, Boxes>(positive, negative, rows, in, out);
-    case 5:
-      return map_boxes_sized<5, Boxes>(positive, negative, rows, in, out);
-    case 6:
-      return map_boxes_sized<6, Boxes>(positive, negative, rows, in, out);
-    default:
-      return map_boxes_sized<0, Boxes>(positive, negative, rows, in, out);
-  }
+  with_size<3, 6>(
+      in[0]->size(),
+      [&](auto size) {
+        map_boxes_sized<decltype(size)::value, Boxes>(positive, negative, rows, in, out);
+      },
+      [&] { map_boxes_sized<0, Boxes>(positive, negative, rows, in, out); });
 }
 
 /// map_boxes for one box.

@@ -166,7 +166,8 @@ TEST(IntersectedPrediction, AnAffineCentreIsNotRecentredButTheSamePolytopeFromAV
   const Prediction p = predict(affine_system);
   EXPECT_FALSE(p.intersected_with.empty());  // the intersection ran (A0 is not Metzler)
   EXPECT_FALSE(p.recentred);
-  const UncertainDynamics from_corner = UncertainDynamics::polytope(A, {M1, M2, MatrixXd(M1 + M2)});
+  const UncertainDynamics from_corner = UncertainDynamics::polytope(
+      A, {MatrixXd::Zero(2, 2), M1, M2, MatrixXd(M1 + M2)});
   const LpvSystem corner_system(from_corner, MatrixXd::Identity(2, 1), InputBounds::zero(1),
                                 closed_form_box());
   const Prediction q = predict(corner_system);

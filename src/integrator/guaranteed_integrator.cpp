@@ -5,6 +5,7 @@
 #include "../numerical_checks.hpp"
 #include "../predictor/pair_remainder.hpp"
 #include "../numerics/grid_time_enclosure.hpp"
+#include "../numerics/sized_dispatch.hpp"
 #include "../shared_memo.hpp"
 #include "pair_step.hpp"
 
@@ -169,24 +170,19 @@ void GuaranteedIntegrator::step_enclosed(const IntervalPredictor& predictor, dou
 namespace {
 
 /// A predictor's remainder of N states through its virtual interface (N = 2: its 2-state entry).
+template <int N>
 struct VirtualRemainder {
   const IntervalPredictor& predictor;
-  template <int N>
-  void call(double t0, double t1, const double* guess_lower, const double* guess_upper,
-            double* remainder_lower, double* remainder_upper) const {
+  void operator()(double t0, double t1, const double* guess_lower, const double* guess_upper,
+                  double* remainder_lower, double* remainder_upper) const {
     if constexpr (N == 2) {
       detail::PairStepAccess::remainder_bounds_2(predictor, t0, t1, guess_lower, guess_upper,
                                                  remainder_lower, remainder_upper);
     } else {
       using In = Eigen::Map<const Eigen::VectorXd>;
-      using Out = Eigen::Map<Eigen::VectorXd>;
-      Out lower(remainder_lower, N), upper(remainder_upper, N);
+      Eigen::Map<Eigen::VectorXd> lower(remainder_lower, N), upper(remainder_upper, N);
       predictor.remainder_bounds(t0, t1, In(guess_lower, N), In(guess_upper, N), lower, upper);
     }
-  }
-  void operator()(double t0, double t1, const double* guess_lower, const double* guess_upper,
-                  double* remainder_lower, double* remainder_upper) const {
-    call<2>(t0, t1, guess_lower, guess_upper, remainder_lower, remainder_upper);
   }
 };
 
@@ -196,7 +192,7 @@ void GuaranteedIntegrator::step_enclosed_2(const IntervalPredictor& predictor, d
                                            double* lower, double* upper, double* tube_lower,
                                            double* tube_upper) {
   enter_pair_step(predictor, t, dt, lower, upper, tube_lower, tube_upper,
-                  VirtualRemainder{predictor});
+                  VirtualRemainder<2>{predictor});
 }
 
 void GuaranteedIntegrator::step_enclosed_2(const PolytopicPredictor& predictor, double t, double dt,
@@ -276,33 +272,18 @@ bool GuaranteedIntegrator::try_step(const IntervalPredictor& predictor, const Le
                                     double* tube_upper) {
   // Up to 8 states (the highway models are 2-state) the step runs on fixed-size arrays: the same
   // operations in the same order, so the same values, in about half the time.
-  if (known_size_steps_) {
-    switch (n_) {
-      case 2:
-        return try_step_2(predictor, level, t0, lower, upper, tube_lower, tube_upper);
-      case 3:
-        return try_lanes_step<3>(level, t0, lower, upper, tube_lower, tube_upper,
-                                 VirtualRemainder{predictor});
-      case 4:
-        return try_lanes_step<4>(level, t0, lower, upper, tube_lower, tube_upper,
-                                 VirtualRemainder{predictor});
-      case 5:
-        return try_lanes_step<5>(level, t0, lower, upper, tube_lower, tube_upper,
-                                 VirtualRemainder{predictor});
-      case 6:
-        return try_lanes_step<6>(level, t0, lower, upper, tube_lower, tube_upper,
-                                 VirtualRemainder{predictor});
-      case 7:
-        return try_lanes_step<7>(level, t0, lower, upper, tube_lower, tube_upper,
-                                 VirtualRemainder{predictor});
-      case 8:
-        return try_lanes_step<8>(level, t0, lower, upper, tube_lower, tube_upper,
-                                 VirtualRemainder{predictor});
-      default:
-        break;
-    }
-  }
-  return try_step_general(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+  const auto general = [&] {
+    return try_step_general(predictor, level, t0, lower, upper, tube_lower, tube_upper);
+  };
+  if (!known_size_steps_) return general();
+  return detail::with_size<2, 8>(
+      n_,
+      [&](auto size) {
+        constexpr int N = decltype(size)::value;
+        return try_lanes_step<N>(level, t0, lower, upper, tube_lower, tube_upper,
+                                 VirtualRemainder<N>{predictor});
+      },
+      general);
 }
 
 bool GuaranteedIntegrator::try_step_general(const IntervalPredictor& predictor, const Level& level,
@@ -463,13 +444,6 @@ bool GuaranteedIntegrator::try_step_general(const IntervalPredictor& predictor, 
   return false;
 }
 
-bool GuaranteedIntegrator::try_step_2(const IntervalPredictor& predictor, const Level& level,
-                                      double t0, double* lower, double* upper, double* tube_lower,
-                                      double* tube_upper) {
-  return try_lanes_step<2>(level, t0, lower, upper, tube_lower, tube_upper,
-                           VirtualRemainder{predictor});
-}
-
 template <int N, typename Remainder>
 bool GuaranteedIntegrator::try_lanes_step(const Level& level, double t0, double* lower,
                                           double* upper, double* tube_lower, double* tube_upper,
@@ -526,11 +500,7 @@ bool GuaranteedIntegrator::try_lanes_step(const Level& level, double t0, double*
   constexpr int attempts = 4;
   for (int attempt = 0; attempt < attempts; ++attempt) {
     double w_lower[N], w_upper[N];
-    if constexpr (N == 2) {
-      remainder(t_begin, t_end, gl.data(), gu.data(), w_lower, w_upper);
-    } else {
-      remainder.template call<N>(t_begin, t_end, gl.data(), gu.data(), w_lower, w_upper);
-    }
+    remainder(t_begin, t_end, gl.data(), gu.data(), w_lower, w_upper);
     const Pair wl = In(w_lower), wu = In(w_upper);
     const Pair rl = ll + wl, ru = lu + wu;
     const Pair e = g * (linear_rows * state_norm + ll.abs() + lu.abs() + wl.abs() + wu.abs()) + eta;

@@ -3,6 +3,7 @@
 #include <lpvbox/interval/rounding.hpp>
 #include <lpvbox/predictor/polytopic_predictor.hpp>
 
+#include "../numerics/sized_dispatch.hpp"
 #include "pair_remainder.hpp"
 
 #include <algorithm>
@@ -247,22 +248,11 @@ void PolytopicPredictor::vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lo
     vertex_term_2(lower.data(), upper.data(), wl, wu);
     return;
   }
-  switch (known_size_terms_ ? n : 0) {
-    case 3:
-      return stacked_vertex_term<3>(lemma1, lower.data(), upper.data(), wl, wu);
-    case 4:
-      return stacked_vertex_term<4>(lemma1, lower.data(), upper.data(), wl, wu);
-    case 5:
-      return stacked_vertex_term<5>(lemma1, lower.data(), upper.data(), wl, wu);
-    case 6:
-      return stacked_vertex_term<6>(lemma1, lower.data(), upper.data(), wl, wu);
-    case 7:
-      return stacked_vertex_term<7>(lemma1, lower.data(), upper.data(), wl, wu);
-    case 8:
-      return stacked_vertex_term<8>(lemma1, lower.data(), upper.data(), wl, wu);
-    default:
-      break;
-  }
+  const auto sized = [&](auto size) {
+    stacked_vertex_term<decltype(size)::value>(lemma1, lower.data(), upper.data(), wl, wu);
+    return true;
+  };
+  if (known_size_terms_ && detail::with_size<3, 8>(n, sized, [] { return false; })) return;
   const Eigen::Index rows = vertex_count_ * n;
   double* __restrict sl = vertex_lower_.data();
   double* __restrict su = vertex_upper_.data();

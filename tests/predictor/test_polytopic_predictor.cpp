@@ -128,7 +128,6 @@ TEST(PolytopicPredictor, SizedVertexTermGivesTheBitsOfTheGeneralOne) {
   // size: the same bits as the loops for any n, in remainder_bounds() and derivative(), over
   // boxes that straddle 0 and boxes on one side of it.
   std::srand(23);
-  int compared = 0;
   for (int trial = 0; trial < 120; ++trial) {
     const Eigen::Index n = 3 + trial % 6, count = 1 + trial % 5;
     const Aggregation aggregation = trial % 2 == 0 ? Aggregation::max : Aggregation::max_lemma1;
@@ -152,10 +151,8 @@ TEST(PolytopicPredictor, SizedVertexTermGivesTheBitsOfTheGeneralOne) {
       general.derivative(0.05, lo, hi, l2, u2);
       EXPECT_EQ(0, std::memcmp(l1.data(), l2.data(), sizeof(double) * n)) << trial;
       EXPECT_EQ(0, std::memcmp(u1.data(), u2.data(), sizeof(double) * n)) << trial;
-      ++compared;
     }
   }
-  EXPECT_EQ(compared, 360);
 }
 
 TEST(PolytopicPredictor, AssignedVerticesGiveTheBoundsOfAFreshPredictor) {

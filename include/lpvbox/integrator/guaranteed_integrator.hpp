@@ -100,14 +100,10 @@ class GuaranteedIntegrator final : public Integrator {
                 double* upper, double* tube_lower, double* tube_upper);
   bool try_step_general(const IntervalPredictor& predictor, const Level& level, double t0,
                         double* lower, double* upper, double* tube_lower, double* tube_upper);
-  /// try_step_general for 2 states (the highway models), both components in the two lanes of
-  /// one SSE2 register: each lane does the general step's operations in its order.
-  bool try_step_2(const IntervalPredictor& predictor, const Level& level, double t0, double* lower,
-                  double* upper, double* tube_lower, double* tube_upper);
-  /// try_step_general for N = n known when compiling (2 to 8): component i in lane i of
-  /// fixed-size arrays (SSE2 pairs), each lane doing the general step's operations in its
-  /// order, with the remainder bounds of a guess from `remainder(t0, t1, guess_lower,
-  /// guess_upper, remainder_lower, remainder_upper)` (N = 2) or `remainder.call<N>(...)`.
+  /// try_step_general for N = n known when compiling (2 to 8; the highway models are 2-state):
+  /// component i in lane i of fixed-size arrays (SSE2 pairs), each lane doing the general
+  /// step's operations in its order, with the remainder bounds of a guess from
+  /// `remainder(t0, t1, guess_lower, guess_upper, remainder_lower, remainder_upper)`.
   template <int N, typename Remainder>
   bool try_lanes_step(const Level& level, double t0, double* lower, double* upper,
                       double* tube_lower, double* tube_upper, const Remainder& remainder);
