@@ -57,6 +57,8 @@ add_executable(lpvbox_highway_tests
   highway/prediction/test_vehicle_predictor.cpp
   highway/prediction/test_lane_modes.cpp
   highway/prediction/test_bicycle_remainder.cpp
+  highway/prediction/test_highway_cache.cpp
+  highway/prediction/test_rounded_intervals.cpp
   highway/prediction/test_traffic_predictor.cpp
   highway/planning/test_robust_planner.cpp
   highway/planning/test_planner_scenarios.cpp

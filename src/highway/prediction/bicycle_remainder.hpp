@@ -70,10 +70,13 @@ struct RemainderBounds {
 /// The sweep also refines each mode's heading rows (and their hull) in place by the comparison
 /// bound: psi' = gamma theta5 (asin(clip(u)) - psi), gamma >= 0, keeps psi over a step within
 /// the hull of psi(t_k) and the step's asin(clip(u)) (sound, often much tighter in lane changes).
+/// `run` is the remainder the lateral run was made with: a step whose needs over its tested box
+/// are within it keeps those (upper bounds of its own), without an enclosure over the tube itself.
 RemainderBounds bicycle_remainders(LateralTrack& lateral, const LongitudinalTrack& own,
                                    const ObservedVehicle& vehicle, double lane_width,
                                    const std::vector<double>& decisions,
-                                   const HighwayPredictionOptions& options);
+                                   const HighwayPredictionOptions& options,
+                                   const LateralRemainder& run);
 
 /// The smallest value of the ladder {0} U {2^(j/4)} that is >= x (+infinity above 2^64): the
 /// fixed points try few distinct input boxes, so that the lateral pieces are shared.

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstring>
 #include <optional>
 #include <type_traits>
@@ -42,19 +43,29 @@ class HighwayCache {
   lpvbox::detail::AffineModelRunner longitudinal;  // the longitudinal models' storage
   LateralScratch lateral_scratch;
   /// The lateral models' input box, \f$[-r, r] \times \{0\}\f$ (r: omega_y, plus the sin
-  /// remainder of the bicycle in the rate form), rebuilt only when r changes.
+  /// remainder of the bicycle in the rate form), rebuilt only for a new r. Two are kept: with the
+  /// bicycle's remainders the two forms of each vehicle take two values of r, in turn. The
+  /// reference stays valid until the next call.
   const InputBounds& lateral_input(double half_width) {
-    if (!lateral_input_ || std::memcmp(&lateral_half_width_, &half_width, sizeof half_width) != 0) {
-      lateral_input_ =
-          InputBounds::constant(Eigen::Vector2d(-half_width, 0.0), Eigen::Vector2d(half_width, 0.0));
-      lateral_half_width_ = half_width;
+    for (LateralInput& kept : lateral_inputs_) {
+      if (kept.box && std::memcmp(&kept.half_width, &half_width, sizeof half_width) == 0)
+        return *kept.box;
     }
-    return *lateral_input_;
+    LateralInput& slot = lateral_inputs_[next_lateral_input_];
+    next_lateral_input_ = 1 - next_lateral_input_;  // the older one goes
+    slot.box =
+        InputBounds::constant(Eigen::Vector2d(-half_width, 0.0), Eigen::Vector2d(half_width, 0.0));
+    slot.half_width = half_width;
+    return *slot.box;
   }
 
  private:
-  std::optional<InputBounds> lateral_input_;
-  double lateral_half_width_ = 0.0;
+  struct LateralInput {
+    std::optional<InputBounds> box;
+    double half_width = 0.0;
+  };
+  std::array<LateralInput, 2> lateral_inputs_;
+  std::size_t next_lateral_input_ = 0;
 };
 
 }  // namespace lpvbox::highway::detail

@@ -529,6 +529,11 @@ LateralTrack detail::predict_lateral_on(const ObservedVehicle& vehicle,
 }
 
 void detail::hull_of_modes(LateralTrack& lateral) {
+  if (lateral.modes.size() == 1) {  // the common case; the same rows as the loop gives
+    lateral.y = lateral.modes.front().y;
+    lateral.heading = lateral.modes.front().heading;
+    return;
+  }
   const std::size_t count = lateral.modes.front().y.size();
   lateral.y.assign(count, Bounds{INFINITY, -INFINITY});
   lateral.heading.assign(count, Bounds{INFINITY, -INFINITY});

@@ -24,6 +24,14 @@ inline Bounds multiply(const Bounds& a, const Bounds& b) {
   const double p[4] = {a[0] * b[0], a[0] * b[1], a[1] * b[0], a[1] * b[1]};
   return {rounding::down(*std::min_element(p, p + 4)), rounding::up(*std::max_element(p, p + 4))};
 }
+/// multiply(a, b) for a >= 0 (a[0] >= 0), by the signs: the smallest of the four rounded
+/// products is a_hi b_lo when b_lo < 0, else a_lo b_lo (rounding is monotone), and the largest
+/// mirrors it; the same bits wherever the products are numbers. Falls back to multiply().
+inline Bounds multiply_nonnegative(const Bounds& a, const Bounds& b) {
+  if (!(a[0] >= 0.0)) return multiply(a, b);
+  return {rounding::down(b[0] < 0.0 ? a[1] * b[0] : a[0] * b[0]),
+          rounding::up(b[1] > 0.0 ? a[1] * b[1] : a[0] * b[1])};
+}
 /// The interval product [a, a][b] rounded outward: multiply({a, a}, b) with the same bits (its
 /// four products are a b_lo and a b_hi, each twice: the first smallest and the first largest of
 /// the four are std::min and std::max of the two).

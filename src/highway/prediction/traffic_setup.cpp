@@ -205,7 +205,9 @@ BicycleLateral bicycle_lateral(const TrafficSnapshot& snapshot, const TrafficSet
   // every step of the mode, the truth is on [t0, t_k+1] a trajectory of the LPV form with
   // admissible inputs, which the prediction encloses at t_k+1 (causality). A mode whose
   // remainders are not covered takes the kinematic bound instead.
-  // The first guess is the ladder's rung for a vehicle near its lane centre; each retry widens
+  // The first guess is the ladder's rung for a vehicle near its lane centre (its gain 2^-9 also
+  // covers, over a step's tested box, a vehicle a little off the centre, so that the sweep keeps
+  // that box's needs without a second enclosure); each retry widens
   // the run to the rungs above what the uncovered modes asked for, as long as these are ones
   // the LPV form can carry.
   const auto carried = [](const LateralRemainder& n) {
@@ -215,7 +217,7 @@ BicycleLateral bicycle_lateral(const TrafficSnapshot& snapshot, const TrafficSet
   const auto size_of = [](const LateralRemainder& n) {
     return n.sinc_deficit + n.gain_excess + n.gain_deficit + n.cut_deficit;
   };
-  LateralRemainder guess{.y_rate = 0x1p-6, .sinc_deficit = 0x1p-7, .gain_excess = 0x1p-10};
+  LateralRemainder guess{.y_rate = 0x1p-6, .sinc_deficit = 0x1p-7, .gain_excess = 0x1p-9};
   BicycleLateral out;
   // The run that covers the most modes so far (a later one on a tie).
   struct Run {
@@ -230,7 +232,7 @@ BicycleLateral bicycle_lateral(const TrafficSnapshot& snapshot, const TrafficSet
     run.lateral = predict_lateral_on(vehicle, track, snapshot.lanes, snapshot.lane_width,
                                      setup.decisions, options, &cache, guess);
     run.need = bicycle_remainders(run.lateral, track, vehicle, snapshot.lane_width, setup.decisions,
-                                  options);
+                                  options, guess);
     run.covered.assign(run.need.mode_need.size(), 0);
     // The uncovered modes the LPV form can carry, smallest needs first: the next run covers the
     // ones within twice the smallest (covering a slow lane change in the same run would widen
@@ -335,22 +337,31 @@ VehicleBoxes bicycle_vehicle(const TrafficSnapshot& snapshot, const TrafficSetup
   if (!track.position_feedback) {
     // The lag does not enter the speed, so the lateral prediction stands, unless the lower x
     // bound lets an overtaking ego ahead of the vehicle on some step.
-    LongitudinalTrack lagged = track;
-    apply_lag(lagged, lateral.lag_rate, options.dt);
-    std::vector<char> present(static_cast<std::size_t>(setup.steps), 0);
-    if (overtaking_ego == nullptr ||
-        !grow_ego_presence(*overtaking_ego, setup.lanes[vehicle_index], lagged, present)) {
+    LongitudinalTrack lagged;  // the track lagged, to test an overtaking ego against it
+    bool ego_ahead = false;
+    if (overtaking_ego != nullptr) {
+      lagged = track;
+      apply_lag(lagged, lateral.lag_rate, options.dt);
+      std::vector<char> present(static_cast<std::size_t>(setup.steps), 0);
+      ego_ahead = grow_ego_presence(*overtaking_ego, setup.lanes[vehicle_index], lagged, present);
+    }
+    if (!ego_ahead) {
       // Each mode lags by its own headings' bound (the speed is the same for all).
       std::vector<std::vector<Bounds>> mode_x;
       if (lateral.lateral.modes.size() > 1) {
         mode_x.reserve(lateral.mode_lag_rate.size());
         for (const std::vector<double>& lag : lateral.mode_lag_rate) {
-          LongitudinalTrack own = track;
+          LongitudinalTrack own;
+          own.x = track.x;
+          own.x_tube = track.x_tube;
           apply_lag(own, lag, options.dt);
           mode_x.push_back(std::move(own.x));
         }
       }
-      track = std::move(lagged);
+      if (overtaking_ego != nullptr)
+        track = std::move(lagged);
+      else
+        apply_lag(track, lateral.lag_rate, options.dt);
       return vehicle_boxes(setup, track, lateral.lateral, mode_x.empty() ? nullptr : &mode_x);
     }
   }
