@@ -40,6 +40,7 @@ struct HighwayArguments {
   std::uint64_t seed = 0;
   std::string lane_model;
   std::string planner = "script";
+  std::string remainders = "off";
   CLI::App* sub = nullptr;  // to ask which options were given
 
   [[nodiscard]] bool given(const std::string& option) const { return sub->count(option) > 0; }
@@ -61,6 +62,7 @@ highway::Scenario scenario_with_overrides(const HighwayArguments& args) {
   }
   if (args.given("--lane-model")) scenario.lane_model = *highway::lane_model_from_string(args.lane_model);
   if (args.given("--seed")) scenario.seed = args.seed;
+  scenario.bicycle_remainders = args.remainders == "on";  // CLI::IsMember: "on" or "off"
   if (args.given("--horizon")) {
     // The limits of the scenario file's "horizon" (scenario_reader.cpp).
     const auto steps = highway::whole_steps(args.horizon, scenario.dt);
@@ -230,6 +232,12 @@ Command add_highway_command(CLI::App& app) {
                   "(a depth-3 search whose value is the worst case over the interval "
                   "predictions, docs/planner.md)")
       ->check(CLI::IsMember({"script", "robust"}))
+      ->capture_default_str();
+  sub->add_option("--remainders", args->remainders,
+                  "on: the predictions take the nonlinear bicycle's remainders as inputs, so that "
+                  "every box contains the nonlinear bicycle, not only its LPV form (slower; the "
+                  "boxes of lane changes are wider, docs/highway.md)")
+      ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   return [args] { return run_highway(*args); };
 }

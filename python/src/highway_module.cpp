@@ -83,8 +83,10 @@ hw::LaneModel lane_model_named(const std::string& name, const std::string& field
 /// checks (apps/lpvbox/highway_command.cpp), named by the keyword arguments.
 hw::Scenario with_overrides(hw::Scenario scenario, const std::optional<std::string>& predictor,
                             std::optional<long long> seed,
-                            const std::optional<std::string>& lane_model) {
+                            const std::optional<std::string>& lane_model,
+                            std::optional<bool> remainders = std::nullopt) {
   if (predictor) scenario.predictor = method_named(*predictor, "predictor");
+  if (remainders) scenario.bicycle_remainders = *remainders;
   if (lane_model) scenario.lane_model = lane_model_named(*lane_model, "lane_model");
   if (seed) {
     if (*seed < 0) {
@@ -349,6 +351,7 @@ PYBIND11_MODULE(_highway, m) {
             s.seed = static_cast<std::uint64_t>(seed);
           })
       .def_readonly("theta_constant", &hw::Scenario::theta_constant)
+      .def_readonly("bicycle_remainders", &hw::Scenario::bicycle_remainders)
       .def_property_readonly(
           "ego_target_speeds", [](const hw::Scenario& s) { return s.ego.target_speeds; })
       .def("__eq__",
@@ -640,9 +643,10 @@ PYBIND11_MODULE(_highway, m) {
       "simulate",
       [](const hw::Scenario& scenario, const std::string& planner,
          std::optional<std::string> predictor, std::optional<long long> seed,
-         std::optional<std::string> lane_model, std::optional<int> planner_threads) {
+         std::optional<std::string> lane_model, std::optional<int> planner_threads,
+         std::optional<bool> remainders) {
         const bool robust = robust_planner_named(planner);
-        const hw::Scenario run = with_overrides(scenario, predictor, seed, lane_model);
+        const hw::Scenario run = with_overrides(scenario, predictor, seed, lane_model, remainders);
         if (planner_threads && *planner_threads < 1) {
           throw lpvbox::InputError("planner_threads: expected an integer >= 1, got " +
                                    std::to_string(*planner_threads));
@@ -667,13 +671,15 @@ PYBIND11_MODULE(_highway, m) {
         return out;
       },
       "scenario"_a, "planner"_a = "script", "predictor"_a = py::none(), "seed"_a = py::none(),
-      "lane_model"_a = py::none(), "planner_threads"_a = py::none(),
+      "lane_model"_a = py::none(), "planner_threads"_a = py::none(), "remainders"_a = py::none(),
       doc(lpvbox_docs::highway_simulate,
           "As `lpvbox highway SCENARIO --planner P --predictor M --seed S`: planner \"script\" "
           "(the scenario's actions) or \"robust\"; predictor, seed and lane_model override the "
           "scenario's (None: keep); planner_threads the robust planner's threads (None: its "
           "default, as the command line; the decisions are the same for any count, the "
-          "latencies are not). Returns an Episode with its metrics and containment check.")
+          "latencies are not); remainders=True as `--remainders on` (the boxes contain the "
+          "nonlinear bicycle; None: the scenario's, off). Returns an Episode with its metrics "
+          "and containment check.")
           .c_str());
 
   // ------------------------------------------------------------------------------------------

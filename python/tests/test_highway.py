@@ -171,3 +171,19 @@ def test_planner_threads_change_nothing_but_latency():
         assert np.array_equal(a["plan"], b["plan"])
     with pytest.raises(ValueError, match=r"^planner_threads: expected an integer >= 1, got 0$"):
         highway.simulate(scenario, planner="robust", planner_threads=0)
+
+
+def test_remainders_contain_the_bicycle_where_its_lpv_form_does_not():
+    # As tests/cli/test_highway_cli.sh: E at seed 342 leaves its LPV form's boxes (15 of 6050),
+    # and with the remainders (issue 20) every box contains the nonlinear bicycle.
+    scenario = highway.load_scenario(SCENARIOS / "E.json")
+    assert scenario.bicycle_remainders is False
+    lpv = highway.simulate(scenario, seed=342)
+    bicycle = highway.simulate(scenario, seed=342, remainders=True)
+    assert lpv.containment == {"checked": 6050, "outside": 15}
+    assert bicycle.containment == {"checked": 6050, "outside": 0}
+    assert np.array_equal(lpv.truth, bicycle.truth)  # the scripted ego: the same traffic
+    # Not a superset of the LPV boxes (the comparison bound cuts some headings), but wider in x
+    # on the whole, by the cos lag.
+    x_width = lambda e: e.predictions[:, :, :, 0, 1] - e.predictions[:, :, :, 0, 0]
+    assert np.mean(x_width(bicycle)) > np.mean(x_width(lpv))

@@ -27,6 +27,7 @@ expect_fixed_in_stdout "20 decisions, predictor novel" "A: 20 decisions (every 1
 expect_fixed_in_stdout "predicted boxes checked against the truth" "A: the summary reports containment"
 expect_fixed_in_stdout "guaranteed: each vehicle's LPV form (theta in Pi, lane switches at decision instants, the order along x); the nonlinear bicycle's containment is measured above, not guaranteed" "A: the summary says what is guaranteed and what is only measured (issue 20)"
 expect_fixed_in_stdout "wrote out-a/trajectories.json" "A: the summary names the file"
+
 expect_fixed_in_stdout "wrote out-a/scene.svg, out-a/scene.png, out-a/viewer.html" "A: the summary names the pictures"
 if head -c 8 out-a/scene.png 2>/dev/null | od -An -tx1 | tr -d ' \n' | grep -q '^89504e470d0a1a0a$'; then
   pass "A: scene.png is a PNG"
@@ -229,6 +230,15 @@ if command -v script >/dev/null 2>&1; then
   fi
 fi
 
+# --remainders on (issue 20): E at seed 342, where the nonlinear bicycle leaves its LPV form's
+# boxes (15 of them, by 0.66 m in x), is inside every box with the remainders, and the summary
+# says the bicycle itself is guaranteed.
+expect_exit 0 highway "$SCENARIOS/E.json" --seed 342 --output out-e-lpv
+expect_fixed_in_stdout "6050 predicted boxes checked against the truth: 15 do not contain it" "E seed 342: the LPV form's boxes miss the bicycle"
+expect_exit 0 highway "$SCENARIOS/E.json" --seed 342 --output out-e-bicycle --remainders on
+expect_fixed_in_stdout "6050 predicted boxes checked against the truth: every one contains it" "E seed 342 with --remainders on: every box contains the bicycle"
+expect_fixed_in_stdout "guaranteed: the nonlinear bicycle (theta in Pi, lane switches at decision instants, the order along x)" "--remainders on: the summary says the bicycle is guaranteed"
+
 # ---------------------------------------------------------------------------------------------
 # Bad input: exit 2, a message naming the file or the option, nothing written.
 
@@ -256,6 +266,9 @@ expect_fixed_in_stderr "--predictor" "bad --predictor: the message names the opt
 expect_exit 2 highway "$SCENARIOS/A.json" --output out-planner --planner bogus
 expect_fixed_in_stderr "--planner" "bad --planner: the message names the option"
 expect_file_absent out-planner "bad --planner: no output directory"
+expect_exit 2 highway "$SCENARIOS/A.json" --output out-r --remainders maybe
+expect_fixed_in_stderr "--remainders" "bad --remainders: the message names the option"
+expect_file_absent out-r "bad --remainders: no output directory"
 expect_exit 2 highway "$SCENARIOS/A.json" --output out-l --lane-model left
 expect_exit 2 highway "$SCENARIOS/A.json" --output out-s --seed -3
 printf '{"theta_constant": false, "ego": {"lane": 1, "x": 0, "v": 25}}' >varying.json

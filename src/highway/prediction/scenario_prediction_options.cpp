@@ -15,6 +15,7 @@ HighwayPredictionOptions prediction_options(const Scenario& scenario) {
   options.time_gap = kTimeGap;
   options.decision_period = 1.0;  // simulation.hpp: decisions every 1 s
   options.ego_max_acceleration = kMaxAcceleration;
+  options.bicycle_remainders = scenario.bicycle_remainders;
   return options;
 }
 

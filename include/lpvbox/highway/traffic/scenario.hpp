@@ -74,6 +74,11 @@ struct Scenario {
   /// The drivers' theta is constant in time. lpvbox's true drivers always keep theta constant;
   /// false forbids the predictor to assume it (no subdivision).
   bool theta_constant = true;
+  /// The predictions take the nonlinear bicycle's remainders as inputs
+  /// (HighwayPredictionOptions::bicycle_remainders): their boxes then contain the nonlinear
+  /// bicycle, not only its LPV form. Not a field of the scenario file (spec/highway.md defines
+  /// none); `lpvbox highway --remainders on` sets it.
+  bool bicycle_remainders = false;
   EgoSpec ego;
   std::vector<VehicleSpec> vehicles;
   std::optional<TrafficSpec> traffic;
