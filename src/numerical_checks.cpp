@@ -141,31 +141,22 @@ void require_finite(const Box& box, const std::string& what) {
 void require_finite_predictor_data(const UncertainDynamics& dynamics, const Eigen::MatrixXd& B,
                                    const Box& box, bool transformed) {
   // The messages are built only for a failure: this runs in every prediction's set-up.
-  bool finite = dynamics.A0().allFinite() && dynamics.delta_plus().allFinite() &&
-                dynamics.delta_minus().allFinite() && dynamics.hull().lower.allFinite() &&
-                dynamics.hull().upper.allFinite() && B.allFinite() && box.lower.allFinite() &&
-                box.upper.allFinite();
-  for (const Eigen::MatrixXd& vertex : dynamics.vertices()) finite = finite && vertex.allFinite();
-  if (finite) return;
-  const std::string of = transformed ? "the change of coordinates of " : "";
-  const std::string remedy = transformed ? "use PredictionOptions::method naive (no "
-                                           "change of coordinates)"
-                                         : "bring the model's entries nearer 1";
-  require_finite(dynamics.A0(), of + "A0", remedy);
-  for (const Eigen::MatrixXd& vertex : dynamics.vertices()) {
-    require_finite(vertex, of + "the vertices Delta A_i", remedy);
-  }
-  require_finite(dynamics.delta_plus(), of + "Delta A_+ (the sum of the vertices' positive parts)",
-                 remedy);
-  require_finite(dynamics.delta_minus(), of + "Delta A_- (the sum of the vertices' negative parts)",
-                 remedy);
-  require_finite(dynamics.hull().lower, of + "the hull of the admissible A (its lower corner)",
-                 remedy);
-  require_finite(dynamics.hull().upper, of + "the hull of the admissible A (its upper corner)",
-                 remedy);
-  require_finite(B, of + "B", remedy);
-  require_finite(box.lower, of + "the initial box", remedy);
-  require_finite(box.upper, of + "the initial box", remedy);
+  const auto check = [&](const auto& part, const char* name) {
+    if (part.allFinite()) return;
+    const std::string of = transformed ? "the change of coordinates of " : "";
+    require_finite(part, of + name,
+                   transformed ? "use PredictionOptions::method naive (no change of coordinates)"
+                               : "bring the model's entries nearer 1");
+  };
+  check(dynamics.A0(), "A0");
+  for (const Eigen::MatrixXd& vertex : dynamics.vertices()) check(vertex, "the vertices Delta A_i");
+  check(dynamics.delta_plus(), "Delta A_+ (the sum of the vertices' positive parts)");
+  check(dynamics.delta_minus(), "Delta A_- (the sum of the vertices' negative parts)");
+  check(dynamics.hull().lower, "the hull of the admissible A (its lower corner)");
+  check(dynamics.hull().upper, "the hull of the admissible A (its upper corner)");
+  check(B, "B");
+  check(box.lower, "the initial box");
+  check(box.upper, "the initial box");
 }
 
 bool is_finite(const MetzlerTransform& t) {

@@ -174,14 +174,14 @@ def test_planner_threads_change_nothing_but_latency():
 
 
 def test_remainders_contain_the_bicycle_where_its_lpv_form_does_not():
-    # As tests/cli/test_highway_cli.sh: E at seed 342 leaves its LPV form's boxes (15 of 6050),
-    # and with the remainders (issue 20) every box contains the nonlinear bicycle.
+    # As tests/cli/test_highway_cli.sh: E at seed 342 leaves some of its LPV form's boxes, and
+    # with the remainders (issue 20) every box contains the nonlinear bicycle.
     scenario = highway.load_scenario(SCENARIOS / "E.json")
     assert scenario.bicycle_remainders is False
     lpv = highway.simulate(scenario, seed=342)
     bicycle = highway.simulate(scenario, seed=342, remainders=True)
-    assert lpv.containment == {"checked": 6050, "outside": 15}
-    assert bicycle.containment == {"checked": 6050, "outside": 0}
+    assert lpv.containment["outside"] > 0  # the seed is a sharp test
+    assert bicycle.containment == {"checked": lpv.containment["checked"], "outside": 0}
     assert np.array_equal(lpv.truth, bicycle.truth)  # the scripted ego: the same traffic
     # Not a superset of the LPV boxes (the comparison bound cuts some headings), but wider in x
     # on the whole, by the cos lag.

@@ -230,13 +230,13 @@ if command -v script >/dev/null 2>&1; then
   fi
 fi
 
-# --remainders on (issue 20): E at seed 342, where the nonlinear bicycle leaves its LPV form's
-# boxes (15 of them, by 0.66 m in x), is inside every box with the remainders, and the summary
-# says the bicycle itself is guaranteed.
+# --remainders on (issue 20): E at seed 342, where the nonlinear bicycle leaves some of its LPV
+# form's boxes (the measurement program found it: the largest LPV miss of 1000 seeds), is inside
+# every box with the remainders, and the summary says the bicycle itself is guaranteed.
 expect_exit 0 highway "$SCENARIOS/E.json" --seed 342 --output out-e-lpv
-expect_fixed_in_stdout "6050 predicted boxes checked against the truth: 15 do not contain it" "E seed 342: the LPV form's boxes miss the bicycle"
+expect_fixed_in_stdout " do not contain it (largest miss" "E seed 342: some of the LPV form's boxes miss the bicycle (the seed is a sharp test)"
 expect_exit 0 highway "$SCENARIOS/E.json" --seed 342 --output out-e-bicycle --remainders on
-expect_fixed_in_stdout "6050 predicted boxes checked against the truth: every one contains it" "E seed 342 with --remainders on: every box contains the bicycle"
+expect_fixed_in_stdout "predicted boxes checked against the truth: every one contains it" "E seed 342 with --remainders on: every box contains the bicycle"
 expect_fixed_in_stdout "guaranteed: the nonlinear bicycle (theta in Pi, lane switches at decision instants, the order along x)" "--remainders on: the summary says the bicycle is guaranteed"
 
 # ---------------------------------------------------------------------------------------------

@@ -336,34 +336,28 @@ VehicleBoxes bicycle_vehicle(const TrafficSnapshot& snapshot, const TrafficSetup
   BicycleLateral lateral = bicycle_lateral(snapshot, setup, vehicle_index, track, options, cache);
   if (!track.position_feedback) {
     // The lag does not enter the speed, so the lateral prediction stands, unless the lower x
-    // bound lets an overtaking ego ahead of the vehicle on some step.
-    LongitudinalTrack lagged;  // the track lagged, to test an overtaking ego against it
-    bool ego_ahead = false;
-    if (overtaking_ego != nullptr) {
-      lagged = track;
-      apply_lag(lagged, lateral.lag_rate, options.dt);
-      std::vector<char> present(static_cast<std::size_t>(setup.steps), 0);
-      ego_ahead = grow_ego_presence(*overtaking_ego, setup.lanes[vehicle_index], lagged, present);
-    }
-    if (!ego_ahead) {
-      // Each mode lags by its own headings' bound (the speed is the same for all).
-      std::vector<std::vector<Bounds>> mode_x;
-      if (lateral.lateral.modes.size() > 1) {
-        mode_x.reserve(lateral.mode_lag_rate.size());
-        for (const std::vector<double>& lag : lateral.mode_lag_rate) {
-          LongitudinalTrack own;
-          own.x = track.x;
-          own.x_tube = track.x_tube;
-          apply_lag(own, lag, options.dt);
-          mode_x.push_back(std::move(own.x));
-        }
+    // bound lets an overtaking ego ahead of the vehicle on some step: then the track is made
+    // again below, with the lag as an input (so lagging it in place here loses nothing).
+    // Each mode lags by its own headings' bound (the speed is the same for all), from the x
+    // before the lag.
+    std::vector<std::vector<Bounds>> mode_x;
+    if (lateral.lateral.modes.size() > 1) {
+      mode_x.reserve(lateral.mode_lag_rate.size());
+      for (const std::vector<double>& lag : lateral.mode_lag_rate) {
+        LongitudinalTrack own;
+        own.x = track.x;
+        own.x_tube = track.x_tube;
+        apply_lag(own, lag, options.dt);
+        mode_x.push_back(std::move(own.x));
       }
-      if (overtaking_ego != nullptr)
-        track = std::move(lagged);
-      else
-        apply_lag(track, lateral.lag_rate, options.dt);
-      return vehicle_boxes(setup, track, lateral.lateral, mode_x.empty() ? nullptr : &mode_x);
     }
+    apply_lag(track, lateral.lag_rate, options.dt);
+    const bool ego_ahead = overtaking_ego != nullptr && [&] {
+      std::vector<char> present(static_cast<std::size_t>(setup.steps), 0);
+      return grow_ego_presence(*overtaking_ego, setup.lanes[vehicle_index], track, present);
+    }();
+    if (!ego_ahead)
+      return vehicle_boxes(setup, track, lateral.lateral, mode_x.empty() ? nullptr : &mode_x);
   }
   std::vector<double> lag(static_cast<std::size_t>(setup.steps), 0.0);
   for (int round = 0; round < 3; ++round) {
