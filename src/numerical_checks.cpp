@@ -1,23 +1,17 @@
 #include "numerical_checks.hpp"
 
+#include "numerics/format_number.hpp"
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <utility>
 
 namespace lpvbox::detail {
 namespace {
 
 constexpr double max_steps = 1e8;  // as step_count (src/prediction.cpp)
-
-std::string format_number(double value) {
-  std::ostringstream out;
-  out.precision(4);
-  out << value;
-  return out.str();
-}
 
 /// Keeps the entry of largest magnitude seen; ties keep the first.
 class Largest {
@@ -50,8 +44,7 @@ class Largest {
 namespace {
 std::string scale_message(const std::string& cause, const std::string& remedy, double needed_dt) {
   if (std::isfinite(needed_dt) && needed_dt > 0.0) {
-    return cause + "; use PredictionOptions::dt <= " + format_number(needed_dt) + " s, or " +
-           remedy;
+    return cause + "; use PredictionOptions::dt <= " + format_4g(needed_dt) + " s, or " + remedy;
   }
   return cause + "; " + remedy;
 }
@@ -122,7 +115,7 @@ void rethrow_scale_error(const ScaleError& error, const LpvSystem& system, doubl
   const ModelEntry entry = largest_entry(system);
   if (std::abs(entry.value) >= extreme_magnitude) {
     throw InputError(entry.field + ": expected an entry of magnitude below " +
-                     format_number(extreme_magnitude) + ", got " + format_number(entry.value) +
+                     format_4g(extreme_magnitude) + ", got " + format_4g(entry.value) +
                      " (at this size, " + error.cause() +
                      "); rescale the model: units of time and of the states that bring its "
                      "entries nearer 1");
@@ -204,21 +197,20 @@ double euler_step_limit(const IntervalPredictor& predictor) {
 
 void throw_euler_failure(const IntervalPredictor& predictor, double t, double dt, bool inverted) {
   const double limit = euler_step_limit(predictor);
-  const std::string at = "at PredictionOptions::dt = " + format_number(dt) + " s";
+  const std::string at = "at PredictionOptions::dt = " + format_4g(dt) + " s";
   const std::string what = inverted ? "the box turned inside out (lower > upper)"
                                     : "the bounds overflowed to infinity or NaN";
   const std::string guaranteed =
       "use PredictionOptions::integrator guaranteed (sound at any step)";
   if (std::isfinite(limit) && dt > limit) {
     // Half the limit: the vertex term and rounding need some room below it.
-    throw ScaleError("explicit Euler is unstable " + at + ": " + what +
-                         " at t = " + format_number(t + dt) + " s; its linear part needs dt < " +
-                         format_number(limit) +
+    throw ScaleError("explicit Euler is unstable " + at + ": " + what + " at t = " +
+                         format_4g(t + dt) + " s; its linear part needs dt < " + format_4g(limit) +
                          " s (dt < 2|Re lambda| / |lambda|^2 for each eigenvalue lambda, and "
                          "dt <= 1 / max(-J_ii) to keep boxes ordered)",
                      guaranteed, 0.5 * limit);
   }
-  throw ScaleError("explicit Euler " + at + ": " + what + " at t = " + format_number(t + dt) +
+  throw ScaleError("explicit Euler " + at + ": " + what + " at t = " + format_4g(t + dt) +
                        " s (the predictor diverges, or its vertex term is too large for this "
                        "step)",
                    "shorten PredictionOptions::horizon, or " + guaranteed);

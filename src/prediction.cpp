@@ -8,7 +8,6 @@
 #include <lpvbox/predictor/polytopic_predictor.hpp>
 
 #include "novel_path.hpp"
-#include "transform/intersection_bases.hpp"
 #include "numerical_checks.hpp"
 #include "prediction_detail.hpp"
 #include "shared_memo.hpp"
@@ -439,15 +438,17 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
     } else if (cache != nullptr) {
       kept = cache->metzler_transform(A0, options.transform);
     } else {
-      // Without a cache the further bases are built only where they apply (no copy of the
-      // chosen transform when it runs alone: predict() stays as cheap as with one basis).
-      computed = choose_metzler_transform(A0, options.transform);
+      // Without a cache: the bases from one set of candidates (each built once), kept as a
+      // list only when further ones apply.
       if (intersect) {
-        std::vector<MetzlerTransform> further = detail::further_bases(A0, computed, options.transform);
-        if (!further.empty()) {
-          further.insert(further.begin(), computed);
-          bases = std::make_shared<const std::vector<MetzlerTransform>>(std::move(further));
+        std::vector<MetzlerTransform> all = intersection_bases(A0, options.transform);
+        if (all.size() > 1) {
+          bases = std::make_shared<const std::vector<MetzlerTransform>>(std::move(all));
+        } else {
+          computed = std::move(all.front());
         }
+      } else {
+        computed = choose_metzler_transform(A0, options.transform);
       }
     }
     if (centred) {

@@ -19,6 +19,7 @@ add_executable(lpvbox_tests
   integrator/test_euler_integrator.cpp
   integrator/test_metzler_exponential.cpp
   integrator/test_guaranteed_integrator.cpp
+  numerics/test_format_number.cpp
   test_prediction.cpp
   test_prediction_subdivision.cpp
   test_prediction_rotating.cpp

@@ -2,21 +2,21 @@
 #include <lpvbox/transform/metzler_split.hpp>
 #include <lpvbox/transform/metzler_transform.hpp>
 
-#include "../numerics/condition_number.hpp"
-#include "../numerics/spectral_abscissa.hpp"
 #include "../numerical_checks.hpp"
-#include "intersection_bases.hpp"
+#include "../numerics/condition_number.hpp"
+#include "../numerics/format_number.hpp"
+#include "../numerics/spectral_abscissa.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <limits>
 #include <optional>
-#include <sstream>
 #include <vector>
 
 namespace lpvbox {
@@ -30,13 +30,6 @@ struct Candidate {
   std::string reason;
   std::vector<Eigen::Index> block_sizes = {};  // spectral: 1 per real eigenvalue, 2 per pair
 };
-
-std::string format_number(double value) {
-  std::ostringstream out;
-  out.precision(4);
-  out << value;
-  return out.str();
-}
 
 /// Splits S^-1 A0 S = M - N and fills the derived fields.
 MetzlerTransform finish(TransformMethod method, Eigen::MatrixXd S, Eigen::MatrixXd S_inverse,
@@ -61,18 +54,32 @@ bool is_real(const Complex& lambda, double tolerance) {
   return std::abs(lambda.imag()) <= tolerance * std::max(1.0, std::abs(lambda));
 }
 
+/// A0's eigenvalues and eigenvectors, shared by its spectral candidates (eigen, real Jordan,
+/// rotating): one decomposition per A0 instead of one per candidate.
+struct Spectrum {
+  bool solved = false;
+  Eigen::VectorXcd lambda;
+  Eigen::MatrixXcd V;
+};
+
+Spectrum spectrum_of(const Eigen::MatrixXd& A0) {
+  const Eigen::EigenSolver<Eigen::MatrixXd> solver(A0);
+  if (solver.info() != Eigen::Success) return {};
+  return {true, solver.eigenvalues(), solver.eigenvectors()};
+}
+
 /// Columns of S from the eigenvectors of A0: a real eigenvector for each real eigenvalue, and
 /// (Re v, Im v) for each pair a +- ib (b > 0), which gives the real block [[a, b], [-b, a]].
 /// With `common_scale` (the rotating candidate) the two columns of a pair share one scale,
 /// (Re v, Im v) / |v|, which makes the block exactly [[a, b], [-b, a]]: scaled apart (the
 /// static real Jordan candidate) it is [[a, b beta], [-b / beta, a]], beta = |Im v| / |Re v|.
-Candidate spectral_candidate(const Eigen::MatrixXd& A0, TransformMethod method,
-                             const TransformOptions& options, bool common_scale = false) {
+Candidate spectral_candidate(const Eigen::MatrixXd& A0, const Spectrum& spectrum,
+                             TransformMethod method, const TransformOptions& options,
+                             bool common_scale = false) {
   const Eigen::Index n = A0.rows();
-  const Eigen::EigenSolver<Eigen::MatrixXd> solver(A0);
-  if (solver.info() != Eigen::Success) return {std::nullopt, "the eigenvalue solver failed"};
-  const Eigen::VectorXcd lambda = solver.eigenvalues();
-  const Eigen::MatrixXcd V = solver.eigenvectors();
+  if (!spectrum.solved) return {std::nullopt, "the eigenvalue solver failed"};
+  const Eigen::VectorXcd& lambda = spectrum.lambda;
+  const Eigen::MatrixXcd& V = spectrum.V;
 
   // Order: by decreasing real part, then by imaginary part, so that S is deterministic.
   std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
@@ -118,8 +125,8 @@ Candidate spectral_candidate(const Eigen::MatrixXd& A0, TransformMethod method,
   if (column != n) return {std::nullopt, "the eigenvalues of A0 are not in conjugate pairs"};
   const double cond = detail::condition_number(S);
   if (!(cond <= options.max_condition_number)) {
-    return {std::nullopt, "its basis S is ill-conditioned (cond(S) = " + format_number(cond) +
-                              " > " + format_number(options.max_condition_number) +
+    return {std::nullopt, "its basis S is ill-conditioned (cond(S) = " + detail::format_4g(cond) +
+                              " > " + detail::format_4g(options.max_condition_number) +
                               "): A0 is defective or nearly so"};
   }
   Eigen::MatrixXd S_inverse = S.partialPivLu().inverse();
@@ -153,7 +160,8 @@ Candidate schur_candidate(const Eigen::MatrixXd& A0, const TransformOptions& opt
   Eigen::MatrixXd S = schur.matrixU() * G;
   const double cond = detail::condition_number(S);
   if (!(cond <= options.max_condition_number)) {
-    return {std::nullopt, "its basis S is ill-conditioned (cond(S) = " + format_number(cond) + ")"};
+    return {std::nullopt,
+            "its basis S is ill-conditioned (cond(S) = " + detail::format_4g(cond) + ")"};
   }
   Eigen::MatrixXd S_inverse = S.partialPivLu().inverse();
   return {finish(TransformMethod::schur, std::move(S), std::move(S_inverse), A0), {}};
@@ -161,8 +169,10 @@ Candidate schur_candidate(const Eigen::MatrixXd& A0, const TransformOptions& opt
 
 /// The rotating candidate from the real Jordan one: the frame read off S^-1 A0 S (the block
 /// [[a, b], [-b, a]] of each pair, up to rounding), its D as the linear part.
-Candidate rotating_candidate(const Eigen::MatrixXd& A0, const TransformOptions& options) {
-  Candidate c = spectral_candidate(A0, TransformMethod::real_jordan, options, /*common_scale=*/true);
+Candidate rotating_candidate(const Eigen::MatrixXd& A0, const Spectrum& spectrum,
+                             const TransformOptions& options) {
+  Candidate c = spectral_candidate(A0, spectrum, TransformMethod::real_jordan, options,
+                                   /*common_scale=*/true);
   if (!c.transform) return c;
   MetzlerTransform& t = *c.transform;
   const Eigen::MatrixXd& T = t.transformed_A0;
@@ -193,25 +203,52 @@ Candidate rotating_candidate(const Eigen::MatrixXd& A0, const TransformOptions& 
   return c;
 }
 
-Candidate build(const Eigen::MatrixXd& A0, TransformMethod method, const TransformOptions& options) {
-  const Eigen::Index n = A0.rows();
-  switch (method) {
-    case TransformMethod::identity:
-      if (!is_metzler(A0)) return {std::nullopt, "A0 is not Metzler"};
-      [[fallthrough]];
-    case TransformMethod::split:
-      return {finish(method, Eigen::MatrixXd::Identity(n, n), Eigen::MatrixXd::Identity(n, n), A0),
-              {}};
-    case TransformMethod::eigen:
-    case TransformMethod::real_jordan:
-      return spectral_candidate(A0, method, options);
-    case TransformMethod::rotating:
-      return rotating_candidate(A0, options);
-    case TransformMethod::schur:
-      return schur_candidate(A0, options);
+/// Every candidate of one A0, each built on first use and kept: choosing the transform and
+/// listing the further bases of Coordinates::intersect ask for the same ones.
+class Candidates {
+ public:
+  Candidates(const Eigen::MatrixXd& A0, const TransformOptions& options)
+      : A0_(A0), options_(options) {}
+
+  const Candidate& get(TransformMethod method) {
+    std::optional<Candidate>& slot = built_[static_cast<std::size_t>(method)];
+    if (!slot) slot = build(method);
+    return *slot;
   }
-  LPVBOX_DEMAND(false);
-}
+  const Eigen::MatrixXd& A0() const { return A0_; }
+  const TransformOptions& options() const { return options_; }
+
+ private:
+  Candidate build(TransformMethod method) {
+    const Eigen::Index n = A0_.rows();
+    switch (method) {
+      case TransformMethod::identity:
+        if (!is_metzler(A0_)) return {std::nullopt, "A0 is not Metzler"};
+        [[fallthrough]];
+      case TransformMethod::split:
+        return {
+            finish(method, Eigen::MatrixXd::Identity(n, n), Eigen::MatrixXd::Identity(n, n), A0_),
+            {}};
+      case TransformMethod::eigen:
+      case TransformMethod::real_jordan:
+        return spectral_candidate(A0_, spectrum(), method, options_);
+      case TransformMethod::rotating:
+        return rotating_candidate(A0_, spectrum(), options_);
+      case TransformMethod::schur:
+        return schur_candidate(A0_, options_);
+    }
+    LPVBOX_DEMAND(false);
+  }
+  const Spectrum& spectrum() {
+    if (!spectrum_) spectrum_ = spectrum_of(A0_);
+    return *spectrum_;
+  }
+
+  const Eigen::MatrixXd& A0_;
+  const TransformOptions& options_;
+  std::array<std::optional<Candidate>, 6> built_;  // indexed by TransformMethod
+  std::optional<Spectrum> spectrum_;
+};
 
 void require_valid(const Eigen::MatrixXd& A0) {
   if (A0.rows() == 0 || A0.rows() != A0.cols() || !A0.allFinite()) {
@@ -253,35 +290,40 @@ bool MetzlerTransform::is_metzler() const {
 MetzlerTransform make_metzler_transform(const Eigen::MatrixXd& A0, TransformMethod method,
                                         const TransformOptions& options) {
   require_valid(A0);
-  Candidate c = build(A0, method, options);
+  Candidates candidates(A0, options);
+  const Candidate& c = candidates.get(method);
   if (!c.transform) {
     throw NumericalError("the " + std::string(to_string(method)) +
                          " change of coordinates does not apply: " + c.reason);
   }
-  c.transform->rationale = "requested explicitly";
-  return *std::move(c.transform);
+  MetzlerTransform t = *c.transform;
+  t.rationale = "requested explicitly";
+  return t;
 }
 
-MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
-                                          const TransformOptions& options) {
-  require_valid(A0);
+namespace {
+
+/// choose_metzler_transform over a candidate set.
+MetzlerTransform choose(Candidates& candidates) {
+  const Eigen::MatrixXd& A0 = candidates.A0();
+  const TransformOptions& options = candidates.options();
   if (is_metzler(A0)) {
-    MetzlerTransform t = *build(A0, TransformMethod::identity, options).transform;
+    MetzlerTransform t = *candidates.get(TransformMethod::identity).transform;
     t.rationale = "A0 is Metzler: no change of coordinates is needed";
     return t;
   }
-  std::vector<MetzlerTransform> applicable;
+  std::vector<const MetzlerTransform*> applicable;  // into `candidates`
   std::string why_not;
   bool overflowed = false;  // then the size of A0's entries is the likely cause (issue 24)
   for (const TransformMethod method :
        {TransformMethod::split, TransformMethod::eigen, TransformMethod::real_jordan}) {
-    Candidate c = build(A0, method, options);
+    const Candidate& c = candidates.get(method);
     if (c.transform && !detail::is_finite(*c.transform)) {
-      c = {std::nullopt, "its computation overflows (infinity or NaN)"};  // issue 24
-      overflowed = true;
-    }
-    if (c.transform) {
-      applicable.push_back(*std::move(c.transform));
+      why_not +=
+          "; " + std::string(to_string(method)) + ": its computation overflows (infinity or NaN)";
+      overflowed = true;  // issue 24
+    } else if (c.transform) {
+      applicable.push_back(&*c.transform);
     } else {
       why_not += "; " + std::string(to_string(method)) + ": " + c.reason;
     }
@@ -289,32 +331,35 @@ MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
   // Hurwitz candidates: smallest cond(S) / |alpha| (the rule of choose_metzler_transform's doc).
   const MetzlerTransform* best = nullptr;
   double best_score = std::numeric_limits<double>::infinity();
-  for (const auto& t : applicable) {
-    if (t.symmetric_mode_abscissa < 0.0) {
-      const double score = t.condition_number / -t.symmetric_mode_abscissa;
+  for (const MetzlerTransform* t : applicable) {
+    if (t->symmetric_mode_abscissa < 0.0) {
+      const double score = t->condition_number / -t->symmetric_mode_abscissa;
       if (score < best_score) {
         best_score = score;
-        best = &t;
+        best = t;
       }
     }
   }
   // The rotating candidate: when no static one is Hurwitz, or when it is clearly more stable.
   if (options.time_varying) {
-    Candidate rotating = build(A0, TransformMethod::rotating, options);
+    const Candidate& rotating = candidates.get(TransformMethod::rotating);
     if (rotating.transform && detail::is_finite(*rotating.transform) &&
         rotating.transform->symmetric_mode_abscissa < 0.0) {
-      MetzlerTransform& t = *rotating.transform;
+      MetzlerTransform t = *rotating.transform;
       const double score = t.condition_number / -t.symmetric_mode_abscissa;
       if (best == nullptr || 4.0 * score < best_score) {
         t.rationale =
-            std::string(best == nullptr ? "rotating: no static candidate has a Hurwitz symmetric mode"
-                                        : "rotating: clearly more stable than the best static "
-                                          "candidate (" + std::string(to_string(best->method)) +
-                                              ", cond(S) / |alpha| = " + format_number(best_score) + ")") +
+            std::string(best == nullptr
+                            ? "rotating: no static candidate has a Hurwitz symmetric mode"
+                            : "rotating: clearly more stable than the best static "
+                              "candidate (" +
+                                  std::string(to_string(best->method)) +
+                                  ", cond(S) / |alpha| = " + detail::format_4g(best_score) + ")") +
             "; the real Jordan basis turned with the pairs' frequencies has the centre D, "
-            "abscissa alpha = " + format_number(t.symmetric_mode_abscissa) +
-            " (cond(S) = " + format_number(t.condition_number) + ")";
-        return std::move(t);
+            "abscissa alpha = " +
+            detail::format_4g(t.symmetric_mode_abscissa) +
+            " (cond(S) = " + detail::format_4g(t.condition_number) + ")";
+        return t;
       }
     }
   }
@@ -322,35 +367,35 @@ MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
     MetzlerTransform t = *best;
     t.rationale = std::string(to_string(t.method)) +
                   ": the stable candidate with the smallest cond(S) / |alpha| (cond(S) = " +
-                  format_number(t.condition_number) +
-                  ", alpha = " + format_number(t.symmetric_mode_abscissa) + ")";
+                  detail::format_4g(t.condition_number) +
+                  ", alpha = " + detail::format_4g(t.symmetric_mode_abscissa) + ")";
     return t;
   }
   // None is Hurwitz: the least unstable S-based candidate, if any (A0 may itself be unstable).
-  for (const auto& t : applicable) {
-    if (t.method != TransformMethod::split &&
-        (best == nullptr || t.symmetric_mode_abscissa < best->symmetric_mode_abscissa)) {
-      best = &t;
+  for (const MetzlerTransform* t : applicable) {
+    if (t->method != TransformMethod::split &&
+        (best == nullptr || t->symmetric_mode_abscissa < best->symmetric_mode_abscissa)) {
+      best = t;
     }
   }
   if (best != nullptr) {
     MetzlerTransform t = *best;
     t.rationale = std::string(to_string(t.method)) +
                   ": no candidate has a Hurwitz symmetric mode; this one is the least unstable "
-                  "(alpha = " + format_number(t.symmetric_mode_abscissa) +
-                  "), so the prediction may diverge";
+                  "(alpha = " +
+                  detail::format_4g(t.symmetric_mode_abscissa) + "), so the prediction may diverge";
     return t;
   }
   if (applicable.empty()) {
     throw detail::ScaleError("no change of coordinates of A0 can be computed" + why_not,
                              "use PredictionOptions::method naive");
   }
-  const double split_alpha = applicable.front().symmetric_mode_abscissa;
+  const double split_alpha = applicable.front()->symmetric_mode_abscissa;
   const std::string cause =
       "no change of coordinates makes A0 usable by the polytopic predictor: A0 is not Metzler" +
       why_not +
       "; and the direct split A0 = M - N is unstable (largest real eigenvalue of M + N = " +
-      format_number(split_alpha) + ")";
+      detail::format_4g(split_alpha) + ")";
   const std::string message =
       cause +
       ". What to try: give \"A0\" explicitly (beside \"affine\" or \"interval\") as a "
@@ -365,10 +410,11 @@ MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
   throw NumericalError(message);
 }
 
-namespace detail {
-
-std::vector<MetzlerTransform> further_bases(const Eigen::MatrixXd& A0, const MetzlerTransform& chosen,
-                                            const TransformOptions& options) {
+/// intersection_bases() without its first element, given that `chosen` is choose(candidates):
+/// empty when the chosen one runs alone.
+std::vector<MetzlerTransform> further_bases(Candidates& candidates,
+                                            const MetzlerTransform& chosen) {
+  const TransformOptions& options = candidates.options();
   std::vector<MetzlerTransform> bases;
   if (chosen.method == TransformMethod::identity || !(chosen.symmetric_mode_abscissa < 0.0)) {
     return bases;
@@ -387,16 +433,17 @@ std::vector<MetzlerTransform> further_bases(const Eigen::MatrixXd& A0, const Met
         (good_eigenbasis(chosen) || std::any_of(bases.begin(), bases.end(), good_eigenbasis))) {
       continue;
     }
-    Candidate c = build(A0, method, options);
+    const Candidate& c = candidates.get(method);
     if (!c.transform || !detail::is_finite(*c.transform) ||
         !(c.transform->symmetric_mode_abscissa < 0.0)) {
       continue;
     }
-    c.transform->rationale = std::string(to_string(method)) +
-                             ": a further stable basis, intersected with the chosen one "
-                             "(alpha = " + format_number(c.transform->symmetric_mode_abscissa) +
-                             ", cond(S) = " + format_number(c.transform->condition_number) + ")";
-    bases.push_back(*std::move(c.transform));
+    MetzlerTransform& t = bases.emplace_back(*c.transform);
+    t.rationale = std::string(to_string(method)) +
+                  ": a further stable basis, intersected with the chosen one "
+                  "(alpha = " +
+                  detail::format_4g(t.symmetric_mode_abscissa) +
+                  ", cond(S) = " + detail::format_4g(t.condition_number) + ")";
   }
   // Beside the rotating basis, a further static real-Jordan one is left out: the same S, and
   // its centre's coupling |b| is what the rotation removes (abscissa max(a + |b|) against max a).
@@ -411,12 +458,22 @@ std::vector<MetzlerTransform> further_bases(const Eigen::MatrixXd& A0, const Met
   return bases;
 }
 
-}  // namespace detail
+}  // namespace
+
+MetzlerTransform choose_metzler_transform(const Eigen::MatrixXd& A0,
+                                          const TransformOptions& options) {
+  require_valid(A0);
+  Candidates candidates(A0, options);
+  return choose(candidates);
+}
 
 std::vector<MetzlerTransform> intersection_bases(const Eigen::MatrixXd& A0,
                                                  const TransformOptions& options) {
-  std::vector<MetzlerTransform> bases{choose_metzler_transform(A0, options)};
-  std::vector<MetzlerTransform> further = detail::further_bases(A0, bases.front(), options);
+  require_valid(A0);
+  // One candidate set for both: the chosen basis and the further ones are the same candidates.
+  Candidates candidates(A0, options);
+  std::vector<MetzlerTransform> bases{choose(candidates)};
+  std::vector<MetzlerTransform> further = further_bases(candidates, bases.front());
   for (MetzlerTransform& t : further) bases.push_back(std::move(t));
   return bases;
 }

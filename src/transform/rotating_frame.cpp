@@ -108,8 +108,17 @@ void RotatingFrame::enclose(double t0, double t1, Eigen::Ref<Eigen::MatrixXd> mi
   const double tm = 0.5 * (t0 + t1);
   // [t0, t1] within tm +- half_width (the subtractions are rounded: one ulp up covers them).
   const double half_width = rounding::up(std::max(t1 - tm, tm - t0));
-  mid.setZero();
-  radius.setZero();
+  // Plain stores: Eigen's setZero of a strided Ref spends more on alignment than on 2 n^2 zeros
+  // (every rotating step encloses R twice).
+  if (mid.outerStride() == dimension_ && radius.outerStride() == dimension_) {
+    std::fill_n(mid.data(), dimension_ * dimension_, 0.0);
+    std::fill_n(radius.data(), dimension_ * dimension_, 0.0);
+  } else {
+    for (Eigen::Index j = 0; j < dimension_; ++j) {
+      std::fill_n(mid.data() + j * mid.outerStride(), dimension_, 0.0);
+      std::fill_n(radius.data() + j * radius.outerStride(), dimension_, 0.0);
+    }
+  }
   for (const RotatingBlock& b : blocks_) {
     const Eigen::Index i = b.first;
     if (b.size == 1) {
