@@ -23,6 +23,7 @@
 #include "rotating_run.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -43,6 +44,24 @@ struct Basis {
   Eigen::VectorXd lower, upper, tube_lower, tube_upper;
   bool alive = true;  // a further basis whose step failed stops (it bounds nothing after)
 };
+
+/// Eigen's allFinite of both bounds, as one plain loop (it runs for every basis and step).
+bool finite_box(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  bool finite = true;
+  for (Eigen::Index i = 0; i < lower.size(); ++i) {
+    finite = finite & std::isfinite(lower(i)) & std::isfinite(upper(i));
+  }
+  return finite;
+}
+
+/// [lower, upper] intersected with [other_lower, other_upper], in place.
+void intersect_into(Eigen::VectorXd& lower, Eigen::VectorXd& upper,
+                    const Eigen::VectorXd& other_lower, const Eigen::VectorXd& other_upper) {
+  for (Eigen::Index i = 0; i < lower.size(); ++i) {
+    lower(i) = std::max(lower(i), other_lower(i));
+    upper(i) = std::min(upper(i), other_upper(i));
+  }
+}
 
 double box_norm(const double* lower, const double* upper, Eigen::Index n) {
   double norm = 0.0;
@@ -65,21 +84,42 @@ void map_boxes_sized(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& neg
   for (int b = 0; b < Boxes; ++b) norm[b] = box_norm(in[2 * b]->data(), in[2 * b + 1]->data(), n);
   const double* p = positive.data();
   const double* m = negative.data();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    double lo[Boxes], hi[Boxes];
-    for (int b = 0; b < Boxes; ++b) lo[b] = hi[b] = 0.0;
-    for (Eigen::Index j = 0; j < n; ++j) {
-      const double pij = p[j * n + i], mij = m[j * n + i];  // column-major
+  const auto finish_row = [&](Eigen::Index i, int b, double lo, double hi) {
+    const double pad = rows(i) * norm[b] + rounding::underflow(8);
+    (*out[2 * b])(i) = rounding::down(lo - pad);
+    (*out[2 * b + 1])(i) = rounding::up(hi + pad);
+  };
+  if constexpr (N > 0) {
+    // Column by column (P is column-major), every row's sums side by side so that they
+    // vectorise: each row still sums over j in order from 0 (the same bits as below).
+    double lo[Boxes][N] = {}, hi[Boxes][N] = {};
+    for (Eigen::Index j = 0; j < N; ++j) {
+      const double* pj = p + j * N;
+      const double* mj = m + j * N;
       for (int b = 0; b < Boxes; ++b) {
         const double l = (*in[2 * b])(j), u = (*in[2 * b + 1])(j);
-        lo[b] += pij * l - mij * u;
-        hi[b] += pij * u - mij * l;
+        for (int i = 0; i < N; ++i) {
+          lo[b][i] += pj[i] * l - mj[i] * u;
+          hi[b][i] += pj[i] * u - mj[i] * l;
+        }
       }
     }
-    for (int b = 0; b < Boxes; ++b) {
-      const double pad = rows(i) * norm[b] + rounding::underflow(8);
-      (*out[2 * b])(i) = rounding::down(lo[b] - pad);
-      (*out[2 * b + 1])(i) = rounding::up(hi[b] + pad);
+    for (int i = 0; i < N; ++i) {
+      for (int b = 0; b < Boxes; ++b) finish_row(i, b, lo[b][i], hi[b][i]);
+    }
+  } else {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double lo[Boxes], hi[Boxes];
+      for (int b = 0; b < Boxes; ++b) lo[b] = hi[b] = 0.0;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const double pij = p[j * n + i], mij = m[j * n + i];  // column-major
+        for (int b = 0; b < Boxes; ++b) {
+          const double l = (*in[2 * b])(j), u = (*in[2 * b + 1])(j);
+          lo[b] += pij * l - mij * u;
+          hi[b] += pij * u - mij * l;
+        }
+      }
+      for (int b = 0; b < Boxes; ++b) finish_row(i, b, lo[b], hi[b]);
     }
   }
 }
@@ -227,29 +267,21 @@ Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, co
         tu = &tube_mapped_upper;
       }
       // A basis whose box overflowed bounds nothing (and its NaNs must not enter cwiseMax).
-      if (ml->allFinite() && mu->allFinite()) {
-        lower = lower.cwiseMax(*ml);
-        upper = upper.cwiseMin(*mu);
-      }
-      if (with_tubes && tl->allFinite() && tu->allFinite()) {
-        tube_lower = tube_lower.cwiseMax(*tl);
-        tube_upper = tube_upper.cwiseMin(*tu);
-      }
+      if (finite_box(*ml, *mu)) intersect_into(lower, upper, *ml, *mu);
+      if (with_tubes && finite_box(*tl, *tu)) intersect_into(tube_lower, tube_upper, *tl, *tu);
     }
   };
   const auto feed_back = [&](Eigen::Index k) {
-    if (!lower.allFinite() || !upper.allFinite()) return;  // every basis overflowed
+    if (!finite_box(lower, upper)) return;  // every basis overflowed
     for (Basis& b : runs) {
       if (!b.alive) continue;
       if (b.changes) {
         map_box(b.P_positive, b.P_negative, b.error->forward_rows, lower, upper, mapped_lower,
                 mapped_upper);
-        b.lower = b.lower.cwiseMax(mapped_lower);
-        b.upper = b.upper.cwiseMin(mapped_upper);
+        intersect_into(b.lower, b.upper, mapped_lower, mapped_upper);
         if (b.rotating) b.rotating->narrow(k, b.lower, b.upper);
       } else {
-        b.lower = b.lower.cwiseMax(lower);
-        b.upper = b.upper.cwiseMin(upper);
+        intersect_into(b.lower, b.upper, lower, upper);
       }
     }
   };
