@@ -21,21 +21,31 @@ constexpr double u = rounding::unit;
 
 /// The box of R w for R within `radius` of `mid` and w in [lower, upper] (Lemma 1 around the
 /// centre of the box, R block diagonal), rounding included, then cut to +-norm on each block.
-void rotate_box(const RotatingFrame& frame, const Eigen::MatrixXd& mid, const Eigen::MatrixXd& radius,
-                const Eigen::VectorXd& norms, const double* lower, const double* upper,
-                double* out_lower, double* out_upper) {
+/// `Transposed`: of R^T w, read from the same matrices (no transposed copies).
+template <bool Transposed>
+void rotate_box(const RotatingFrame& frame, const Eigen::MatrixXd& mid,
+                const Eigen::MatrixXd& radius, const Eigen::VectorXd& norms, const double* lower,
+                const double* upper, double* out_lower, double* out_upper) {
   const auto& blocks = frame.blocks();
   for (std::size_t p = 0; p < blocks.size(); ++p) {
     const RotatingBlock& b = blocks[p];
     const double limit = norms(static_cast<Eigen::Index>(p));
+    // The block's centres and radii once for both of its rows (a block has 1 or 2 columns).
+    double c[2], h[2], a[2];
+    for (Eigen::Index k = 0; k < b.size; ++k) {
+      const Eigen::Index j = b.first + k;
+      c[k] = 0.5 * (lower[j] + upper[j]);
+      h[k] = rounding::up(std::max(upper[j] - c[k], c[k] - lower[j]));
+      a[k] = std::abs(c[k]) + h[k];
+    }
     for (Eigen::Index i = b.first; i < b.first + b.size; ++i) {
       double centre = 0.0, spread = 0.0, scale = 0.0;
-      for (Eigen::Index j = b.first; j < b.first + b.size; ++j) {
-        const double c = 0.5 * (lower[j] + upper[j]);
-        const double h = rounding::up(std::max(upper[j] - c, c - lower[j]));
-        centre += mid(i, j) * c;
-        spread += std::abs(mid(i, j)) * h + radius(i, j) * (std::abs(c) + h);
-        scale += std::abs(mid(i, j)) * (std::abs(c) + h);
+      for (Eigen::Index k = 0; k < b.size; ++k) {
+        const Eigen::Index j = b.first + k;
+        const double m = Transposed ? mid(j, i) : mid(i, j);
+        centre += m * c[k];
+        spread += std::abs(m) * h[k] + (Transposed ? radius(j, i) : radius(i, j)) * a[k];
+        scale += std::abs(m) * a[k];
       }
       const double pad = (spread + rounding::gamma(6) * scale + rounding::underflow(6)) * (1.0 + 8.0 * u);
       out_lower[i] = centre - pad;
@@ -98,8 +108,6 @@ RotatingRun::RotatingRun(const MetzlerTransform& transform, const UncertainDynam
   norms_.norms_of_box(lo_, hi_, rho_hi_);
   mid_.resize(n, n);
   radius_.resize(n, n);
-  mid_transposed_.resize(n, n);
-  radius_transposed_.resize(n, n);
   // The guaranteed step bounds the remainder over the whole step, and the vertex matrices turn
   // by up to b h in it: that loss is first order in b h, so a step turns by at most
   // max_turn (substeps of dt / 2^j, exact).
@@ -147,8 +155,8 @@ void RotatingRun::step(Eigen::Index k, Eigen::VectorXd& z_lower, Eigen::VectorXd
     // The tube over [t_k, t_k+1] in z: R over the step's times.
     frame_.enclose(time_below(t), time_above(t_next), mid_, radius_);
     enclosed_at_ = -1;
-    rotate_box(frame_, mid_, radius_, rho_tube_hi_, tube_lo_.data(), tube_hi_.data(), tube_lower->data(),
-               tube_upper->data());
+    rotate_box<false>(frame_, mid_, radius_, rho_tube_hi_, tube_lo_.data(), tube_hi_.data(),
+                      tube_lower->data(), tube_upper->data());
   } else {
     integrator_.step(predictor_, t, dt_, lo_, hi_);
     norms_.advance(t, dt_, rho_hi_, rho_tube_hi_);
@@ -156,7 +164,8 @@ void RotatingRun::step(Eigen::Index k, Eigen::VectorXd& z_lower, Eigen::VectorXd
   intersect(frame_, norms_, lo_, hi_, rho_hi_, scratch_);
   frame_.enclose(time_below(t_next), time_above(t_next), mid_, radius_);
   enclosed_at_ = k + 1;  // narrow(k + 1) needs this R(t_k+1) again
-  rotate_box(frame_, mid_, radius_, rho_hi_, lo_.data(), hi_.data(), z_lower.data(), z_upper.data());
+  rotate_box<false>(frame_, mid_, radius_, rho_hi_, lo_.data(), hi_.data(), z_lower.data(),
+                    z_upper.data());
 }
 
 void RotatingRun::narrow(Eigen::Index k, const Eigen::VectorXd& z_lower, const Eigen::VectorXd& z_upper) {
@@ -169,10 +178,8 @@ void RotatingRun::narrow(Eigen::Index k, const Eigen::VectorXd& z_lower, const E
     frame_.enclose(time_below(t), time_above(t), mid_, radius_);
     enclosed_at_ = k;
   }
-  mid_transposed_ = mid_.transpose();
-  radius_transposed_ = radius_.transpose();
-  rotate_box(frame_, mid_transposed_, radius_transposed_, rho_hi_, z_lower.data(), z_upper.data(),
-             sub_lo_.data(), sub_hi_.data());
+  rotate_box<true>(frame_, mid_, radius_, rho_hi_, z_lower.data(), z_upper.data(), sub_lo_.data(),
+                   sub_hi_.data());
   lo_ = lo_.cwiseMax(sub_lo_);
   hi_ = hi_.cwiseMin(sub_hi_);
 }

@@ -45,7 +45,6 @@ class RotatingRun {
   Eigen::VectorXd rho_hi_, rho_tube_hi_, rho_sub_hi_, scratch_;
   Eigen::MatrixXd mid_, radius_;   // R over the last enclosed times
   Eigen::Index enclosed_at_ = -1;  // mid_, radius_ hold R(t_k) at this k (-1: an interval)
-  Eigen::MatrixXd mid_transposed_, radius_transposed_;
 };
 
 }  // namespace lpvbox::detail
