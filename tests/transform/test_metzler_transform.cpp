@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 namespace lpvbox {
@@ -304,6 +306,43 @@ TEST(MetzlerTransform, IntersectionBasesAreTheStableCandidates) {
   for (const auto& t : intersection_bases(turning, fixed)) fixed_methods.push_back(t.method);
   EXPECT_EQ(fixed_methods,
             (std::vector<TransformMethod>{TransformMethod::split, TransformMethod::real_jordan}));
+}
+
+TEST(MetzlerTransform, IntersectionBasesAreTheStandaloneTransforms) {
+  // intersection_bases builds its candidates once for the choice and the list (one eigen-
+  // decomposition for eigen, real-Jordan and rotating): each basis must be, bit for bit, the
+  // transform built on its own, and the first one the standalone choice (rationale included).
+  std::srand(23);
+  int complex_centres = 0, rotating_bases = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Eigen::Index n = 3 + trial % 4;
+    const MatrixXd A0 = MatrixXd::Random(n, n) * 2.0 - 2.5 * MatrixXd::Identity(n, n);
+    const std::vector<MetzlerTransform> bases = intersection_bases(A0);
+    const MetzlerTransform chosen = choose_metzler_transform(A0);
+    ASSERT_FALSE(bases.empty());
+    EXPECT_EQ(bases.front().method, chosen.method);
+    EXPECT_EQ(bases.front().rationale, chosen.rationale);
+    Eigen::EigenSolver<MatrixXd> solver(A0);
+    if ((solver.eigenvalues().array().imag().abs() > 1e-9).any()) ++complex_centres;
+    for (const MetzlerTransform& t : bases) {
+      const MetzlerTransform alone = make_metzler_transform(A0, t.method);
+      SCOPED_TRACE(std::string(to_string(t.method)) + ", trial " + std::to_string(trial));
+      EXPECT_EQ(t.S, alone.S);
+      EXPECT_EQ(t.S_inverse, alone.S_inverse);
+      EXPECT_EQ(t.metzler_part, alone.metzler_part);
+      EXPECT_EQ(t.remainder, alone.remainder);
+      EXPECT_EQ(t.condition_number, alone.condition_number);
+      EXPECT_EQ(t.symmetric_mode_abscissa, alone.symmetric_mode_abscissa);
+      if (t.is_time_varying()) {
+        ++rotating_bases;
+        EXPECT_EQ(t.frame.real_parts(), alone.frame.real_parts());
+        EXPECT_EQ(t.frame.generator(), alone.frame.generator());
+      }
+    }
+  }
+  // The trials cover complex centres and rotating bases (else the sharing is not exercised).
+  EXPECT_GT(complex_centres, 5);
+  EXPECT_GT(rotating_bases, 0);
 }
 
 TEST(MetzlerTransform, RejectsANonSquareCentre) {
