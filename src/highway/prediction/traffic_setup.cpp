@@ -57,6 +57,33 @@ TrafficSetup traffic_setup(const TrafficSnapshot& snapshot,
   std::stable_sort(setup.order.begin(), setup.order.end(), [&](std::size_t a, std::size_t b) {
     return snapshot.vehicles[a].state.x > snapshot.vehicles[b].state.x;
   });
+  // Each lane's fronts: order[rank - 1], order[rank - 2], ... are the vehicles nearest first
+  // (x does not decrease along them; those at x itself are not ahead).
+  setup.scan_starts.reserve(n + 1);
+  setup.scan_starts.assign(1, 0);
+  std::size_t lanes_in_all = 0;
+  for (const std::vector<int>& lanes : setup.lanes) lanes_in_all += lanes.size();
+  setup.scans.reserve(lanes_in_all);
+  setup.scan_vehicles.reserve(2 * lanes_in_all);
+  for (std::size_t rank = 0; rank < n; ++rank) {
+    const std::size_t i = setup.order[rank];
+    const double x = snapshot.vehicles[i].state.x;
+    for (const int lane : setup.lanes[i]) {
+      TrafficSetup::LaneScan scan{lane, setup.scan_vehicles.size(), 0, false};
+      for (std::size_t r = rank; r-- > 0;) {
+        const std::size_t j = setup.order[r];
+        if (!(snapshot.vehicles[j].state.x > x) || !contains(setup.lanes[j], lane)) continue;
+        setup.scan_vehicles.push_back(j);
+        if (setup.lanes[j].size() == 1) {  // the last candidate of this lane
+          scan.stopped = true;
+          break;
+        }
+      }
+      scan.end = setup.scan_vehicles.size();
+      setup.scans.push_back(scan);
+    }
+    setup.scan_starts.push_back(setup.scans.size());
+  }
   return setup;
 }
 
@@ -98,34 +125,43 @@ std::vector<std::size_t> candidate_fronts(const TrafficSnapshot& snapshot,
                                           const TrafficSetup& setup, std::size_t rank,
                                           const EgoFront* ego) {
   const std::size_t n = snapshot.vehicles.size();
-  const std::size_t i = setup.order[rank];
-  const double x = snapshot.vehicles[i].state.x;
-  // Candidates ahead, nearest first: setup.order runs front to back, so order[rank - 1],
-  // order[rank - 2], ... are the processed vehicles nearest first (those at x itself are not
-  // ahead); the ego (index n) comes before the first of them beyond it.
-  const bool ego_ahead = ego != nullptr && ego->x0 > x;
+  const double x = snapshot.vehicles[setup.order[rank]].state.x;
   // Per lane it may follow: every vehicle ahead that may be in that lane, up to and including
-  // the first one that surely stays in it (no vehicle behind that one can be the front).
+  // the first one that surely stays in it (no vehicle behind that one can be the front); the ego
+  // (index n), when ahead, comes before the first of them beyond it, and ends the lane when it
+  // surely stays in it.
+  const bool ego_ahead = ego != nullptr && ego->x0 > x;
   std::vector<std::size_t> fronts;
-  for (const int lane : setup.lanes[i]) {
-    bool ego_seen = !ego_ahead;
-    const auto visit = [&](std::size_t index, const std::vector<int>& lanes) {
-      if (!contains(lanes, lane)) return false;
-      if (std::find(fronts.begin(), fronts.end(), index) == fronts.end()) fronts.push_back(index);
-      return lanes.size() == 1;  // the last candidate of this lane
-    };
-    bool done = false;
-    for (std::size_t r = rank; r-- > 0 && !done;) {
-      const std::size_t j = setup.order[r];
-      const double xj = snapshot.vehicles[j].state.x;
-      if (!(xj > x)) continue;
-      if (!ego_seen && ego->x0 < xj) {
-        ego_seen = true;
-        if (visit(n, ego->lanes)) break;
-      }
-      done = visit(j, setup.lanes[j]);
+  // A vehicle met in several lanes is listed once, where first met (within one lane each is
+  // met once: one lane needs no test).
+  const bool several_lanes = setup.scan_starts[rank + 1] - setup.scan_starts[rank] > 1;
+  std::vector<char> added(several_lanes ? n + 1 : 0, 0);
+  const auto add = [&](std::size_t index) {
+    if (several_lanes) {
+      if (added[index]) return;
+      added[index] = 1;
     }
-    if (!done && !ego_seen) visit(n, ego->lanes);
+    fronts.push_back(index);
+  };
+  for (std::size_t s = setup.scan_starts[rank]; s < setup.scan_starts[rank + 1]; ++s) {
+    const TrafficSetup::LaneScan& scan = setup.scans[s];
+    const bool ego_in_lane = ego_ahead && contains(ego->lanes, scan.lane);
+    const bool ego_ends = ego_in_lane && ego->lanes.size() == 1;
+    bool ego_pending = ego_ahead, ended = false;
+    for (std::size_t k = scan.begin; k < scan.end; ++k) {
+      const std::size_t j = setup.scan_vehicles[k];
+      if (ego_pending && ego->x0 < snapshot.vehicles[j].state.x) {
+        ego_pending = false;
+        if (ego_in_lane) add(n);
+        if (ego_ends) {
+          ended = true;
+          break;
+        }
+      }
+      add(j);
+    }
+    // Beyond the lane's last candidate: the ego, unless one of them surely stays in the lane.
+    if (!ended && ego_pending && !scan.stopped && ego_in_lane) add(n);
   }
   return fronts;
 }

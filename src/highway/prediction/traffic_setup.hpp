@@ -28,6 +28,18 @@ struct TrafficSetup {
   std::vector<double> decisions;
   std::vector<std::vector<int>> lanes;
   std::vector<std::size_t> order;
+  /// A lane's candidate fronts without the ego (what candidate_fronts() adds the ego to): the
+  /// vehicles ahead that may be in `lane`, nearest first, up to the first that surely stays in
+  /// it (`stopped`), as scan_vehicles[begin, end). Made once, as every plan of a decision asks
+  /// again: with many vehicles that may change lanes a scan runs over most of the road.
+  struct LaneScan {
+    int lane = 0;
+    std::size_t begin = 0, end = 0;
+    bool stopped = false;
+  };
+  std::vector<LaneScan> scans;           ///< per rank, one per lane of lanes[order[rank]]
+  std::vector<std::size_t> scan_starts;  ///< rank r's scans: [scan_starts[r], scan_starts[r + 1])
+  std::vector<std::size_t> scan_vehicles;
 };
 
 /// Validates the options and the snapshot (not the ego) and builds the set-up.
