@@ -60,6 +60,7 @@ add_executable(lpvbox_highway_tests
   highway/prediction/test_bicycle_remainder.cpp
   highway/prediction/test_highway_cache.cpp
   highway/prediction/test_rounded_intervals.cpp
+  highway/prediction/test_traffic_setup.cpp
   highway/prediction/test_traffic_predictor.cpp
   highway/planning/test_robust_planner.cpp
   highway/planning/test_planner_scenarios.cpp

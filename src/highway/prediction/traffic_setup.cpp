@@ -22,6 +22,40 @@ bool contains(const std::vector<int>& lanes, int lane) {
 
 }  // namespace
 
+void add_lane_scans(const TrafficSnapshot& snapshot, TrafficSetup& setup) {
+  const std::size_t n = setup.order.size();
+  LPVBOX_DEMAND(n == snapshot.vehicles.size() && setup.lanes.size() == n);
+  setup.scans.clear();
+  setup.scan_vehicles.clear();
+  // Each lane's fronts: order[rank - 1], order[rank - 2], ... are the vehicles nearest first
+  // (x does not decrease along them; those at x itself are not ahead).
+  setup.scan_starts.reserve(n + 1);
+  setup.scan_starts.assign(1, 0);
+  std::size_t lanes_in_all = 0;
+  for (const std::vector<int>& lanes : setup.lanes) lanes_in_all += lanes.size();
+  setup.scans.reserve(lanes_in_all);
+  setup.scan_vehicles.reserve(2 * lanes_in_all);
+  for (std::size_t rank = 0; rank < n; ++rank) {
+    const std::size_t i = setup.order[rank];
+    const double x = snapshot.vehicles[i].state.x;
+    for (const int lane : setup.lanes[i]) {
+      TrafficSetup::LaneScan scan{lane, setup.scan_vehicles.size(), 0, false};
+      for (std::size_t r = rank; r-- > 0;) {
+        const std::size_t j = setup.order[r];
+        if (!(snapshot.vehicles[j].state.x > x) || !contains(setup.lanes[j], lane)) continue;
+        setup.scan_vehicles.push_back(j);
+        if (setup.lanes[j].size() == 1) {  // the last candidate of this lane
+          scan.stopped = true;
+          break;
+        }
+      }
+      scan.end = setup.scan_vehicles.size();
+      setup.scans.push_back(scan);
+    }
+    setup.scan_starts.push_back(setup.scans.size());
+  }
+}
+
 TrafficSetup traffic_setup(const TrafficSnapshot& snapshot,
                            const HighwayPredictionOptions& options) {
   validate(options);
@@ -57,33 +91,7 @@ TrafficSetup traffic_setup(const TrafficSnapshot& snapshot,
   std::stable_sort(setup.order.begin(), setup.order.end(), [&](std::size_t a, std::size_t b) {
     return snapshot.vehicles[a].state.x > snapshot.vehicles[b].state.x;
   });
-  // Each lane's fronts: order[rank - 1], order[rank - 2], ... are the vehicles nearest first
-  // (x does not decrease along them; those at x itself are not ahead).
-  setup.scan_starts.reserve(n + 1);
-  setup.scan_starts.assign(1, 0);
-  std::size_t lanes_in_all = 0;
-  for (const std::vector<int>& lanes : setup.lanes) lanes_in_all += lanes.size();
-  setup.scans.reserve(lanes_in_all);
-  setup.scan_vehicles.reserve(2 * lanes_in_all);
-  for (std::size_t rank = 0; rank < n; ++rank) {
-    const std::size_t i = setup.order[rank];
-    const double x = snapshot.vehicles[i].state.x;
-    for (const int lane : setup.lanes[i]) {
-      TrafficSetup::LaneScan scan{lane, setup.scan_vehicles.size(), 0, false};
-      for (std::size_t r = rank; r-- > 0;) {
-        const std::size_t j = setup.order[r];
-        if (!(snapshot.vehicles[j].state.x > x) || !contains(setup.lanes[j], lane)) continue;
-        setup.scan_vehicles.push_back(j);
-        if (setup.lanes[j].size() == 1) {  // the last candidate of this lane
-          scan.stopped = true;
-          break;
-        }
-      }
-      scan.end = setup.scan_vehicles.size();
-      setup.scans.push_back(scan);
-    }
-    setup.scan_starts.push_back(setup.scans.size());
-  }
+  add_lane_scans(snapshot, setup);
   return setup;
 }
 

@@ -42,6 +42,10 @@ struct TrafficSetup {
   std::vector<std::size_t> scan_vehicles;
 };
 
+/// Fills setup.scans, scan_starts and scan_vehicles from setup.order and setup.lanes (part of
+/// traffic_setup()).
+void add_lane_scans(const TrafficSnapshot& snapshot, TrafficSetup& setup);
+
 /// Validates the options and the snapshot (not the ego) and builds the set-up.
 /// @throws InputError as predict_traffic.
 TrafficSetup traffic_setup(const TrafficSnapshot& snapshot,
