@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <vector>
 #include <string>
 
 namespace lpvbox::highway {
@@ -18,6 +19,7 @@ using detail::add;
 using detail::grid_time;
 using detail::hull;
 using detail::multiply;
+using detail::multiply_nonnegative;
 
 LongitudinalTrack ego_track(const EgoPlan& plan, Eigen::Index steps, double dt, double max_acceleration) {
   const auto count = static_cast<std::size_t>(steps + 1);
@@ -98,9 +100,12 @@ LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
   const auto speed_active = [&](std::size_t f, std::size_t k) {
     return is_present(f, k) && fronts[f]->v_tube[k][0] < v_max;
   };
-  // min(x_f - x - d0 - v T, 0) < 0 requires x_f < x + d0 + v T <= x_max + d0 + v_max T.
+  // min(x_f - x - d0 - v T, 0) < 0 requires x_f < x + d0 + v T <= x_max + d0 + v_max T (the
+  // bound per step once: it is asked for every front, twice).
+  std::vector<double> reach(k_count);
+  for (std::size_t k = 0; k < k_count; ++k) reach[k] = x_max_at(k + 1) + d0 + v_max * T + 1e-9;
   const auto distance_active = [&](std::size_t f, std::size_t k) {
-    return is_present(f, k) && fronts[f]->x_tube[k][0] < x_max_at(k + 1) + d0 + v_max * T + 1e-9;
+    return is_present(f, k) && fronts[f]->x_tube[k][0] < reach[k];
   };
   InteractionTerms terms;
   for (std::size_t f = 0; f < fronts.size(); ++f) {
@@ -169,11 +174,11 @@ LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
         Bounds term{0.0, 0.0};
         if (speed_active(f, k)) {
           const Bounds s = add(fronts[f]->v_tube[k], -v0);
-          term = add(term, multiply({0.0, th.theta2[1]}, s));
+          term = add(term, multiply_nonnegative({0.0, th.theta2[1]}, s));
         }
         if (distance_active(f, k)) {
           const Bounds s = add(add(fronts[f]->x_tube[k], Bounds{-p[1], -p[0]}), -offset);
-          term = add(term, multiply({0.0, th.theta3[1]}, s));
+          term = add(term, multiply_nonnegative({0.0, th.theta3[1]}, s));
         }
         e = hull(e, term);
       }
