@@ -10,8 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <vector>
 #include <string>
+#include <vector>
 
 namespace lpvbox::highway {
 
