@@ -3,38 +3,9 @@
 #include <lpvbox/interval/rounding.hpp>
 #include <lpvbox/predictor/input_term.hpp>
 
-#include "../numerics/sized_dispatch.hpp"
-
 #include <algorithm>
 
 namespace lpvbox {
-namespace {
-
-/// detail::lemma1_product for N rows known at compile time: each row's four sums over the
-/// columns in the same order (the same bits), the rows side by side so that they vectorise.
-template <int N>
-void lemma1_product_rows(const double* __restrict plus, const double* __restrict minus,
-                         Eigen::Index cols, const double* __restrict v_lower,
-                         const double* __restrict v_upper, double* __restrict lower,
-                         double* __restrict upper) {
-  double pl[N] = {}, pu[N] = {}, ml[N] = {}, mu[N] = {};
-  for (Eigen::Index j = 0; j < cols; ++j) {
-    const double* p = plus + j * N;
-    const double* m = minus + j * N;
-    for (int i = 0; i < N; ++i) {
-      pl[i] += p[i] * v_lower[j];
-      pu[i] += p[i] * v_upper[j];
-      ml[i] += m[i] * v_upper[j];
-      mu[i] += m[i] * v_lower[j];
-    }
-  }
-  for (int i = 0; i < N; ++i) {
-    lower[i] = (pl[i] + 0.0) - ml[i];
-    upper[i] = (pu[i] + 0.0) - mu[i];
-  }
-}
-
-}  // namespace
 
 InputTerm::InputTerm(const Eigen::MatrixXd& B, InputBounds input) : input_(std::move(input)) {
   fill(B);
@@ -116,19 +87,9 @@ void InputTerm::compute_enclosure(double t0, double t1, Eigen::Ref<Eigen::Vector
   // eq. (Interval1), each row a sum of 2m products, within gamma(2m) sum_j |B_ij| max|d|.
   const Eigen::Index n = B_plus_.rows(), m_cols = B_plus_.cols();
   if (n >= 2 && m_cols < 128) {
-    // Eigen's column-major matrix-vector product (below), written out for these sizes; compiled
-    // for n = 3..8 (a time-varying input is enclosed in every step of every basis).
-    detail::with_size<3, 8>(
-        n,
-        [&](auto size) {
-          lemma1_product_rows<decltype(size)::value>(B_plus_.data(), B_minus_.data(), m_cols,
-                                                     d_lower_.data(), d_upper_.data(), lower.data(),
-                                                     upper.data());
-        },
-        [&] {
-          detail::lemma1_product(B_plus_.data(), B_minus_.data(), n, m_cols, d_lower_.data(),
-                                 d_upper_.data(), lower, upper);
-        });
+    // Eigen's column-major matrix-vector product (below), written out for these sizes.
+    detail::lemma1_product(B_plus_.data(), B_minus_.data(), n, m_cols, d_lower_.data(),
+                           d_upper_.data(), lower, upper);
   } else {
     lower.noalias() = B_plus_ * d_lower_;
     lower.noalias() -= B_minus_ * d_upper_;

@@ -7,6 +7,7 @@
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace lpvbox {
@@ -123,6 +124,39 @@ RC_GTEST_PROP(SimilarityEnclosure, ContainsEveryTransformedMatrixAndIsAttained, 
     for (Eigen::Index l = 0; l < n; ++l)
       corner(k, l) = S_inverse(0, k) * S(l, 0) >= 0.0 ? hi(k, l) : lo(k, l);
   RC_ASSERT(std::abs((S_inverse * corner * S)(0, 0) - enclosure.upper(0, 0)) < 1e-10);
+}
+
+TEST(Lemma1Product, EverySizeHasTheBitsOfTheRowByRowSums) {
+  // The sizes compiled apart (3..8 rows) and the loop for the others: each row summed from 0
+  // over the columns in order, M+ v first, M- v subtracted (the definition, written out here).
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (Eigen::Index rows = 1; rows <= 10; ++rows) {
+    for (Eigen::Index cols = 1; cols <= 5; ++cols) {
+      Eigen::MatrixXd M(rows, cols);
+      Eigen::VectorXd v_lower(cols), v_upper(cols);
+      for (Eigen::Index i = 0; i < M.size(); ++i) M.data()[i] = u(rng) * 1e3;
+      for (Eigen::Index j = 0; j < cols; ++j) {
+        v_lower(j) = u(rng);
+        v_upper(j) = v_lower(j) + std::abs(u(rng)) * 10.0;
+      }
+      const Eigen::MatrixXd plus = M.cwiseMax(0.0), minus = (-M).cwiseMax(0.0);
+      Eigen::VectorXd lower(rows), upper(rows);
+      detail::lemma1_product(plus.data(), minus.data(), rows, cols, v_lower.data(), v_upper.data(),
+                             lower, upper);
+      for (Eigen::Index i = 0; i < rows; ++i) {
+        double pl = 0.0, pu = 0.0, ml = 0.0, mu = 0.0;
+        for (Eigen::Index j = 0; j < cols; ++j) {
+          pl += plus(i, j) * v_lower(j);
+          pu += plus(i, j) * v_upper(j);
+          ml += minus(i, j) * v_upper(j);
+          mu += minus(i, j) * v_lower(j);
+        }
+        EXPECT_EQ(lower(i), (pl + 0.0) - ml) << rows << "x" << cols << ", row " << i;
+        EXPECT_EQ(upper(i), (pu + 0.0) - mu) << rows << "x" << cols << ", row " << i;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -46,16 +46,56 @@ IntervalMatrix similarity_enclosure(const Eigen::MatrixXd& S_inverse, const Inte
 
 namespace detail {
 
+/// lemma1_product for `Rows` rows known when compiling: each row's four sums over the columns in
+/// the same order (the same bits), the rows side by side so that they vectorise.
+template <int Rows, typename Out>
+inline void lemma1_product_rows(const double* __restrict plus, const double* __restrict minus,
+                                Eigen::Index cols, const double* __restrict v_lower,
+                                const double* __restrict v_upper, Out& lower, Out& upper) {
+  double pl[Rows] = {}, pu[Rows] = {}, ml[Rows] = {}, mu[Rows] = {};
+  for (Eigen::Index j = 0; j < cols; ++j) {
+    const double* p = plus + j * Rows;
+    const double* m = minus + j * Rows;
+    for (int i = 0; i < Rows; ++i) {
+      pl[i] += p[i] * v_lower[j];
+      pu[i] += p[i] * v_upper[j];
+      ml[i] += m[i] * v_upper[j];
+      mu[i] += m[i] * v_lower[j];
+    }
+  }
+  for (int i = 0; i < Rows; ++i) {
+    lower(i) = (pl[i] + 0.0) - ml[i];
+    upper(i) = (pu[i] + 0.0) - mu[i];
+  }
+}
+
 /// Lemma 1's product for a point matrix \f$M = M^+ - M^-\f$ (column-major, rows x cols) and
 /// \f$v \in [\underline v, \overline v]\f$: \f$\underline x = M^+\underline v - M^-\overline v\f$,
 /// \f$\overline x = M^+\overline v - M^-\underline v\f$, computed with exactly the operations
 /// of Eigen's matrix-vector product for these sizes (each row summed from 0 over the columns in
 /// order, the first product added to a zeroed result, the second subtracted): the same bits,
-/// without its four calls. Not rounded outward (the callers account for the rounding).
+/// without its four calls. Not rounded outward (the callers account for the rounding). Rows
+/// 3..8 run compiled for their size (time-varying inputs take it in every step of every basis).
 template <typename Out>
 inline void lemma1_product(const double* __restrict plus, const double* __restrict minus,
                            Eigen::Index rows, Eigen::Index cols, const double* __restrict v_lower,
                            const double* __restrict v_upper, Out& lower, Out& upper) {
+  switch (rows) {
+    case 3:
+      return lemma1_product_rows<3>(plus, minus, cols, v_lower, v_upper, lower, upper);
+    case 4:
+      return lemma1_product_rows<4>(plus, minus, cols, v_lower, v_upper, lower, upper);
+    case 5:
+      return lemma1_product_rows<5>(plus, minus, cols, v_lower, v_upper, lower, upper);
+    case 6:
+      return lemma1_product_rows<6>(plus, minus, cols, v_lower, v_upper, lower, upper);
+    case 7:
+      return lemma1_product_rows<7>(plus, minus, cols, v_lower, v_upper, lower, upper);
+    case 8:
+      return lemma1_product_rows<8>(plus, minus, cols, v_lower, v_upper, lower, upper);
+    default:
+      break;
+  }
   for (Eigen::Index i = 0; i < rows; ++i) {
     double pl = 0.0, pu = 0.0, ml = 0.0, mu = 0.0;
     for (Eigen::Index j = 0; j < cols; ++j) {
