@@ -22,9 +22,15 @@ bool contains(const std::vector<int>& lanes, int lane) {
 
 }  // namespace
 
-void add_lane_scans(const TrafficSnapshot& snapshot, TrafficSetup& setup) {
-  const std::size_t n = setup.order.size();
-  LPVBOX_DEMAND(n == snapshot.vehicles.size() && setup.lanes.size() == n);
+void order_front_to_back(const TrafficSnapshot& snapshot, TrafficSetup& setup) {
+  const std::size_t n = snapshot.vehicles.size();
+  LPVBOX_DEMAND(setup.lanes.size() == n);
+  // Front to back: a vehicle's front vehicles are ahead, hence predicted before it.
+  setup.order.resize(n);
+  std::iota(setup.order.begin(), setup.order.end(), std::size_t{0});
+  std::stable_sort(setup.order.begin(), setup.order.end(), [&](std::size_t a, std::size_t b) {
+    return snapshot.vehicles[a].state.x > snapshot.vehicles[b].state.x;
+  });
   setup.scans.clear();
   setup.scan_vehicles.clear();
   // Each lane's fronts: order[rank - 1], order[rank - 2], ... are the vehicles nearest first
@@ -85,13 +91,7 @@ TrafficSetup traffic_setup(const TrafficSnapshot& snapshot,
     }
     setup.lanes[i] = reachable_lanes(v, options.lane_model, snapshot.lanes, decision_count);
   }
-  // Front to back: a vehicle's front vehicles are ahead, hence predicted before it.
-  setup.order.resize(n);
-  std::iota(setup.order.begin(), setup.order.end(), std::size_t{0});
-  std::stable_sort(setup.order.begin(), setup.order.end(), [&](std::size_t a, std::size_t b) {
-    return snapshot.vehicles[a].state.x > snapshot.vehicles[b].state.x;
-  });
-  add_lane_scans(snapshot, setup);
+  order_front_to_back(snapshot, setup);
   return setup;
 }
 

@@ -42,9 +42,9 @@ struct TrafficSetup {
   std::vector<std::size_t> scan_vehicles;
 };
 
-/// Fills setup.scans, scan_starts and scan_vehicles from setup.order and setup.lanes (part of
-/// traffic_setup()).
-void add_lane_scans(const TrafficSnapshot& snapshot, TrafficSetup& setup);
+/// From setup.lanes: setup.order (front to back by x, ties in index order) and the lane scans
+/// (scans, scan_starts, scan_vehicles). The last part of traffic_setup().
+void order_front_to_back(const TrafficSnapshot& snapshot, TrafficSetup& setup);
 
 /// Validates the options and the snapshot (not the ego) and builds the set-up.
 /// @throws InputError as predict_traffic.

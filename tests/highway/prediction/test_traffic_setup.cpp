@@ -68,12 +68,12 @@ RC_GTEST_PROP(TrafficSetup, CandidateFrontsAreTheDefinitionsInItsOrder, ()) {
     snapshot.vehicles.push_back(v);
     setup.lanes.push_back(random_lanes(lanes));
   }
-  setup.order.resize(n);
-  std::iota(setup.order.begin(), setup.order.end(), std::size_t{0});
-  std::stable_sort(setup.order.begin(), setup.order.end(), [&](std::size_t a, std::size_t b) {
-    return snapshot.vehicles[a].state.x > snapshot.vehicles[b].state.x;
-  });
-  add_lane_scans(snapshot, setup);
+  order_front_to_back(snapshot, setup);
+  // Front to back: x never increases along the order (the reference scans it backwards).
+  for (std::size_t r = 1; r < n; ++r) {
+    RC_ASSERT(snapshot.vehicles[setup.order[r - 1]].state.x >=
+              snapshot.vehicles[setup.order[r]].state.x);
+  }
   EgoFront ego;
   ego.x0 = 5.0 * *rc::gen::inRange(0, 20) + (*rc::gen::arbitrary<bool>() ? 0.0 : 2.5);
   ego.lanes = random_lanes(lanes);
@@ -98,8 +98,8 @@ TEST(TrafficSetup, TheEgoEndsALaneItSurelyStaysIn) {
   }
   TrafficSetup setup;
   setup.lanes = {{1}, {1, 2}, {1}};
-  setup.order = {2, 1, 0};
-  add_lane_scans(snapshot, setup);
+  order_front_to_back(snapshot, setup);
+  ASSERT_EQ(setup.order, (std::vector<std::size_t>{2, 1, 0}));
   EgoFront ego;
   ego.x0 = 30.0;
   ego.lanes = {1};
