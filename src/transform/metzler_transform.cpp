@@ -318,14 +318,13 @@ MetzlerTransform choose(Candidates& candidates) {
   for (const TransformMethod method :
        {TransformMethod::split, TransformMethod::eigen, TransformMethod::real_jordan}) {
     const Candidate& c = candidates.get(method);
-    if (c.transform && !detail::is_finite(*c.transform)) {
-      why_not +=
-          "; " + std::string(to_string(method)) + ": its computation overflows (infinity or NaN)";
-      overflowed = true;  // issue 24
-    } else if (c.transform) {
+    const bool overflows = c.transform && !detail::is_finite(*c.transform);  // issue 24
+    overflowed = overflowed || overflows;
+    if (c.transform && !overflows) {
       applicable.push_back(&*c.transform);
     } else {
-      why_not += "; " + std::string(to_string(method)) + ": " + c.reason;
+      why_not += "; " + std::string(to_string(method)) + ": " +
+                 (overflows ? "its computation overflows (infinity or NaN)" : c.reason);
     }
   }
   // Hurwitz candidates: smallest cond(S) / |alpha| (the rule of choose_metzler_transform's doc).
