@@ -84,7 +84,8 @@ struct Candidate {
   long long crash_step = 0;  ///< k_c in 1..K, the first step that may overlap; K + 1 when safe
   double value = 0.0;
   std::optional<ConstrainingBox> constraint;
-  TrafficPrediction prediction;
+  /// Completed laterally where it decided the crash step; fully for the chosen plan.
+  std::optional<DeferredPrediction> prediction;
 };
 
 /// (k_c, V) lexicographically; a tie is no improvement (the earlier candidate stays).
@@ -287,16 +288,23 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
   }
 
   // The first step k at which the plan may overlap a box of `p` (a vehicle without rows is
-  // skipped), with the box in `constraint` when given; K + 1 when none.
+  // skipped), with the box in `constraint` when given; K + 1 when none. With `deferred` (whose
+  // prediction `p` is), a pending vehicle is completed when its box, any y, may overlap: its
+  // completed boxes are within, so the result is that of the complete prediction.
   const double reach = overlap_reach(o.margin);
   const auto crash_of = [&](const TrafficPrediction& p, const Candidate& c,
-                            std::optional<ConstrainingBox>* constraint) -> long long {
+                            std::optional<ConstrainingBox>* constraint,
+                            DeferredPrediction* deferred = nullptr) -> long long {
     for (long long k = 1; k <= steps; ++k) {
       const auto ku = static_cast<std::size_t>(k);
       for (std::size_t i = 0; i < p.boxes.size(); ++i) {
         if (p.boxes[i].empty()) continue;
+        if (!may_overlap(c.plan.states[ku], p.boxes[i][ku], o.margin)) continue;
+        if (deferred != nullptr && deferred->pending(i)) {
+          deferred->complete(i);
+          if (!may_overlap(c.plan.states[ku], p.boxes[i][ku], o.margin)) continue;
+        }
         const StateBox& hull = p.boxes[i][ku];
-        if (!may_overlap(c.plan.states[ku], hull, o.margin)) continue;
         // The worst case is the union of the modes (spec/highway.md), not their hull: the
         // first mode that may overlap is the constraint; none: this vehicle is no constraint.
         const StateBox* box = &hull;
@@ -337,8 +345,8 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
     ++predicted;
     // The vehicles farther along x than may_overlap's first test at every step cannot
     // constrain the plan: they are not predicted laterally.
-    c.prediction = predictor.predict(c.plan, reach);
-    c.crash_step = crash_of(c.prediction, c, &c.constraint);
+    c.prediction = predictor.predict_deferred(c.plan, reach);
+    c.crash_step = crash_of(c.prediction->prediction(), c, &c.constraint, &*c.prediction);
     c.crash_level = level_of_step(c.crash_step);
     c.value = value_with(c, c.crash_level);
   };
@@ -409,7 +417,7 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
   decision.value = best.value;
   decision.safe = best.crash_level > o.depth;
   decision.plan = std::move(best.plan);
-  decision.prediction = std::move(best.prediction);
+  decision.prediction = std::move(*best.prediction).complete_all();
   decision.sequences = predicted;
   decision.distinct_plans = static_cast<long long>(candidates.size());
   decision.latency =

@@ -99,16 +99,53 @@ detail::VehicleBoxes unpredicted_laterally(const LongitudinalTrack& track) {
 }  // namespace
 
 TrafficPrediction TrafficPredictor::predict(const EgoPlan& plan, double lateral_reach) const {
-  return predict_vehicles(plan, lateral_reach, false);
+  return predict_vehicles(plan, lateral_reach, Scope::every_vehicle);
 }
 
 TrafficPrediction TrafficPredictor::predict_independent(const EgoPlan& plan,
                                                         double lateral_reach) const {
-  return predict_vehicles(plan, lateral_reach, true);
+  return predict_vehicles(plan, lateral_reach, Scope::independent_only);
+}
+
+DeferredPrediction TrafficPredictor::predict_deferred(const EgoPlan& plan,
+                                                      double lateral_reach) const {
+  DeferredPrediction out;
+  out.predictor_ = this;
+  out.prediction_ = predict_vehicles(plan, lateral_reach, Scope::deferred_lateral, &out);
+  return out;
+}
+
+void TrafficPredictor::complete_lateral(std::size_t vehicle, const LongitudinalTrack& track,
+                                        TrafficPrediction& prediction) const {
+  const State& s = *state_;
+  std::unique_lock<std::mutex> lock(state_->cache_mutex, std::try_to_lock);
+  std::optional<detail::HighwayCache> own;
+  detail::HighwayCache& cache = lock.owns_lock() ? state_->cache : own.emplace();
+  detail::VehicleBoxes boxes =
+      detail::lpv_boxes(s.snapshot, s.setup, vehicle, track, s.options, cache);
+  prediction.boxes[vehicle] = std::move(boxes.boxes);
+  prediction.modes[vehicle] = std::move(boxes.modes);
+}
+
+void DeferredPrediction::complete(std::size_t vehicle) {
+  if (!pending(vehicle)) return;
+  predictor_->complete_lateral(vehicle, tracks_[vehicle], prediction_);
+  pending_[vehicle] = 0;
+  tracks_[vehicle] = {};
+}
+
+TrafficPrediction DeferredPrediction::complete_all() && {
+  for (std::size_t i = 0; i < pending_.size(); ++i) complete(i);
+  return std::move(prediction_);
 }
 
 TrafficPrediction TrafficPredictor::predict_vehicles(const EgoPlan& plan, double lateral_reach,
-                                                     bool independent_only) const {
+                                                     Scope scope,
+                                                     DeferredPrediction* deferred) const {
+  const bool independent_only = scope == Scope::independent_only;
+  // With the remainders a vehicle's lateral prediction lags its track: made at once.
+  const bool defer = scope == Scope::deferred_lateral && !state_->options.bicycle_remainders;
+  LPVBOX_DEMAND(scope != Scope::deferred_lateral || deferred != nullptr);
   const State& s = *state_;
   const VehicleState& start = s.snapshot.ego.states.front();
   if (plan.states.empty() || plan.states.front().x != start.x || plan.states.front().y != start.y ||
@@ -140,6 +177,10 @@ TrafficPrediction TrafficPredictor::predict_vehicles(const EgoPlan& plan, double
   // `without_ego`, its base track of the LPV form, when its fronts are the base run's): none
   // laterally when it is far from the plan (with the remainders its lateral prediction still
   // gives its lag).
+  if (defer) {
+    deferred->pending_.assign(n, 0);
+    deferred->tracks_.resize(n);
+  }
   const auto predict_again = [&](std::size_t i, const std::vector<const LongitudinalTrack*>& fronts,
                                  bool overtake, LongitudinalTrack& track,
                                  const LongitudinalTrack* without_ego = nullptr) {
@@ -148,6 +189,11 @@ TrafficPrediction TrafficPredictor::predict_vehicles(const EgoPlan& plan, double
                                   without_ego);
     if (!s.options.bicycle_remainders && far_from(track, ego.track, lateral_reach))
       return unpredicted_laterally(track);  // (the LPV form: no lag, so no lateral run)
+    if (defer) {                            // (the LPV form: the track is final)
+      deferred->pending_[i] = 1;
+      deferred->tracks_[i] = track;
+      return unpredicted_laterally(track);
+    }
     detail::VehicleBoxes boxes =
         detail::bicycle_vehicle(s.snapshot, s.setup, i, fronts, overtaking, track, s.options, cache);
     if (far_from(track, ego.track, lateral_reach)) return unpredicted_laterally(track);

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <thread>
 
@@ -141,6 +142,38 @@ int expect_reach(const TrafficPrediction& got, const TrafficPrediction& want, co
   return far;
 }
 
+/// predict_deferred(plan, reach) against predict(plan, reach) (`want`): a pending vehicle has
+/// want's x and v with any y and heading and no modes, complete() gives it want's boxes, and
+/// complete_all() is want bit for bit; returns how many were pending.
+int expect_deferred(DeferredPrediction deferred, const TrafficPrediction& want,
+                    const std::string& what) {
+  int pending = 0;
+  const TrafficPrediction& got = deferred.prediction();
+  for (std::size_t i = 0; i < want.boxes.size(); ++i) {
+    if (!deferred.pending(i)) {
+      EXPECT_TRUE(same_boxes(got.boxes[i], want.boxes[i])) << what << ": vehicle " << i;
+      continue;
+    }
+    ++pending;
+    EXPECT_TRUE(modes_of(got, i).empty()) << what;
+    for (std::size_t k = 0; k < want.boxes[i].size(); ++k) {
+      const StateBox& g = got.boxes[i][k];
+      EXPECT_TRUE(g.x == want.boxes[i][k].x && g.v == want.boxes[i][k].v) << what;
+      EXPECT_TRUE(g.y[0] == -INFINITY && g.y[1] == INFINITY) << what;
+      EXPECT_TRUE(g.heading[0] <= -std::numbers::pi && g.heading[1] >= std::numbers::pi) << what;
+    }
+    if (pending % 2 == 1) {  // every other one now, the rest by complete_all
+      deferred.complete(i);
+      EXPECT_FALSE(deferred.pending(i)) << what;
+      EXPECT_TRUE(same_boxes(deferred.prediction().boxes[i], want.boxes[i]))
+          << what << ": vehicle " << i;
+      deferred.complete(i);  // a second time: nothing to do
+    }
+  }
+  expect_identical(std::move(deferred).complete_all(), want, what + " (deferred)");
+  return pending;
+}
+
 TEST(TrafficPredictor, EqualsPredictTrafficForEveryPlanBitForBit) {
   // Without the saturation (max_acceleration infinite) the follower's boxes depend on the plan
   // at every gap; with it (the default), braking in these gaps saturates and most boxes are the
@@ -148,6 +181,7 @@ TEST(TrafficPredictor, EqualsPredictTrafficForEveryPlanBitForBit) {
   // of plan-dependent predictions on the first.
   int dependent_plans = 0;  // plans for which some vehicle behind the ego changed (no saturation)
   int left_out = 0, far = 0;  // vehicles predict_independent leaves out; out of a 20 m reach
+  int pending = 0;            // vehicles predict_deferred leaves to complete()
   for (std::uint64_t run = 1; run <= 24; ++run) {
     const std::uint64_t seed = (run + 1) / 2;
     HighwayPredictionOptions o;
@@ -176,6 +210,9 @@ TEST(TrafficPredictor, EqualsPredictTrafficForEveryPlanBitForBit) {
       expect_identical(got, want, what);
       left_out += expect_independent_part(predictor.predict_independent(plan), want, what);
       far += expect_reach(predictor.predict(plan, 20.0), want, plan, 20.0, what);
+      pending += expect_deferred(predictor.predict_deferred(plan), want, what);
+      pending += expect_deferred(predictor.predict_deferred(plan, 20.0),
+                                 predictor.predict(plan, 20.0), what);
       if (run % 2 == 0) continue;
       if (!have_first) {
         first = want;
@@ -195,6 +232,7 @@ TEST(TrafficPredictor, EqualsPredictTrafficForEveryPlanBitForBit) {
   EXPECT_GE(dependent_plans, 50);
   EXPECT_GT(left_out, 0);  // both paths of predict_independent and of the reach are exercised
   EXPECT_GT(far, 0);
+  EXPECT_GT(pending, 0);
 }
 
 TEST(TrafficPredictor, VehiclesAheadOfTheEgoKeepTheirBoxesAndFollowersReact) {
@@ -249,6 +287,21 @@ TEST(TrafficPredictor, AnEgoBehindThatOvertakesAndCutsInIsTheVehiclesFront) {
   // At the end the vehicle may have braked for the ego.
   EXPECT_LT(cut_in.boxes[0].back().v[0], 19.0);
   EXPECT_NEAR(cut_in.boxes[0].back().v[1], 20.0, 1e-9);
+}
+
+TEST(TrafficPredictor, DefersNoLateralPredictionWithTheBicycleRemainders) {
+  // With the remainders a vehicle's lateral prediction lags its own track, which its followers
+  // see: predict_deferred() must make every one at once.
+  HighwayPredictionOptions o;
+  o.bicycle_remainders = true;
+  const TrafficSnapshot snap = traffic_around(3, 100.0, 24.0, 1);
+  const TrafficPredictor predictor(snap, o);
+  for (const EgoPlan& plan :
+       plans_from(100.0, 24.0, 1, snap.lanes, step_count(o.horizon, o.dt), o.dt)) {
+    const DeferredPrediction deferred = predictor.predict_deferred(plan);
+    for (std::size_t i = 0; i < snap.vehicles.size(); ++i) EXPECT_FALSE(deferred.pending(i));
+    expect_identical(deferred.prediction(), predictor.predict(plan), "remainders");
+  }
 }
 
 TEST(TrafficPredictor, ConcurrentCallsGiveTheSameBoxes) {

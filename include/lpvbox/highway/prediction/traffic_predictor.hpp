@@ -4,13 +4,48 @@
 /// plans that all start from the same ego state (the robust planner of issue 6): what does not
 /// depend on the ego's plan is computed once.
 
+#include <lpvbox/highway/prediction/longitudinal_model.hpp>
 #include <lpvbox/highway/prediction/prediction_options.hpp>
 #include <lpvbox/highway/traffic/traffic_snapshot.hpp>
 
 #include <cmath>
+#include <cstddef>
 #include <memory>
+#include <vector>
 
 namespace lpvbox::highway {
+
+class TrafficPredictor;
+
+/// TrafficPredictor::predict_deferred()'s result: predict()'s prediction in which the lateral
+/// rows of the vehicles predicted again for the plan are made on demand.
+///
+/// Until complete(i), a pending vehicle's boxes are its x and v with
+/// \f$y \in [-\infty, \infty]\f$, \f$\psi \in [-\pi, \pi]\f$ and no modes: sound, and each
+/// contains the box predict() gives it, so a caller looking for the first box near the ego's
+/// plan needs to complete only the vehicles whose x comes near it. complete(i) makes vehicle
+/// i's boxes and modes exactly predict()'s. Refers to its predictor, which must outlive it; not
+/// for concurrent use (each plan's result belongs to one caller).
+class DeferredPrediction {
+ public:
+  /// The boxes so far (pending vehicles as above).
+  [[nodiscard]] const TrafficPrediction& prediction() const { return prediction_; }
+  /// Whether vehicle `vehicle`'s (an index of prediction().ids) lateral rows are still to make.
+  [[nodiscard]] bool pending(std::size_t vehicle) const {
+    return vehicle < pending_.size() && pending_[vehicle] != 0;
+  }
+  /// Makes the lateral rows of `vehicle` when pending (the same as predict()'s).
+  void complete(std::size_t vehicle);
+  /// Completes every pending vehicle: the result is then predict(plan, lateral_reach).
+  [[nodiscard]] TrafficPrediction complete_all() &&;
+
+ private:
+  friend class TrafficPredictor;
+  const TrafficPredictor* predictor_ = nullptr;
+  TrafficPrediction prediction_;
+  std::vector<char> pending_;
+  std::vector<LongitudinalTrack> tracks_;  ///< a pending vehicle's final track (others empty)
+};
 
 /// predict_traffic() for one snapshot and many ego plans.
 ///
@@ -53,15 +88,30 @@ class TrafficPredictor {
   [[nodiscard]] TrafficPrediction predict_independent(const EgoPlan& plan,
                                                       double lateral_reach = INFINITY) const;
 
+  /// predict(plan, lateral_reach) with the lateral prediction of the vehicles predicted again
+  /// for the plan left to DeferredPrediction::complete() (with `bicycle_remainders` none is
+  /// deferred: their lateral prediction lags their tracks, which their followers see). The
+  /// same cost as predict() once every vehicle is completed; the robust planner completes a
+  /// vehicle only when its x box may reach the plan at a step before the first overlap.
+  /// @throws InputError as predict().
+  [[nodiscard]] DeferredPrediction predict_deferred(const EgoPlan& plan,
+                                                    double lateral_reach = INFINITY) const;
+
   [[nodiscard]] const TrafficSnapshot& snapshot() const;
   [[nodiscard]] const HighwayPredictionOptions& options() const;
 
  private:
   struct State;
   std::unique_ptr<State> state_;
-  /// predict() (every vehicle) or predict_independent() (`independent_only`).
-  TrafficPrediction predict_vehicles(const EgoPlan& plan, double lateral_reach,
-                                     bool independent_only) const;
+  friend class DeferredPrediction;
+  enum class Scope { every_vehicle, independent_only, deferred_lateral };
+  /// predict(), predict_independent() or predict_deferred() by `scope`; `deferred` receives the
+  /// pending vehicles of deferred_lateral.
+  TrafficPrediction predict_vehicles(const EgoPlan& plan, double lateral_reach, Scope scope,
+                                     DeferredPrediction* deferred = nullptr) const;
+  /// The lateral rows of vehicle `vehicle` for its final `track` (the LPV form).
+  void complete_lateral(std::size_t vehicle, const LongitudinalTrack& track,
+                        TrafficPrediction& prediction) const;
 };
 
 }  // namespace lpvbox::highway
