@@ -107,13 +107,43 @@ LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
   const auto distance_active = [&](std::size_t f, std::size_t k) {
     return is_present(f, k) && fronts[f]->x_tube[k][0] < reach[k];
   };
+  // One pass over the fronts' tubes: which terms may act at all, the fronts whose distance
+  // term may act on some step (`near`), and for the others, per step, the hull of the speed
+  // tubes of those whose speed term may act there (`far_speeds`; empty: none). Most
+  // candidates of a long lane scan are far ahead: for them only the speed term may act, and
+  // each bound of that term is a monotone function of the same bound of the front's speed
+  // tube (every rounded operation is monotone), so the hull of their terms is the term of
+  // their tubes' hull, the same bits. A NaN makes the hull order-dependent: front by front,
+  // as written, on that step.
   InteractionTerms terms;
+  std::vector<std::size_t> near;
+  std::vector<double> far_lo(k_count, INFINITY), far_hi(k_count, -INFINITY);
+  std::vector<char> far_nan(k_count, 0);
+  bool far_speed = false;
   for (std::size_t f = 0; f < fronts.size(); ++f) {
+    // (distance_active and speed_active with the front's rows and mask at hand)
+    const char* mask = present.empty() || present[f].empty() ? nullptr : present[f].data();
+    const Bounds* x_tube = fronts[f]->x_tube.data();
+    const Bounds* v_tube = fronts[f]->v_tube.data();
+    bool distance = false;
+    for (std::size_t k = 0; k < k_count && !distance; ++k)
+      distance = (mask == nullptr || mask[k] != 0) && x_tube[k][0] < reach[k];
+    if (distance) {
+      terms.distance = true;
+      near.push_back(f);
+      for (std::size_t k = 0; k < k_count && !terms.speed; ++k) terms.speed = speed_active(f, k);
+      continue;
+    }
     for (std::size_t k = 0; k < k_count; ++k) {
-      terms.speed = terms.speed || speed_active(f, k);
-      terms.distance = terms.distance || distance_active(f, k);
+      if ((mask != nullptr && mask[k] == 0) || !(v_tube[k][0] < v_max)) continue;
+      far_speed = true;
+      // hull(): the lower bound is a number here (it compared), the upper may be NaN.
+      far_lo[k] = v_tube[k][0] < far_lo[k] ? v_tube[k][0] : far_lo[k];
+      far_hi[k] = far_hi[k] > v_tube[k][1] ? far_hi[k] : v_tube[k][1];
+      far_nan[k] = static_cast<char>(far_nan[k] | (v_tube[k][1] != v_tube[k][1] ? 1 : 0));
     }
   }
+  terms.speed = terms.speed || far_speed;
   // The moving frame p(t) = p0 + v_hat t: anchored at the desired position behind the nearest
   // front vehicle when the distance term may act (so that the large part of the gap error is a
   // state, coupled to eta_3 in A), at the vehicle's own desired motion otherwise. (Any p(t) is
@@ -165,22 +195,38 @@ LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
       lower.col(c) << (lag == 0.0 ? d1_out[0] : rounding::down(d1_out[0] - lag)), ek[0];
       upper.col(c) << d1_out[1], ek[1];
     };
+    // Front f's term on step k; {0, 0} where neither acts.
+    const auto term_of = [&](std::size_t f, std::size_t k, const Bounds& p) {
+      Bounds term{0.0, 0.0};
+      if (speed_active(f, k)) {
+        const Bounds s = add(fronts[f]->v_tube[k], -v0);
+        term = add(term, multiply_nonnegative({0.0, th.theta2[1]}, s));
+      }
+      if (distance_active(f, k)) {
+        const Bounds s = add(add(fronts[f]->x_tube[k], Bounds{-p[1], -p[0]}), -offset);
+        term = add(term, multiply_nonnegative({0.0, th.theta3[1]}, s));
+      }
+      return term;
+    };
     Bounds centre_k = centre(0), e_before{0.0, 0.0};
     for (std::size_t k = 0; k < k_count; ++k) {
       const Bounds centre_next = centre(k + 1);
       const Bounds p = hull(centre_k, centre_next);
+      // The hull of the terms over the fronts (the far ones at once, above).
       Bounds e{0.0, 0.0};
-      for (std::size_t f = 0; f < fronts.size(); ++f) {
-        Bounds term{0.0, 0.0};
-        if (speed_active(f, k)) {
-          const Bounds s = add(fronts[f]->v_tube[k], -v0);
-          term = add(term, multiply_nonnegative({0.0, th.theta2[1]}, s));
-        }
-        if (distance_active(f, k)) {
-          const Bounds s = add(add(fronts[f]->x_tube[k], Bounds{-p[1], -p[0]}), -offset);
-          term = add(term, multiply_nonnegative({0.0, th.theta3[1]}, s));
-        }
+      bool nan = far_nan[k] != 0;
+      for (std::size_t r = 0; r < near.size() && !nan; ++r) {
+        const Bounds term = term_of(near[r], k, p);
+        nan = term[0] != term[0] || term[1] != term[1];
         e = hull(e, term);
+      }
+      if (nan) {
+        e = {0.0, 0.0};
+        for (std::size_t f = 0; f < fronts.size(); ++f) e = hull(e, term_of(f, k, p));
+      } else if (far_lo[k] <= far_hi[k]) {  // (some far front's speed term may act)
+        e = hull(
+            e, add(Bounds{0.0, 0.0}, multiply_nonnegative({0.0, th.theta2[1]},
+                                                          add(Bounds{far_lo[k], far_hi[k]}, -v0))));
       }
       sample(k, k == 0 ? e : hull(e_before, e));
       e_before = e;

@@ -88,10 +88,10 @@ bool far_from(const LongitudinalTrack& track, const LongitudinalTrack& ego, doub
 /// The boxes of a vehicle not predicted laterally: the track's x and v, any y and heading.
 detail::VehicleBoxes unpredicted_laterally(const LongitudinalTrack& track) {
   detail::VehicleBoxes out;
-  out.boxes.resize(track.x.size());
+  out.boxes.reserve(track.x.size());  // (not resize: no zero fill before the rows, per plan)
   for (std::size_t k = 0; k < track.x.size(); ++k) {
-    out.boxes[k] = StateBox{
-        track.x[k], {-INFINITY, INFINITY}, track.v[k], {-std::numbers::pi, std::numbers::pi}};
+    out.boxes.push_back(StateBox{
+        track.x[k], {-INFINITY, INFINITY}, track.v[k], {-std::numbers::pi, std::numbers::pi}});
   }
   return out;
 }
