@@ -6,10 +6,12 @@
 #include <lpvbox/prediction.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <exception>
+#include <functional>
 #include <iterator>
 #include <numbers>
 #include <numeric>
@@ -210,6 +212,41 @@ double step_reward(const VehicleState& state, int lanes, const PlannerOptions& o
          (options.high_speed_reward + options.right_lane_reward);
 }
 
+namespace {
+
+/// Runs work(worker, item) for every item in [0, items) on `workers` threads (this one and
+/// workers - 1 helpers; a helper that cannot start: its share runs here), each worker taking
+/// the next item. The first exception of an item, in item order, is rethrown after all ended.
+void on_threads(std::size_t workers, std::size_t items,
+                const std::function<void(std::size_t, std::size_t)>& work) {
+  std::vector<std::exception_ptr> errors(items);
+  std::atomic<std::size_t> next{0};
+  const auto run = [&](std::size_t worker) {
+    for (std::size_t item; (item = next.fetch_add(1)) < items;) {
+      try {
+        work(worker, item);
+      } catch (...) {
+        errors[item] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> helpers;
+  for (std::size_t w = 1; w < workers; ++w) {
+    try {
+      helpers.emplace_back(run, w);
+    } catch (const std::system_error&) {
+      break;  // the items left run here
+    }
+  }
+  run(0);  // run() catches everything: the joins are always reached
+  for (std::thread& helper : helpers) helper.join();
+  for (const std::exception_ptr& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+}
+
+}  // namespace
+
 RobustPlanner::RobustPlanner(PlannerOptions options) : options_(std::move(options)) {
   validate(options_);
 }
@@ -251,33 +288,11 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
       first_actions.push_back(action);
     }
     std::vector<std::vector<Candidate>> subtrees(first_actions.size());
-    std::vector<std::exception_ptr> errors(first_actions.size());
-    const auto build = [&](std::size_t worker, std::size_t workers) {
-      TreeBuilder tree(o, road, snapshot.ego.id, per_decision);
-      for (std::size_t f = worker; f < first_actions.size(); f += workers) {
-        try {
-          tree.expand_first(first_actions[f], ego, ego_state, subtrees[f]);
-        } catch (...) {
-          errors[f] = std::current_exception();
-        }
-      }
-    };
     const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(o.threads), first_actions.size());
-    std::vector<std::thread> helpers;
-    std::vector<std::size_t> here;  // workers whose thread could not start: run on this one
-    for (std::size_t w = 1; w < workers; ++w) {
-      try {
-        helpers.emplace_back(build, w, workers);
-      } catch (const std::system_error&) {
-        here.push_back(w);
-      }
-    }
-    build(0, workers);  // build() catches everything: the joins are always reached
-    for (const std::size_t w : here) build(w, workers);
-    for (std::thread& helper : helpers) helper.join();
-    for (const std::exception_ptr& error : errors) {
-      if (error) std::rethrow_exception(error);
-    }
+    on_threads(workers, first_actions.size(), [&](std::size_t, std::size_t f) {
+      TreeBuilder tree(o, road, snapshot.ego.id, per_decision);
+      tree.expand_first(first_actions[f], ego, ego_state, subtrees[f]);
+    });
     std::vector<std::pair<std::size_t, std::size_t>> first_ranges;
     for (std::vector<Candidate>& subtree : subtrees) {
       const std::size_t begin = candidates.size();
@@ -338,7 +353,7 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
   };
 
   // The worst case of one plan: its prediction, the first step at which it may overlap.
-  long long predicted = 0;
+  std::atomic<long long> predicted{0};
   const auto evaluate = [&](Candidate& c) {
     if (c.evaluated) return;
     c.evaluated = true;
@@ -368,9 +383,8 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
 
   // Each first action's best plan: in decreasing safe value (stable: ties keep the preference
   // order), the first safe one; when none is safe, the best of all.
-  std::array<std::size_t, 5> best_of{};
-  for (const MetaAction action : kPreference) {
-    const auto [begin, end] = range[index_of(action)];
+  const auto search = [&](std::pair<std::size_t, std::size_t> plans) {
+    const auto [begin, end] = plans;
     LPVBOX_DEMAND(begin < end);
     std::vector<std::size_t> order(end - begin);
     std::iota(order.begin(), order.end(), begin);
@@ -388,7 +402,25 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
         best = c;
       if (!o.exhaustive && candidates[c].crash_level > o.depth) break;
     }
-    best_of[index_of(action)] = *best;
+    return *best;
+  };
+  // The searches of distinct first actions are independent (disjoint plans; an action that is
+  // another's twin shares its range, so its best): on up to o.threads threads, each taking the
+  // next range, with the same result whatever the count.
+  std::vector<std::pair<std::size_t, std::size_t>> ranges;  // distinct, in preference order
+  for (const MetaAction action : kPreference) {
+    if (std::find(ranges.begin(), ranges.end(), range[index_of(action)]) == ranges.end())
+      ranges.push_back(range[index_of(action)]);
+  }
+  std::vector<std::size_t> best_of_range(ranges.size());
+  on_threads(std::min<std::size_t>(static_cast<std::size_t>(o.threads), ranges.size()),
+             ranges.size(),
+             [&](std::size_t, std::size_t r) { best_of_range[r] = search(ranges[r]); });
+  std::array<std::size_t, 5> best_of{};
+  for (const MetaAction action : kPreference) {
+    const auto r =
+        std::find(ranges.begin(), ranges.end(), range[index_of(action)]) - ranges.begin();
+    best_of[index_of(action)] = best_of_range[static_cast<std::size_t>(r)];
   }
   if (o.exhaustive) {
     for (Candidate& c : candidates) evaluate(c);
@@ -418,7 +450,7 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
   decision.safe = best.crash_level > o.depth;
   decision.plan = std::move(best.plan);
   decision.prediction = std::move(*best.prediction).complete_all();
-  decision.sequences = predicted;
+  decision.sequences = predicted.load();
   decision.distinct_plans = static_cast<long long>(candidates.size());
   decision.latency =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

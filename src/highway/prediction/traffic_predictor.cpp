@@ -35,9 +35,42 @@ struct TrafficPredictor::State {
   std::vector<std::optional<detail::VehicleBoxes>> base_boxes;
   std::unique_ptr<std::once_flag[]> base_once;
   // Set-ups shared by the calls (Phi, changes of coordinates, lateral pieces): pure
-  // memoisation, so a call that finds it busy (another thread) uses a cache of its own.
-  std::mutex cache_mutex;
-  detail::HighwayCache cache{true};  // the plans of a decision see the same lateral pieces again
+  // memoisation, so which cache a call uses changes nothing but its cost. One per concurrent
+  // caller, kept for the predictor's life (a planner's threads each warm their own); the first
+  // is the constructor's.
+  struct CacheSlot {
+    std::mutex busy;
+    detail::HighwayCache cache{true};  // the plans of a decision see the same lateral pieces again
+  };
+  static constexpr std::size_t max_slots = 8;  // beyond: a fresh cache per call
+  std::mutex slots_mutex;
+  std::vector<std::unique_ptr<CacheSlot>> slots;
+  /// A free slot's cache, held until the lease goes.
+  struct CacheLease {
+    std::unique_lock<std::mutex> hold;
+    std::optional<detail::HighwayCache> own;
+    detail::HighwayCache* cache = nullptr;
+  };
+  CacheLease lease() {
+    CacheLease out;
+    const std::lock_guard<std::mutex> guard(slots_mutex);
+    for (const std::unique_ptr<CacheSlot>& slot : slots) {
+      std::unique_lock<std::mutex> hold(slot->busy, std::try_to_lock);
+      if (hold.owns_lock()) {
+        out.hold = std::move(hold);
+        out.cache = &slot->cache;
+        return out;
+      }
+    }
+    if (slots.size() < max_slots) {
+      slots.push_back(std::make_unique<CacheSlot>());
+      out.hold = std::unique_lock<std::mutex>(slots.back()->busy);
+      out.cache = &slots.back()->cache;
+    } else {
+      out.cache = &out.own.emplace();
+    }
+    return out;
+  }
 };
 
 TrafficPredictor::TrafficPredictor(TrafficSnapshot snapshot, HighwayPredictionOptions options)
@@ -50,6 +83,8 @@ TrafficPredictor::TrafficPredictor(TrafficSnapshot snapshot, HighwayPredictionOp
     throw InputError("ego.states: expected the ego's state at t0, got no state");
   }
   const std::size_t n = s.snapshot.vehicles.size();
+  State::CacheLease lease = s.lease();
+  detail::HighwayCache& cache = *lease.cache;
   s.base_tracks.resize(n);
   s.base_lpv_tracks.resize(n);
   s.base_boxes.resize(n);
@@ -61,11 +96,11 @@ TrafficPredictor::TrafficPredictor(TrafficSnapshot snapshot, HighwayPredictionOp
       fronts.push_back(&s.base_tracks[j]);
     }
     s.base_lpv_tracks[i] =
-        detail::vehicle_track(s.snapshot, s.setup, i, fronts, nullptr, s.options, s.cache);
+        detail::vehicle_track(s.snapshot, s.setup, i, fronts, nullptr, s.options, cache);
     s.base_tracks[i] = s.base_lpv_tracks[i];
     if (s.options.bicycle_remainders) {
       s.base_boxes[i] = detail::bicycle_vehicle(s.snapshot, s.setup, i, fronts, nullptr,
-                                                s.base_tracks[i], s.options, s.cache);
+                                                s.base_tracks[i], s.options, cache);
     }
   }
 }
@@ -118,9 +153,8 @@ DeferredPrediction TrafficPredictor::predict_deferred(const EgoPlan& plan,
 void TrafficPredictor::complete_lateral(std::size_t vehicle, const LongitudinalTrack& track,
                                         TrafficPrediction& prediction) const {
   const State& s = *state_;
-  std::unique_lock<std::mutex> lock(state_->cache_mutex, std::try_to_lock);
-  std::optional<detail::HighwayCache> own;
-  detail::HighwayCache& cache = lock.owns_lock() ? state_->cache : own.emplace();
+  State::CacheLease lease = state_->lease();
+  detail::HighwayCache& cache = *lease.cache;
   detail::VehicleBoxes boxes =
       detail::lpv_boxes(s.snapshot, s.setup, vehicle, track, s.options, cache);
   prediction.boxes[vehicle] = std::move(boxes.boxes);
@@ -156,9 +190,8 @@ TrafficPrediction TrafficPredictor::predict_vehicles(const EgoPlan& plan, double
                       ", y " + std::to_string(plan.states.front().y) + ", v " + std::to_string(plan.states.front().v)));
   }
   const detail::EgoFront ego = detail::ego_front(s.snapshot, plan, s.setup.steps, s.options);
-  std::unique_lock<std::mutex> lock(state_->cache_mutex, std::try_to_lock);
-  std::optional<detail::HighwayCache> own;
-  detail::HighwayCache& cache = lock.owns_lock() ? state_->cache : own.emplace();
+  State::CacheLease lease = state_->lease();
+  detail::HighwayCache& cache = *lease.cache;
 
   const std::size_t n = s.snapshot.vehicles.size();
   // Tracks of the plan-dependent vehicles (with independent_only: an empty one, a mark).

@@ -329,7 +329,8 @@ TEST(RobustPlanner, DeterministicAndPruningIsExact) {
     all.exhaustive = true;
     const PlanDecision exhaustive = RobustPlanner(all).decide(c.snapshot, c.ego, c.state);
     expect_same_decision(first, exhaustive);
-    // The plans' integration spread over threads: the same decision, the same plan bit for bit.
+    // The plans' integration and the first actions' searches spread over threads: the same
+    // decision, the same plan bit for bit.
     for (const int threads : {1, 3}) {
       PlannerOptions threaded = default_options();
       threaded.threads = threads;
