@@ -9,10 +9,12 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstddef>
 #include <exception>
 #include <functional>
 #include <iterator>
+#include <mutex>
 #include <numbers>
 #include <numeric>
 #include <optional>
@@ -216,9 +218,11 @@ namespace {
 
 /// Runs work(worker, item) for every item in [0, items) on `workers` threads (this one and
 /// workers - 1 helpers; a helper that cannot start: its share runs here), each worker taking
-/// the next item. The first exception of an item, in item order, is rethrown after all ended.
+/// the next item, then idle() once none is left. The first exception of an item, in item
+/// order, is rethrown after all ended.
 void on_threads(std::size_t workers, std::size_t items,
-                const std::function<void(std::size_t, std::size_t)>& work) {
+                const std::function<void(std::size_t, std::size_t)>& work,
+                const std::function<void()>& idle = {}) {
   std::vector<std::exception_ptr> errors(items);
   std::atomic<std::size_t> next{0};
   const auto run = [&](std::size_t worker) {
@@ -229,6 +233,7 @@ void on_threads(std::size_t workers, std::size_t items,
         errors[item] = std::current_exception();
       }
     }
+    if (idle) idle();  // (must not throw)
   };
   std::vector<std::thread> helpers;
   for (std::size_t w = 1; w < workers; ++w) {
@@ -244,6 +249,115 @@ void on_threads(std::size_t workers, std::size_t items,
     if (error) std::rethrow_exception(error);
   }
 }
+
+/// The plans' evaluations of one decision, shared between its workers. A worker whose
+/// searches are done helps (help()): it evaluates, ahead of their owners, plans of the searches
+/// marked hot (so far only unsafe plans: all of them are then likely to be predicted), from the
+/// back of their order, while the owner goes on from the front. An evaluation is the same
+/// whoever makes it, and each search consumes them in its own order (obtain()), so the
+/// decision and its counts are those of one thread; a helper's evaluation that the search
+/// never consumes (it found a safe plan) is wasted, at most one per helper in progress.
+class SharedEvaluations {
+ public:
+  using Compute = std::function<void(std::size_t)>;
+  SharedEvaluations(std::size_t plans, const std::vector<std::vector<std::size_t>>& orders,
+                    Compute compute)
+      : progress_(plans),
+        orders_(orders),
+        hot_(orders.size(), 0),
+        done_(orders.size(), 0),
+        searches_left_(orders.size()),
+        compute_(std::move(compute)) {}
+
+  /// Plan `c`'s evaluation for its search: made here, or waited for when a helper is on it.
+  void obtain(std::size_t c) {
+    for (;;) {
+      int expected = free;
+      if (progress_[c].compare_exchange_strong(expected, running)) {
+        try {
+          compute_(c);
+        } catch (...) {
+          release(c, free);
+          throw;
+        }
+        release(c, made);
+        return;
+      }
+      if (expected == made) return;
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait(lock, [&] { return progress_[c].load() != running; });
+      if (progress_[c].load() == made) return;  // (free: the helper failed; make it here)
+    }
+  }
+  /// Search `r`'s plans so far were all unsafe: helpers may take its later ones.
+  void mark_hot(std::size_t r) { set(hot_, r); }
+  /// Search `r` ended.
+  void mark_done(std::size_t r) { set(done_, r); }
+  /// A worker without a search of its own: helps until every search has ended.
+  void help() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (searches_left_ > 0) {
+      const std::optional<std::size_t> c = pick();
+      if (!c) {
+        changed_.wait(lock);
+        continue;
+      }
+      lock.unlock();
+      int result = made;
+      try {
+        compute_(*c);
+      } catch (...) {
+        result = free;  // its search makes it again, and gets the error itself
+      }
+      lock.lock();
+      progress_[*c].store(result);
+      changed_.notify_all();
+    }
+  }
+
+ private:
+  static constexpr int free = 0, running = 1, made = 2;
+  void release(std::size_t c, int state) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    progress_[c].store(state);
+    changed_.notify_all();
+  }
+  void set(std::vector<char>& flags, std::size_t r) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (&flags == &done_ && done_[r] == 0) --searches_left_;
+    flags[r] = 1;
+    changed_.notify_all();
+  }
+  /// (mutex_ held) The last free plan of the hot search with the most free plans, taken.
+  std::optional<std::size_t> pick() {
+    std::optional<std::size_t> search;
+    std::size_t most = 0;
+    for (std::size_t r = 0; r < orders_.size(); ++r) {
+      if (hot_[r] == 0 || done_[r] != 0) continue;
+      const auto count = static_cast<std::size_t>(
+          std::count_if(orders_[r].begin(), orders_[r].end(),
+                        [&](std::size_t c) { return progress_[c].load() == free; }));
+      if (count > most) {
+        most = count;
+        search = r;
+      }
+    }
+    if (!search) return std::nullopt;
+    for (auto it = orders_[*search].rbegin(); it != orders_[*search].rend(); ++it) {
+      int expected = free;
+      if (progress_[*it].compare_exchange_strong(expected, running)) return *it;
+    }
+    return std::nullopt;
+  }
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::vector<std::atomic<int>> progress_;  // free, running (by one worker) or made, per plan
+  const std::vector<std::vector<std::size_t>>& orders_;
+  std::vector<char> hot_, done_;
+  std::size_t searches_left_;
+  Compute compute_;
+};
 
 }  // namespace
 
@@ -354,10 +468,8 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
 
   // The worst case of one plan: its prediction, the first step at which it may overlap.
   std::atomic<long long> predicted{0};
-  const auto evaluate = [&](Candidate& c) {
-    if (c.evaluated) return;
-    c.evaluated = true;
-    ++predicted;
+  const auto compute = [&](std::size_t index) {
+    Candidate& c = candidates[index];
     // The vehicles farther along x than may_overlap's first test at every step cannot
     // constrain the plan: they are not predicted laterally.
     c.prediction = predictor.predict_deferred(c.plan, reach);
@@ -381,41 +493,61 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
     return incumbent.value > value || (incumbent.value == value && c > best);
   };
 
-  // Each first action's best plan: in decreasing safe value (stable: ties keep the preference
-  // order), the first safe one; when none is safe, the best of all.
-  const auto search = [&](std::pair<std::size_t, std::size_t> plans) {
-    const auto [begin, end] = plans;
-    LPVBOX_DEMAND(begin < end);
-    std::vector<std::size_t> order(end - begin);
-    std::iota(order.begin(), order.end(), begin);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return candidates[a].safe_value > candidates[b].safe_value;
-    });
-    std::optional<std::size_t> best;
-    for (const std::size_t c : order) {
-      if (!o.exhaustive && best && !candidates[c].evaluated && surely_worse(c, *best))
-        continue;  // it cannot become the best: not predicted
-      evaluate(candidates[c]);
-      // Ties: the earlier plan (depth first in preference order).
-      if (!best || better(candidates[c], candidates[*best]) ||
-          (!better(candidates[*best], candidates[c]) && c < *best))
-        best = c;
-      if (!o.exhaustive && candidates[c].crash_level > o.depth) break;
-    }
-    return *best;
-  };
   // The searches of distinct first actions are independent (disjoint plans; an action that is
   // another's twin shares its range, so its best): on up to o.threads threads, each taking the
-  // next range, with the same result whatever the count.
+  // next range, then helping the others (SharedEvaluations), with the same result whatever the
+  // count. Each range in decreasing safe value (stable: ties keep the preference order).
   std::vector<std::pair<std::size_t, std::size_t>> ranges;  // distinct, in preference order
   for (const MetaAction action : kPreference) {
     if (std::find(ranges.begin(), ranges.end(), range[index_of(action)]) == ranges.end())
       ranges.push_back(range[index_of(action)]);
   }
+  std::vector<std::vector<std::size_t>> orders(ranges.size());
+  for (std::size_t r = 0; r < ranges.size(); ++r) {
+    const auto [begin, end] = ranges[r];
+    LPVBOX_DEMAND(begin < end);
+    orders[r].resize(end - begin);
+    std::iota(orders[r].begin(), orders[r].end(), begin);
+    std::stable_sort(orders[r].begin(), orders[r].end(), [&](std::size_t a, std::size_t b) {
+      return candidates[a].safe_value > candidates[b].safe_value;
+    });
+  }
+  SharedEvaluations shared(candidates.size(), orders, compute);
+  // The worst case of plan c for its search, counted once.
+  const auto evaluate = [&](std::size_t c) {
+    if (candidates[c].evaluated) return;
+    candidates[c].evaluated = true;
+    ++predicted;
+    shared.obtain(c);
+  };
+  // Range r's best plan: the first safe one; when none is safe, the best of all. Helpers may
+  // start on its later plans after this many unsafe ones.
+  constexpr int kUnsafeBeforeHelp = 3;
+  const auto search = [&](std::size_t r) {
+    struct Ended {  // on every exit (helpers wait for every search to end)
+      SharedEvaluations& shared;
+      std::size_t r;
+      ~Ended() { shared.mark_done(r); }
+    } ended{shared, r};
+    std::optional<std::size_t> best;
+    int unsafe = 0;
+    for (const std::size_t c : orders[r]) {
+      if (!o.exhaustive && best && !candidates[c].evaluated && surely_worse(c, *best))
+        continue;  // it cannot become the best: not predicted
+      evaluate(c);
+      // Ties: the earlier plan (depth first in preference order).
+      if (!best || better(candidates[c], candidates[*best]) ||
+          (!better(candidates[*best], candidates[c]) && c < *best))
+        best = c;
+      if (!o.exhaustive && candidates[c].crash_level > o.depth) break;
+      if (++unsafe == kUnsafeBeforeHelp) shared.mark_hot(r);
+    }
+    return *best;
+  };
   std::vector<std::size_t> best_of_range(ranges.size());
-  on_threads(std::min<std::size_t>(static_cast<std::size_t>(o.threads), ranges.size()),
-             ranges.size(),
-             [&](std::size_t, std::size_t r) { best_of_range[r] = search(ranges[r]); });
+  on_threads(
+      std::min<std::size_t>(static_cast<std::size_t>(o.threads), ranges.size()), ranges.size(),
+      [&](std::size_t, std::size_t r) { best_of_range[r] = search(r); }, [&] { shared.help(); });
   std::array<std::size_t, 5> best_of{};
   for (const MetaAction action : kPreference) {
     const auto r =
@@ -423,7 +555,7 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
     best_of[index_of(action)] = best_of_range[static_cast<std::size_t>(r)];
   }
   if (o.exhaustive) {
-    for (Candidate& c : candidates) evaluate(c);
+    for (std::size_t c = 0; c < candidates.size(); ++c) evaluate(c);
   }
 
   PlanDecision decision;

@@ -163,7 +163,14 @@ void TrafficPredictor::complete_lateral(std::size_t vehicle, const LongitudinalT
 
 void DeferredPrediction::complete(std::size_t vehicle) {
   if (!pending(vehicle)) return;
-  predictor_->complete_lateral(vehicle, tracks_[vehicle], prediction_);
+  if (pending_[vehicle] == far) {
+    const LongitudinalTrack& track =
+        far_base_[vehicle] != nullptr ? *far_base_[vehicle] : tracks_[vehicle];
+    detail::VehicleBoxes boxes = unpredicted_laterally(track);
+    prediction_.boxes[vehicle] = std::move(boxes.boxes);
+  } else {
+    predictor_->complete_lateral(vehicle, tracks_[vehicle], prediction_);
+  }
   pending_[vehicle] = 0;
   tracks_[vehicle] = {};
 }
@@ -213,6 +220,7 @@ TrafficPrediction TrafficPredictor::predict_vehicles(const EgoPlan& plan, double
   if (defer) {
     deferred->pending_.assign(n, 0);
     deferred->tracks_.resize(n);
+    deferred->far_base_.assign(n, nullptr);
   }
   const auto predict_again = [&](std::size_t i, const std::vector<const LongitudinalTrack*>& fronts,
                                  bool overtake, LongitudinalTrack& track,
@@ -220,10 +228,16 @@ TrafficPrediction TrafficPredictor::predict_vehicles(const EgoPlan& plan, double
     const detail::EgoFront* overtaking = overtake ? &ego : nullptr;
     track = detail::vehicle_track(s.snapshot, s.setup, i, fronts, overtaking, s.options, cache, {},
                                   without_ego);
-    if (!s.options.bicycle_remainders && far_from(track, ego.track, lateral_reach))
+    if (!s.options.bicycle_remainders && far_from(track, ego.track, lateral_reach)) {
+      if (defer) {  // (no rows until completed)
+        deferred->pending_[i] = DeferredPrediction::far;
+        deferred->tracks_[i] = track;
+        return detail::VehicleBoxes{};
+      }
       return unpredicted_laterally(track);  // (the LPV form: no lag, so no lateral run)
-    if (defer) {                            // (the LPV form: the track is final)
-      deferred->pending_[i] = 1;
+    }
+    if (defer) {  // (the LPV form: the track is final)
+      deferred->pending_[i] = DeferredPrediction::lateral;
       deferred->tracks_[i] = track;
       return unpredicted_laterally(track);
     }
@@ -259,7 +273,12 @@ TrafficPrediction TrafficPredictor::predict_vehicles(const EgoPlan& plan, double
         }
         put(i, predict_again(i, fronts, true, replanned[i].emplace(), &s.base_lpv_tracks[i]));
       } else if (far_from(s.base_tracks[i], ego.track, lateral_reach)) {
-        put(i, unpredicted_laterally(s.base_tracks[i]));
+        if (defer) {  // (no rows until completed)
+          deferred->pending_[i] = DeferredPrediction::far;
+          deferred->far_base_[i] = &s.base_tracks[i];
+        } else {
+          put(i, unpredicted_laterally(s.base_tracks[i]));
+        }
       } else {
         std::call_once(s.base_once[i], [&] {
           if (!s.base_boxes[i]) {  // (with bicycle_remainders: made by the constructor)

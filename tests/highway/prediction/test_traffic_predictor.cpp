@@ -143,10 +143,11 @@ int expect_reach(const TrafficPrediction& got, const TrafficPrediction& want, co
 }
 
 /// predict_deferred(plan, reach) against predict(plan, reach) (`want`): a pending vehicle has
-/// want's x and v with any y and heading and no modes, complete() gives it want's boxes, and
-/// complete_all() is want bit for bit; returns how many were pending.
-int expect_deferred(DeferredPrediction deferred, const TrafficPrediction& want,
-                    const std::string& what) {
+/// want's x and v with any y and heading and no modes, or no rows when want has it out of
+/// `reach` of the plan, complete() gives it want's boxes, and complete_all() is want bit for
+/// bit; returns how many were pending (and counts in `far` those without rows).
+int expect_deferred(DeferredPrediction deferred, const TrafficPrediction& want, const EgoPlan& plan,
+                    double reach, const std::string& what, int& far) {
   int pending = 0;
   const TrafficPrediction& got = deferred.prediction();
   for (std::size_t i = 0; i < want.boxes.size(); ++i) {
@@ -156,11 +157,22 @@ int expect_deferred(DeferredPrediction deferred, const TrafficPrediction& want,
     }
     ++pending;
     EXPECT_TRUE(modes_of(got, i).empty()) << what;
-    for (std::size_t k = 0; k < want.boxes[i].size(); ++k) {
-      const StateBox& g = got.boxes[i][k];
-      EXPECT_TRUE(g.x == want.boxes[i][k].x && g.v == want.boxes[i][k].v) << what;
-      EXPECT_TRUE(g.y[0] == -INFINITY && g.y[1] == INFINITY) << what;
-      EXPECT_TRUE(g.heading[0] <= -std::numbers::pi && g.heading[1] >= std::numbers::pi) << what;
+    if (got.boxes[i].empty()) {
+      ++far;
+      for (std::size_t k = 0; k < want.boxes[i].size(); ++k) {
+        const StateBox& w = want.boxes[i][k];
+        EXPECT_TRUE(w.y[0] == -INFINITY && w.y[1] == INFINITY) << what;
+        EXPECT_TRUE(plan.states[k].x + reach < w.x[0] || w.x[1] + reach < plan.states[k].x)
+            << what << ": vehicle " << i << " step " << k << " is within reach";
+      }
+    } else {
+      EXPECT_EQ(got.boxes[i].size(), want.boxes[i].size()) << what;
+      for (std::size_t k = 0; k < got.boxes[i].size() && k < want.boxes[i].size(); ++k) {
+        const StateBox& g = got.boxes[i][k];
+        EXPECT_TRUE(g.x == want.boxes[i][k].x && g.v == want.boxes[i][k].v) << what;
+        EXPECT_TRUE(g.y[0] == -INFINITY && g.y[1] == INFINITY) << what;
+        EXPECT_TRUE(g.heading[0] <= -std::numbers::pi && g.heading[1] >= std::numbers::pi) << what;
+      }
     }
     if (pending % 2 == 1) {  // every other one now, the rest by complete_all
       deferred.complete(i);
@@ -181,7 +193,7 @@ TEST(TrafficPredictor, EqualsPredictTrafficForEveryPlanBitForBit) {
   // of plan-dependent predictions on the first.
   int dependent_plans = 0;  // plans for which some vehicle behind the ego changed (no saturation)
   int left_out = 0, far = 0;  // vehicles predict_independent leaves out; out of a 20 m reach
-  int pending = 0;            // vehicles predict_deferred leaves to complete()
+  int pending = 0, far_pending = 0;  // vehicles predict_deferred leaves to complete(), without rows
   for (std::uint64_t run = 1; run <= 24; ++run) {
     const std::uint64_t seed = (run + 1) / 2;
     HighwayPredictionOptions o;
@@ -210,9 +222,10 @@ TEST(TrafficPredictor, EqualsPredictTrafficForEveryPlanBitForBit) {
       expect_identical(got, want, what);
       left_out += expect_independent_part(predictor.predict_independent(plan), want, what);
       far += expect_reach(predictor.predict(plan, 20.0), want, plan, 20.0, what);
-      pending += expect_deferred(predictor.predict_deferred(plan), want, what);
+      pending += expect_deferred(predictor.predict_deferred(plan), want, plan, INFINITY, what,
+                                 far_pending);
       pending += expect_deferred(predictor.predict_deferred(plan, 20.0),
-                                 predictor.predict(plan, 20.0), what);
+                                 predictor.predict(plan, 20.0), plan, 20.0, what, far_pending);
       if (run % 2 == 0) continue;
       if (!have_first) {
         first = want;
@@ -233,6 +246,7 @@ TEST(TrafficPredictor, EqualsPredictTrafficForEveryPlanBitForBit) {
   EXPECT_GT(left_out, 0);  // both paths of predict_independent and of the reach are exercised
   EXPECT_GT(far, 0);
   EXPECT_GT(pending, 0);
+  EXPECT_GT(far_pending, 0);
 }
 
 TEST(TrafficPredictor, VehiclesAheadOfTheEgoKeepTheirBoxesAndFollowersReact) {

@@ -23,9 +23,11 @@ class TrafficPredictor;
 /// Until complete(i), a pending vehicle's boxes are its x and v with
 /// \f$y \in [-\infty, \infty]\f$, \f$\psi \in [-\pi, \pi]\f$ and no modes: sound, and each
 /// contains the box predict() gives it, so a caller looking for the first box near the ego's
-/// plan needs to complete only the vehicles whose x comes near it. complete(i) makes vehicle
-/// i's boxes and modes exactly predict()'s. Refers to its predictor, which must outlive it; not
-/// for concurrent use (each plan's result belongs to one caller).
+/// plan needs to complete only the vehicles whose x comes near it. A vehicle out of
+/// `lateral_reach` of the plan at every step (to which predict() gives such boxes for good) is
+/// pending too, with no rows at all until completed: it cannot come within that distance.
+/// complete(i) makes vehicle i's boxes and modes exactly predict()'s. Refers to its predictor,
+/// which must outlive it; not for concurrent use (each plan's result belongs to one caller).
 class DeferredPrediction {
  public:
   /// The boxes so far (pending vehicles as above).
@@ -41,10 +43,13 @@ class DeferredPrediction {
 
  private:
   friend class TrafficPredictor;
+  static constexpr char lateral = 1, far = 2;  ///< what a pending vehicle lacks
   const TrafficPredictor* predictor_ = nullptr;
   TrafficPrediction prediction_;
-  std::vector<char> pending_;
+  std::vector<char> pending_;              ///< 0, lateral or far
   std::vector<LongitudinalTrack> tracks_;  ///< a pending vehicle's final track (others empty)
+  /// A far vehicle's track when it is the predictor's own (not copied into tracks_).
+  std::vector<const LongitudinalTrack*> far_base_;
 };
 
 /// predict_traffic() for one snapshot and many ego plans.
