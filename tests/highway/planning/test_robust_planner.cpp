@@ -9,10 +9,11 @@
 #include <cstdio>
 
 #include <lpvbox/errors.hpp>
-#include <lpvbox/highway/planning/robust_planner.hpp>
-#include <lpvbox/highway/traffic/scenarios.hpp>
+#include <lpvbox/highway/episode/prediction_callback.hpp>
 #include <lpvbox/highway/episode/simulation.hpp>
+#include <lpvbox/highway/planning/robust_planner.hpp>
 #include <lpvbox/highway/prediction/vehicle_predictor.hpp>
+#include <lpvbox/highway/traffic/scenarios.hpp>
 
 #include "../snapshot_builders.hpp"
 
@@ -314,6 +315,39 @@ TEST(RobustPlanner, PruningIsExactWithFiftyVehicles) {
   EXPECT_LT(pruned.sequences, exhaustive.sequences);
   std::printf("[fifty] %lld of %lld plans predicted, action %d, safe %d\n", pruned.sequences,
               exhaustive.sequences, static_cast<int>(pruned.action), pruned.safe ? 1 : 0);
+}
+
+TEST(RobustPlanner, SharedEvaluationsGiveOneThreadsDecision) {
+  // Issue 19's densest family (4 lanes, 50 vehicles 42 m apart per lane), seed 0, at t = 1 s:
+  // no plan is safe, so every search meets unsafe plans, and a worker whose searches are done
+  // evaluates plans of the others (SharedEvaluations). The decision and its counts are those of
+  // one thread.
+  Scenario s;
+  s.lanes = 4;
+  s.seed = 0;
+  s.ego.v = 25.0;
+  s.ego.target_speeds = {10.0, 15.0, 20.0, 25.0, 30.0};
+  s.traffic = TrafficSpec{50, 42.0};
+  s.duration = 2.0;
+  PlannerOptions options = planner_options(s);
+  const RobustPlanner planner(options);
+  const Episode episode = simulate(s, make_prediction_callback(s), {}, &planner);
+  ASSERT_GE(episode.snapshots.size(), 2U);
+  TrafficSnapshot snapshot = episode.snapshots[1];
+  snapshot.lanes_decided = false;  // the planner's view, before the others' lane changes
+  EgoController ego(1, 25.0, s.ego.target_speeds);
+  ego.apply(episode.plans[0].action, Road{4});
+  const VehicleState state = snapshot.ego.states.front();
+  options.threads = 1;
+  const PlanDecision one = RobustPlanner(options).decide(snapshot, ego, state);
+  EXPECT_FALSE(one.safe);
+  EXPECT_GE(one.sequences, 50);
+  for (const int threads : {2, 3, 5}) {
+    options.threads = threads;
+    const PlanDecision other = RobustPlanner(options).decide(snapshot, ego, state);
+    expect_same_decision(one, other);
+    EXPECT_EQ(one.sequences, other.sequences) << threads << " threads";
+  }
 }
 
 TEST(RobustPlanner, DeterministicAndPruningIsExact) {
