@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <random>
 #include <span>
@@ -287,18 +288,25 @@ void expect_same_decision(const PlanDecision& a, const PlanDecision& b) {
       EXPECT_EQ(a.prediction.boxes[i][k].x, b.prediction.boxes[i][k].x);
 }
 
+/// Issue 19's densest family: 4 lanes, 50 vehicles 42 m apart per lane, the ego at 25 m/s in
+/// lane 1 with the target speeds {10, ..., 30}.
+Scenario fifty_at_42_metres(std::uint64_t seed) {
+  Scenario s;
+  s.lanes = 4;
+  s.seed = seed;
+  s.ego.v = 25.0;
+  s.ego.target_speeds = {10.0, 15.0, 20.0, 25.0, 30.0};
+  s.traffic = TrafficSpec{50, 42.0};
+  return s;
+}
+
 TEST(RobustPlanner, PruningIsExactWithFiftyVehicles) {
   // Issue 19's dense road: 4 lanes, 50 vehicles 42 m apart per lane, at t = 3 s, from the
   // planner's view (before the others' lane changes of that instant); the pruned search (plans
   // surely worse than the best so far by the vehicles that do not depend on them are skipped)
   // against every plan predicted.
-  Scenario s;
-  s.lanes = 4;
-  s.seed = 16;
-  s.ego.v = 25.0;
-  s.ego.target_speeds = {10.0, 15.0, 20.0, 25.0, 30.0};
+  Scenario s = fifty_at_42_metres(16);
   s.ego.actions = {MetaAction::slower, MetaAction::slower};
-  s.traffic = TrafficSpec{50, 42.0};
   s.duration = 4.0;
   const Episode episode = simulate(s, {});
   TrafficSnapshot snapshot = episode.snapshots[3];
@@ -322,12 +330,7 @@ TEST(RobustPlanner, SharedEvaluationsGiveOneThreadsDecision) {
   // no plan is safe, so every search meets unsafe plans, and a worker whose searches are done
   // evaluates plans of the others (SharedEvaluations). The decision and its counts are those of
   // one thread.
-  Scenario s;
-  s.lanes = 4;
-  s.seed = 0;
-  s.ego.v = 25.0;
-  s.ego.target_speeds = {10.0, 15.0, 20.0, 25.0, 30.0};
-  s.traffic = TrafficSpec{50, 42.0};
+  Scenario s = fifty_at_42_metres(0);
   s.duration = 2.0;
   PlannerOptions options = planner_options(s);
   const RobustPlanner planner(options);
