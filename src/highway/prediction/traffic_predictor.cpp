@@ -145,15 +145,15 @@ TrafficPrediction TrafficPredictor::predict_independent(const EgoPlan& plan,
 DeferredPrediction TrafficPredictor::predict_deferred(const EgoPlan& plan,
                                                       double lateral_reach) const {
   DeferredPrediction out;
-  out.predictor_ = this;
+  out.state_ = state_.get();
   out.prediction_ = predict_vehicles(plan, lateral_reach, Scope::deferred_lateral, &out);
   return out;
 }
 
-void TrafficPredictor::complete_lateral(std::size_t vehicle, const LongitudinalTrack& track,
-                                        TrafficPrediction& prediction) const {
-  const State& s = *state_;
-  State::CacheLease lease = state_->lease();
+void TrafficPredictor::complete_lateral(State& s, std::size_t vehicle,
+                                        const LongitudinalTrack& track,
+                                        TrafficPrediction& prediction) {
+  State::CacheLease lease = s.lease();
   detail::HighwayCache& cache = *lease.cache;
   detail::VehicleBoxes boxes =
       detail::lpv_boxes(s.snapshot, s.setup, vehicle, track, s.options, cache);
@@ -169,7 +169,7 @@ void DeferredPrediction::complete(std::size_t vehicle) {
     detail::VehicleBoxes boxes = unpredicted_laterally(track);
     prediction_.boxes[vehicle] = std::move(boxes.boxes);
   } else {
-    predictor_->complete_lateral(vehicle, tracks_[vehicle], prediction_);
+    TrafficPredictor::complete_lateral(*state_, vehicle, tracks_[vehicle], prediction_);
   }
   pending_[vehicle] = 0;
   tracks_[vehicle] = {};

@@ -318,6 +318,26 @@ TEST(TrafficPredictor, DefersNoLateralPredictionWithTheBicycleRemainders) {
   }
 }
 
+TEST(TrafficPredictor, ADeferredPredictionOutlivesAMoveOfItsPredictor) {
+  // It refers to the predictor's state, not to the object: completing after a move works.
+  const HighwayPredictionOptions o;
+  const TrafficSnapshot snap = traffic_around(7, 100.0, 24.0, 1);
+  TrafficPredictor predictor(snap, o);
+  const std::vector<EgoPlan> plans =
+      plans_from(100.0, 24.0, 1, snap.lanes, step_count(o.horizon, o.dt), o.dt);
+  std::vector<DeferredPrediction> deferred;
+  for (const EgoPlan& plan : plans) deferred.push_back(predictor.predict_deferred(plan));
+  const TrafficPredictor moved = std::move(predictor);
+  int pending = 0;
+  for (std::size_t p = 0; p < plans.size(); ++p) {
+    for (std::size_t i = 0; i < snap.vehicles.size(); ++i)
+      pending += deferred[p].pending(i) ? 1 : 0;
+    expect_identical(std::move(deferred[p]).complete_all(), moved.predict(plans[p]),
+                     "after the move");
+  }
+  EXPECT_GT(pending, 0);
+}
+
 TEST(TrafficPredictor, ConcurrentCallsGiveTheSameBoxes) {
   const HighwayPredictionOptions o;
   const TrafficSnapshot snap = traffic_around(7, 100.0, 24.0, 1);

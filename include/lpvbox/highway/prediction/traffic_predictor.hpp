@@ -15,42 +15,7 @@
 
 namespace lpvbox::highway {
 
-class TrafficPredictor;
-
-/// TrafficPredictor::predict_deferred()'s result: predict()'s prediction in which the lateral
-/// rows of the vehicles predicted again for the plan are made on demand.
-///
-/// Until complete(i), a pending vehicle's boxes are its x and v with
-/// \f$y \in [-\infty, \infty]\f$, \f$\psi \in [-\pi, \pi]\f$ and no modes: sound, and each
-/// contains the box predict() gives it, so a caller looking for the first box near the ego's
-/// plan needs to complete only the vehicles whose x comes near it. A vehicle out of
-/// `lateral_reach` of the plan at every step (to which predict() gives such boxes for good) is
-/// pending too, with no rows at all until completed: it cannot come within that distance.
-/// complete(i) makes vehicle i's boxes and modes exactly predict()'s. Refers to its predictor,
-/// which must outlive it; not for concurrent use (each plan's result belongs to one caller).
-class DeferredPrediction {
- public:
-  /// The boxes so far (pending vehicles as above).
-  [[nodiscard]] const TrafficPrediction& prediction() const { return prediction_; }
-  /// Whether vehicle `vehicle`'s (an index of prediction().ids) lateral rows are still to make.
-  [[nodiscard]] bool pending(std::size_t vehicle) const {
-    return vehicle < pending_.size() && pending_[vehicle] != 0;
-  }
-  /// Makes the lateral rows of `vehicle` when pending (the same as predict()'s).
-  void complete(std::size_t vehicle);
-  /// Completes every pending vehicle: the result is then predict(plan, lateral_reach).
-  [[nodiscard]] TrafficPrediction complete_all() &&;
-
- private:
-  friend class TrafficPredictor;
-  static constexpr char lateral = 1, far = 2;  ///< what a pending vehicle lacks
-  const TrafficPredictor* predictor_ = nullptr;
-  TrafficPrediction prediction_;
-  std::vector<char> pending_;              ///< 0, lateral or far
-  std::vector<LongitudinalTrack> tracks_;  ///< a pending vehicle's final track (others empty)
-  /// A far vehicle's track when it is the predictor's own (not copied into tracks_).
-  std::vector<const LongitudinalTrack*> far_base_;
-};
+class DeferredPrediction;
 
 /// predict_traffic() for one snapshot and many ego plans.
 ///
@@ -115,8 +80,44 @@ class TrafficPredictor {
   TrafficPrediction predict_vehicles(const EgoPlan& plan, double lateral_reach, Scope scope,
                                      DeferredPrediction* deferred = nullptr) const;
   /// The lateral rows of vehicle `vehicle` for its final `track` (the LPV form).
-  void complete_lateral(std::size_t vehicle, const LongitudinalTrack& track,
-                        TrafficPrediction& prediction) const;
+  static void complete_lateral(State& state, std::size_t vehicle, const LongitudinalTrack& track,
+                               TrafficPrediction& prediction);
+};
+
+/// TrafficPredictor::predict_deferred()'s result: predict()'s prediction in which the lateral
+/// rows of the vehicles predicted again for the plan are made on demand.
+///
+/// Until complete(i), a pending vehicle's boxes are its x and v with
+/// \f$y \in [-\infty, \infty]\f$, \f$\psi \in [-\pi, \pi]\f$ and no modes: sound, and each
+/// contains the box predict() gives it, so a caller looking for the first box near the ego's
+/// plan needs to complete only the vehicles whose x comes near it. A vehicle out of
+/// `lateral_reach` of the plan at every step (to which predict() gives such boxes for good) is
+/// pending too, with no rows at all until completed: it cannot come within that distance.
+/// complete(i) makes vehicle i's boxes and modes exactly predict()'s. Refers to its predictor's
+/// state, which must outlive it (the predictor may be moved); not for concurrent use (each
+/// plan's result belongs to one caller).
+class DeferredPrediction {
+ public:
+  /// The boxes so far (pending vehicles as above).
+  [[nodiscard]] const TrafficPrediction& prediction() const { return prediction_; }
+  /// Whether vehicle `vehicle`'s (an index of prediction().ids) lateral rows are still to make.
+  [[nodiscard]] bool pending(std::size_t vehicle) const {
+    return vehicle < pending_.size() && pending_[vehicle] != 0;
+  }
+  /// Makes the lateral rows of `vehicle` when pending (the same as predict()'s).
+  void complete(std::size_t vehicle);
+  /// Completes every pending vehicle: the result is then predict(plan, lateral_reach).
+  [[nodiscard]] TrafficPrediction complete_all() &&;
+
+ private:
+  friend class TrafficPredictor;
+  static constexpr char lateral = 1, far = 2;  ///< what a pending vehicle lacks
+  TrafficPredictor::State* state_ = nullptr;
+  TrafficPrediction prediction_;
+  std::vector<char> pending_;              ///< 0, lateral or far
+  std::vector<LongitudinalTrack> tracks_;  ///< a pending vehicle's final track (others empty)
+  /// A far vehicle's track when it is the predictor's own (not copied into tracks_).
+  std::vector<const LongitudinalTrack*> far_base_;
 };
 
 }  // namespace lpvbox::highway
