@@ -109,7 +109,7 @@ LongitudinalParts longitudinal_parts(const ObservedVehicle& vehicle,
   };
   // One pass over the fronts' tubes: which terms may act at all, the fronts whose distance
   // term may act on some step (`near`), and for the others, per step, the hull of the speed
-  // tubes of those whose speed term may act there (`far_speeds`; empty: none). Most
+  // tubes of those whose speed term may act there ([far_lo, far_hi]; empty: none). Most
   // candidates of a long lane scan are far ahead: for them only the speed term may act, and
   // each bound of that term is a monotone function of the same bound of the front's speed
   // tube (every rounded operation is monotone), so the hull of their terms is the term of
