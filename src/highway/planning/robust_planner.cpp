@@ -266,7 +266,6 @@ class SharedEvaluations {
         orders_(orders),
         hot_(orders.size(), 0),
         done_(orders.size(), 0),
-        searches_left_(orders.size()),
         compute_(std::move(compute)) {}
 
   /// Plan `c`'s evaluation for its search: made here, or waited for when a helper is on it.
@@ -296,7 +295,7 @@ class SharedEvaluations {
   /// A worker without a search of its own: helps until every search has ended.
   void help() {
     std::unique_lock<std::mutex> lock(mutex_);
-    while (searches_left_ > 0) {
+    while (std::find(done_.begin(), done_.end(), 0) != done_.end()) {  // a search still runs
       const std::optional<std::size_t> c = pick();
       if (!c) {
         changed_.wait(lock);
@@ -324,7 +323,6 @@ class SharedEvaluations {
   }
   void set(std::vector<char>& flags, std::size_t r) {
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (&flags == &done_ && done_[r] == 0) --searches_left_;
     flags[r] = 1;
     changed_.notify_all();
   }
@@ -354,8 +352,7 @@ class SharedEvaluations {
   std::condition_variable changed_;
   std::vector<std::atomic<int>> progress_;  // free, running (by one worker) or made, per plan
   const std::vector<std::vector<std::size_t>>& orders_;
-  std::vector<char> hot_, done_;
-  std::size_t searches_left_;
+  std::vector<char> hot_, done_;  // per search (mutex_ held)
   Compute compute_;
 };
 
