@@ -455,10 +455,21 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
       // A second decomposition only adds: where its centre has no usable coordinates (defective,
       // overflowing, or no stable basis), it is left out and the model's own runs as before.
       const Eigen::MatrixXd& centre = centred->dynamics.A0();
+      // Its complex-pair bases (rotating, real-Jordan) only where the model's own centre has
+      // one: beside a Metzler or real-spectrum A0 the centroid's rotating basis, the dearest,
+      // moved one width at 3 s of the 134 such systems of measure_generic, by 2.7 %
+      // (docs/benchmarks.md, "The bases that pay").
+      TransformOptions centre_options = options.transform;
+      const auto complex_pair = [](const MetzlerTransform& t) {
+        return t.method == TransformMethod::rotating || t.method == TransformMethod::real_jordan;
+      };
+      if (!(bases ? std::any_of(bases->begin(), bases->end(), complex_pair)
+                  : complex_pair(computed)))
+        centre_options.time_varying = false;
       try {
-        centred_bases = cache != nullptr ? cache->intersection_bases(centre, options.transform)
+        centred_bases = cache != nullptr ? cache->intersection_bases(centre, centre_options)
                                          : std::make_shared<const std::vector<MetzlerTransform>>(
-                                               intersection_bases(centre, options.transform));
+                                               intersection_bases(centre, centre_options));
       } catch (const NumericalError&) {
         centred_bases = nullptr;
       } catch (const InputError&) {
@@ -482,7 +493,18 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
         if (centred_bases) break;
       }
       if (centred_bases) {
+        // Of the centroid's bases, a static real-Jordan one (chosen or further) stays out beside
+        // its rotating one, as among further bases (the same S, the coupling the rotation
+        // removes), and a further Schur basis does not run: over the 200 systems of measure_generic
+        // the two moved one width, by 0.2 %, and the Schur basis none.
+        const bool rotating =
+            std::any_of(centred_bases->begin(), centred_bases->end(),
+                        [](const MetzlerTransform& t) { return t.is_time_varying(); });
         for (const MetzlerTransform& t : *centred_bases) {
+          if ((t.method == TransformMethod::schur && &t != &centred_bases->front()) ||
+              (rotating && t.method == TransformMethod::real_jordan)) {
+            continue;
+          }
           runs.push_back({&t, &centred->dynamics, &centred->model_error});
         }
       }

@@ -45,13 +45,15 @@ struct Basis {
   bool alive = true;  // a further basis whose step failed stops (it bounds nothing after)
 };
 
-/// Eigen's allFinite of both bounds, as one plain loop (it runs for every basis and step).
+/// Eigen's allFinite of both bounds, as one plain loop (it runs for every basis and step): x - x
+/// is 0 for a finite x and NaN for an infinite or NaN one, so the sum is 0 exactly when every
+/// bound is finite (a loop without branches, which vectorises).
 bool finite_box(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
-  bool finite = true;
-  for (Eigen::Index i = 0; i < lower.size(); ++i) {
-    finite = finite & std::isfinite(lower(i)) & std::isfinite(upper(i));
-  }
-  return finite;
+  const double* __restrict l = lower.data();
+  const double* __restrict u = upper.data();
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < lower.size(); ++i) sum += (l[i] - l[i]) + (u[i] - u[i]);
+  return sum == 0.0;
 }
 
 /// [lower, upper] intersected with [other_lower, other_upper], in place.

@@ -23,14 +23,15 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 /// The measurement's family (bench/measure_generic.cpp) on other seeds: Metzler, real and
-/// complex eigenvalues, every form, n = 2..8, constant and time-varying inputs, horizon 3 s.
-LpvSystem family_member(int s) {
+/// complex eigenvalues, every form, n = 2..8, constant and time-varying inputs, horizon 3 s
+/// (`first_seed` 23000: the measurement's own systems).
+LpvSystem family_member(int s, std::uint64_t first_seed = 2300) {
   validation::RandomSystemSpec spec;
   spec.family = static_cast<validation::SystemFamily>(s % 3);
   spec.form = static_cast<DynamicsForm>((s / 3) % 3);
   spec.dimension = 2 + s % 7;
   spec.time_varying_input = (s / 9) % 2 == 1;
-  LpvSystem system = validation::random_system(spec, 2300 + static_cast<std::uint64_t>(s));
+  LpvSystem system = validation::random_system(spec, first_seed + static_cast<std::uint64_t>(s));
   system.horizon = 3.0;
   return system;
 }
@@ -148,6 +149,32 @@ TEST(IntersectedPrediction, ReportsWhichBasesRan) {
   const Prediction complex_alone = predict(complex, single);
   EXPECT_TRUE(complex_alone.intersected_with.empty());
   EXPECT_FALSE(complex_alone.recentred);
+}
+
+TEST(IntersectedPrediction, TheCentroidsBasesThatPayRun) {
+  // Systems 9 and 135 of measure_generic have a Metzler A0 and a centroid with a complex pair:
+  // its rotating basis ran beside them (split, rotating) and moved no width; a model with a
+  // complex pair (system 44, chosen real-Jordan) keeps the centroid's rotating basis, without
+  // the centroid's static real-Jordan one (real-Jordan, split, rotating before).
+  for (const int s : {9, 135}) {
+    const LpvSystem system = family_member(s, 23000);
+    const Prediction p = predict(system);
+    EXPECT_EQ(p.transform->method, TransformMethod::identity) << s;
+    EXPECT_TRUE(p.recentred) << s;
+    EXPECT_FALSE(p.intersected_with.empty()) << s;
+    EXPECT_EQ(
+        std::count(p.intersected_with.begin(), p.intersected_with.end(), TransformMethod::rotating),
+        0)
+        << s;
+    validation::ValidationOptions vo;
+    vo.runs = 20;
+    vo.extremal_runs = true;
+    EXPECT_EQ(validation::check_prediction(system, p, vo).violations, 0) << s;
+  }
+  const Prediction complex = predict(family_member(44, 23000));
+  EXPECT_EQ(complex.transform->method, TransformMethod::real_jordan);
+  EXPECT_EQ(complex.intersected_with,
+            (std::vector<TransformMethod>{TransformMethod::split, TransformMethod::rotating}));
 }
 
 TEST(IntersectedPrediction, AnAffineCentreIsNotRecentredButTheSamePolytopeFromAVertexIs) {
