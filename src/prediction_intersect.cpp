@@ -16,9 +16,10 @@
 #include <lpvbox/interval/rounding.hpp>
 #include <lpvbox/predictor/polytopic_predictor.hpp>
 
+#include "model/shared_enclosures.hpp"
 #include "novel_path.hpp"
-#include "numerics/sized_dispatch.hpp"
 #include "numerical_checks.hpp"
+#include "numerics/sized_dispatch.hpp"
 #include "prediction_detail.hpp"
 #include "rotating_run.hpp"
 
@@ -156,6 +157,8 @@ Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, co
   LPVBOX_DEMAND(!bases.empty() && integrators.size() == bases.size());
   const Eigen::Index n = x0.size();
   std::vector<Basis> runs(bases.size());
+  // Every basis encloses the input over the same step: the first computes it, the others reuse it.
+  const InputBounds input = SharedEnclosures::of(system.input());
   const auto set_up = [&](std::size_t j) {
     const MetzlerTransform& t = *bases[j].transform;
     const UncertainDynamics& own = bases[j].dynamics != nullptr ? *bases[j].dynamics : system.dynamics();
@@ -190,14 +193,14 @@ Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, co
       b.lower = z0.lower;
       b.upper = z0.upper;
       if (t.is_time_varying()) {
-        b.rotating = std::make_unique<RotatingRun>(t, dynamics, B, system.input(), aggregation,
-                                                   &*b.error, *b.integrator, z0, dt, steps);
+        b.rotating = std::make_unique<RotatingRun>(t, dynamics, B, input, aggregation, &*b.error,
+                                                   *b.integrator, z0, dt, steps);
       } else {
-        b.predictor = std::make_unique<PolytopicPredictor>(dynamics, B, system.input(), aggregation);
+        b.predictor = std::make_unique<PolytopicPredictor>(dynamics, B, input, aggregation);
         b.predictor->widen_for_model_error(b.error->state_rows, b.error->input_pad);
       }
     } else {
-      b.predictor = std::make_unique<PolytopicPredictor>(own, system.B(), system.input(), aggregation);
+      b.predictor = std::make_unique<PolytopicPredictor>(own, system.B(), input, aggregation);
       if (model_error != nullptr) {
         b.predictor->widen_for_model_error(model_error->rowwise().sum() * (1.0 + 1e-10),
                                            Eigen::VectorXd::Zero(n));

@@ -2,6 +2,8 @@
 #include <lpvbox/interval/rounding.hpp>
 #include <lpvbox/model/input_bounds.hpp>
 
+#include "shared_enclosures.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -136,6 +138,20 @@ void InputBounds::evaluate(double t, Eigen::Ref<Eigen::VectorXd> lower,
 void InputBounds::enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
                           Eigen::Ref<Eigen::VectorXd> upper) const {
   LPVBOX_DEMAND(t0 <= t1);
+  if (memo_ == nullptr) return enclose_samples(t0, t1, lower, upper);
+  detail::EnclosureMemo& memo = *memo_;
+  if (!(memo.valid && memo.t0 == t0 && memo.t1 == t1)) {
+    enclose_samples(t0, t1, memo.lower, memo.upper);
+    memo.t0 = t0;
+    memo.t1 = t1;
+    memo.valid = true;
+  }
+  lower = memo.lower;
+  upper = memo.upper;
+}
+
+void InputBounds::enclose_samples(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
+                                  Eigen::Ref<Eigen::VectorXd> upper) const {
   const std::vector<double>& times = samples_->times;
   const Eigen::MatrixXd& lower_samples = samples_->lower;
   const Eigen::MatrixXd& upper_samples = samples_->upper;

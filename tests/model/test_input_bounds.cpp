@@ -1,6 +1,8 @@
 #include <lpvbox/errors.hpp>
 #include <lpvbox/model/input_bounds.hpp>
 
+#include "model/shared_enclosures.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -169,6 +171,47 @@ TEST(InputBounds, EnclosureContainsTheBoundsAtEveryTimeOfTheInterval) {
       }
     }
   }
+}
+
+TEST(InputBounds, SharedEnclosuresAreTheSamplesOwn) {
+  // Copies made by SharedEnclosures::of share their last enclosure: asked in turn by several
+  // copies, for the same interval again and for new ones (as the bases of a prediction ask, step
+  // after step), each answer has the bits of an unshared enclosure of the same interval.
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<double> times;
+  Eigen::MatrixXd lower(3, 21), upper(3, 21);
+  for (int k = 0; k < 21; ++k) {
+    times.push_back(0.1 * static_cast<double>(k));
+    for (int i = 0; i < 3; ++i) {
+      lower(i, k) = 4.0 * unit(rng) - 2.0;
+      upper(i, k) = lower(i, k) + unit(rng);
+    }
+  }
+  const auto input = InputBounds::piecewise_linear_columns(times, lower, upper);
+  const InputBounds shared = detail::SharedEnclosures::of(input);
+  const InputBounds copies[2] = {shared, shared};
+  Eigen::VectorXd lo(3), hi(3), own_lo(3), own_hi(3);
+  double t0 = 0.0;
+  for (int step = 0; step < 60; ++step) {
+    const double t1 = t0 + (step % 5 == 0 ? 0.0 : 0.05 + 0.1 * unit(rng));
+    input.enclose(t0, t1, own_lo, own_hi);
+    for (int ask = 0; ask < 3; ++ask) {
+      copies[ask % 2].enclose(t0, t1, lo, hi);
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(std::memcmp(&lo(i), &own_lo(i), sizeof(double)), 0) << step << " " << i;
+        EXPECT_EQ(std::memcmp(&hi(i), &own_hi(i), sizeof(double)), 0) << step << " " << i;
+      }
+    }
+    if (step % 3 != 0) t0 = t1;  // now and then the same start again
+  }
+  // A constant input needs no memo: its copy is the input.
+  const auto constant =
+      InputBounds::constant(Eigen::Vector2d(-1.0, 0.0), Eigen::Vector2d(1.0, 2.0));
+  Eigen::VectorXd c_lo(2), c_hi(2);
+  detail::SharedEnclosures::of(constant).enclose(0.0, 1.0, c_lo, c_hi);
+  EXPECT_EQ(c_lo, Eigen::Vector2d(-1.0, 0.0));
+  EXPECT_EQ(c_hi, Eigen::Vector2d(1.0, 2.0));
 }
 
 }  // namespace

@@ -11,6 +11,11 @@
 
 namespace lpvbox {
 
+namespace detail {
+struct EnclosureMemo;
+struct SharedEnclosures;
+}  // namespace detail
+
 /// Piecewise-linear input bounds between samples, held constant after the last sample.
 /// A constant bound is a single sample at t = 0; a known input has lower == upper.
 class InputBounds {
@@ -47,6 +52,11 @@ class InputBounds {
                Eigen::Ref<Eigen::VectorXd> upper) const;
 
  private:
+  friend struct detail::SharedEnclosures;
+  /// enclose() from the samples.
+  void enclose_samples(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lower,
+                       Eigen::Ref<Eigen::VectorXd> upper) const;
+
   struct Samples {
     std::vector<double> times;
     Eigen::MatrixXd lower, upper;  // m x K, a sample per column
@@ -54,6 +64,9 @@ class InputBounds {
   InputBounds() = default;
   // Immutable once built, so copies share it (systems and predictors copy their input bounds).
   std::shared_ptr<const Samples> samples_;
+  // Null but inside one intersected prediction, whose bases share the last enclosure (an
+  // internal copy made by detail::SharedEnclosures; src/model/shared_enclosures.hpp).
+  std::shared_ptr<detail::EnclosureMemo> memo_;
 };
 
 }  // namespace lpvbox
