@@ -495,8 +495,9 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
       if (centred_bases) {
         // Of the centroid's bases, a static real-Jordan one (chosen or further) stays out beside
         // its rotating one, as among further bases (the same S, the coupling the rotation
-        // removes), and a further Schur basis does not run: over the 200 systems of measure_generic
-        // the two moved one width, by 0.2 %, and the Schur basis none.
+        // removes), and a further Schur basis does not run: over the 200 systems of
+        // measure_generic leaving them out moved one width at 3 s, by 0.2 % (the Schur basis
+        // none).
         const bool rotating =
             std::any_of(centred_bases->begin(), centred_bases->end(),
                         [](const MetzlerTransform& t) { return t.is_time_varying(); });

@@ -153,7 +153,8 @@ TEST(IntersectedPrediction, ReportsWhichBasesRan) {
 
 TEST(IntersectedPrediction, TheCentroidsBasesThatPayRun) {
   // Systems 9 and 135 of measure_generic have a Metzler A0 and a centroid with a complex pair:
-  // its rotating basis ran beside them (split, rotating) and moved no width; a model with a
+  // its rotating basis ran beside them (split, rotating) and moved neither width at 3 s (to the
+  // three digits of docs/benchmarks.md, "The bases that pay"); a model with a
   // complex pair (system 44, chosen real-Jordan) keeps the centroid's rotating basis, without
   // the centroid's static real-Jordan one (real-Jordan, split, rotating before).
   for (const int s : {9, 135}) {
