@@ -140,11 +140,10 @@ void InputBounds::enclose(double t0, double t1, Eigen::Ref<Eigen::VectorXd> lowe
   LPVBOX_DEMAND(t0 <= t1);
   if (memo_ == nullptr) return enclose_samples(t0, t1, lower, upper);
   detail::EnclosureMemo& memo = *memo_;
-  if (!(memo.valid && memo.t0 == t0 && memo.t1 == t1)) {
+  if (!(memo.t0 == t0 && memo.t1 == t1)) {
     enclose_samples(t0, t1, memo.lower, memo.upper);
     memo.t0 = t0;
     memo.t1 = t1;
-    memo.valid = true;
   }
   lower = memo.lower;
   upper = memo.upper;

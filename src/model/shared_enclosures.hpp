@@ -7,15 +7,17 @@
 
 #include <Eigen/Core>
 
+#include <limits>
 #include <memory>
 
 namespace lpvbox::detail {
 
 /// The last InputBounds::enclose() of a set of copies: a function of [t0, t1] alone (the
 /// samples are immutable), so returning it again for the same interval gives the same bits.
+/// NaN times until the first enclosure: they equal no interval.
 struct EnclosureMemo {
-  double t0 = 0.0, t1 = 0.0;
-  bool valid = false;
+  double t0 = std::numeric_limits<double>::quiet_NaN();
+  double t1 = std::numeric_limits<double>::quiet_NaN();
   Eigen::VectorXd lower, upper;  // m values, sized once
 };
 
