@@ -5,10 +5,11 @@
 #include <lpvbox/interval/rounding.hpp>
 #include <lpvbox/predictor/rotating_predictor.hpp>
 
-#include "predictor/rotating/block_norm_bound.hpp"
 #include "numerical_checks.hpp"
 #include "numerics/grid_time_enclosure.hpp"
 #include "prediction_detail.hpp"
+#include "predictor/rotating/block_norm_bound.hpp"
+#include "predictor/rotating/step_access.hpp"
 #include "rotating_run.hpp"
 
 #include <algorithm>
@@ -152,10 +153,18 @@ void RotatingRun::step(Eigen::Index k, Eigen::VectorXd& z_lower, Eigen::VectorXd
       }
     }
     intersect(frame_, norms_, tube_lo_, tube_hi_, rho_tube_hi_, scratch_);
-    // The tube over [t_k, t_k+1] in z: R over the step's times.
-    frame_.enclose(time_below(t), time_above(t_next), mid_, radius_);
-    enclosed_at_ = -1;
-    rotate_box<false>(frame_, mid_, radius_, rho_tube_hi_, tube_lo_.data(), tube_hi_.data(),
+    // The tube over [t_k, t_k+1] in z: R over the step's times, which the predictor has
+    // enclosed already when its last step was this one (one step, not subdivided).
+    const double t0 = time_below(t), t1 = time_above(t_next);
+    const Eigen::MatrixXd* radius = nullptr;
+    const Eigen::MatrixXd* mid = RotatingStepAccess::prepared_mid(predictor_, t0, t1, &radius);
+    if (mid == nullptr) {
+      frame_.enclose(t0, t1, mid_, radius_);
+      enclosed_at_ = -1;
+      mid = &mid_;
+      radius = &radius_;
+    }
+    rotate_box<false>(frame_, *mid, *radius, rho_tube_hi_, tube_lo_.data(), tube_hi_.data(),
                       tube_lower->data(), tube_upper->data());
   } else {
     integrator_.step(predictor_, t, dt_, lo_, hi_);

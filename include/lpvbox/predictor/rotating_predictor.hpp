@@ -15,6 +15,10 @@
 
 namespace lpvbox {
 
+namespace detail {
+struct RotatingStepAccess;  // src/predictor/rotating/step_access.hpp: the step's R (internal)
+}
+
 /// In \f$z = S^{-1}(x - x_c)\f$ the dynamics are \f$\dot z = (D + \Omega) z + (E_0 + \Delta
 /// A(\theta)) z + B d\f$ (RotatingFrame); in \f$w = R(t)^T z\f$ they become
 /// \f[ \dot w = D w + G(t, \theta)\, w + H(t)\, d, \qquad G = R^T (E_0 + \Delta A) R,\quad
@@ -65,6 +69,7 @@ class RotatingPredictor final : public IntervalPredictor {
   Aggregation aggregation() const { return aggregation_; }
 
  private:
+  friend struct detail::RotatingStepAccess;
   /// Gc_i = R(tm)^T Delta A_i R(tm) for every vertex, H(tm), and the radii, for [t0, t1].
   void prepare(double t0, double t1) const;
 
