@@ -93,22 +93,23 @@ void map_boxes_sized(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& neg
     (*out[2 * b + 1])(i) = rounding::up(hi + pad);
   };
   if constexpr (N > 0) {
-    // Column by column (P is column-major), every row's sums side by side so that they
-    // vectorise: each row still sums over j in order from 0 (the same bits as below).
-    double lo[Boxes][N] = {}, hi[Boxes][N] = {};
+    // Column by column (P is column-major), every row's sums side by side in fixed-size arrays
+    // (SSE2 pairs of rows; plain arrays were vectorised along the columns, with the sums
+    // spilled): each row still sums over j in order from 0 (the same bits as below).
+    using Column = Eigen::Array<double, N, 1>;
+    using In = Eigen::Map<const Column>;
+    Column lo[Boxes], hi[Boxes];
+    for (int b = 0; b < Boxes; ++b) lo[b] = hi[b] = Column::Zero();
     for (Eigen::Index j = 0; j < N; ++j) {
-      const double* pj = p + j * N;
-      const double* mj = m + j * N;
+      const In pj(p + j * N), mj(m + j * N);
       for (int b = 0; b < Boxes; ++b) {
         const double l = (*in[2 * b])(j), u = (*in[2 * b + 1])(j);
-        for (int i = 0; i < N; ++i) {
-          lo[b][i] += pj[i] * l - mj[i] * u;
-          hi[b][i] += pj[i] * u - mj[i] * l;
-        }
+        lo[b] += pj * l - mj * u;
+        hi[b] += pj * u - mj * l;
       }
     }
     for (int i = 0; i < N; ++i) {
-      for (int b = 0; b < Boxes; ++b) finish_row(i, b, lo[b][i], hi[b][i]);
+      for (int b = 0; b < Boxes; ++b) finish_row(i, b, lo[b](i), hi[b](i));
     }
   } else {
     for (Eigen::Index i = 0; i < n; ++i) {

@@ -47,25 +47,25 @@ IntervalMatrix similarity_enclosure(const Eigen::MatrixXd& S_inverse, const Inte
 namespace detail {
 
 /// lemma1_product for `Rows` rows known when compiling: each row's four sums over the columns in
-/// the same order (the same bits), the rows side by side so that they vectorise.
+/// the same order (the same bits), the rows side by side in fixed-size arrays so that they
+/// vectorise (SSE2 pairs of rows; plain arrays were vectorised along the columns instead).
 template <int Rows, typename Out>
 inline void lemma1_product_rows(const double* __restrict plus, const double* __restrict minus,
                                 Eigen::Index cols, const double* __restrict v_lower,
                                 const double* __restrict v_upper, Out& lower, Out& upper) {
-  double pl[Rows] = {}, pu[Rows] = {}, ml[Rows] = {}, mu[Rows] = {};
+  using Column = Eigen::Array<double, Rows, 1>;
+  using In = Eigen::Map<const Column>;
+  Column pl = Column::Zero(), pu = Column::Zero(), ml = Column::Zero(), mu = Column::Zero();
   for (Eigen::Index j = 0; j < cols; ++j) {
-    const double* p = plus + j * Rows;
-    const double* m = minus + j * Rows;
-    for (int i = 0; i < Rows; ++i) {
-      pl[i] += p[i] * v_lower[j];
-      pu[i] += p[i] * v_upper[j];
-      ml[i] += m[i] * v_upper[j];
-      mu[i] += m[i] * v_lower[j];
-    }
+    const In p(plus + j * Rows), m(minus + j * Rows);
+    pl += p * v_lower[j];
+    pu += p * v_upper[j];
+    ml += m * v_upper[j];
+    mu += m * v_lower[j];
   }
   for (int i = 0; i < Rows; ++i) {
-    lower(i) = (pl[i] + 0.0) - ml[i];
-    upper(i) = (pu[i] + 0.0) - mu[i];
+    lower(i) = (pl(i) + 0.0) - ml(i);
+    upper(i) = (pu(i) + 0.0) - mu(i);
   }
 }
 
