@@ -197,6 +197,33 @@ void PolytopicPredictor::stacked_vertex_term(bool lemma1, const double* lower, c
   Eigen::Map<Lanes>{w_upper} = wu;
 }
 
+template <int N>
+void PolytopicPredictor::entry_vertex_term(bool lemma1, const double* lower, const double* upper,
+                                           double* w_lower, double* w_upper) const {
+  // vertex_term()'s interval-form loops with n = N known: the rows in the lanes of fixed-size
+  // arrays (std::min/std::max per lane, the same argument order), each row summed over j in
+  // the same order: the same values.
+  using Lanes = Eigen::Array<double, N, 1>;
+  using Column = Eigen::Map<const Lanes>;
+  Lanes wl = Lanes::Zero(), wu = Lanes::Zero();
+  const double* ap = delta_plus_.data();
+  const double* am = delta_minus_.data();
+  for (int j = 0; j < N; ++j, ap += N, am += N) {
+    const Column p(ap), m(am);
+    const double xl = lower[j], xu = upper[j];
+    if (lemma1) {
+      wu += (p * xu).max(-m * xl);
+      wl += (p * xl).min(-m * xu);
+    } else {
+      const double xl_minus = std::max(-xl, 0.0), xu_plus = std::max(xu, 0.0);
+      wu += (p * xu_plus).max(m * xl_minus);
+      wl -= (p * xl_minus).max(m * xu_plus);
+    }
+  }
+  Eigen::Map<Lanes>{w_lower} = wl;
+  Eigen::Map<Lanes>{w_upper} = wu;
+}
+
 void PolytopicPredictor::vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lower,
                                      const Eigen::Ref<const Eigen::VectorXd>& upper,
                                      Eigen::Ref<Eigen::VectorXd> w_lower,
@@ -208,6 +235,11 @@ void PolytopicPredictor::vertex_term(const Eigen::Ref<const Eigen::VectorXd>& lo
     // Entry (r, j) ranges over [-a-, a+] independently of the others: the bound of each product
     // delta x_j over the box is attained at a corner, and the row's bound is their sum.
     const bool lemma1 = aggregation_ == Aggregation::max_lemma1;
+    const auto sized = [&](auto size) {
+      entry_vertex_term<decltype(size)::value>(lemma1, lower.data(), upper.data(), wl, wu);
+      return true;
+    };
+    if (known_size_terms_ && detail::with_size<3, 8>(n, sized, [] { return false; })) return;
     for (Eigen::Index i = 0; i < n; ++i) wl[i] = wu[i] = 0.0;
     const double* ap = delta_plus_.data();
     const double* am = delta_minus_.data();

@@ -124,18 +124,21 @@ std::vector<double> outputs(const PolytopicPredictor& p, Eigen::Index n) {
 }
 
 TEST(PolytopicPredictor, SizedVertexTermGivesTheBitsOfTheGeneralOne) {
-  // n = 3 to 8 compute the vertex term of a polytope (the max aggregations) on arrays of their
-  // size: the same bits as the loops for any n, in remainder_bounds() and derivative(), over
-  // boxes that straddle 0 and boxes on one side of it.
+  // n = 3 to 8 compute the vertex term of a polytope or an interval form (the max
+  // aggregations) on arrays of their size: the same bits as the loops for any n, in
+  // remainder_bounds() and derivative(), over boxes that straddle 0 and boxes on one side of it.
   std::srand(23);
-  for (int trial = 0; trial < 120; ++trial) {
+  for (int trial = 0; trial < 240; ++trial) {
     const Eigen::Index n = 3 + trial % 6, count = 1 + trial % 5;
     const Aggregation aggregation = trial % 2 == 0 ? Aggregation::max : Aggregation::max_lemma1;
+    const bool interval = trial >= 120;
     const MatrixXd A0 = MatrixXd::Random(n, n), B = MatrixXd::Random(n, 1);
     std::vector<MatrixXd> vertices;
     for (Eigen::Index v = 0; v < count; ++v) vertices.push_back(MatrixXd::Random(n, n));
-    const PolytopicPredictor sized(UncertainDynamics::polytope(A0, vertices), B,
-                                   scalar_input(-0.1, 0.2), aggregation);
+    const MatrixXd spread = MatrixXd::Random(n, n).cwiseAbs();
+    const PolytopicPredictor sized(interval ? UncertainDynamics::interval(A0 - spread, A0 + spread)
+                                            : UncertainDynamics::polytope(A0, vertices),
+                                   B, scalar_input(-0.1, 0.2), aggregation);
     PolytopicPredictor general = sized;
     PolytopicPredictorTestAccess::use_general_terms(general);
     for (int box = 0; box < 3; ++box) {

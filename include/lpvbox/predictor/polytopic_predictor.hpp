@@ -114,6 +114,11 @@ class PolytopicPredictor final : public IntervalPredictor {
   template <int N>
   void stacked_vertex_term(bool lemma1, const double* lower, const double* upper, double* w_lower,
                            double* w_upper) const;
+  /// vertex_term()'s interval-form part (the max aggregations) for n = N known when compiling
+  /// (3 to 8): the same values.
+  template <int N>
+  void entry_vertex_term(bool lemma1, const double* lower, const double* upper, double* w_lower,
+                         double* w_upper) const;
   /// vertex_term() for 2 states and a polytope (the max aggregations), on raw arrays.
   inline void vertex_term_2(const double* lower, const double* upper, double* w_lower,
                             double* w_upper) const;
@@ -143,7 +148,8 @@ class PolytopicPredictor final : public IntervalPredictor {
   InputTerm input_term_;
   mutable Eigen::VectorXd scratch_lower_, scratch_upper_;  // the vertex term's bounds
   mutable Eigen::VectorXd vertex_lower_, vertex_upper_;    // every vertex's, inside vertex_term
-  // stacked_vertex_term for 3 to 8 states (tests compare it with the loops for any n).
+  // stacked_vertex_term and entry_vertex_term for 3 to 8 states (tests compare them with the
+  // loops for any n).
   bool known_size_terms_ = true;
   friend struct PolytopicPredictorTestAccess;
 };
