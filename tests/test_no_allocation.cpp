@@ -73,19 +73,26 @@ TEST(NoAllocation, CounterSeesEigenAllocations) {
 
 TEST(NoAllocation, PredictorStepsDoNotAllocate) {
   // 3, 4 and 8: the steps and vertex terms compiled for their size; 1 and 16: the loops for any n.
+  // The polytope and the interval form (each has its own sized vertex term).
   for (const Eigen::Index n : {1, 3, 4, 8, 16}) {
-    MatrixXd A0 = MatrixXd::Random(n, n);  // not Metzler: exercises the crosswise remainder
-    std::vector<MatrixXd> vertices{MatrixXd::Random(n, n), MatrixXd::Random(n, n)};
-    const auto dynamics = UncertainDynamics::polytope(A0, vertices);
-    const MatrixXd B = MatrixXd::Random(n, 2);
-    const auto constant = InputBounds::constant(-VectorXd::Ones(2), VectorXd::Ones(2));
-    const auto varying = InputBounds::piecewise_linear(
-        {0.0, 0.5}, {-VectorXd::Ones(2), -2 * VectorXd::Ones(2)}, {VectorXd::Ones(2), VectorXd::Ones(2)});
-    for (const auto& input : {constant, varying}) {
-      for (const Aggregation a : {Aggregation::sum, Aggregation::max, Aggregation::max_lemma1}) {
-        EXPECT_EQ(allocations_in_steps(PolytopicPredictor(dynamics, B, input, a), n), 0) << n;
+    for (const bool interval : {false, true}) {
+      MatrixXd A0 = MatrixXd::Random(n, n);  // not Metzler: exercises the crosswise remainder
+      std::vector<MatrixXd> vertices{MatrixXd::Random(n, n), MatrixXd::Random(n, n)};
+      const MatrixXd spread = MatrixXd::Random(n, n).cwiseAbs();
+      const auto dynamics = interval ? UncertainDynamics::interval(A0 - spread, A0 + spread)
+                                     : UncertainDynamics::polytope(A0, vertices);
+      const MatrixXd B = MatrixXd::Random(n, 2);
+      const auto constant = InputBounds::constant(-VectorXd::Ones(2), VectorXd::Ones(2));
+      const auto varying =
+          InputBounds::piecewise_linear({0.0, 0.5}, {-VectorXd::Ones(2), -2 * VectorXd::Ones(2)},
+                                        {VectorXd::Ones(2), VectorXd::Ones(2)});
+      for (const auto& input : {constant, varying}) {
+        for (const Aggregation a : {Aggregation::sum, Aggregation::max, Aggregation::max_lemma1}) {
+          EXPECT_EQ(allocations_in_steps(PolytopicPredictor(dynamics, B, input, a), n), 0)
+              << n << (interval ? " interval" : " polytope");
+        }
+        EXPECT_EQ(allocations_in_steps(NaivePredictor(dynamics.hull(), B, input), n), 0) << n;
       }
-      EXPECT_EQ(allocations_in_steps(NaivePredictor(dynamics.hull(), B, input), n), 0) << n;
     }
   }
 }
