@@ -95,21 +95,20 @@ void map_boxes_sized(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& neg
   if constexpr (N > 0) {
     // Column by column (P is column-major), every row's sums side by side in fixed-size arrays
     // (SSE2 pairs of rows; plain arrays were vectorised along the columns, with the sums
-    // spilled): each row still sums over j in order from 0 (the same bits as below).
+    // spilled), one box at a time (two at once spilled P to the stack): each row still sums
+    // over j in order from 0 (the same bits as below).
     using Column = Eigen::Array<double, N, 1>;
     using In = Eigen::Map<const Column>;
-    Column lo[Boxes], hi[Boxes];
-    for (int b = 0; b < Boxes; ++b) lo[b] = hi[b] = Column::Zero();
-    for (Eigen::Index j = 0; j < N; ++j) {
-      const In pj(p + j * N), mj(m + j * N);
-      for (int b = 0; b < Boxes; ++b) {
-        const double l = (*in[2 * b])(j), u = (*in[2 * b + 1])(j);
-        lo[b] += pj * l - mj * u;
-        hi[b] += pj * u - mj * l;
+    for (int b = 0; b < Boxes; ++b) {
+      const double* __restrict l = in[2 * b]->data();
+      const double* __restrict u = in[2 * b + 1]->data();
+      Column lo = Column::Zero(), hi = Column::Zero();
+      for (Eigen::Index j = 0; j < N; ++j) {
+        const In pj(p + j * N), mj(m + j * N);
+        lo += pj * l[j] - mj * u[j];
+        hi += pj * u[j] - mj * l[j];
       }
-    }
-    for (int i = 0; i < N; ++i) {
-      for (int b = 0; b < Boxes; ++b) finish_row(i, b, lo[b](i), hi[b](i));
+      for (int i = 0; i < N; ++i) finish_row(i, b, lo(i), hi(i));
     }
   } else {
     for (Eigen::Index i = 0; i < n; ++i) {

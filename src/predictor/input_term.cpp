@@ -4,6 +4,7 @@
 #include <lpvbox/predictor/input_term.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 namespace lpvbox {
 
@@ -97,7 +98,10 @@ void InputTerm::compute_enclosure(double t0, double t1, Eigen::Ref<Eigen::Vector
     upper.noalias() -= B_minus_ * d_lower_;
   }
   const int m = static_cast<int>(d_lower_.size());
-  const double d_norm = std::max(d_lower_.cwiseAbs().maxCoeff(), d_upper_.cwiseAbs().maxCoeff());
+  // max |d| as a plain loop (Eigen's reductions cost more than the product at these sizes).
+  double d_norm = 0.0;
+  for (int j = 0; j < m; ++j)
+    d_norm = std::max(d_norm, std::max(std::abs(d_lower_(j)), std::abs(d_upper_(j))));
   const double g = rounding::gamma(2 * m + 1) * d_norm, eta = rounding::underflow(2 * m);
   for (Eigen::Index i = 0; i < lower.size(); ++i) {
     const double pad = g * B_row_sums_(i) + eta;

@@ -93,7 +93,7 @@ class RotatingPredictor final : public IntervalPredictor {
   // The step the matrices were prepared for, and them.
   mutable double prepared_t0_ = 1.0, prepared_t1_ = 0.0;  // an empty interval: none yet
   mutable double half_width_ = 0.0, rotation_error_ = 0.0;
-  mutable Eigen::MatrixXd R_mid_, R_radius_, stacked_G_, H_, H_plus_, H_minus_;
+  mutable Eigen::MatrixXd R_mid_, R_radius_, stacked_G_, H_plus_, H_minus_;
   mutable Eigen::MatrixXd turned_;  // |R_mid| + R_radius (interval form)
   mutable Eigen::VectorXd rotated_magnitude_, interval_pad_;  // |R w| bounds, radius_ |R w|
   mutable Eigen::VectorXd d_lower_, d_upper_, d_abs_;

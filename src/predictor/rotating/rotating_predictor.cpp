@@ -13,24 +13,6 @@ namespace {
 
 constexpr double u = rounding::unit;
 
-/// R^T X, rows of each n-row slab of X (the stacked vertices: one slab per vertex), column by
-/// column (contiguous in memory).
-void turn_rows(const RotatingFrame& frame, const Eigen::MatrixXd& R, Eigen::MatrixXd& X) {
-  const Eigen::Index n = frame.dimension(), rows = X.rows();
-  for (Eigen::Index j = 0; j < X.cols(); ++j) {
-    double* __restrict column = X.col(j).data();
-    for (const RotatingBlock& b : frame.blocks()) {
-      if (b.size == 1) continue;
-      const double c = R(b.first, b.first), s = R(b.first, b.first + 1);
-      for (Eigen::Index i = b.first; i < rows; i += n) {
-        const double x0 = column[i], x1 = column[i + 1];
-        column[i] = c * x0 - s * x1;
-        column[i + 1] = s * x0 + c * x1;
-      }
-    }
-  }
-}
-
 /// y = A x for a small column-major A (no call into Eigen's general product: these are 4 x 4).
 void multiply(const Eigen::MatrixXd& A, const double* __restrict x, double* __restrict y) {
   const Eigen::Index rows = A.rows(), cols = A.cols();
@@ -121,6 +103,8 @@ RotatingPredictor::RotatingPredictor(const UncertainDynamics& dynamics, const Ei
   const Eigen::Index m = B.cols();
   R_mid_.resize(n, n);
   R_radius_.resize(n, n);
+  H_plus_.resize(n, m);
+  H_minus_.resize(n, m);
   d_lower_.resize(m);
   d_upper_.resize(m);
   d_abs_.resize(m);
@@ -254,10 +238,26 @@ void RotatingPredictor::prepare(double t0, double t1) const {
   }
   // The input term over the step (the same for every guess of the step's tube): Lemma 1 of
   // H(tm) d = R^T B d, and |H(t) - H(tm)| <= R_radius^T |B|.
-  H_ = B_;
-  turn_rows(frame_, R_mid_, H_);
-  H_plus_ = H_.cwiseMax(0.0);
-  H_minus_ = (-H_).cwiseMax(0.0);
+  // H = R^T B and its parts H+ = max(H, 0), H- = max(-H, 0), in one pass.
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const double* __restrict b = B_.col(j).data();
+    double* __restrict plus = H_plus_.col(j).data();
+    double* __restrict minus = H_minus_.col(j).data();
+    const auto put = [&](Eigen::Index i, double h) {
+      plus[i] = std::max(h, 0.0);
+      minus[i] = std::max(-h, 0.0);
+    };
+    for (const RotatingBlock& block : frame_.blocks()) {
+      const Eigen::Index i = block.first;
+      if (block.size == 1) {
+        put(i, b[i]);
+        continue;
+      }
+      const double c = R_mid_(i, i), s = R_mid_(i, i + 1);
+      put(i, c * b[i] - s * b[i + 1]);
+      put(i + 1, s * b[i] + c * b[i + 1]);
+    }
+  }
   if (!input_.is_constant() || !constant_input_ready_) {
     input_.enclose(t0, t1, d_lower_, d_upper_);
     d_abs_ = d_lower_.cwiseAbs().cwiseMax(d_upper_.cwiseAbs());
