@@ -28,6 +28,7 @@ add_library(lpvbox
   two_state/fixed_basis_runner.cpp
   two_state/affine_model_runner.cpp
   numerical_checks.cpp
+  numerics/step_memo.cpp
   examples.cpp
   io/json_messages.cpp
   io/model_reader.cpp

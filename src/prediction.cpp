@@ -257,7 +257,18 @@ struct PredictionCache::Impl {
   std::vector<Transform> transforms;
   std::vector<Bases> bases;
   std::vector<Kept> integrators;
+  std::vector<std::unique_ptr<detail::RunMemos>> run_memos;  // per basis slot
 };
+
+namespace detail {
+RunMemos& PredictionCacheAccess::run_memos(PredictionCache& cache, int slot) {
+  LPVBOX_DEMAND(slot >= 0);
+  auto& memos = cache.impl_->run_memos;
+  while (memos.size() <= static_cast<std::size_t>(slot))
+    memos.push_back(std::make_unique<RunMemos>());
+  return *memos[static_cast<std::size_t>(slot)];
+}
+}  // namespace detail
 
 PredictionCache::PredictionCache() : impl_(std::make_unique<Impl>()) {}
 PredictionCache::~PredictionCache() = default;
@@ -519,9 +530,15 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
           integrators.push_back(fresh_extra.back().get());
         }
       }
+      std::vector<detail::RunMemos*> memos;
+      if (cache != nullptr) {
+        for (std::size_t j = 0; j < runs.size(); ++j)
+          memos.push_back(&detail::PredictionCacheAccess::run_memos(*cache, static_cast<int>(j)));
+      }
       std::vector<std::size_t> used;
-      run = detail::integrate_intersected(runs, system, options.aggregation, integrators,
-                                          shifted_x0, p.dt, steps, &used);
+      run =
+          detail::integrate_intersected(runs, system, options.aggregation, integrators, shifted_x0,
+                                        p.dt, steps, &used, cache != nullptr ? &memos : nullptr);
       const std::size_t own_count = runs.size() - (centred_bases ? centred_bases->size() : 0);
       for (const std::size_t j : used) {
         if (j > 0) p.intersected_with.push_back(runs[j].transform->method);
@@ -541,8 +558,10 @@ Prediction predict_with(const LpvSystem& system, const PredictionOptions& option
       }
       if (transform.is_time_varying()) {
         // w = R(t)^T z, mapped back to z by R(t) row by row (issue 18).
-        run = detail::integrate_rotating(transform, dynamics, B, system.input(), options.aggregation,
-                                         error ? &*error : nullptr, *integrator, z0, p.dt, steps);
+        run = detail::integrate_rotating(
+            transform, dynamics, B, system.input(), options.aggregation, error ? &*error : nullptr,
+            *integrator, z0, p.dt, steps,
+            cache != nullptr ? &detail::PredictionCacheAccess::run_memos(*cache, 0) : nullptr);
       } else {
         PolytopicPredictor predictor(dynamics, B, system.input(), options.aggregation);
         if (error) predictor.widen_for_model_error(error->state_rows, error->input_pad);

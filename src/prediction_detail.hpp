@@ -9,6 +9,8 @@
 
 #include <lpvbox/transform/metzler_transform.hpp>
 
+#include "numerics/step_memo.hpp"
+
 #include <memory>
 #include <optional>
 #include <string>
@@ -81,6 +83,12 @@ std::optional<Recentred> recentred_at_centroid(const UncertainDynamics& dynamics
 
 /// One basis of an intersected run: a change of coordinates of one decomposition of the
 /// admissible set (the model's, or the recentred one with its model error).
+/// The friend of PredictionCache that lends its run memos (src/numerics/step_memo.hpp).
+struct PredictionCacheAccess {
+  /// The memos of basis `slot`, kept for the cache's life.
+  static RunMemos& run_memos(PredictionCache& cache, int slot);
+};
+
 struct IntersectionBasis {
   const MetzlerTransform* transform = nullptr;
   const UncertainDynamics* dynamics = nullptr;   ///< null: the system's own
@@ -94,10 +102,12 @@ struct IntersectionBasis {
 /// The guaranteed integrator only: `integrators`[j] runs basis j (reset first). A basis after
 /// the first whose set-up throws NumericalError is dropped; `used` (when given) receives the
 /// indices of the bases that ran.
-Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, const LpvSystem& system,
-                                 Aggregation aggregation, const std::vector<Integrator*>& integrators,
-                                 const Box& x0, double dt, Eigen::Index steps,
-                                 std::vector<std::size_t>* used = nullptr);
+Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases,
+                                 const LpvSystem& system, Aggregation aggregation,
+                                 const std::vector<Integrator*>& integrators, const Box& x0,
+                                 double dt, Eigen::Index steps,
+                                 std::vector<std::size_t>* used = nullptr,
+                                 const std::vector<RunMemos*>* memos = nullptr);
 
 /// Runs `predictor` from z0 over `steps` steps of `dt` and stores every row.
 Trajectory integrate(const IntervalPredictor& predictor, Integrator& integrator, const Box& z0,
@@ -111,8 +121,8 @@ Trajectory integrate(const IntervalPredictor& predictor, Integrator& integrator,
 Trajectory integrate_rotating(const MetzlerTransform& transform, const UncertainDynamics& dynamics,
                               const Eigen::MatrixXd& B, const InputBounds& input,
                               Aggregation aggregation, const CoordinateError* error,
-                              Integrator& box_integrator, const Box& z0,
-                              double dt, Eigen::Index steps);
+                              Integrator& box_integrator, const Box& z0, double dt,
+                              Eigen::Index steps, RunMemos* memos = nullptr);
 
 /// The subdivision method (src/prediction_subdivision.cpp): the fields `lower`, `upper`, `tube_*` of `p`,
 /// in the model's coordinates with the centre added.

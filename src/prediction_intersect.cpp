@@ -21,6 +21,7 @@
 #include "numerical_checks.hpp"
 #include "numerics/sized_dispatch.hpp"
 #include "prediction_detail.hpp"
+#include "predictor/input_memo_access.hpp"
 #include "rotating_run.hpp"
 
 #include <algorithm>
@@ -150,11 +151,13 @@ void map_box(const Eigen::MatrixXd& positive, const Eigen::MatrixXd& negative,
 
 }  // namespace
 
-Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, const LpvSystem& system,
-                                 Aggregation aggregation, const std::vector<Integrator*>& integrators,
-                                 const Box& x0, double dt, Eigen::Index steps,
-                                 std::vector<std::size_t>* used) {
-  LPVBOX_DEMAND(!bases.empty() && integrators.size() == bases.size());
+Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases,
+                                 const LpvSystem& system, Aggregation aggregation,
+                                 const std::vector<Integrator*>& integrators, const Box& x0,
+                                 double dt, Eigen::Index steps, std::vector<std::size_t>* used,
+                                 const std::vector<RunMemos*>* memos) {
+  LPVBOX_DEMAND(!bases.empty() && integrators.size() == bases.size() &&
+                (memos == nullptr || memos->size() == bases.size()));
   const Eigen::Index n = x0.size();
   std::vector<Basis> runs(bases.size());
   // Every basis encloses the input over the same step: the first computes it, the others reuse it.
@@ -194,7 +197,8 @@ Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, co
       b.upper = z0.upper;
       if (t.is_time_varying()) {
         b.rotating = std::make_unique<RotatingRun>(t, dynamics, B, input, aggregation, &*b.error,
-                                                   *b.integrator, z0, dt, steps);
+                                                   *b.integrator, z0, dt, steps,
+                                                   memos != nullptr ? (*memos)[j] : nullptr);
       } else {
         b.predictor = std::make_unique<PolytopicPredictor>(dynamics, B, input, aggregation);
         b.predictor->widen_for_model_error(b.error->state_rows, b.error->input_pad);
@@ -208,6 +212,8 @@ Trajectory integrate_intersected(const std::vector<IntersectionBasis>& bases, co
       b.lower = x0.lower;
       b.upper = x0.upper;
     }
+    if (b.predictor && memos != nullptr)
+      InputMemoAccess::lend(*b.predictor, (*memos)[j]->input, dt, steps);
     b.tube_lower.resize(n);
     b.tube_upper.resize(n);
   };

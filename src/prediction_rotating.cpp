@@ -78,9 +78,10 @@ void intersect(const RotatingFrame& frame, const BlockNormBound& norms, Eigen::V
 }  // namespace
 
 RotatingRun::RotatingRun(const MetzlerTransform& transform, const UncertainDynamics& dynamics,
-                         const Eigen::MatrixXd& B, const InputBounds& input, Aggregation aggregation,
-                         const CoordinateError* error, Integrator& box_integrator, const Box& z0,
-                         double dt, Eigen::Index steps)
+                         const Eigen::MatrixXd& B, const InputBounds& input,
+                         Aggregation aggregation, const CoordinateError* error,
+                         Integrator& box_integrator, const Box& z0, double dt, Eigen::Index steps,
+                         RunMemos* memos)
     : frame_(transform.frame),
       predictor_(dynamics, B, input, frame_, aggregation),
       norms_(dynamics, B, input, frame_),
@@ -130,6 +131,39 @@ RotatingRun::RotatingRun(const MetzlerTransform& transform, const UncertainDynam
   sub_lo_.resize(n);
   sub_hi_.resize(n);
   rho_sub_hi_.resize(m);
+  if (memos != nullptr) {
+    // The predictor prepares each (sub)step [t, t + h]; R(t_k) is a function of the frame.
+    RotatingStepAccess::lend_memo(predictor_, memos->prepared, h_, steps * substeps_);
+    std::vector<double> frame;
+    for (const RotatingBlock& b : frame_.blocks()) {
+      frame.push_back(static_cast<double>(b.first));
+      frame.push_back(static_cast<double>(b.size));
+      frame.push_back(b.frequency);
+    }
+    memos->points.bind(frame, dt_, steps, 2 * n * n);
+    points_ = &memos->points;
+  }
+}
+
+void RotatingRun::enclose_grid_time(Eigen::Index k) {
+  const double t = static_cast<double>(k) * dt_, t0 = time_below(t), t1 = time_above(t);
+  const Eigen::Index size = mid_.size();
+  if (points_ != nullptr) {
+    if (const double* record = points_->find(t0, t1)) {
+      std::copy_n(record, size, mid_.data());
+      std::copy_n(record + size, size, radius_.data());
+      enclosed_at_ = k;
+      return;
+    }
+  }
+  frame_.enclose(t0, t1, mid_, radius_);
+  enclosed_at_ = k;
+  if (points_ != nullptr) {
+    if (double* record = points_->slot_for(t0, t1)) {
+      std::copy_n(mid_.data(), size, record);
+      std::copy_n(radius_.data(), size, record + size);
+    }
+  }
 }
 
 void RotatingRun::step(Eigen::Index k, Eigen::VectorXd& z_lower, Eigen::VectorXd& z_upper,
@@ -171,8 +205,7 @@ void RotatingRun::step(Eigen::Index k, Eigen::VectorXd& z_lower, Eigen::VectorXd
     norms_.advance(t, dt_, rho_hi_, rho_tube_hi_);
   }
   intersect(frame_, norms_, lo_, hi_, rho_hi_, scratch_);
-  frame_.enclose(time_below(t_next), time_above(t_next), mid_, radius_);
-  enclosed_at_ = k + 1;  // narrow(k + 1) needs this R(t_k+1) again
+  enclose_grid_time(k + 1);  // (narrow(k + 1) needs this R(t_k+1) again)
   rotate_box<false>(frame_, mid_, radius_, rho_hi_, lo_.data(), hi_.data(), z_lower.data(),
                     z_upper.data());
 }
@@ -182,11 +215,7 @@ void RotatingRun::narrow(Eigen::Index k, const Eigen::VectorXd& z_lower, const E
   // by Lemma 1 around the box's centre, R(t_k)^T within radius^T of mid^T.
   norms_.norms_of_box(z_lower, z_upper, scratch_);
   rho_hi_ = rho_hi_.cwiseMin(scratch_);
-  if (enclosed_at_ != k) {
-    const double t = static_cast<double>(k) * dt_;
-    frame_.enclose(time_below(t), time_above(t), mid_, radius_);
-    enclosed_at_ = k;
-  }
+  if (enclosed_at_ != k) enclose_grid_time(k);
   rotate_box<true>(frame_, mid_, radius_, rho_hi_, z_lower.data(), z_upper.data(), sub_lo_.data(),
                    sub_hi_.data());
   lo_ = lo_.cwiseMax(sub_lo_);
@@ -196,9 +225,10 @@ void RotatingRun::narrow(Eigen::Index k, const Eigen::VectorXd& z_lower, const E
 Trajectory integrate_rotating(const MetzlerTransform& transform, const UncertainDynamics& dynamics,
                               const Eigen::MatrixXd& B, const InputBounds& input,
                               Aggregation aggregation, const CoordinateError* error,
-                              Integrator& box_integrator, const Box& z0,
-                              double dt, Eigen::Index steps) {
-  RotatingRun run(transform, dynamics, B, input, aggregation, error, box_integrator, z0, dt, steps);
+                              Integrator& box_integrator, const Box& z0, double dt,
+                              Eigen::Index steps, RunMemos* memos) {
+  RotatingRun run(transform, dynamics, B, input, aggregation, error, box_integrator, z0, dt, steps,
+                  memos);
   const Eigen::Index n = z0.size();
   Trajectory out;
   out.lower.resize(steps + 1, n);

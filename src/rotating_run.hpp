@@ -6,8 +6,9 @@
 #include <lpvbox/integrator/integrator.hpp>
 #include <lpvbox/predictor/rotating_predictor.hpp>
 
-#include "predictor/rotating/block_norm_bound.hpp"
+#include "numerics/step_memo.hpp"
 #include "prediction_detail.hpp"
+#include "predictor/rotating/block_norm_bound.hpp"
 
 namespace lpvbox::detail {
 
@@ -17,11 +18,12 @@ namespace lpvbox::detail {
 class RotatingRun {
  public:
   /// `dynamics`, `B` and `z0` are in z; `error` (guaranteed only) is the coordinate error of z.
-  /// `box_integrator` is reset and must outlive the run.
+  /// `box_integrator` is reset and must outlive the run, as must `memos` (a cache's; null: none),
+  /// which keep what the run computes from the times alone for the next run of the same model.
   RotatingRun(const MetzlerTransform& transform, const UncertainDynamics& dynamics,
               const Eigen::MatrixXd& B, const InputBounds& input, Aggregation aggregation,
               const CoordinateError* error, Integrator& box_integrator, const Box& z0, double dt,
-              Eigen::Index steps);
+              Eigen::Index steps, RunMemos* memos = nullptr);
   RotatingRun(const RotatingRun&) = delete;  // the predictor is bound to frame_
   RotatingRun& operator=(const RotatingRun&) = delete;
 
@@ -34,6 +36,10 @@ class RotatingRun {
   void narrow(Eigen::Index k, const Eigen::VectorXd& z_lower, const Eigen::VectorXd& z_upper);
 
  private:
+  /// mid_, radius_ = R(t_k) (RotatingFrame::enclose at the grid time's rounding), from the
+  /// memo when it has it.
+  void enclose_grid_time(Eigen::Index k);
+
   RotatingFrame frame_;
   RotatingPredictor predictor_;
   BlockNormBound norms_;
@@ -45,6 +51,7 @@ class RotatingRun {
   Eigen::VectorXd rho_hi_, rho_tube_hi_, rho_sub_hi_, scratch_;
   Eigen::MatrixXd mid_, radius_;   // R over the last enclosed times
   Eigen::Index enclosed_at_ = -1;  // mid_, radius_ hold R(t_k) at this k (-1: an interval)
+  StepMemo* points_ = nullptr;     // R(t_k) kept across runs (null: none)
 };
 
 }  // namespace lpvbox::detail

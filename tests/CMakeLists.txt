@@ -20,6 +20,7 @@ add_executable(lpvbox_tests
   integrator/test_metzler_exponential.cpp
   integrator/test_guaranteed_integrator.cpp
   numerics/test_format_number.cpp
+  numerics/test_step_memo.cpp  # src/numerics/step_memo.hpp (internal)
   test_prediction.cpp
   test_prediction_subdivision.cpp
   test_prediction_rotating.cpp

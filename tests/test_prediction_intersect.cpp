@@ -10,6 +10,9 @@
 #include <lpvbox/validation/random_systems.hpp>
 #include <lpvbox/validation/validate.hpp>
 
+#include "prediction_detail.hpp"  // the cache's run memos (internal)
+#include "support/same_bits.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -242,6 +245,41 @@ TEST(IntersectedPrediction, EulerRunsInOneBasis) {
   EXPECT_TRUE(a.intersected_with.empty());
   EXPECT_EQ(a.lower, b.lower);
   EXPECT_EQ(a.upper, b.upper);
+}
+
+using test_support::same_bits;
+
+TEST(IntersectedPrediction, CachedPredictionsWithATimeVaryingInputGiveTheBitsOfFreshOnes) {
+  // A cache keeps the static bases' enclosures of a time-varying input over each step for the
+  // next prediction of the same model: each cached prediction equals the fresh one, for the
+  // family's time-varying members (n = 2..8, every family and form) predicted in turn, twice.
+  PredictionCache cache;
+  int varying = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int s = 0; s < 42; ++s) {
+      const LpvSystem system = family_member(s);
+      if (system.input().is_constant()) continue;
+      varying += pass == 0;
+      SCOPED_TRACE(system.name);
+      EXPECT_TRUE(same_bits(predict(system, {}, cache), predict(system)));
+      EXPECT_TRUE(same_bits(predict(system, {}, cache), predict(system)));  // from the memo
+    }
+  }
+  EXPECT_GE(varying, 10);
+}
+
+TEST(IntersectedPrediction, ACachedPredictionReadsTheKeptInputEnclosures) {
+  // That the comparison above can fail: one kept enclosure of the input spoiled changes the
+  // next cached prediction of the same model.
+  LpvSystem system = family_member(0);
+  for (int s = 0; system.input().is_constant(); ++s) system = family_member(s);
+  PredictionCache cache;
+  const Prediction fresh = predict(system);
+  ASSERT_TRUE(same_bits(predict(system, {}, cache), fresh));
+  double* record = detail::PredictionCacheAccess::run_memos(cache, 0).input.stored_record(5);
+  ASSERT_NE(record, nullptr);
+  record[0] -= 1.0;  // a lower bound of B d over step 5, one lower
+  EXPECT_FALSE(same_bits(predict(system, {}, cache), fresh));
 }
 
 TEST(IntersectedPrediction, CoordinatesParseAndNameTheField) {

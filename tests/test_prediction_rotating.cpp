@@ -8,9 +8,15 @@
 #include <lpvbox/validation/random_systems.hpp>
 #include <lpvbox/validation/validate.hpp>
 
+#include "prediction_detail.hpp"  // the cache's run memos (internal)
+#include "support/same_bits.hpp"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace lpvbox {
 namespace {
@@ -115,6 +121,74 @@ TEST(RotatingPrediction, OscillatoryRandomFamilyHasNoViolationInOverAThousandRun
   }
   EXPECT_GE(runs, 1000);
   EXPECT_EQ(violations, 0);
+}
+
+using test_support::same_bits;
+
+LpvSystem random_of(validation::SystemFamily family, Eigen::Index n, bool varying,
+                    std::uint64_t seed) {
+  validation::RandomSystemSpec spec;
+  spec.family = family;
+  spec.dimension = n;
+  spec.time_varying_input = varying;
+  LpvSystem system = validation::random_system(spec, seed);
+  system.horizon = 2.0;
+  return system;
+}
+
+TEST(RotatingPrediction, CachedPredictionsGiveTheBitsOfFreshOnes) {
+  // A cache keeps what the rotating runs compute from the times alone (the prepared steps, R at
+  // the grid times) for the next prediction of the same model. Each cached prediction must
+  // equal the fresh one: the same model again, from another initial box (other boxes, other
+  // subdivided steps), another model in between (the memos start afresh), time-varying inputs,
+  // the rotating basis alone (single) and beside static ones (intersect), and Euler.
+  const LpvSystem osc = oscillatory_example();
+  LpvSystem wide(osc.dynamics(), osc.B(), osc.input(),
+                 Box(3.0 * osc.x0().lower, 3.0 * osc.x0().upper), osc.center());
+  wide.horizon = osc.horizon;
+  wide.dt = osc.dt;
+  const LpvSystem varying = random_of(validation::SystemFamily::oscillatory, 4, true, 1811);
+  const LpvSystem complex =
+      random_of(validation::SystemFamily::complex_eigenvalues, 4, true, 23002);
+  PredictionOptions intersect, single, euler;
+  const Prediction beside = predict(complex);  // a rotating basis beside static ones
+  ASSERT_NE(beside.transform->method, TransformMethod::rotating);
+  ASSERT_NE(std::find(beside.intersected_with.begin(), beside.intersected_with.end(),
+                      TransformMethod::rotating),
+            beside.intersected_with.end());
+  single.coordinates = Coordinates::single;
+  euler.integrator = IntegratorKind::euler;
+  const std::vector<std::pair<const LpvSystem*, const PredictionOptions*>> runs = {
+      {&osc, &intersect},     {&osc, &intersect},     {&wide, &intersect},
+      {&varying, &intersect}, {&osc, &intersect},     {&varying, &intersect},
+      {&varying, &intersect}, {&complex, &intersect}, {&complex, &intersect},
+      {&osc, &single},        {&osc, &single},        {&wide, &single},
+      {&varying, &single},    {&varying, &single},    {&osc, &euler},
+      {&osc, &euler}};
+  PredictionCache cache;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const auto& [system, options] = runs[r];
+    SCOPED_TRACE("run " + std::to_string(r) + ": " + system->name);
+    EXPECT_TRUE(same_bits(predict(*system, *options, cache), predict(*system, *options)));
+  }
+  EXPECT_GT(detail::PredictionCacheAccess::run_memos(cache, 0).prepared.stored(), 0);
+  EXPECT_GT(detail::PredictionCacheAccess::run_memos(cache, 0).points.stored(), 0);
+}
+
+TEST(RotatingPrediction, ACachedPredictionReadsTheKeptSteps) {
+  // That the comparison above can fail: one kept prepared step spoiled (the cosine of its
+  // turn) changes the next cached prediction of the same model.
+  const LpvSystem osc = oscillatory_example();
+  PredictionOptions single;
+  single.coordinates = Coordinates::single;
+  PredictionCache cache;
+  const Prediction fresh = predict(osc, single);
+  ASSERT_TRUE(same_bits(predict(osc, single, cache), fresh));
+  ASSERT_TRUE(same_bits(predict(osc, single, cache), fresh));
+  double* record = detail::PredictionCacheAccess::run_memos(cache, 0).prepared.stored_record(10);
+  ASSERT_NE(record, nullptr);
+  record[0] *= 0.999;
+  EXPECT_FALSE(same_bits(predict(osc, single, cache), fresh));
 }
 
 TEST(RotatingPrediction, StaticCentresKeepTheirStaticCoordinates) {

@@ -18,6 +18,10 @@ namespace lpvbox {
 
 class Integrator;
 
+namespace detail {
+struct PredictionCacheAccess;  // src/prediction_detail.hpp: the run memos (internal)
+}
+
 /// Which predictor.
 enum class Method {
   novel,        ///< Theorem 1, eq. (IP_main), after the change of coordinates of lemmas 2-3
@@ -108,9 +112,13 @@ Eigen::Index step_count(double horizon, double dt);
 /// What many predict() calls may share, so that each is set up once: the change of coordinates
 /// of each centre \f$A_0\f$ (choose_metzler_transform is a function of \f$A_0\f$ and the
 /// options) and one integrator per kind and dimension, whose enclosures of \f$\Phi(h)\f$ are
-/// kept per linear part and step (GuaranteedIntegrator). Pure memoisation: a prediction made
-/// with a cache equals, bit for bit, the one made without. Not thread-safe: one per thread (or
-/// per object that serialises its calls). Bounded: past a few hundred centres it starts afresh.
+/// kept per linear part and step (GuaranteedIntegrator), and, for a basis in rotating
+/// coordinates, what its steps compute from the step's times alone (the turned vertices, the
+/// input term, the enclosures of \f$R(t)\f$), kept for the last model run in each basis (at
+/// most 32 MiB each) and used again when the next prediction's model is the same bits. Pure
+/// memoisation: a prediction made with a cache equals, bit for bit, the one made without. Not
+/// thread-safe: one per thread (or per object that serialises its calls). Bounded: past a few
+/// hundred centres it starts afresh.
 class PredictionCache {
  public:
   PredictionCache();
@@ -132,6 +140,7 @@ class PredictionCache {
   Integrator& integrator(IntegratorKind kind, Eigen::Index dimension, int slot = 0);
 
  private:
+  friend struct detail::PredictionCacheAccess;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

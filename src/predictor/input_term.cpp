@@ -3,6 +3,8 @@
 #include <lpvbox/interval/rounding.hpp>
 #include <lpvbox/predictor/input_term.hpp>
 
+#include "../numerics/step_memo.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -13,6 +15,7 @@ InputTerm::InputTerm(const Eigen::MatrixXd& B, InputBounds input) : input_(std::
 }
 
 void InputTerm::assign(const Eigen::MatrixXd& B, const InputBounds& input) {
+  memo_ = nullptr;  // lent for the term it was
   input_ = input;
   fill(B);
 }
@@ -84,6 +87,16 @@ void InputTerm::compute_enclosure(double t0, double t1, Eigen::Ref<Eigen::Vector
     upper.setZero();
     return;
   }
+  if (memo_ != nullptr) {
+    if (const double* record = memo_->find(t0, t1)) {  // a function of [t0, t1], B and the input
+      const Eigen::Index n = lower.size();
+      for (Eigen::Index i = 0; i < n; ++i) {
+        lower(i) = record[i];
+        upper(i) = record[n + i];
+      }
+      return;
+    }
+  }
   input_.enclose(t0, t1, d_lower_, d_upper_);
   // eq. (Interval1), each row a sum of 2m products, within gamma(2m) sum_j |B_ij| max|d|.
   const Eigen::Index n = B_plus_.rows(), m_cols = B_plus_.cols();
@@ -107,6 +120,14 @@ void InputTerm::compute_enclosure(double t0, double t1, Eigen::Ref<Eigen::Vector
     const double pad = g * B_row_sums_(i) + eta;
     lower(i) -= pad;
     upper(i) += pad;
+  }
+  if (memo_ != nullptr) {
+    if (double* record = memo_->slot_for(t0, t1)) {
+      for (Eigen::Index i = 0; i < n; ++i) {
+        record[i] = lower(i);
+        record[n + i] = upper(i);
+      }
+    }
   }
 }
 

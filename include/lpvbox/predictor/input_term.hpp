@@ -8,6 +8,11 @@
 
 namespace lpvbox {
 
+namespace detail {
+struct InputMemoAccess;  // src/predictor/input_memo_access.hpp: a cache's memo (internal)
+class StepMemo;          // src/numerics/step_memo.hpp
+}  // namespace detail
+
 /// Bounds of \f$B d(t)\f$ by eq. (Interval1):
 /// \f$B^+\underline{d}(t) - B^-\overline{d}(t) \le B d(t) \le B^+\overline{d}(t) - B^-\underline{d}(t)\f$.
 /// Constant input bounds are evaluated once; time-varying ones at each call, without allocation.
@@ -70,6 +75,9 @@ class InputTerm {
   Eigen::VectorXd B_row_sums_;                       // sum_j |B_ij|, for the rounding bound
   mutable Eigen::VectorXd d_lower_;
   mutable Eigen::VectorXd d_upper_;
+  // A time-varying input's enclosures kept across predictions (a PredictionCache's; null: none).
+  detail::StepMemo* memo_ = nullptr;
+  friend struct detail::InputMemoAccess;
 };
 
 }  // namespace lpvbox

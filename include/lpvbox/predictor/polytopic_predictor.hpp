@@ -14,6 +14,9 @@
 namespace lpvbox {
 
 struct PolytopicPredictorTestAccess;  // tests/predictor/test_polytopic_predictor.cpp
+namespace detail {
+struct InputMemoAccess;  // src/predictor/input_memo_access.hpp: a cache's memo (internal)
+}
 
 /// Eq. (IP_main) with the centre split \f$A_0 = M - N\f$ (\f$M\f$ Metzler, \f$N \ge 0\f$):
 /// \f[ \dot{\underline{x}} = M\underline{x} - N\overline{x} + \underline{w}(\underline{x},
@@ -152,6 +155,7 @@ class PolytopicPredictor final : public IntervalPredictor {
   // loops for any n).
   bool known_size_terms_ = true;
   friend struct PolytopicPredictorTestAccess;
+  friend struct detail::InputMemoAccess;
 };
 
 }  // namespace lpvbox

@@ -17,6 +17,7 @@ namespace lpvbox {
 
 namespace detail {
 struct RotatingStepAccess;  // src/predictor/rotating/step_access.hpp: the step's R (internal)
+class StepMemo;             // src/numerics/step_memo.hpp: prepared steps kept by a cache
 }
 
 /// In \f$z = S^{-1}(x - x_c)\f$ the dynamics are \f$\dot z = (D + \Omega) z + (E_0 + \Delta
@@ -102,6 +103,12 @@ class RotatingPredictor final : public IntervalPredictor {
   mutable Eigen::VectorXd input_lower_, input_upper_, input_radius_;  // the step's input term
   mutable Eigen::VectorXd input_magnitude_, input_block_sums_;  // |B| |d|, gamma P |B| |d|
   mutable bool constant_input_ready_ = false;  // a constant input's d and sums are computed
+  // Prepared steps kept across predictions (a PredictionCache's; null: none).
+  detail::StepMemo* memo_ = nullptr;
+  /// The numbers of a prepared step that remainder_bounds() reads, to and from a memo record.
+  Eigen::Index record_width() const;
+  void save_record(double* record) const;
+  void load_record(const double* record) const;
 };
 
 }  // namespace lpvbox

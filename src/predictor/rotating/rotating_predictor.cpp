@@ -3,6 +3,8 @@
 #include <lpvbox/interval/rounding.hpp>
 #include <lpvbox/predictor/rotating_predictor.hpp>
 
+#include "../../numerics/step_memo.hpp"
+
 #include <Eigen/SVD>
 
 #include <algorithm>
@@ -105,6 +107,7 @@ RotatingPredictor::RotatingPredictor(const UncertainDynamics& dynamics, const Ei
   R_radius_.resize(n, n);
   H_plus_.resize(n, m);
   H_minus_.resize(n, m);
+  if (radius_.size() != 0) turned_.resize(n, n);
   d_lower_.resize(m);
   d_upper_.resize(m);
   d_abs_.resize(m);
@@ -182,7 +185,52 @@ Eigen::MatrixXd RotatingPredictor::vertex_magnitude() const {
   return magnitude + residue_turned_;
 }
 
+Eigen::Index RotatingPredictor::record_width() const {
+  const Eigen::Index n = dimension();
+  return 2 * n * n + 2 + stacked_G_.size() + 3 * n + (radius_.size() != 0 ? n * n : 0);
+}
+
+void RotatingPredictor::save_record(double* record) const {
+  const auto put = [&record](const auto& x) {
+    std::copy_n(x.data(), x.size(), record);
+    record += x.size();
+  };
+  put(R_mid_);
+  put(R_radius_);
+  *record++ = half_width_;
+  *record++ = rotation_error_;
+  put(stacked_G_);
+  put(input_lower_);
+  put(input_upper_);
+  put(input_radius_);
+  if (radius_.size() != 0) put(turned_);
+}
+
+void RotatingPredictor::load_record(const double* record) const {
+  const auto get = [&record](auto& x) {
+    std::copy_n(record, x.size(), x.data());
+    record += x.size();
+  };
+  get(R_mid_);
+  get(R_radius_);
+  half_width_ = *record++;
+  rotation_error_ = *record++;
+  get(stacked_G_);
+  get(input_lower_);
+  get(input_upper_);
+  get(input_radius_);
+  if (radius_.size() != 0) get(turned_);
+}
+
 void RotatingPredictor::prepare(double t0, double t1) const {
+  if (memo_ != nullptr) {
+    if (const double* record = memo_->find(t0, t1)) {  // a function of [t0, t1] and the model
+      load_record(record);
+      prepared_t0_ = t0;
+      prepared_t1_ = t1;
+      return;
+    }
+  }
   const Eigen::Index n = dimension(), m = B_.cols();
   frame_.enclose(t0, t1, R_mid_, R_radius_);
   const double tm = 0.5 * (t0 + t1);  // the midpoint enclose() turned to
@@ -274,6 +322,9 @@ void RotatingPredictor::prepare(double t0, double t1) const {
   if (radius_.size() != 0) turned_ = R_mid_.cwiseAbs() + R_radius_;  // >= |R(t)| on the step
   prepared_t0_ = t0;
   prepared_t1_ = t1;
+  if (memo_ != nullptr) {
+    if (double* record = memo_->slot_for(t0, t1)) save_record(record);
+  }
 }
 
 void RotatingPredictor::remainder_bounds(double t0, double t1,

@@ -1,13 +1,17 @@
 #pragma once
-// Internal to the library: what RotatingPredictor keeps of the last step it prepared, for the
-// rotating run (src/prediction_rotating.cpp), which encloses R over the same step for its tube.
-// Not installed.
+// Internal to the library: what RotatingPredictor keeps of the steps it prepared, for the
+// rotating run (src/prediction_rotating.cpp), which encloses R over the same step for its tube,
+// and for a PredictionCache, which keeps the prepared steps across predictions. Not installed.
 
 #include <lpvbox/predictor/rotating_predictor.hpp>
 
+#include "../../numerics/step_memo.hpp"
+
+#include <vector>
+
 namespace lpvbox::detail {
 
-/// The friend of RotatingPredictor that reads its prepared enclosure of R.
+/// The friend of RotatingPredictor that reads its prepared enclosure of R and lends it a memo.
 struct RotatingStepAccess {
   /// R(t) over [t0, t1] as RotatingFrame::enclose() gives it (mid, radius), when the predictor's
   /// last prepared step is exactly [t0, t1]; null otherwise.
@@ -16,6 +20,38 @@ struct RotatingStepAccess {
     if (predictor.prepared_t0_ != t0 || predictor.prepared_t1_ != t1) return nullptr;
     *radius = &predictor.R_radius_;
     return &predictor.R_mid_;
+  }
+
+  /// Lets `predictor` keep its prepared steps of a run of `steps` steps of `dt` in `memo` (which
+  /// must outlive it), and take them from there: a prepared step is a function of its interval
+  /// and of the numbers named here (the frame, the vertices as the turn reads them, B, the
+  /// input's samples, whether the interval form's |R| is needed), so the memo keeps what it has
+  /// only when they are the same bits.
+  static void lend_memo(RotatingPredictor& predictor, StepMemo& memo, double dt,
+                        Eigen::Index steps) {
+    const RotatingPredictor& p = predictor;
+    std::vector<double> signature;
+    const auto put = [&signature](const auto& x) {
+      signature.insert(signature.end(), x.data(), x.data() + x.size());
+    };
+    signature.push_back(static_cast<double>(p.dimension()));
+    signature.push_back(static_cast<double>(p.B_.cols()));
+    signature.push_back(static_cast<double>(p.vertex_count_));
+    signature.push_back(p.radius_.size() != 0 ? 1.0 : 0.0);
+    for (const RotatingBlock& b : p.frame_.blocks()) {
+      signature.push_back(static_cast<double>(b.first));
+      signature.push_back(static_cast<double>(b.size));
+      signature.push_back(b.frequency);
+    }
+    put(p.turn_coefficients_);
+    put(p.B_);
+    const InputBounds& input = p.input_;
+    signature.push_back(static_cast<double>(input.times().size()));
+    put(input.times());
+    put(input.lower_samples());
+    put(input.upper_samples());
+    memo.bind(signature, dt, steps, p.record_width());
+    predictor.memo_ = &memo;
   }
 };
 
