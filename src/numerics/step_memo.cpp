@@ -15,7 +15,8 @@ void StepMemo::bind(const std::vector<double>& signature, double dt, Eigen::Inde
   const bool same =
       dt == dt_ && width == width_ && capacity == capacity_ &&
       signature.size() == signature_.size() &&
-      std::memcmp(signature.data(), signature_.data(), signature.size() * sizeof(double)) == 0;
+      (signature.empty() ||  // (memcmp must not see the null data of an empty vector)
+       std::memcmp(signature.data(), signature_.data(), signature.size() * sizeof(double)) == 0);
   if (same) return;
   signature_ = signature;
   dt_ = dt;

@@ -43,6 +43,10 @@ TEST(StepMemo, KeepsItsRecordsForTheSameModelOnly) {
   memo.bind({1.0, -0.0}, 0.05, 10, 2);  // another grid
   EXPECT_EQ(memo.find(0.0, 0.1), nullptr);
   EXPECT_EQ(memo.stored(), 0);
+  memo.bind({}, 0.05, 10, 2);  // a model named by nothing is another model too
+  memo.slot_for(0.0, 0.05)[0] = 1.0;
+  memo.bind({}, 0.05, 10, 2);
+  EXPECT_NE(memo.find(0.0, 0.05), nullptr);
 }
 
 TEST(StepMemo, StoresNothingBeyondItsGridOrItsSize) {
