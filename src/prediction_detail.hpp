@@ -81,14 +81,14 @@ struct Recentred {
 /// A0 is the centroid already, up to 1e-9 of the largest entry.
 std::optional<Recentred> recentred_at_centroid(const UncertainDynamics& dynamics);
 
-/// One basis of an intersected run: a change of coordinates of one decomposition of the
-/// admissible set (the model's, or the recentred one with its model error).
 /// The friend of PredictionCache that lends its run memos (src/numerics/step_memo.hpp).
 struct PredictionCacheAccess {
   /// The memos of basis `slot`, kept for the cache's life.
   static RunMemos& run_memos(PredictionCache& cache, int slot);
 };
 
+/// One basis of an intersected run: a change of coordinates of one decomposition of the
+/// admissible set (the model's, or the recentred one with its model error).
 struct IntersectionBasis {
   const MetzlerTransform* transform = nullptr;
   const UncertainDynamics* dynamics = nullptr;   ///< null: the system's own

@@ -112,13 +112,13 @@ Eigen::Index step_count(double horizon, double dt);
 /// What many predict() calls may share, so that each is set up once: the change of coordinates
 /// of each centre \f$A_0\f$ (choose_metzler_transform is a function of \f$A_0\f$ and the
 /// options) and one integrator per kind and dimension, whose enclosures of \f$\Phi(h)\f$ are
-/// kept per linear part and step (GuaranteedIntegrator), and, for a basis in rotating
-/// coordinates, what its steps compute from the step's times alone (the turned vertices, the
-/// input term, the enclosures of \f$R(t)\f$), kept for the last model run in each basis (at
-/// most 32 MiB each) and used again when the next prediction's model is the same bits. Pure
-/// memoisation: a prediction made with a cache equals, bit for bit, the one made without. Not
-/// thread-safe: one per thread (or per object that serialises its calls). Bounded: past a few
-/// hundred centres it starts afresh.
+/// kept per linear part and step (GuaranteedIntegrator), and what a basis's steps compute from
+/// the step's times alone (in rotating coordinates the turned vertices, the input term and the
+/// enclosures of \f$R(t)\f$; with several bases, a time-varying input's enclosure over each
+/// step), kept for the last model run in each basis (at most 32 MiB each) and used again when
+/// the next prediction's model is the same bits. Pure memoisation: a prediction made with a
+/// cache equals, bit for bit, the one made without. Not thread-safe: one per thread (or per
+/// object that serialises its calls). Bounded: past a few hundred centres it starts afresh.
 class PredictionCache {
  public:
   PredictionCache();
