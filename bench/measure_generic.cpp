@@ -64,13 +64,8 @@ int main(int argc, char** argv) {
   for (std::size_t c = 0; c < choices.size(); ++c) std::printf("---|");
   std::printf("\n");
   for (int s = 0; s < systems; ++s) {
-    v::RandomSystemSpec spec;
-    spec.family = static_cast<v::SystemFamily>(s % 3);
-    spec.form = static_cast<lpvbox::DynamicsForm>((s / 3) % 3);
-    spec.dimension = 2 + (s % 7);
-    spec.time_varying_input = (s / 9) % 2 == 1;
-    lpvbox::LpvSystem system = v::random_system(spec, 23000 + static_cast<std::uint64_t>(s));
-    system.horizon = 3.0;
+    const v::RandomSystemSpec spec = v::generic_spec(static_cast<std::size_t>(s));
+    const lpvbox::LpvSystem system = v::generic_system(static_cast<std::size_t>(s));
     std::printf("| %d | %lld | %s | %s |", s, static_cast<long long>(spec.dimension),
                 std::string(v::to_string(spec.family)).c_str(),
                 form_name(spec.form));

@@ -135,11 +135,7 @@ RotatingRun::RotatingRun(const MetzlerTransform& transform, const UncertainDynam
     // The predictor prepares each (sub)step [t, t + h]; R(t_k) is a function of the frame.
     RotatingStepAccess::lend_memo(predictor_, memos->prepared, h_, steps * substeps_);
     std::vector<double> frame;
-    for (const RotatingBlock& b : frame_.blocks()) {
-      frame.push_back(static_cast<double>(b.first));
-      frame.push_back(static_cast<double>(b.size));
-      frame.push_back(b.frequency);
-    }
+    append_frame_signature(frame_, frame);
     memos->points.bind(frame, dt_, steps, 2 * n * n);
     points_ = &memos->points;
   }

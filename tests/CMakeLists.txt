@@ -101,6 +101,7 @@ set_tests_properties(viewer_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
 if(NOT LPVBOX_SANITIZE)
   add_executable(lpvbox_allocation_tests test_no_allocation.cpp)
   target_link_libraries(lpvbox_allocation_tests PRIVATE lpvbox::lpvbox GTest::gtest_main)
+  target_include_directories(lpvbox_allocation_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the memos
   lpvbox_set_warnings(lpvbox_allocation_tests)
   gtest_discover_tests(lpvbox_allocation_tests DISCOVERY_TIMEOUT 60)
 endif()

@@ -6,6 +6,12 @@
 #include <lpvbox/integrator/guaranteed_integrator.hpp>
 #include <lpvbox/predictor/naive_predictor.hpp>
 #include <lpvbox/predictor/polytopic_predictor.hpp>
+#include <lpvbox/predictor/rotating_predictor.hpp>
+
+#include "numerics/step_memo.hpp"
+#include "predictor/input_memo_access.hpp"
+#include "predictor/rotating/step_access.hpp"
+#include "support/step_memo_access.hpp"
 
 #include <gtest/gtest.h>
 
@@ -95,6 +101,36 @@ TEST(NoAllocation, PredictorStepsDoNotAllocate) {
       }
     }
   }
+}
+
+TEST(NoAllocation, StepsWithALentMemoDoNotAllocate) {
+  // A PredictionCache's memos (src/numerics/step_memo.hpp) are sized when bound, before the
+  // steps: neither the steps that store their records nor those that read them allocate. The
+  // rotating predictor's prepared steps (an oscillatory pair and a real mode) and a static
+  // predictor's enclosures of a time-varying input.
+  const MatrixXd A0 =
+      (MatrixXd(3, 3) << -0.5, 2.0, 0.0, -2.0, -0.5, 0.0, 0.0, 0.0, -1.0).finished();
+  const std::vector<MatrixXd> vertices{0.05 * MatrixXd::Random(3, 3),
+                                       0.05 * MatrixXd::Random(3, 3)};
+  const auto dynamics = UncertainDynamics::polytope(A0, vertices);
+  const MatrixXd B = MatrixXd::Random(3, 2);
+  const auto varying =
+      InputBounds::piecewise_linear({0.0, 0.5}, {-VectorXd::Ones(2), -2 * VectorXd::Ones(2)},
+                                    {VectorXd::Ones(2), VectorXd::Ones(2)});
+  const RotatingFrame frame(3, {{.first = 0, .size = 2, .real_part = -0.5, .frequency = 2.0},
+                                {.first = 2, .size = 1, .real_part = -1.0, .frequency = 0.0}});
+  detail::StepMemo rotating_memo, input_memo;
+  RotatingPredictor rotating(dynamics, B, varying, frame);
+  PolytopicPredictor polytopic(dynamics, B, varying, Aggregation::max_lemma1);
+  detail::RotatingStepAccess::lend_memo(rotating, rotating_memo, 0.01, 100);
+  detail::InputMemoAccess::lend(polytopic, input_memo, 0.01, 100);
+  for (int pass = 0; pass < 2; ++pass) {  // the first stores the records, the second reads them
+    GuaranteedIntegrator a(3), b(3);
+    EXPECT_EQ(allocations_in_steps(rotating, a, 3), 0) << "rotating, pass " << pass;
+    EXPECT_EQ(allocations_in_steps(polytopic, b, 3), 0) << "static, pass " << pass;
+  }
+  EXPECT_GE(detail::StepMemoTestAccess::stored(rotating_memo), 99);  // the steps did use them
+  EXPECT_GE(detail::StepMemoTestAccess::stored(input_memo), 99);
 }
 
 TEST(NoAllocation, AssigningVerticesOfTheSameSizesDoesNotAllocate) {

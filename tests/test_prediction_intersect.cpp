@@ -12,6 +12,7 @@
 
 #include "prediction_detail.hpp"  // the cache's run memos (internal)
 #include "support/same_bits.hpp"
+#include "support/step_memo_access.hpp"
 
 #include <gtest/gtest.h>
 
@@ -25,18 +26,11 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-/// The measurement's family (bench/measure_generic.cpp) on other seeds: Metzler, real and
-/// complex eigenvalues, every form, n = 2..8, constant and time-varying inputs, horizon 3 s
-/// (`first_seed` 23000: the measurement's own systems).
+/// The measurement's family (validation::generic_system, bench/measure_generic.cpp) on other
+/// seeds: Metzler, real and complex eigenvalues, every form, n = 2..8, constant and time-varying
+/// inputs, horizon 3 s (`first_seed` 23000: the measurement's own systems).
 LpvSystem family_member(int s, std::uint64_t first_seed = 2300) {
-  validation::RandomSystemSpec spec;
-  spec.family = static_cast<validation::SystemFamily>(s % 3);
-  spec.form = static_cast<DynamicsForm>((s / 3) % 3);
-  spec.dimension = 2 + s % 7;
-  spec.time_varying_input = (s / 9) % 2 == 1;
-  LpvSystem system = validation::random_system(spec, first_seed + static_cast<std::uint64_t>(s));
-  system.horizon = 3.0;
-  return system;
+  return validation::generic_system(static_cast<std::size_t>(s), first_seed);
 }
 
 /// The initial box [0.9, 1.1] x [-0.1, 0.1] of the closed-form tests.
@@ -276,7 +270,8 @@ TEST(IntersectedPrediction, ACachedPredictionReadsTheKeptInputEnclosures) {
   PredictionCache cache;
   const Prediction fresh = predict(system);
   ASSERT_TRUE(same_bits(predict(system, {}, cache), fresh));
-  double* record = detail::PredictionCacheAccess::run_memos(cache, 0).input.stored_record(5);
+  double* record = detail::StepMemoTestAccess::stored_record(
+      detail::PredictionCacheAccess::run_memos(cache, 0).input, 5);
   ASSERT_NE(record, nullptr);
   record[0] -= 1.0;  // a lower bound of B d over step 5, one lower
   EXPECT_FALSE(same_bits(predict(system, {}, cache), fresh));

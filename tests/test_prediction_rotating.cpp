@@ -10,6 +10,7 @@
 
 #include "prediction_detail.hpp"  // the cache's run memos (internal)
 #include "support/same_bits.hpp"
+#include "support/step_memo_access.hpp"
 
 #include <gtest/gtest.h>
 
@@ -171,13 +172,18 @@ TEST(RotatingPrediction, CachedPredictionsGiveTheBitsOfFreshOnes) {
     SCOPED_TRACE("run " + std::to_string(r) + ": " + system->name);
     EXPECT_TRUE(same_bits(predict(*system, *options, cache), predict(*system, *options)));
   }
-  EXPECT_GT(detail::PredictionCacheAccess::run_memos(cache, 0).prepared.stored(), 0);
-  EXPECT_GT(detail::PredictionCacheAccess::run_memos(cache, 0).points.stored(), 0);
+  EXPECT_GT(detail::StepMemoTestAccess::stored(
+                detail::PredictionCacheAccess::run_memos(cache, 0).prepared),
+            0);
+  EXPECT_GT(
+      detail::StepMemoTestAccess::stored(detail::PredictionCacheAccess::run_memos(cache, 0).points),
+      0);
 }
 
-TEST(RotatingPrediction, ACachedPredictionReadsTheKeptSteps) {
-  // That the comparison above can fail: one kept prepared step spoiled (the cosine of its
-  // turn) changes the next cached prediction of the same model.
+/// Whether the cached predictions of the oscillatory example read the memo `pick` chooses of
+/// their run: after two cached predictions equal to a fresh one, entry 0 of the record of grid
+/// step 10 is spoiled, and the next cached prediction must differ.
+void expect_the_kept_record_is_read(detail::StepMemo& (*pick)(detail::RunMemos&)) {
   const LpvSystem osc = oscillatory_example();
   PredictionOptions single;
   single.coordinates = Coordinates::single;
@@ -185,10 +191,24 @@ TEST(RotatingPrediction, ACachedPredictionReadsTheKeptSteps) {
   const Prediction fresh = predict(osc, single);
   ASSERT_TRUE(same_bits(predict(osc, single, cache), fresh));
   ASSERT_TRUE(same_bits(predict(osc, single, cache), fresh));
-  double* record = detail::PredictionCacheAccess::run_memos(cache, 0).prepared.stored_record(10);
+  double* record = detail::StepMemoTestAccess::stored_record(
+      pick(detail::PredictionCacheAccess::run_memos(cache, 0)), 10);
   ASSERT_NE(record, nullptr);
   record[0] *= 0.999;
   EXPECT_FALSE(same_bits(predict(osc, single, cache), fresh));
+}
+
+TEST(RotatingPrediction, ACachedPredictionReadsTheKeptSteps) {
+  // That the comparison above can fail: one kept prepared step spoiled (the cosine of its
+  // turn) changes the next cached prediction of the same model.
+  expect_the_kept_record_is_read(
+      [](detail::RunMemos& m) -> detail::StepMemo& { return m.prepared; });
+}
+
+TEST(RotatingPrediction, ACachedPredictionReadsTheKeptRotationsAtTheGridTimes) {
+  // The same for the other memo: one kept enclosure of R(t_k) spoiled (an entry of its
+  // midpoint, which maps the box at t_k back).
+  expect_the_kept_record_is_read([](detail::RunMemos& m) -> detail::StepMemo& { return m.points; });
 }
 
 TEST(RotatingPrediction, StaticCentresKeepTheirStaticCoordinates) {

@@ -16,6 +16,8 @@ extern "C" int shim_setup(int family, int cached, int single) {
   for (int s = 0; s < 200; ++s) {
     if (s % 7 != 2) continue;
     if (family >= 0 && s % 3 != family) continue;
+    // validation::generic_system, spelled out: this file is compiled against the base commit
+    // too, which may predate it.
     v::RandomSystemSpec spec;
     spec.family = static_cast<v::SystemFamily>(s % 3);
     spec.form = static_cast<lpvbox::DynamicsForm>((s / 3) % 3);

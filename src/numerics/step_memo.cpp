@@ -39,9 +39,4 @@ double* StepMemo::slot_for(double t0, double t1) {
   return numbers_.data() + k * width_;
 }
 
-Eigen::Index StepMemo::stored() const {
-  return static_cast<Eigen::Index>(
-      std::count_if(t0s_.begin(), t0s_.end(), [](double t) { return t == t; }));
-}
-
 }  // namespace lpvbox::detail

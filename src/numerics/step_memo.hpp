@@ -38,17 +38,9 @@ class StepMemo {
   /// caller writes all `width` numbers before its next call.
   double* slot_for(double t0, double t1);
 
-  /// Records stored (for the tests).
-  Eigen::Index stored() const;
-  /// The record of grid step k when one is stored, or null (for the tests, which spoil one).
-  double* stored_record(Eigen::Index k) {
-    if (k < 0 || k >= capacity_ ||
-        !(t0s_[static_cast<std::size_t>(k)] == t0s_[static_cast<std::size_t>(k)]))
-      return nullptr;
-    return numbers_.data() + k * width_;
-  }
-
  private:
+  friend struct StepMemoTestAccess;  // tests/support/step_memo_access.hpp
+
   /// The step whose record [t0, t1] would be (t0 within rounding of t_k), or -1.
   Eigen::Index index(double t0) const {
     if (!(dt_ > 0.0) || !(t0 >= -0.5 * dt_)) return -1;

@@ -316,4 +316,16 @@ RandomSystemSpec suite_spec(std::size_t index) {
   return spec;
 }
 
+RandomSystemSpec generic_spec(std::size_t index) {
+  RandomSystemSpec spec = suite_spec(index);
+  spec.dimension = static_cast<Eigen::Index>(2 + index % 7);
+  return spec;
+}
+
+LpvSystem generic_system(std::size_t index, std::uint64_t first_seed) {
+  LpvSystem system = random_system(generic_spec(index), first_seed + index);
+  system.horizon = 3.0;
+  return system;
+}
+
 }  // namespace lpvbox::validation

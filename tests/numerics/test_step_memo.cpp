@@ -1,6 +1,7 @@
 // src/numerics/step_memo.hpp (internal): a record is found for exactly the interval it was
 // stored for, and a memo bound to another model starts afresh.
 
+#include "../support/step_memo_access.hpp"
 #include "numerics/step_memo.hpp"
 
 #include <gtest/gtest.h>
@@ -28,7 +29,7 @@ TEST(StepMemo, FindsARecordOnlyForItsInterval) {
   EXPECT_EQ(memo.find(std::nextafter(0.1, 0.0), 0.2), nullptr);
   EXPECT_EQ(memo.slot_for(0.1, 0.15), nullptr);  // the step's record is taken
   EXPECT_EQ(memo.slot_for(0.1, 0.2), found);     // its own interval: the same record
-  EXPECT_EQ(memo.stored(), 1);
+  EXPECT_EQ(detail::StepMemoTestAccess::stored(memo), 1);
 }
 
 TEST(StepMemo, KeepsItsRecordsForTheSameModelOnly) {
@@ -42,7 +43,7 @@ TEST(StepMemo, KeepsItsRecordsForTheSameModelOnly) {
   memo.slot_for(0.0, 0.1)[0] = 7.0;
   memo.bind({1.0, -0.0}, 0.05, 10, 2);  // another grid
   EXPECT_EQ(memo.find(0.0, 0.1), nullptr);
-  EXPECT_EQ(memo.stored(), 0);
+  EXPECT_EQ(detail::StepMemoTestAccess::stored(memo), 0);
   memo.bind({}, 0.05, 10, 2);  // a model named by nothing is another model too
   memo.slot_for(0.0, 0.05)[0] = 1.0;
   memo.bind({}, 0.05, 10, 2);

@@ -90,6 +90,36 @@ TEST(RandomSystems, TheSuiteCoversEveryFamilyFormAndInputKind) {
   EXPECT_EQ(dimensions.size(), 8U + 7U + 7U);  // n = 1..8 Metzler, 2..8 for the others
 }
 
+TEST(RandomSystems, TheGenericFamilyIsTheSuiteWithTwoToEightStatesOverThreeSeconds) {
+  // By hand: 44 = 3 * 14 + 2 (complex), 14 = 3 * 4 + 2 (the third form), 44 / 9 = 4 (even:
+  // constant input bounds), 2 + 44 mod 7 = 4; 63 = 3 * 21 (Metzler), 21 = 3 * 7 (the first form),
+  // 63 / 9 = 7 (odd: time-varying), 2 + 63 mod 7 = 2 (suite_spec would give 1 + 63 mod 8 = 8).
+  const RandomSystemSpec a = generic_spec(44), b = generic_spec(63);
+  EXPECT_EQ(a.family, SystemFamily::complex_eigenvalues);
+  EXPECT_EQ(static_cast<int>(a.form), 2);
+  EXPECT_FALSE(a.time_varying_input);
+  EXPECT_EQ(a.dimension, 4);
+  EXPECT_EQ(b.family, SystemFamily::metzler);
+  EXPECT_EQ(static_cast<int>(b.form), 0);
+  EXPECT_TRUE(b.time_varying_input);
+  EXPECT_EQ(b.dimension, 2);
+  for (std::size_t index = 0; index < 21; ++index) {
+    const RandomSystemSpec spec = generic_spec(index);
+    EXPECT_GE(spec.dimension, 2);
+    EXPECT_LE(spec.dimension, 8);
+  }
+  // The system is the draw of first_seed + index, over 3 s.
+  const LpvSystem system = generic_system(44, 100);
+  LpvSystem drawn = random_system(a, 144);
+  EXPECT_EQ(system.horizon, 3.0);
+  EXPECT_EQ(system.name, drawn.name);
+  EXPECT_EQ(system.state_dimension(), 4);
+  drawn.horizon = 3.0;
+  EXPECT_EQ(system.x0().lower, drawn.x0().lower);
+  EXPECT_EQ(system.x0().upper, drawn.x0().upper);
+  EXPECT_EQ(system.dt, drawn.dt);
+}
+
 TEST(RandomSystems, RejectsImpossibleDimensions) {
   EXPECT_THROW(random_system({SystemFamily::metzler, DynamicsForm::polytope, 0, false}, 1),
                InputError);

@@ -54,4 +54,13 @@ LpvSystem random_system(const RandomSystemSpec& spec, std::uint64_t seed);
 /// kind of input bounds), and n meets every family.
 RandomSystemSpec suite_spec(std::size_t index);
 
+/// The `index`-th spec of the generic family of issue 23 (bench/measure_generic, its tests and
+/// bench/compare_commits): suite_spec's family, form and kind of input bounds, with
+/// \f$n = 2 + (\mathrm{index} \bmod 7)\f$ for every family (n = 1 has no non-Metzler centre).
+RandomSystemSpec generic_spec(std::size_t index);
+
+/// System `index` of the generic family: random_system(generic_spec(index), first_seed + index)
+/// over a 3 s horizon, long enough for a non-Metzler centre's over-approximation to show.
+LpvSystem generic_system(std::size_t index, std::uint64_t first_seed = 23000);
+
 }  // namespace lpvbox::validation

@@ -11,6 +11,16 @@
 
 namespace lpvbox::detail {
 
+/// Appends what defines `frame` (each block's first index, size and frequency) to a memo's
+/// signature: R(t) is a function of these and of t alone.
+inline void append_frame_signature(const RotatingFrame& frame, std::vector<double>& signature) {
+  for (const RotatingBlock& b : frame.blocks()) {
+    signature.push_back(static_cast<double>(b.first));
+    signature.push_back(static_cast<double>(b.size));
+    signature.push_back(b.frequency);
+  }
+}
+
 /// The friend of RotatingPredictor that reads its prepared enclosure of R and lends it a memo.
 struct RotatingStepAccess {
   /// R(t) over [t0, t1] as RotatingFrame::enclose() gives it (mid, radius), when the predictor's
@@ -38,11 +48,7 @@ struct RotatingStepAccess {
     signature.push_back(static_cast<double>(p.B_.cols()));
     signature.push_back(static_cast<double>(p.vertex_count_));
     signature.push_back(p.radius_.size() != 0 ? 1.0 : 0.0);
-    for (const RotatingBlock& b : p.frame_.blocks()) {
-      signature.push_back(static_cast<double>(b.first));
-      signature.push_back(static_cast<double>(b.size));
-      signature.push_back(b.frequency);
-    }
+    append_frame_signature(p.frame_, signature);
     put(p.turn_coefficients_);
     put(p.B_);
     const InputBounds& input = p.input_;
