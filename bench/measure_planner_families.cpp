@@ -5,7 +5,8 @@
 ///
 ///   measure_planner_families [--seeds N] [--first-seed S] [--family NAME|all] [--threads T]
 ///                            [--right-lane-reward R]  (PlannerOptions::right_lane_reward, 0.1)
-///                            [--remainders on|off]  (HighwayPredictionOptions::bicycle_remainders)
+///                            [--remainders on|first-period|off]  (Scenario::bicycle_remainders,
+///                                                                Scenario::bicycle_first_period)
 ///
 /// Families (20 s episodes, the ego in lane 1 at x = 0 and 25 m/s, random traffic ahead with
 /// lane changes, `traffic` spacing as spec/highway.md, the novel predictor, lane model `model`):
@@ -129,7 +130,7 @@ int run(int argc, char** argv) {
   double right_lane_reward = PlannerOptions{}.right_lane_reward;
   std::uint64_t first = 0;
   std::string family_name = "all";
-  bool remainders = false;
+  std::string remainders = "off";
   for (int i = 1; i < argc; ++i) {
     const std::string_view arg = argv[i];
     const auto value = [&]() -> std::string {
@@ -142,10 +143,10 @@ int run(int argc, char** argv) {
     else if (arg == "--threads") threads = std::stoi(value());
     else if (arg == "--right-lane-reward") right_lane_reward = std::stod(value());
     else if (arg == "--remainders") {
-      const std::string v = value();
-      if (v != "on" && v != "off")
-        throw std::runtime_error("--remainders: expected on or off, got " + v);
-      remainders = v == "on";
+      remainders = value();
+      if (remainders != "on" && remainders != "off" && remainders != "first-period")
+        throw std::runtime_error("--remainders: expected on, first-period or off, got " +
+                                 remainders);
     } else
       throw std::runtime_error(
           "unknown option " + std::string(arg) +
@@ -160,19 +161,14 @@ int run(int argc, char** argv) {
     found = true;
     Row row;
     for (int s = 0; s < seeds; ++s) {
-      const Scenario scenario = scenario_of(family, first + static_cast<std::uint64_t>(s));
+      Scenario scenario = scenario_of(family, first + static_cast<std::uint64_t>(s));
+      scenario.bicycle_remainders = remainders == "on";
+      scenario.bicycle_first_period = remainders == "first-period";
       PlannerOptions options = planner_options(scenario);
       options.threads = threads;
       options.right_lane_reward = right_lane_reward;
-      options.prediction.bicycle_remainders = remainders;
       const RobustPlanner planner(options);
-      HighwayPredictionOptions prediction = prediction_options(scenario);  // the scenario's horizon
-      prediction.bicycle_remainders = true;
-      const PredictionCallback callback =
-          remainders ? PredictionCallback([prediction](const TrafficSnapshot& snapshot) {
-            return predict_traffic(snapshot, prediction);
-          })
-                     : make_prediction_callback(scenario);
+      const PredictionCallback callback = make_prediction_callback(scenario);
       add_episode(simulate(scenario, callback, {}, &planner), scenario.seed, row);
     }
     const double max_latency =

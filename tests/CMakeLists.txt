@@ -63,6 +63,7 @@ add_executable(lpvbox_highway_tests
   highway/prediction/test_rounded_intervals.cpp
   highway/prediction/test_traffic_setup.cpp
   highway/prediction/test_traffic_predictor.cpp
+  highway/prediction/test_bicycle_period.cpp
   highway/planning/test_robust_planner.cpp
   highway/planning/test_planner_scenarios.cpp
   highway/episode/test_simulation.cpp

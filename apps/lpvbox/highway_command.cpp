@@ -62,7 +62,9 @@ highway::Scenario scenario_with_overrides(const HighwayArguments& args) {
   }
   if (args.given("--lane-model")) scenario.lane_model = *highway::lane_model_from_string(args.lane_model);
   if (args.given("--seed")) scenario.seed = args.seed;
-  scenario.bicycle_remainders = args.remainders == "on";  // CLI::IsMember: "on" or "off"
+  // CLI::IsMember: "on", "first-period" or "off".
+  scenario.bicycle_remainders = args.remainders == "on";
+  scenario.bicycle_first_period = args.remainders == "first-period";
   if (args.given("--horizon")) {
     // The limits of the scenario file's "horizon" (scenario_reader.cpp).
     const auto steps = highway::whole_steps(args.horizon, scenario.dt);
@@ -134,7 +136,8 @@ void print_metrics(const highway::EpisodeMetrics& metrics, bool planned) {
 }
 
 void print_summary(const highway::Episode& episode, const highway::ContainmentReport& report,
-                   const highway::EpisodeMetrics& metrics, bool bicycle_guaranteed,
+                   const highway::EpisodeMetrics& metrics,
+                   const highway::HighwayPredictionOptions& prediction,
                    const std::filesystem::path& written) {
   const auto others = episode.vehicles.size() - 1;
   const auto steps = episode.states.size() - 1;
@@ -160,8 +163,13 @@ void print_summary(const highway::Episode& episode, const highway::ContainmentRe
               << ", " << number_text(worst.upper) << "])\n";
   }
   // What the boxes promise, and what the line above only measures (docs/highway.md).
-  if (bicycle_guaranteed) {
+  if (prediction.bicycle_remainders) {
     std::cout << "guaranteed: the nonlinear bicycle (theta in Pi, lane switches at decision "
+                 "instants, the order along x)\n";
+  } else if (prediction.bicycle_period > 0.0) {
+    std::cout << "guaranteed: the nonlinear bicycle over each prediction's first "
+              << number_text(prediction.bicycle_period)
+              << " s, each vehicle's LPV form after (theta in Pi, lane switches at decision "
                  "instants, the order along x)\n";
   } else {
     std::cout << "guaranteed: each vehicle's LPV form (theta in Pi, lane switches at decision "
@@ -197,8 +205,7 @@ int run_highway(const HighwayArguments& args) {
   // scene.svg, scene.png (the first decision, as the paper's Fig. 3) and viewer.html, from the
   // document just written, so that the pictures show exactly what trajectories.json holds.
   highway::write_scene_pictures(args.output, document);
-  print_summary(episode, report, metrics,
-                highway::prediction_options(scenario).bicycle_remainders,
+  print_summary(episode, report, metrics, highway::prediction_options(scenario),
                 std::filesystem::path(args.output) / "trajectories.json");
   std::cout << "wrote " << (std::filesystem::path(args.output) / "scene.svg").string() << ", "
             << (std::filesystem::path(args.output) / "scene.png").string() << ", "
@@ -236,8 +243,10 @@ Command add_highway_command(CLI::App& app) {
   sub->add_option("--remainders", args->remainders,
                   "on: the predictions take the nonlinear bicycle's remainders as inputs, so that "
                   "every box contains the nonlinear bicycle, not only its LPV form (slower; the "
-                  "boxes of lane changes are wider, docs/highway.md)")
-      ->check(CLI::IsMember({"on", "off"}))
+                  "boxes of lane changes are wider, docs/highway.md); first-period: only the "
+                  "boxes of each prediction's first decision period do, the ones the robust "
+                  "planner executes (docs/planner.md)")
+      ->check(CLI::IsMember({"on", "first-period", "off"}))
       ->capture_default_str();
   return [args] { return run_highway(*args); };
 }

@@ -40,6 +40,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "docstrings.hpp"
@@ -81,12 +82,23 @@ hw::LaneModel lane_model_named(const std::string& name, const std::string& field
 
 /// The overrides of `lpvbox highway SCENARIO --predictor P --seed S ...`, with the command's
 /// checks (apps/lpvbox/highway_command.cpp), named by the keyword arguments.
-hw::Scenario with_overrides(hw::Scenario scenario, const std::optional<std::string>& predictor,
-                            std::optional<long long> seed,
-                            const std::optional<std::string>& lane_model,
-                            std::optional<bool> remainders = std::nullopt) {
+hw::Scenario with_overrides(
+    hw::Scenario scenario, const std::optional<std::string>& predictor,
+    std::optional<long long> seed, const std::optional<std::string>& lane_model,
+    const std::optional<std::variant<bool, std::string>>& remainders = std::nullopt) {
   if (predictor) scenario.predictor = method_named(*predictor, "predictor");
-  if (remainders) scenario.bicycle_remainders = *remainders;
+  if (remainders) {  // as --remainders on|first-period|off
+    if (const bool* on = std::get_if<bool>(&*remainders)) {
+      scenario.bicycle_remainders = *on;
+      scenario.bicycle_first_period = false;
+    } else if (std::get<std::string>(*remainders) == "first-period") {
+      scenario.bicycle_remainders = false;
+      scenario.bicycle_first_period = true;
+    } else {
+      throw lpvbox::InputError("remainders: expected True, False or \"first-period\", got \"" +
+                               std::get<std::string>(*remainders) + "\"");
+    }
+  }
   if (lane_model) scenario.lane_model = lane_model_named(*lane_model, "lane_model");
   if (seed) {
     if (*seed < 0) {
@@ -352,10 +364,10 @@ PYBIND11_MODULE(_highway, m) {
           })
       .def_readonly("theta_constant", &hw::Scenario::theta_constant)
       .def_readonly("bicycle_remainders", &hw::Scenario::bicycle_remainders)
-      .def_property_readonly(
-          "ego_target_speeds", [](const hw::Scenario& s) { return s.ego.target_speeds; })
-      .def("__eq__",
-           [](const hw::Scenario& a, const hw::Scenario& b) { return a == b; })
+      .def_readonly("bicycle_first_period", &hw::Scenario::bicycle_first_period)
+      .def_property_readonly("ego_target_speeds",
+                             [](const hw::Scenario& s) { return s.ego.target_speeds; })
+      .def("__eq__", [](const hw::Scenario& a, const hw::Scenario& b) { return a == b; })
       .def("__repr__", [](const hw::Scenario& s) {
         return "Scenario(name='" + s.name + "', lanes=" + std::to_string(s.lanes) +
                ", seed=" + std::to_string(s.seed) + ", predictor='" +
@@ -644,7 +656,7 @@ PYBIND11_MODULE(_highway, m) {
       [](const hw::Scenario& scenario, const std::string& planner,
          std::optional<std::string> predictor, std::optional<long long> seed,
          std::optional<std::string> lane_model, std::optional<int> planner_threads,
-         std::optional<bool> remainders) {
+         std::optional<std::variant<bool, std::string>> remainders) {
         const bool robust = robust_planner_named(planner);
         const hw::Scenario run = with_overrides(scenario, predictor, seed, lane_model, remainders);
         if (planner_threads && *planner_threads < 1) {
@@ -678,7 +690,9 @@ PYBIND11_MODULE(_highway, m) {
           "scenario's (None: keep); planner_threads the robust planner's threads (None: its "
           "default, as the command line; the decisions are the same for any count, the "
           "latencies are not); remainders=True as `--remainders on` (the boxes contain the "
-          "nonlinear bicycle; None: the scenario's, off). Returns an Episode with its metrics "
+          "nonlinear bicycle), \"first-period\" as `--remainders first-period` (the boxes of "
+          "each prediction's first decision period do, and the robust planner checks those "
+          "steps against them), None: the scenario's, off. Returns an Episode with its metrics "
           "and containment check.")
           .c_str());
 

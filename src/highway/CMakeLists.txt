@@ -18,6 +18,7 @@ add_library(lpvbox_highway
   prediction/lateral_lyapunov.cpp
   prediction/bicycle_remainder.cpp
   prediction/lateral_model.cpp
+  prediction/bicycle_period.cpp
   prediction/traffic_setup.cpp
   prediction/vehicle_predictor.cpp
   prediction/traffic_predictor.cpp

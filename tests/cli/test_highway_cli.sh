@@ -238,6 +238,14 @@ expect_fixed_in_stdout " do not contain it (largest miss" "E seed 342: some of t
 expect_exit 0 highway "$SCENARIOS/E.json" --seed 342 --output out-e-bicycle --remainders on
 expect_fixed_in_stdout "predicted boxes checked against the truth: every one contains it" "E seed 342 with --remainders on: every box contains the bicycle"
 expect_fixed_in_stdout "guaranteed: the nonlinear bicycle (theta in Pi, lane switches at decision instants, the order along x)" "--remainders on: the summary says the bicycle is guaranteed"
+# --remainders first-period (issue 19): with the robust planner at the same seed the LPV form's
+# first-period boxes miss the bicycle; with the remainders over each prediction's first second
+# (the steps the planner executes, the only ones checked with a planner) none does.
+expect_exit 0 highway "$SCENARIOS/E.json" --seed 342 --planner robust --output out-e-planned-lpv
+expect_fixed_in_stdout " do not contain it (largest miss" "E seed 342, robust: some first-period LPV boxes miss the bicycle (a sharp test)"
+expect_exit 0 highway "$SCENARIOS/E.json" --seed 342 --planner robust --output out-e-planned-first --remainders first-period
+expect_fixed_in_stdout "predicted boxes checked against the truth: every one contains it" "E seed 342, robust, --remainders first-period: every first-period box contains the bicycle"
+expect_fixed_in_stdout "guaranteed: the nonlinear bicycle over each prediction's first 1 s, each vehicle's LPV form after" "--remainders first-period: the summary says what is guaranteed"
 
 # ---------------------------------------------------------------------------------------------
 # Bad input: exit 2, a message naming the file or the option, nothing written.

@@ -5,6 +5,8 @@
 #include <lpvbox/highway/traffic/vehicle_model.hpp>
 #include <lpvbox/prediction.hpp>
 
+#include "../prediction/bicycle_period.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -75,6 +77,11 @@ void validate(const PlannerOptions& o) {
   if (!whole_steps(o.prediction.decision_period, o.prediction.dt))
     fail("prediction.decision_period", "a whole number of steps of dt",
          o.prediction.decision_period);
+  // The plans of one first action share their states over one decision period only.
+  if (!(o.prediction.bicycle_period >= 0.0 &&
+        o.prediction.bicycle_period <= o.prediction.decision_period))
+    fail("prediction.bicycle_period", "a number in [0, prediction.decision_period]",
+         o.prediction.bicycle_period);
 }
 
 /// One distinct ego plan (a leaf of the search tree) and, once predicted, its worst case.
@@ -86,15 +93,19 @@ struct Candidate {
   bool evaluated = false;
   int crash_level = 0;  ///< j_c in 1..depth, depth + 1 when safe
   long long crash_step = 0;  ///< k_c in 1..K, the first step that may overlap; K + 1 when safe
+  long long contact = 0;     ///< the steps of [k_c, k_c + D) that may overlap (0 when safe)
+  std::size_t first = 0;     ///< its first action's index among the distinct ones
   double value = 0.0;
   std::optional<ConstrainingBox> constraint;
   /// Completed laterally where it decided the crash step; fully for the chosen plan.
   std::optional<DeferredPrediction> prediction;
 };
 
-/// (k_c, V) lexicographically; a tie is no improvement (the earlier candidate stays).
+/// (k_c, contact steps, V) lexicographically (a later first contact, then fewer steps of
+/// contact, then a higher value); a tie is no improvement (the earlier candidate stays).
 bool better(const Candidate& a, const Candidate& b) {
   if (a.crash_step != b.crash_step) return a.crash_step > b.crash_step;
+  if (a.contact != b.contact) return a.contact < b.contact;
   return a.value > b.value;
 }
 
@@ -376,12 +387,26 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
 
   TrafficSnapshot known = snapshot;
   known.ego = EgoPlan{snapshot.ego.id, {ego_state}, {ego.target_lane()}};
+  // With a bicycle period, the steps up to it (within the first decision, which the ego
+  // executes before it decides again) are checked against a prediction with the bicycle's
+  // remainders, made once per first action (its plans share those steps); the later ones
+  // against the LPV form's, per plan.
+  std::optional<TrafficPredictor> period_predictor;
+  long long period_steps = 0;
+  if (prediction_options.bicycle_period > 0.0 && !prediction_options.bicycle_remainders) {
+    auto [lpv, period] = detail::split_bicycle_period(prediction_options);
+    prediction_options = lpv;
+    period_steps = step_count(period.horizon, period.dt);
+    LPVBOX_DEMAND(period_steps >= 1 && period_steps <= per_decision);
+    period_predictor.emplace(known, period);
+  }
   const TrafficPredictor predictor(std::move(known), prediction_options);
 
   // The distinct plans, and for each first action the range of its plans (depth first, so
   // contiguous); an action that leaves the targets as an earlier one shares its range.
   std::vector<Candidate> candidates;
   std::array<std::pair<std::size_t, std::size_t>, 5> range{};
+  std::vector<TrafficPrediction> period_predictions;  // per distinct first action
   {
     // The distinct first actions, then their subtrees, which are independent: integrated on up
     // to o.threads threads (each with its own builder), concatenated in preference order, so the
@@ -411,43 +436,83 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
       first_ranges.emplace_back(begin, candidates.size());
     }
     for (const MetaAction action : kPreference) range[index_of(action)] = first_ranges[subtree_of[index_of(action)]];
+    for (std::size_t f = 0; f < first_ranges.size(); ++f)
+      for (std::size_t c = first_ranges[f].first; c < first_ranges[f].second; ++c)
+        candidates[c].first = f;
+    if (period_predictor) {
+      period_predictions.resize(first_ranges.size());
+      on_threads(workers, first_ranges.size(), [&](std::size_t, std::size_t f) {
+        EgoPlan plan = candidates[first_ranges[f].first].plan;
+        plan.states.resize(static_cast<std::size_t>(period_steps) + 1);
+        plan.target_lanes.resize(plan.states.size());
+        period_predictions[f] = period_predictor->predict(plan, overlap_reach(o.margin));
+      });
+    }
   }
 
-  // The first step k at which the plan may overlap a box of `p` (a vehicle without rows is
-  // skipped), with the box in `constraint` when given; K + 1 when none. With `deferred` (whose
-  // prediction `p` is), a pending vehicle is completed when its box, any y, may overlap: its
-  // completed boxes are within, so the result is that of the complete prediction.
+  // Whether the plan may overlap a box of `p` at step k (a vehicle without rows is skipped),
+  // with the box in `constraint` when given; on the steps of the bicycle period, a box of its
+  // first action's period prediction instead. With `deferred` (whose prediction `p` is), a
+  // pending vehicle is completed when its box, any y, may overlap: its completed boxes are
+  // within, so the result is that of the complete prediction.
   const double reach = overlap_reach(o.margin);
+  const auto overlaps_at = [&](const TrafficPrediction& p, const Candidate& c, long long k,
+                               std::optional<ConstrainingBox>* constraint,
+                               DeferredPrediction* deferred, bool complete = true) {
+    const auto ku = static_cast<std::size_t>(k);
+    const TrafficPrediction* q = &p;
+    if (k <= period_steps) {
+      q = &period_predictions[c.first];
+      deferred = nullptr;
+    }
+    for (std::size_t i = 0; i < q->boxes.size(); ++i) {
+      if (q->boxes[i].empty()) continue;
+      if (!may_overlap(c.plan.states[ku], q->boxes[i][ku], o.margin)) continue;
+      if (deferred != nullptr && deferred->pending(i)) {
+        if (!complete) continue;
+        deferred->complete(i);
+        if (!may_overlap(c.plan.states[ku], q->boxes[i][ku], o.margin)) continue;
+      }
+      // The worst case is the union of the modes (spec/highway.md), not their hull: the
+      // first mode that may overlap is the constraint; none: this vehicle is no constraint.
+      const StateBox* box = &q->boxes[i][ku];
+      if (const std::vector<PredictedMode>& modes = modes_of(*q, i); !modes.empty()) {
+        box = nullptr;
+        for (const PredictedMode& mode : modes) {
+          if (!may_overlap(c.plan.states[ku], mode.boxes[ku], o.margin)) continue;
+          box = &mode.boxes[ku];
+          break;
+        }
+        if (box == nullptr) continue;
+      }
+      if (constraint != nullptr) *constraint = ConstrainingBox{c.sequence, q->ids[i], k, *box};
+      return true;
+    }
+    return false;
+  };
+  // The first step k at which the plan may overlap a box (overlaps_at); K + 1 when none.
   const auto crash_of = [&](const TrafficPrediction& p, const Candidate& c,
                             std::optional<ConstrainingBox>* constraint,
                             DeferredPrediction* deferred = nullptr) -> long long {
-    for (long long k = 1; k <= steps; ++k) {
-      const auto ku = static_cast<std::size_t>(k);
-      for (std::size_t i = 0; i < p.boxes.size(); ++i) {
-        if (p.boxes[i].empty()) continue;
-        if (!may_overlap(c.plan.states[ku], p.boxes[i][ku], o.margin)) continue;
-        if (deferred != nullptr && deferred->pending(i)) {
-          deferred->complete(i);
-          if (!may_overlap(c.plan.states[ku], p.boxes[i][ku], o.margin)) continue;
-        }
-        const StateBox& hull = p.boxes[i][ku];
-        // The worst case is the union of the modes (spec/highway.md), not their hull: the
-        // first mode that may overlap is the constraint; none: this vehicle is no constraint.
-        const StateBox* box = &hull;
-        if (const std::vector<PredictedMode>& modes = modes_of(p, i); !modes.empty()) {
-          box = nullptr;
-          for (const PredictedMode& mode : modes) {
-            if (!may_overlap(c.plan.states[ku], mode.boxes[ku], o.margin)) continue;
-            box = &mode.boxes[ku];
-            break;
-          }
-          if (box == nullptr) continue;
-        }
-        if (constraint != nullptr) *constraint = ConstrainingBox{c.sequence, p.ids[i], k, *box};
-        return k;
-      }
-    }
+    for (long long k = 1; k <= steps; ++k)
+      if (overlaps_at(p, c, k, constraint, deferred)) return k;
     return steps + 1;
+  };
+  // The steps of one decision period from the crash step on at which the plan may overlap a
+  // box: of the plans that may first touch a box at the same step, the one that touches for
+  // fewer steps (it brakes away, or passes) is preferred. With the level or the step alone
+  // they tie at V = -1 and the tie goes to IDLE: behind a slower vehicle whose box the ego
+  // may touch within a few steps whatever it does, it then holds its speed into it. Counted
+  // over the vehicles with their rows (the ones completed to find the crash step included),
+  // none completed for it: a ranking, which need not be the complete prediction's, as long as
+  // it is a function of the plan (the same in every search) at least the count over the
+  // vehicles independent of the plan (the exact pruning's bound below).
+  const auto contact_of = [&](const TrafficPrediction& p, const Candidate& c, long long crash,
+                              DeferredPrediction* deferred = nullptr) {
+    long long count = 0;
+    for (long long k = crash; k <= std::min(steps, crash + per_decision - 1); ++k)
+      count += overlaps_at(p, c, k, nullptr, deferred, false) ? 1 : 0;
+    return count;
   };
   // The crash level of a crash step, and the plan's value with it.
   const auto level_of_step = [&](long long k) {
@@ -471,21 +536,30 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
     // constrain the plan: they are not predicted laterally.
     c.prediction = predictor.predict_deferred(c.plan, reach);
     c.crash_step = crash_of(c.prediction->prediction(), c, &c.constraint, &*c.prediction);
+    c.contact = c.crash_step <= steps
+                    ? contact_of(c.prediction->prediction(), c, c.crash_step, &*c.prediction)
+                    : 0;
     c.crash_level = level_of_step(c.crash_step);
     c.value = value_with(c, c.crash_level);
   };
   // Whether plan c is surely worse than `best` (exact pruning): the vehicles that do not depend
   // on c have the boxes of every plan's prediction (TrafficPredictor::predict_independent), so
-  // c's crash step is at most their first overlap k_b; with k_b before best's crash step, or at
-  // it with a lower value there (c's value at k_b is the largest it can have then), c is worse.
+  // c's crash step is at most their first overlap k_b, and at k_b it touches at least on their
+  // contact steps; with k_b before best's crash step, or at it with more contact steps, or with
+  // as many and a lower value there (c's value at k_b is the largest it can have then), c is
+  // worse.
   // A tie goes to the earlier plan: one after the best that can at most tie cannot win either
   // (nor against a later best, which ties only from before the best).
   const auto surely_worse = [&](std::size_t c, std::size_t best) {
     const Candidate& plan = candidates[c];
     const Candidate& incumbent = candidates[best];
-    const long long k = crash_of(predictor.predict_independent(plan.plan, reach), plan, nullptr);
+    const TrafficPrediction independent = predictor.predict_independent(plan.plan, reach);
+    const long long k = crash_of(independent, plan, nullptr);
     if (k > steps) return false;
     if (incumbent.crash_step != k) return incumbent.crash_step > k;
+    // At k_b the plan touches at least on the steps the independent vehicles do.
+    const long long contact = contact_of(independent, plan, k);
+    if (contact != incumbent.contact) return contact > incumbent.contact;
     const double value = value_with(plan, level_of_step(k));
     return incumbent.value > value || (incumbent.value == value && c > best);
   };
@@ -579,6 +653,7 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
   decision.safe = best.crash_level > o.depth;
   decision.plan = std::move(best.plan);
   decision.prediction = std::move(*best.prediction).complete_all();
+  if (period_predictor) detail::overlay_period(decision.prediction, period_predictions[best.first]);
   decision.sequences = predicted.load();
   decision.distinct_plans = static_cast<long long>(candidates.size());
   decision.latency =

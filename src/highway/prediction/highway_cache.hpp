@@ -99,7 +99,7 @@ struct PredictionWorkspaceAccess {
  private:
   /// Every field by its exact bits.
   static bool same_bits(const HighwayPredictionOptions& a, const HighwayPredictionOptions& b) {
-    static_assert(sizeof(HighwayPredictionOptions) == 200,
+    static_assert(sizeof(HighwayPredictionOptions) == 216,
                   "HighwayPredictionOptions changed: compare its new fields here");
     const auto same = [](const auto& x, const auto& y) {
       static_assert(std::is_trivially_copyable_v<std::decay_t<decltype(x)>>);
@@ -114,7 +114,8 @@ struct PredictionWorkspaceAccess {
            same(a.lane_model, b.lane_model) && same_theta(a.theta, b.theta) &&
            same(a.omega_x, b.omega_x) && same(a.omega_y, b.omega_y) &&
            same(a.theta_constant, b.theta_constant) &&
-           same(a.bicycle_remainders, b.bicycle_remainders) && same(a.split, b.split) &&
+           same(a.bicycle_remainders, b.bicycle_remainders) &&
+           same(a.bicycle_period, b.bicycle_period) && same(a.split, b.split) &&
            same(a.jam_distance, b.jam_distance) && same(a.time_gap, b.time_gap) &&
            same(a.decision_period, b.decision_period) &&
            same(a.lateral_refresh_steps, b.lateral_refresh_steps) &&

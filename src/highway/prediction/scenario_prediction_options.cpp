@@ -2,6 +2,8 @@
 #include <lpvbox/highway/traffic/driver.hpp>
 #include <lpvbox/highway/traffic/vehicle_model.hpp>
 
+#include <algorithm>
+
 namespace lpvbox::highway {
 
 HighwayPredictionOptions prediction_options(const Scenario& scenario) {
@@ -16,6 +18,8 @@ HighwayPredictionOptions prediction_options(const Scenario& scenario) {
   options.decision_period = 1.0;  // simulation.hpp: decisions every 1 s
   options.ego_max_acceleration = kMaxAcceleration;
   options.bicycle_remainders = scenario.bicycle_remainders;
+  if (scenario.bicycle_first_period && !scenario.bicycle_remainders)
+    options.bicycle_period = std::min(options.decision_period, options.horizon);
   return options;
 }
 

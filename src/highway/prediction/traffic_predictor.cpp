@@ -79,6 +79,12 @@ TrafficPredictor::TrafficPredictor(TrafficSnapshot snapshot, HighwayPredictionOp
   s.snapshot = std::move(snapshot);
   s.options = options;
   s.setup = detail::traffic_setup(s.snapshot, s.options);
+  if (s.options.bicycle_period > 0.0 && !s.options.bicycle_remainders) {
+    throw InputError(
+        "bicycle_period: expected 0 for a TrafficPredictor (two predictors, one "
+        "with the remainders over the period, as RobustPlanner does), got " +
+        std::to_string(s.options.bicycle_period));
+  }
   if (s.snapshot.ego.states.empty()) {
     throw InputError("ego.states: expected the ego's state at t0, got no state");
   }

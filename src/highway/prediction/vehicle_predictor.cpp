@@ -1,6 +1,7 @@
 #include <lpvbox/errors.hpp>
 #include <lpvbox/highway/prediction/vehicle_predictor.hpp>
 
+#include "bicycle_period.hpp"
 #include "highway_cache.hpp"
 #include "traffic_setup.hpp"
 
@@ -47,6 +48,9 @@ void validate(const HighwayPredictionOptions& o) {
           o.max_acceleration);
   require(std::isfinite(o.lateral_min_speed) && o.lateral_min_speed > 0.0, "lateral_min_speed", "a number > 0",
           o.lateral_min_speed);
+  require(
+      std::isfinite(o.bicycle_period) && o.bicycle_period >= 0.0 && o.bicycle_period <= o.horizon,
+      "bicycle_period", "a number in [0, horizon]", o.bicycle_period);
   if (o.method == Method::subdivision && !o.theta_constant) {
     throw InputError("predictor: subdivision is only sound when each driver's theta is constant in "
                      "time; set theta_constant: true or use novel");
@@ -54,6 +58,13 @@ void validate(const HighwayPredictionOptions& o) {
 }
 
 TrafficPrediction predict_traffic(const TrafficSnapshot& snapshot, const HighwayPredictionOptions& options) {
+  if (options.bicycle_period > 0.0 && !options.bicycle_remainders) {
+    validate(options);
+    const auto [lpv, period] = detail::split_bicycle_period(options);
+    TrafficPrediction out = predict_traffic(snapshot, lpv);
+    detail::overlay_period(out, predict_traffic(snapshot, period));
+    return out;
+  }
   const detail::TrafficSetup setup = detail::traffic_setup(snapshot, options);
   const std::size_t n = snapshot.vehicles.size();
   std::optional<detail::EgoFront> ego;

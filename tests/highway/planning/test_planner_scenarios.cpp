@@ -8,10 +8,12 @@
 
 #include <gtest/gtest.h>
 
+#include <lpvbox/highway/episode/containment.hpp>
 #include <lpvbox/highway/episode/episode_metrics.hpp>
+#include <lpvbox/highway/episode/prediction_callback.hpp>
+#include <lpvbox/highway/episode/simulation.hpp>
 #include <lpvbox/highway/planning/robust_planner.hpp>
 #include <lpvbox/highway/traffic/scenarios.hpp>
-#include <lpvbox/highway/episode/simulation.hpp>
 
 #include <cstdint>
 #include <iostream>
@@ -160,6 +162,42 @@ TEST(PlannerScenarios, DNeverCollidesOverFiftySeeds) {
   EXPECT_GT(safe_decisions, decisions * 9 / 10);
   std::cout << "D: " << safe_decisions << " of " << decisions
             << " decisions found a safe sequence\n";
+}
+
+TEST(PlannerScenarios, TheFirstPeriodWithTheRemaindersContainsTheBicycleTruth) {
+  // Issue 19's D40 family (bench/measure_planner_families): 3 lanes, 10 vehicles 40 m apart per
+  // lane with lane changes, the ego in lane 1 at 25 m/s with target speeds 10-30 m/s. Seeds 17,
+  // 42 and 47 hold every first-period box of the LPV form that misses the nonlinear bicycle over
+  // seeds 0-49 (37 boxes: lane changes at low speed, docs/planner.md). With the remainders over
+  // the first decision period (the steps the planner executes), every such box contains the
+  // truth, and the planner, which checks those steps against them, does not collide.
+  long long lpv_outside = 0;
+  for (const std::uint64_t seed : {17U, 42U, 47U}) {
+    Scenario d;
+    d.name = "D40";
+    d.lanes = 3;
+    d.seed = seed;
+    d.ego.lane = 1;
+    d.ego.x = 0.0;
+    d.ego.v = 25.0;
+    d.ego.target_speeds = {10.0, 15.0, 20.0, 25.0, 30.0};
+    d.traffic = TrafficSpec{10, 40.0};
+    for (const bool first_period : {false, true}) {
+      d.bicycle_first_period = first_period;
+      const RobustPlanner planner(planner_options(d));
+      const Episode episode = simulate(d, make_prediction_callback(d), {}, &planner);
+      const ContainmentReport report = check_containment(episode);  // k <= one period
+      EXPECT_GT(report.checked, 0);
+      if (!first_period) {
+        lpv_outside += report.outside;
+        continue;
+      }
+      const EpisodeMetrics m = episode_metrics(episode);
+      EXPECT_EQ(report.outside, 0) << describe(seed, m);
+      EXPECT_EQ(m.collisions, 0) << describe(seed, m);
+    }
+  }
+  EXPECT_GT(lpv_outside, 0) << "the seeds must show the LPV form's misses";
 }
 
 TEST(PlannerScenarios, DISABLED_DBrakingStartAtFortyMetres) {

@@ -480,6 +480,26 @@ TEST(RobustPlanner, UnsafeEverywhereBrakesToDelayTheContact) {
   EXPECT_LE(slower, 15);  // within the first second
 }
 
+TEST(RobustPlanner, AtTheSameFirstContactFewerStepsOfContactWin) {
+  // One lane, the ego at 10 m/s 0.02 m behind the footprint of a vehicle at v = v0 = 10 m/s,
+  // whose box's rear moves at no less than 10 - 1 = 9 m/s (|omega_x| <= 1 m/s): every sequence
+  // may touch it at step 1 (closing at >= 1 m/s over 1/15 s covers 0.02 m), value -1. Holding
+  // 10 m/s keeps closing: every step of the first period may touch. SLOWER (target 5 m/s) brakes
+  // at 6 m/s^2: the gap 0.02 - t + 3 t^2 is negative only for t < 0.31 s, about 4 steps. By
+  // the first contact alone they tie, and the tie went to IDLE; with the steps of contact the
+  // ego brakes away.
+  TrafficSnapshot snap = empty_road(1);
+  snap.vehicles.push_back(vehicle(1, 0, 5.02, 10.0));
+  const RobustPlanner planner(default_options());
+  const std::array<double, 5> speeds{5.0, 10.0, 15.0, 20.0, 25.0};
+  const PlanDecision d =
+      planner.decide(snap, EgoController(0, 10.0, speeds), {0.0, 0.0, 10.0, 0.0});
+  EXPECT_FALSE(d.safe);
+  for (const double v : d.action_values) EXPECT_EQ(v, -1.0);
+  for (const ConstrainingBox& c : d.constraints) EXPECT_EQ(c.step, 1);
+  EXPECT_EQ(d.action, MetaAction::slower);
+}
+
 TEST(RobustPlanner, TargetSpeedsBelowTwentyLetTheEgoFollowSlowTraffic) {
   // One lane, the ego at 20 m/s, a vehicle at v = v0 = 12 m/s 27 m ahead (22 m between the
   // footprints); the rear of its box moves at no less than about 12 - 1 = 11 m/s (|omega_x| <=

@@ -14,7 +14,10 @@
 /// is unsafe from the first step k in 1..K at which the ego's footprint may overlap the
 /// footprint of another vehicle anywhere in its box (may_overlap()): its crash step is
 /// \f$k_c = k\f$ (K + 1 when safe) and its crash level \f$j_c = \lceil k_c / D \rceil\f$
-/// (depth + 1 when safe).
+/// (depth + 1 when safe). With `prediction.bicycle_period` > 0 (at most one decision period),
+/// the steps up to it are checked against a prediction with the nonlinear bicycle's remainders
+/// over that period, made once per first action (its plans share those steps, the ones the ego
+/// executes before it decides again), the later ones against the LPV form's per plan.
 ///
 /// **Rewards** (highway-env's, normalised to [0, 1] as its `normalize_reward`): decision step
 /// j = 1..depth earns, on the ego's state at its end (t0 + j D dt),
@@ -23,12 +26,15 @@
 /// (lane(y) = Road::lane_of(y)); the crash step earns `collision_reward` and ends the sequence:
 /// \f$ V = \sum_{j < j_c} \gamma^{j-1} r_j + [j_c \le \mathrm{depth}]\,\gamma^{j_c - 1} r_c\f$.
 /// Unlike highway-env's normalisation we keep the crash at `collision_reward` (< 0) rather than
-/// mapping it to 0, and we **order sequences by (k_c, V)**, lexicographically: a sequence that may
-/// crash later is always preferred, whatever the rewards before the crash (with rewards alone a
-/// crash at step 3 after two fast steps would beat a slow safe sequence, 1 + 0.8 - 0.64 > 0).
-/// The crash *step*, not its level, ranks them: when no sequence is safe, the decision delays
-/// the first possible contact as long as it can (braking rather than holding a high speed
-/// towards a box within the same decision period).
+/// mapping it to 0, and we **order sequences by (k_c, n_c, V)**, lexicographically: a sequence
+/// that may crash later is always preferred, whatever the rewards before the crash (with rewards
+/// alone a crash at step 3 after two fast steps would beat a slow safe sequence,
+/// 1 + 0.8 - 0.64 > 0). The crash *step*, not its level, ranks them: when no sequence is safe,
+/// the decision delays the first possible contact as long as it can (braking rather than
+/// holding a high speed towards a box within the same decision period). At the same crash step
+/// the fewer steps of contact \f$n_c\f$ among \f$k_c .. k_c + D - 1\f$ win (the vehicles whose
+/// rows are made; a plan that brakes away from a box it cannot avoid touching rather than one
+/// that holds its speed into it).
 ///
 /// **Choice.** A first action's value is its best continuation's (in that order); the decision
 /// takes the best first action. Ties: the earliest in the preference order IDLE, LANE_LEFT,
@@ -36,7 +42,9 @@
 ///
 /// **Pruning (exact).** V of a safe plan depends on the ego's motion alone. For each first
 /// action the plans are predicted in decreasing safe value; the first safe one is that action's
-/// best, and the others are not predicted. `exhaustive` predicts every plan: the same decision.
+/// best, and the others are not predicted; nor is a plan that the vehicles independent of it
+/// already make worse than the best so far (an earlier crash step, more contact steps, or as
+/// many and a lower value). `exhaustive` predicts every plan: the same decision.
 
 #include <lpvbox/highway/traffic/ego_controller.hpp>
 #include <lpvbox/highway/prediction/prediction_options.hpp>

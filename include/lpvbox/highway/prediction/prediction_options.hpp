@@ -43,6 +43,12 @@ struct HighwayPredictionOptions {
   /// for now: the x lag it finds in lane changes widens the boxes enough to move the robust
   /// planner's decisions.
   bool bicycle_remainders = false;
+  /// With `bicycle_remainders` off, a time [s] (0: none, at most the horizon): the boxes of
+  /// \f$[t_0, t_0 + \mathrm{bicycle\_period}]\f$ are those of a prediction over that time with
+  /// the remainders, so they contain the nonlinear bicycle; the later ones are the LPV form's
+  /// (docs/highway.md, "The first decision period with the remainders"). The robust planner
+  /// uses it for the steps it executes before it decides again.
+  double bicycle_period = 0.0;
   int split = 2;              ///< subdivision: cells per parameter dimension
   double jam_distance = 10.0; ///< \f$d_0\f$ [m]
   double time_gap = 2.5;      ///< \f$T\f$ [s]

@@ -31,8 +31,9 @@ class TrafficPredictor {
  public:
   /// `snapshot.ego` gives the ego's id and its state at t0 (states.front()); its other plan
   /// states are ignored.
-  /// @throws InputError as predict_traffic() for bad options or an inconsistent snapshot, and
-  ///   when snapshot.ego has no state.
+  /// @throws InputError as predict_traffic() for bad options or an inconsistent snapshot,
+  ///   when snapshot.ego has no state, and for a `bicycle_period` (not with the remainders
+  ///   off: a caller makes the two predictors itself, as RobustPlanner does).
   TrafficPredictor(TrafficSnapshot snapshot, HighwayPredictionOptions options);
   ~TrafficPredictor();
   TrafficPredictor(TrafficPredictor&&) noexcept;

@@ -79,6 +79,12 @@ struct Scenario {
   /// bicycle, not only its LPV form. Not a field of the scenario file (spec/highway.md defines
   /// none); `lpvbox highway --remainders on` sets it.
   bool bicycle_remainders = false;
+  /// With bicycle_remainders off: the boxes of each prediction's first decision period take the
+  /// remainders (HighwayPredictionOptions::bicycle_period), so that they contain the nonlinear
+  /// bicycle, the later ones its LPV form; the robust planner checks those steps, which it
+  /// executes, against them. Not a field of the scenario file; `lpvbox highway --remainders
+  /// first-period` sets it.
+  bool bicycle_first_period = false;
   EgoSpec ego;
   std::vector<VehicleSpec> vehicles;
   std::optional<TrafficSpec> traffic;
