@@ -14,9 +14,10 @@
 /// one thread (`_OneThread`; the default is PlannerOptions::threads = 2). Times are wall-clock.
 /// Counters: `plans` (distinct plans), `predicted` (plans whose prediction was computed).
 
+#include <lpvbox/highway/episode/simulation.hpp>
 #include <lpvbox/highway/planning/robust_planner.hpp>
 #include <lpvbox/highway/traffic/scenarios.hpp>
-#include <lpvbox/highway/episode/simulation.hpp>
+#include <lpvbox/highway/traffic/traffic_families.hpp>
 
 #include <benchmark/benchmark.h>
 
@@ -102,18 +103,12 @@ Case dense_start() {
   return c;
 }
 
-/// Issue 19: 4 lanes and 50 vehicles (highway-env's default road), `spacing` metres per lane,
-/// the ego in lane 1 at 25 m/s; the planner's snapshot at decision `decision` of an episode
+/// Issue 19: 4 lanes and 50 vehicles (highway-env's default road), the family L85 or L42 at
+/// seed 10 (traffic_families.hpp); the planner's snapshot at decision `decision` of an episode
 /// driven by the robust planner (before the others' lane changes of that instant, as the
 /// planner sees it).
-Case fifty_vehicles(double spacing, std::size_t decision) {
-  Scenario s;
-  s.lanes = 4;
-  s.seed = 10;
-  s.ego.lane = 1;
-  s.ego.v = 25.0;
-  if (spacing < 60.0) s.ego.target_speeds = {10.0, 15.0, 20.0, 25.0, 30.0};
-  s.traffic = TrafficSpec{50, spacing};
+Case fifty_vehicles(TrafficFamily family, std::size_t decision) {
+  Scenario s = traffic_family_scenario(family, 10);
   s.duration = static_cast<double>(decision + 1);
   const RobustPlanner planner(planner_options(s));
   const Episode episode = simulate(s, {}, {}, &planner);
@@ -159,11 +154,17 @@ void BM_Planner_DenseStart(benchmark::State& s) { run(s, dense_start(), false); 
 void BM_Planner_Free_OneThread(benchmark::State& s) { run(s, free_traffic(), false, 1); }
 void BM_Planner_Mid_OneThread(benchmark::State& s) { run(s, mid_traffic(), false, 1); }
 void BM_Planner_DenseStart_OneThread(benchmark::State& s) { run(s, dense_start(), false, 1); }
-void BM_Planner_Fifty85_Start(benchmark::State& s) { run(s, fifty_vehicles(85.0, 0), false); }
-void BM_Planner_Fifty85_At5s(benchmark::State& s) { run(s, fifty_vehicles(85.0, 5), false); }
-void BM_Planner_Fifty42_At5s(benchmark::State& s) { run(s, fifty_vehicles(42.0, 5), false); }
+void BM_Planner_Fifty85_Start(benchmark::State& s) {
+  run(s, fifty_vehicles(TrafficFamily::l85, 0), false);
+}
+void BM_Planner_Fifty85_At5s(benchmark::State& s) {
+  run(s, fifty_vehicles(TrafficFamily::l85, 5), false);
+}
+void BM_Planner_Fifty42_At5s(benchmark::State& s) {
+  run(s, fifty_vehicles(TrafficFamily::l42, 5), false);
+}
 void BM_Planner_Fifty85_At5s_OneThread(benchmark::State& s) {
-  run(s, fifty_vehicles(85.0, 5), false, 1);
+  run(s, fifty_vehicles(TrafficFamily::l85, 5), false, 1);
 }
 void BM_Planner_EmptyRoad(benchmark::State& s) { run(s, empty_road(), false); }
 void BM_Planner_EmptyRoad_Exhaustive(benchmark::State& s) { run(s, empty_road(), true); }

@@ -27,6 +27,7 @@
 #include <lpvbox/highway/planning/robust_planner.hpp>
 #include <lpvbox/highway/prediction/vehicle_predictor.hpp>
 #include <lpvbox/highway/traffic/scenario.hpp>
+#include <lpvbox/highway/traffic/traffic_families.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -39,32 +40,6 @@
 namespace {
 
 using namespace lpvbox::highway;
-
-struct Family {
-  std::string_view name;
-  int lanes;
-  int count;
-  double spacing;
-  bool slow_speeds;  // target speeds {10, ..., 30} instead of the default {20, 25, 30}
-};
-
-constexpr Family kFamilies[] = {{"D80", 3, 10, 80.0, false},
-                                {"D40", 3, 10, 40.0, true},
-                                {"L85", 4, 50, 85.0, false},
-                                {"L42", 4, 50, 42.0, true}};
-
-Scenario scenario_of(const Family& family, std::uint64_t seed) {
-  Scenario s;
-  s.name = std::string(family.name);
-  s.lanes = family.lanes;
-  s.seed = seed;
-  s.ego.lane = 1;
-  s.ego.x = 0.0;
-  s.ego.v = 25.0;
-  if (family.slow_speeds) s.ego.target_speeds = {10.0, 15.0, 20.0, 25.0, 30.0};
-  s.traffic = TrafficSpec{family.count, family.spacing};
-  return s;
-}
 
 struct Row {
   int episodes = 0, collided = 0, collisions = 0;
@@ -156,12 +131,12 @@ int run(int argc, char** argv) {
               "| per-mode boxes wider than a lane | first-period boxes missing the truth |\n"
               "|---|---|---|---|---|---|---|\n");
   bool found = false;
-  for (const Family& family : kFamilies) {
-    if (family_name != "all" && family_name != family.name) continue;
+  for (const TrafficFamily family : kTrafficFamilies) {
+    if (family_name != "all" && family_name != to_string(family)) continue;
     found = true;
     Row row;
     for (int s = 0; s < seeds; ++s) {
-      Scenario scenario = scenario_of(family, first + static_cast<std::uint64_t>(s));
+      Scenario scenario = traffic_family_scenario(family, first + static_cast<std::uint64_t>(s));
       scenario.bicycle_remainders = remainders == "on";
       scenario.bicycle_first_period = remainders == "first-period";
       PlannerOptions options = planner_options(scenario);
@@ -173,15 +148,18 @@ int run(int argc, char** argv) {
     }
     const double max_latency =
         row.latencies.empty() ? 0.0 : *std::max_element(row.latencies.begin(), row.latencies.end());
-    std::printf("| %s (seeds %llu-%llu) | %d/%d (%d collisions) | %lld/%lld (%.1f %%) | %.2f m/s | %.1f / %.1f ms "
-                "| %.1f %% | %lld of %lld |\n",
-                std::string(family.name).c_str(), static_cast<unsigned long long>(first),
-                static_cast<unsigned long long>(first + static_cast<std::uint64_t>(seeds) - 1), row.collided,
-                row.episodes, row.collisions, row.safe, row.decisions,
-                100.0 * static_cast<double>(row.safe) / static_cast<double>(std::max(row.decisions, 1LL)),
-                row.speed_sum / std::max(row.episodes, 1), 1e3 * median(row.latencies), 1e3 * max_latency,
-                100.0 * static_cast<double>(row.wide_mode_boxes) / static_cast<double>(std::max(row.mode_boxes, 1LL)),
-                row.outside, row.checked);
+    std::printf(
+        "| %s (seeds %llu-%llu) | %d/%d (%d collisions) | %lld/%lld (%.1f %%) | %.2f m/s | %.1f / "
+        "%.1f ms "
+        "| %.1f %% | %lld of %lld |\n",
+        std::string(to_string(family)).c_str(), static_cast<unsigned long long>(first),
+        static_cast<unsigned long long>(first + static_cast<std::uint64_t>(seeds) - 1),
+        row.collided, row.episodes, row.collisions, row.safe, row.decisions,
+        100.0 * static_cast<double>(row.safe) / static_cast<double>(std::max(row.decisions, 1LL)),
+        row.speed_sum / std::max(row.episodes, 1), 1e3 * median(row.latencies), 1e3 * max_latency,
+        100.0 * static_cast<double>(row.wide_mode_boxes) /
+            static_cast<double>(std::max(row.mode_boxes, 1LL)),
+        row.outside, row.checked);
     std::fflush(stdout);
   }
   if (!found) throw std::runtime_error("--family: " + family_name + " not in {D80, D40, L85, L42, all}");

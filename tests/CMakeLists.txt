@@ -53,6 +53,7 @@ add_executable(lpvbox_highway_tests
   highway/traffic/test_driver.cpp
   highway/traffic/test_lane_change.cpp
   highway/traffic/test_scenario_reader.cpp
+  highway/traffic/test_traffic_families.cpp
   highway/prediction/test_lateral_lyapunov.cpp
   highway/prediction/test_model_run.cpp
   highway/prediction/test_prediction_workspace.cpp

@@ -10,6 +10,7 @@ add_library(lpvbox_highway
   traffic/ego_controller.cpp
   traffic/scenario_reader.cpp
   traffic/scenarios.cpp
+  traffic/traffic_families.cpp
   prediction/lane_frames.cpp
   prediction/model_run.cpp
   prediction/lateral_piece_cache.cpp

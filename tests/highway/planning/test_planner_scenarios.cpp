@@ -14,6 +14,7 @@
 #include <lpvbox/highway/episode/simulation.hpp>
 #include <lpvbox/highway/planning/robust_planner.hpp>
 #include <lpvbox/highway/traffic/scenarios.hpp>
+#include <lpvbox/highway/traffic/traffic_families.hpp>
 
 #include <cstdint>
 #include <iostream>
@@ -165,23 +166,15 @@ TEST(PlannerScenarios, DNeverCollidesOverFiftySeeds) {
 }
 
 TEST(PlannerScenarios, TheFirstPeriodWithTheRemaindersContainsTheBicycleTruth) {
-  // Issue 19's D40 family (bench/measure_planner_families): 3 lanes, 10 vehicles 40 m apart per
-  // lane with lane changes, the ego in lane 1 at 25 m/s with target speeds 10-30 m/s. Seeds 17,
-  // 42 and 47 hold every first-period box of the LPV form that misses the nonlinear bicycle over
-  // seeds 0-49 (37 boxes: lane changes at low speed, docs/planner.md). With the remainders over
-  // the first decision period (the steps the planner executes), every such box contains the
-  // truth, and the planner, which checks those steps against them, does not collide.
+  // Issue 19's D40 family (traffic_families.hpp, bench/measure_planner_families): 3 lanes, 10
+  // vehicles 40 m apart per lane with lane changes, the ego in lane 1 at 25 m/s with target speeds
+  // 10-30 m/s. Seeds 17, 42 and 47 hold every first-period box of the LPV form that misses the
+  // nonlinear bicycle over seeds 0-49 (37 boxes: lane changes at low speed, docs/planner.md). With
+  // the remainders over the first decision period (the steps the planner executes), every such box
+  // contains the truth, and the planner, which checks those steps against them, does not collide.
   long long lpv_outside = 0;
   for (const std::uint64_t seed : {17U, 42U, 47U}) {
-    Scenario d;
-    d.name = "D40";
-    d.lanes = 3;
-    d.seed = seed;
-    d.ego.lane = 1;
-    d.ego.x = 0.0;
-    d.ego.v = 25.0;
-    d.ego.target_speeds = {10.0, 15.0, 20.0, 25.0, 30.0};
-    d.traffic = TrafficSpec{10, 40.0};
+    Scenario d = traffic_family_scenario(TrafficFamily::d40, seed);
     for (const bool first_period : {false, true}) {
       d.bicycle_first_period = first_period;
       const RobustPlanner planner(planner_options(d));

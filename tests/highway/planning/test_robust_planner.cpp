@@ -14,6 +14,7 @@
 #include <lpvbox/highway/planning/robust_planner.hpp>
 #include <lpvbox/highway/prediction/vehicle_predictor.hpp>
 #include <lpvbox/highway/traffic/scenarios.hpp>
+#include <lpvbox/highway/traffic/traffic_families.hpp>
 
 #include "../snapshot_builders.hpp"
 
@@ -291,13 +292,7 @@ void expect_same_decision(const PlanDecision& a, const PlanDecision& b) {
 /// Issue 19's densest family: 4 lanes, 50 vehicles 42 m apart per lane, the ego at 25 m/s in
 /// lane 1 with the target speeds {10, ..., 30}.
 Scenario fifty_at_42_metres(std::uint64_t seed) {
-  Scenario s;
-  s.lanes = 4;
-  s.seed = seed;
-  s.ego.v = 25.0;
-  s.ego.target_speeds = {10.0, 15.0, 20.0, 25.0, 30.0};
-  s.traffic = TrafficSpec{50, 42.0};
-  return s;
+  return traffic_family_scenario(TrafficFamily::l42, seed);
 }
 
 TEST(RobustPlanner, PruningIsExactWithFiftyVehicles) {
