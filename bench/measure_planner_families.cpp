@@ -7,6 +7,7 @@
 ///                            [--right-lane-reward R]  (PlannerOptions::right_lane_reward, 0.1)
 ///                            [--remainders on|first-period|off]  (Scenario::bicycle_remainders,
 ///                                                                Scenario::bicycle_first_period)
+///                            [--uncertainty-scale S]  (see below; 1: the spec's Pi and omega)
 ///
 /// Families (20 s episodes, the ego in lane 1 at x = 0 and 25 m/s, random traffic ahead with
 /// lane changes, `traffic` spacing as spec/highway.md, the novel predictor, lane model `model`):
@@ -19,6 +20,17 @@
 /// the family), the share of per-mode boxes (the modes of a vehicle with several, else its box)
 /// whose y is wider than a lane, and the boxes of the first decision period (k <= 15, the steps
 /// the ego follows the plan the prediction assumed) that miss the truth.
+///
+/// Two reference columns from the truth, independent of the predictor, for the density-1 speed
+/// target (docs/planner.md "What limits the ego's speed at density 1"):
+/// - traffic near the ego: the mean speed of the others within 50 m behind to 150 m ahead of the
+///   ego, averaged over the steps;
+/// - best lane's flow: per step, the fastest lane's slowest vehicle within 150 m ahead of the ego
+///   (by target lane; a lane with none counts as the ego's top target speed), averaged over the
+///   steps: what an ego that always sat in the best lane behind its slowest vehicle would drive.
+/// `--uncertainty-scale S` scales the half-widths of the planner's Pi (theta1..theta3, about their
+/// centres) and omega_x, omega_y by S: S < 1 is *unsound* (the drivers' true theta are drawn in
+/// the spec's Pi), a reference for what narrower uncertainty would buy, not a mode of the planner.
 
 #include <lpvbox/highway/episode/containment.hpp>
 #include <lpvbox/highway/episode/episode_metrics.hpp>
@@ -30,6 +42,7 @@
 #include <lpvbox/highway/traffic/traffic_families.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -48,10 +61,49 @@ struct Row {
   std::vector<double> latencies;
   long long mode_boxes = 0, wide_mode_boxes = 0;
   long long checked = 0, outside = 0;
+  double traffic_speed_sum = 0.0, best_lane_flow_sum = 0.0;
 };
 
-void add_episode(const Episode& episode, std::uint64_t seed, Row& row) {
+/// The two reference speeds of the header, for one episode: {traffic near the ego, best lane's
+/// flow}.
+std::array<double, 2> reference_speeds(const Episode& episode, double top_speed) {
+  constexpr double behind = 50.0, ahead = 150.0;
+  double near_sum = 0.0, flow_sum = 0.0;
+  long long near_steps = 0;
+  std::vector<double> slowest(static_cast<std::size_t>(episode.lanes));
+  for (std::size_t s = 0; s + 1 < episode.states.size(); ++s) {
+    const std::vector<VehicleState>& z = episode.states[s];
+    const double ego_x = z[0].x;  // the ego is vehicle 0
+    double sum = 0.0;
+    int count = 0;
+    std::fill(slowest.begin(), slowest.end(), top_speed);
+    for (std::size_t v = 1; v < z.size(); ++v) {
+      const double dx = z[v].x - ego_x;
+      if (dx > -behind && dx < ahead) {
+        sum += z[v].v;
+        ++count;
+      }
+      const int lane = episode.target_lanes[s][v];
+      if (dx > 0.0 && dx < ahead && lane >= 0 && lane < episode.lanes)
+        slowest[static_cast<std::size_t>(lane)] =
+            std::min(slowest[static_cast<std::size_t>(lane)], z[v].v);
+    }
+    if (count > 0) {
+      near_sum += sum / count;
+      ++near_steps;
+    }
+    flow_sum += *std::max_element(slowest.begin(), slowest.end());
+  }
+  const auto steps = static_cast<double>(std::max<std::size_t>(episode.states.size(), 2) - 1);
+  return {near_steps > 0 ? near_sum / static_cast<double>(near_steps) : top_speed,
+          flow_sum / steps};
+}
+
+void add_episode(const Episode& episode, std::uint64_t seed, double top_speed, Row& row) {
   const EpisodeMetrics metrics = episode_metrics(episode);
+  const std::array<double, 2> reference = reference_speeds(episode, top_speed);
+  row.traffic_speed_sum += reference[0];
+  row.best_lane_flow_sum += reference[1];
   ++row.episodes;
   row.collided += metrics.collisions > 0 ? 1 : 0;
   row.collisions += metrics.collisions;
@@ -93,6 +145,17 @@ void add_episode(const Episode& episode, std::uint64_t seed, Row& row) {
   }
 }
 
+/// Pi's theta1..theta3 and omega_x, omega_y with their half-widths scaled by `scale` about
+/// their centres (the header's --uncertainty-scale).
+void narrow(HighwayPredictionOptions& prediction, double scale) {
+  for (Bounds* b : {&prediction.theta.theta1, &prediction.theta.theta2, &prediction.theta.theta3}) {
+    const double centre = 0.5 * ((*b)[0] + (*b)[1]), half = 0.5 * ((*b)[1] - (*b)[0]) * scale;
+    *b = {centre - half, centre + half};
+  }
+  prediction.omega_x *= scale;
+  prediction.omega_y *= scale;
+}
+
 double median(std::vector<double> values) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
@@ -106,6 +169,7 @@ int run(int argc, char** argv) {
   std::uint64_t first = 0;
   std::string family_name = "all";
   std::string remainders = "off";
+  double uncertainty_scale = 1.0;
   for (int i = 1; i < argc; ++i) {
     const std::string_view arg = argv[i];
     const auto value = [&]() -> std::string {
@@ -117,19 +181,28 @@ int run(int argc, char** argv) {
     else if (arg == "--family") family_name = value();
     else if (arg == "--threads") threads = std::stoi(value());
     else if (arg == "--right-lane-reward") right_lane_reward = std::stod(value());
-    else if (arg == "--remainders") {
+    else if (arg == "--uncertainty-scale") {
+      uncertainty_scale = std::stod(value());
+      if (!(uncertainty_scale > 0.0 && uncertainty_scale <= 1.0))
+        throw std::runtime_error("--uncertainty-scale: expected a number in (0, 1], got " +
+                                 std::to_string(uncertainty_scale));
+    } else if (arg == "--remainders") {
       remainders = value();
       if (remainders != "on" && remainders != "off" && remainders != "first-period")
         throw std::runtime_error("--remainders: expected on, first-period or off, got " +
                                  remainders);
     } else
-      throw std::runtime_error(
-          "unknown option " + std::string(arg) +
-          " (expected --seeds, --first-seed, --family, --threads, --right-lane-reward)");
+      throw std::runtime_error("unknown option " + std::string(arg) +
+                               " (expected --seeds, --first-seed, --family, --threads, "
+                               "--right-lane-reward, --remainders, "
+                               "--uncertainty-scale)");
   }
-  std::printf("| family | episodes with a collision | safe decisions | ego mean speed | latency median / max "
-              "| per-mode boxes wider than a lane | first-period boxes missing the truth |\n"
-              "|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| family | episodes with a collision | safe decisions | ego mean speed | latency median / "
+      "max "
+      "| per-mode boxes wider than a lane | first-period boxes missing the truth "
+      "| traffic near the ego | best lane's flow |\n"
+      "|---|---|---|---|---|---|---|---|---|\n");
   bool found = false;
   for (const TrafficFamily family : kTrafficFamilies) {
     if (family_name != "all" && family_name != to_string(family)) continue;
@@ -142,16 +215,18 @@ int run(int argc, char** argv) {
       PlannerOptions options = planner_options(scenario);
       options.threads = threads;
       options.right_lane_reward = right_lane_reward;
+      if (uncertainty_scale != 1.0) narrow(options.prediction, uncertainty_scale);
       const RobustPlanner planner(options);
       const PredictionCallback callback = make_prediction_callback(scenario);
-      add_episode(simulate(scenario, callback, {}, &planner), scenario.seed, row);
+      add_episode(simulate(scenario, callback, {}, &planner), scenario.seed,
+                  scenario.ego.target_speeds.back(), row);
     }
     const double max_latency =
         row.latencies.empty() ? 0.0 : *std::max_element(row.latencies.begin(), row.latencies.end());
     std::printf(
         "| %s (seeds %llu-%llu) | %d/%d (%d collisions) | %lld/%lld (%.1f %%) | %.2f m/s | %.1f / "
         "%.1f ms "
-        "| %.1f %% | %lld of %lld |\n",
+        "| %.1f %% | %lld of %lld | %.2f m/s | %.2f m/s |\n",
         std::string(to_string(family)).c_str(), static_cast<unsigned long long>(first),
         static_cast<unsigned long long>(first + static_cast<std::uint64_t>(seeds) - 1),
         row.collided, row.episodes, row.collisions, row.safe, row.decisions,
@@ -159,7 +234,8 @@ int run(int argc, char** argv) {
         row.speed_sum / std::max(row.episodes, 1), 1e3 * median(row.latencies), 1e3 * max_latency,
         100.0 * static_cast<double>(row.wide_mode_boxes) /
             static_cast<double>(std::max(row.mode_boxes, 1LL)),
-        row.outside, row.checked);
+        row.outside, row.checked, row.traffic_speed_sum / std::max(row.episodes, 1),
+        row.best_lane_flow_sum / std::max(row.episodes, 1));
     std::fflush(stdout);
   }
   if (!found) throw std::runtime_error("--family: " + family_name + " not in {D80, D40, L85, L42, all}");
