@@ -5,8 +5,7 @@
 ///
 ///   measure_planner_families [--seeds N] [--first-seed S] [--family NAME|all] [--threads T]
 ///                            [--right-lane-reward R]  (PlannerOptions::right_lane_reward, 0.1)
-///                            [--remainders on|first-period|off]  (Scenario::bicycle_remainders,
-///                                                                Scenario::bicycle_first_period)
+///                            [--remainders on|first-period|off]  (Scenario::remainders)
 ///                            [--uncertainty-scale S]  (see below; 1: the spec's Pi and omega)
 ///
 /// Families (20 s episodes, the ego in lane 1 at x = 0 and 25 m/s, random traffic ahead with
@@ -46,6 +45,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -168,7 +168,7 @@ int run(int argc, char** argv) {
   double right_lane_reward = PlannerOptions{}.right_lane_reward;
   std::uint64_t first = 0;
   std::string family_name = "all";
-  std::string remainders = "off";
+  BicycleRemainders remainders = BicycleRemainders::off;
   double uncertainty_scale = 1.0;
   for (int i = 1; i < argc; ++i) {
     const std::string_view arg = argv[i];
@@ -187,10 +187,11 @@ int run(int argc, char** argv) {
         throw std::runtime_error("--uncertainty-scale: expected a number in (0, 1], got " +
                                  std::to_string(uncertainty_scale));
     } else if (arg == "--remainders") {
-      remainders = value();
-      if (remainders != "on" && remainders != "off" && remainders != "first-period")
-        throw std::runtime_error("--remainders: expected on, first-period or off, got " +
-                                 remainders);
+      const std::string name = value();
+      const std::optional<BicycleRemainders> named = bicycle_remainders_from_string(name);
+      if (!named)
+        throw std::runtime_error("--remainders: expected on, first-period or off, got " + name);
+      remainders = *named;
     } else
       throw std::runtime_error("unknown option " + std::string(arg) +
                                " (expected --seeds, --first-seed, --family, --threads, "
@@ -210,8 +211,7 @@ int run(int argc, char** argv) {
     Row row;
     for (int s = 0; s < seeds; ++s) {
       Scenario scenario = traffic_family_scenario(family, first + static_cast<std::uint64_t>(s));
-      scenario.bicycle_remainders = remainders == "on";
-      scenario.bicycle_first_period = remainders == "first-period";
+      scenario.remainders = remainders;
       PlannerOptions options = planner_options(scenario);
       options.threads = threads;
       options.right_lane_reward = right_lane_reward;

@@ -63,8 +63,7 @@ highway::Scenario scenario_with_overrides(const HighwayArguments& args) {
   if (args.given("--lane-model")) scenario.lane_model = *highway::lane_model_from_string(args.lane_model);
   if (args.given("--seed")) scenario.seed = args.seed;
   // CLI::IsMember: "on", "first-period" or "off".
-  scenario.bicycle_remainders = args.remainders == "on";
-  scenario.bicycle_first_period = args.remainders == "first-period";
+  scenario.remainders = *highway::bicycle_remainders_from_string(args.remainders);
   if (args.given("--horizon")) {
     // The limits of the scenario file's "horizon" (scenario_reader.cpp).
     const auto steps = highway::whole_steps(args.horizon, scenario.dt);

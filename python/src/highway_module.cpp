@@ -87,16 +87,16 @@ hw::Scenario with_overrides(
     std::optional<long long> seed, const std::optional<std::string>& lane_model,
     const std::optional<std::variant<bool, std::string>>& remainders = std::nullopt) {
   if (predictor) scenario.predictor = method_named(*predictor, "predictor");
-  if (remainders) {  // as --remainders on|first-period|off
+  if (remainders) {  // as --remainders on|first-period|off; True and False for on and off
     if (const bool* on = std::get_if<bool>(&*remainders)) {
-      scenario.bicycle_remainders = *on;
-      scenario.bicycle_first_period = false;
-    } else if (std::get<std::string>(*remainders) == "first-period") {
-      scenario.bicycle_remainders = false;
-      scenario.bicycle_first_period = true;
+      scenario.remainders = *on ? hw::BicycleRemainders::on : hw::BicycleRemainders::off;
+    } else if (const auto named =
+                   hw::bicycle_remainders_from_string(std::get<std::string>(*remainders))) {
+      scenario.remainders = *named;
     } else {
-      throw lpvbox::InputError("remainders: expected True, False or \"first-period\", got \"" +
-                               std::get<std::string>(*remainders) + "\"");
+      throw lpvbox::InputError(
+          "remainders: expected True, False, \"off\", \"first-period\" or \"on\", got \"" +
+          std::get<std::string>(*remainders) + "\"");
     }
   }
   if (lane_model) scenario.lane_model = lane_model_named(*lane_model, "lane_model");
@@ -363,8 +363,11 @@ PYBIND11_MODULE(_highway, m) {
             s.seed = static_cast<std::uint64_t>(seed);
           })
       .def_readonly("theta_constant", &hw::Scenario::theta_constant)
-      .def_readonly("bicycle_remainders", &hw::Scenario::bicycle_remainders)
-      .def_readonly("bicycle_first_period", &hw::Scenario::bicycle_first_period)
+      .def_property_readonly(
+          "remainders",
+          [](const hw::Scenario& s) { return std::string(hw::to_string(s.remainders)); },
+          "The steps whose boxes bound the nonlinear bicycle: \"off\", \"first-period\" or \"on\" "
+          "(simulate's remainders=).")
       .def_property_readonly("ego_target_speeds",
                              [](const hw::Scenario& s) { return s.ego.target_speeds; })
       .def("__eq__", [](const hw::Scenario& a, const hw::Scenario& b) { return a == b; })
@@ -689,10 +692,11 @@ PYBIND11_MODULE(_highway, m) {
           "(the scenario's actions) or \"robust\"; predictor, seed and lane_model override the "
           "scenario's (None: keep); planner_threads the robust planner's threads (None: its "
           "default, as the command line; the decisions are the same for any count, the "
-          "latencies are not); remainders=True as `--remainders on` (the boxes contain the "
-          "nonlinear bicycle), \"first-period\" as `--remainders first-period` (the boxes of "
-          "each prediction's first decision period do, and the robust planner checks those "
-          "steps against them), None: the scenario's, off. Returns an Episode with its metrics "
+          "latencies are not); remainders \"on\" (or True) as `--remainders on` (the boxes "
+          "contain the nonlinear bicycle), \"first-period\" as `--remainders first-period` (the "
+          "boxes of each prediction's first decision period do, and the robust planner checks "
+          "those steps against them), \"off\" (or False) the LPV form, None: the scenario's "
+          "(Scenario.remainders, off). Returns an Episode with its metrics "
           "and containment check.")
           .c_str());
 

@@ -178,13 +178,16 @@ def test_first_period_remainders_contain_the_bicycle_the_planner_executes():
     # boxes (the only ones checked with a planner) leave the bicycle in the LPV form, not with
     # the remainders over each prediction's first decision period (issue 19).
     scenario = highway.load_scenario(SCENARIOS / "E.json")
-    assert scenario.bicycle_first_period is False
+    assert scenario.remainders == "off"
     lpv = highway.simulate(scenario, planner="robust", seed=342)
     first = highway.simulate(scenario, planner="robust", seed=342, remainders="first-period")
     assert lpv.containment["outside"] > 0  # the seed is a sharp test
     assert first.containment["checked"] > 0 and first.containment["outside"] == 0
     assert first.metrics["collisions"] == 0
-    with pytest.raises(ValueError, match=r'^remainders: expected True, False or "first-period", got "later"$'):
+    with pytest.raises(
+        ValueError,
+        match=r'^remainders: expected True, False, "off", "first-period" or "on", got "later"$',
+    ):
         highway.simulate(scenario, seed=342, remainders="later")
 
 
@@ -192,7 +195,7 @@ def test_remainders_contain_the_bicycle_where_its_lpv_form_does_not():
     # As tests/cli/test_highway_cli.sh: E at seed 342 leaves some of its LPV form's boxes, and
     # with the remainders (issue 20) every box contains the nonlinear bicycle.
     scenario = highway.load_scenario(SCENARIOS / "E.json")
-    assert scenario.bicycle_remainders is False
+    assert scenario.remainders == "off"
     lpv = highway.simulate(scenario, seed=342)
     bicycle = highway.simulate(scenario, seed=342, remainders=True)
     assert lpv.containment["outside"] > 0  # the seed is a sharp test

@@ -17,8 +17,8 @@ HighwayPredictionOptions prediction_options(const Scenario& scenario) {
   options.time_gap = kTimeGap;
   options.decision_period = 1.0;  // simulation.hpp: decisions every 1 s
   options.ego_max_acceleration = kMaxAcceleration;
-  options.bicycle_remainders = scenario.bicycle_remainders;
-  if (scenario.bicycle_first_period && !scenario.bicycle_remainders)
+  options.bicycle_remainders = scenario.remainders == BicycleRemainders::on;
+  if (scenario.remainders == BicycleRemainders::first_period)
     options.bicycle_period = std::min(options.decision_period, options.horizon);
   return options;
 }

@@ -51,6 +51,26 @@ std::optional<LaneModel> lane_model_from_string(std::string_view name) {
   return std::nullopt;
 }
 
+std::string_view to_string(BicycleRemainders remainders) {
+  switch (remainders) {
+    case BicycleRemainders::off:
+      return "off";
+    case BicycleRemainders::first_period:
+      return "first-period";
+    case BicycleRemainders::on:
+      return "on";
+  }
+  LPVBOX_DEMAND(false);
+  return {};
+}
+
+std::optional<BicycleRemainders> bicycle_remainders_from_string(std::string_view name) {
+  for (const auto remainders :
+       {BicycleRemainders::off, BicycleRemainders::first_period, BicycleRemainders::on})
+    if (to_string(remainders) == name) return remainders;
+  return std::nullopt;
+}
+
 std::optional<long long> whole_steps(double seconds, double dt) {
   if (!(seconds > 0.0) || !(dt > 0.0) || !std::isfinite(seconds / dt)) return std::nullopt;
   const double ratio = seconds / dt;

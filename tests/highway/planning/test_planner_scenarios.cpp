@@ -176,7 +176,7 @@ TEST(PlannerScenarios, TheFirstPeriodWithTheRemaindersContainsTheBicycleTruth) {
   for (const std::uint64_t seed : {17U, 42U, 47U}) {
     Scenario d = traffic_family_scenario(TrafficFamily::d40, seed);
     for (const bool first_period : {false, true}) {
-      d.bicycle_first_period = first_period;
+      d.remainders = first_period ? BicycleRemainders::first_period : BicycleRemainders::off;
       const RobustPlanner planner(planner_options(d));
       const Episode episode = simulate(d, make_prediction_callback(d), {}, &planner);
       const ContainmentReport report = check_containment(episode);  // k <= one period

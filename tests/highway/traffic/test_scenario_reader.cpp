@@ -75,6 +75,7 @@ TEST(ScenarioReader, DefaultsOfTheSpec) {
   EXPECT_DOUBLE_EQ(s.dt, 1.0 / 15.0);
   EXPECT_EQ(s.predictor, Method::novel);
   EXPECT_EQ(s.lane_model, LaneModel::model);
+  EXPECT_EQ(s.remainders, BicycleRemainders::off);  // not a field of the file
   EXPECT_TRUE(s.vehicles.empty());
   EXPECT_FALSE(s.traffic.has_value());
   // v0 defaults to v, theta to a draw, lane changes off.
@@ -84,6 +85,17 @@ TEST(ScenarioReader, DefaultsOfTheSpec) {
   EXPECT_DOUBLE_EQ(t.vehicles[0].v0, 21.0);
   EXPECT_FALSE(t.vehicles[0].theta.has_value());
   EXPECT_FALSE(t.vehicles[0].lane_changes);
+}
+
+TEST(ScenarioReader, TheRemaindersAreNamedAsTheCommandLineNamesThem) {
+  // As lpvbox highway --remainders off|first-period|on names them
+  // (apps/lpvbox/highway_command.cpp).
+  EXPECT_EQ(bicycle_remainders_from_string("off"), BicycleRemainders::off);
+  EXPECT_EQ(bicycle_remainders_from_string("first-period"), BicycleRemainders::first_period);
+  EXPECT_EQ(bicycle_remainders_from_string("on"), BicycleRemainders::on);
+  EXPECT_EQ(bicycle_remainders_from_string("first_period"), std::nullopt);
+  EXPECT_EQ(bicycle_remainders_from_string("On"), std::nullopt);
+  EXPECT_EQ(to_string(BicycleRemainders::first_period), "first-period");
 }
 
 TEST(ScenarioReader, UnknownKeysAreErrors) {

@@ -26,6 +26,19 @@ namespace lpvbox::highway {
 [[nodiscard]] std::optional<Method> method_from_string(std::string_view name);
 [[nodiscard]] std::optional<LaneModel> lane_model_from_string(std::string_view name);
 
+/// Whether a scenario's predictions bound the nonlinear bicycle, not only its LPV form
+/// (docs/highway.md, "The remainders of the nonlinear bicycle"): on which steps the boxes take
+/// the bicycle's remainders (HighwayPredictionOptions::bicycle_remainders and bicycle_period).
+enum class BicycleRemainders {
+  off,           ///< none: every box contains the LPV form
+  first_period,  ///< each prediction's first decision period; the LPV form after it
+  on,            ///< the whole horizon
+};
+/// "off", "first-period", "on" (as `lpvbox highway --remainders`).
+[[nodiscard]] std::string_view to_string(BicycleRemainders remainders);
+[[nodiscard]] std::optional<BicycleRemainders> bicycle_remainders_from_string(
+    std::string_view name);
+
 /// The ego vehicle: where it starts, its script and its target speeds. actions[k] is taken at
 /// the decision time t = k s (k = 0, 1, ...); after the script, IDLE.
 struct EgoSpec {
@@ -74,17 +87,12 @@ struct Scenario {
   /// The drivers' theta is constant in time. lpvbox's true drivers always keep theta constant;
   /// false forbids the predictor to assume it (no subdivision).
   bool theta_constant = true;
-  /// The predictions take the nonlinear bicycle's remainders as inputs
-  /// (HighwayPredictionOptions::bicycle_remainders): their boxes then contain the nonlinear
-  /// bicycle, not only its LPV form. Not a field of the scenario file (spec/highway.md defines
-  /// none); `lpvbox highway --remainders on` sets it.
-  bool bicycle_remainders = false;
-  /// With bicycle_remainders off: the boxes of each prediction's first decision period take the
-  /// remainders (HighwayPredictionOptions::bicycle_period), so that they contain the nonlinear
-  /// bicycle, the later ones its LPV form; the robust planner checks those steps, which it
-  /// executes, against them. Not a field of the scenario file; `lpvbox highway --remainders
-  /// first-period` sets it.
-  bool bicycle_first_period = false;
+  /// The steps whose boxes take the nonlinear bicycle's remainders as inputs, so that they
+  /// contain the nonlinear bicycle, not only its LPV form. With `first_period` the robust
+  /// planner checks the steps it executes before it decides again against those boxes. Not a
+  /// field of the scenario file (spec/highway.md defines none); `lpvbox highway --remainders`
+  /// sets it.
+  BicycleRemainders remainders = BicycleRemainders::off;
   EgoSpec ego;
   std::vector<VehicleSpec> vehicles;
   std::optional<TrafficSpec> traffic;
