@@ -176,14 +176,16 @@ def test_planner_threads_change_nothing_but_latency():
 def test_first_period_remainders_contain_the_bicycle_the_planner_executes():
     # As tests/cli/test_highway_cli.sh: E at seed 342 with the robust planner, whose first-period
     # boxes (the only ones checked with a planner) leave the bicycle in the LPV form, not with
-    # the remainders over each prediction's first decision period (issue 19).
+    # the remainders over each prediction's first decision period (issue 19). (Not a test of
+    # collisions: from t = 2 s every plan is unsafe there, the ego's lowest target speed being
+    # 10 m/s behind a vehicle weaving at 3-4 m/s, and the episode collides with the LPV form too;
+    # test_planner_scenarios.cpp has the seeds where the planner must not collide.)
     scenario = highway.load_scenario(SCENARIOS / "E.json")
     assert scenario.remainders == "off"
     lpv = highway.simulate(scenario, planner="robust", seed=342)
     first = highway.simulate(scenario, planner="robust", seed=342, remainders="first-period")
     assert lpv.containment["outside"] > 0  # the seed is a sharp test
     assert first.containment["checked"] > 0 and first.containment["outside"] == 0
-    assert first.metrics["collisions"] == 0
     with pytest.raises(
         ValueError,
         match=r'^remainders: expected True, False, "off", "first-period" or "on", got "later"$',

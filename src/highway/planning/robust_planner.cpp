@@ -94,6 +94,10 @@ struct Candidate {
   int crash_level = 0;  ///< j_c in 1..depth, depth + 1 when safe
   long long crash_step = 0;  ///< k_c in 1..K, the first step that may overlap; K + 1 when safe
   long long contact = 0;     ///< the steps of [k_c, k_c + D) that may overlap (0 when safe)
+  /// The steps k >= k_c at which a vehicle's box starts to overlap the plan (overlap at k, not
+  /// at k - 1), over every vehicle, ascending; made only for plans that tie on (k_c, contact).
+  std::vector<long long> onsets;
+  bool onsets_made = false;
   std::size_t first = 0;     ///< its first action's index among the distinct ones
   double value = 0.0;
   std::optional<ConstrainingBox> constraint;
@@ -101,11 +105,29 @@ struct Candidate {
   std::optional<DeferredPrediction> prediction;
 };
 
-/// (k_c, contact steps, V) lexicographically (a later first contact, then fewer steps of
-/// contact, then a higher value); a tie is no improvement (the earlier candidate stays).
+/// What an overlap test does with a vehicle whose lateral rows are deferred (its box has any y).
+enum class Pending {
+  complete,  ///< make its rows, then test
+  skip,      ///< no overlap
+  any_lane,  ///< test its box as it is, any y
+};
+
+/// +1 when onsets `a` rank above `b` (at the first difference the later step, or no more
+/// onsets where b has one), -1 below, 0 when equal.
+int compare_onsets(const std::vector<long long>& a, const std::vector<long long>& b) {
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+    if (a[i] != b[i]) return a[i] > b[i] ? 1 : -1;
+  return a.size() == b.size() ? 0 : (a.size() < b.size() ? 1 : -1);
+}
+
+/// (k_c, contact steps, onsets, V) lexicographically (a later first contact, then fewer steps
+/// of contact, then later or fewer onsets, then a higher value); a tie is no improvement (the
+/// earlier candidate stays). The onsets must be made when the first two tie (rank()).
 bool better(const Candidate& a, const Candidate& b) {
   if (a.crash_step != b.crash_step) return a.crash_step > b.crash_step;
   if (a.contact != b.contact) return a.contact < b.contact;
+  LPVBOX_DEMAND(a.onsets_made && b.onsets_made);
+  if (const int c = compare_onsets(a.onsets, b.onsets); c != 0) return c > 0;
   return a.value > b.value;
 }
 
@@ -456,36 +478,42 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
   // pending vehicle is completed when its box, any y, may overlap: its completed boxes are
   // within, so the result is that of the complete prediction.
   const double reach = overlap_reach(o.margin);
-  const auto overlaps_at = [&](const TrafficPrediction& p, const Candidate& c, long long k,
-                               std::optional<ConstrainingBox>* constraint,
-                               DeferredPrediction* deferred, bool complete = true) {
+  // Vehicle i's box (its first mode) that the plan may overlap at step k, null when none.
+  const auto vehicle_overlaps = [&](const TrafficPrediction& p, std::size_t i, const Candidate& c,
+                                    long long k, DeferredPrediction* deferred,
+                                    Pending pending) -> const StateBox* {
     const auto ku = static_cast<std::size_t>(k);
     const TrafficPrediction* q = &p;
     if (k <= period_steps) {
       q = &period_predictions[c.first];
       deferred = nullptr;
     }
-    for (std::size_t i = 0; i < q->boxes.size(); ++i) {
-      if (q->boxes[i].empty()) continue;
-      if (!may_overlap(c.plan.states[ku], q->boxes[i][ku], o.margin)) continue;
-      if (deferred != nullptr && deferred->pending(i)) {
-        if (!complete) continue;
-        deferred->complete(i);
-        if (!may_overlap(c.plan.states[ku], q->boxes[i][ku], o.margin)) continue;
-      }
-      // The worst case is the union of the modes (spec/highway.md), not their hull: the
-      // first mode that may overlap is the constraint; none: this vehicle is no constraint.
-      const StateBox* box = &q->boxes[i][ku];
-      if (const std::vector<PredictedMode>& modes = modes_of(*q, i); !modes.empty()) {
-        box = nullptr;
-        for (const PredictedMode& mode : modes) {
-          if (!may_overlap(c.plan.states[ku], mode.boxes[ku], o.margin)) continue;
-          box = &mode.boxes[ku];
-          break;
-        }
-        if (box == nullptr) continue;
-      }
-      if (constraint != nullptr) *constraint = ConstrainingBox{c.sequence, q->ids[i], k, *box};
+    if (q->boxes[i].empty()) return nullptr;
+    if (!may_overlap(c.plan.states[ku], q->boxes[i][ku], o.margin)) return nullptr;
+    if (deferred != nullptr && deferred->pending(i)) {
+      if (pending == Pending::any_lane) return &q->boxes[i][ku];
+      if (pending == Pending::skip) return nullptr;
+      deferred->complete(i);
+      if (!may_overlap(c.plan.states[ku], q->boxes[i][ku], o.margin)) return nullptr;
+    }
+    // The worst case is the union of the modes (spec/highway.md), not their hull: the first
+    // mode that may overlap is the constraint; none: this vehicle is no constraint.
+    if (const std::vector<PredictedMode>& modes = modes_of(*q, i); !modes.empty()) {
+      for (const PredictedMode& mode : modes)
+        if (may_overlap(c.plan.states[ku], mode.boxes[ku], o.margin)) return &mode.boxes[ku];
+      return nullptr;
+    }
+    return &q->boxes[i][ku];
+  };
+  const auto overlaps_at = [&](const TrafficPrediction& p, const Candidate& c, long long k,
+                               std::optional<ConstrainingBox>* constraint,
+                               DeferredPrediction* deferred, bool complete = true) {
+    const TrafficPrediction& q = k <= period_steps ? period_predictions[c.first] : p;
+    for (std::size_t i = 0; i < q.boxes.size(); ++i) {
+      const StateBox* box =
+          vehicle_overlaps(p, i, c, k, deferred, complete ? Pending::complete : Pending::skip);
+      if (box == nullptr) continue;
+      if (constraint != nullptr) *constraint = ConstrainingBox{c.sequence, q.ids[i], k, *box};
       return true;
     }
     return false;
@@ -513,6 +541,42 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
     for (long long k = crash; k <= std::min(steps, crash + per_decision - 1); ++k)
       count += overlaps_at(p, c, k, nullptr, deferred, false) ? 1 : 0;
     return count;
+  };
+  // The onsets of plan c from `crash` on (Candidate::onsets), over every vehicle. When every
+  // plan may touch a box early (a wide box of the first period, a vehicle beside the ego), the
+  // plans tie on (k_c, contact) and V = -1; the onsets then prefer the one that adds no later
+  // contact (it brakes behind the slower vehicle ahead rather than holding its speed into it).
+  // A vehicle whose lateral rows were not needed for the crash step counts at its x box in any
+  // lane, without completing it: a ranking, a function of the plan (which rows are made is),
+  // that includes the independent vehicles' onsets (surely_worse's bound); completing them
+  // gave the same decisions in the four families at up to twice the latency.
+  const auto onsets_of = [&](const TrafficPrediction& p, const Candidate& c, long long crash,
+                             DeferredPrediction* deferred = nullptr) {
+    std::vector<long long> out;
+    for (std::size_t i = 0; i < p.boxes.size(); ++i) {
+      bool before = false;
+      for (long long k = crash; k <= steps; ++k) {
+        const bool now = vehicle_overlaps(p, i, c, k, deferred, Pending::any_lane) != nullptr;
+        if (now && !before) out.push_back(k);
+        before = now;
+      }
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  const auto make_onsets = [&](Candidate& c) {
+    if (c.onsets_made) return;
+    if (c.crash_step <= steps)
+      c.onsets = onsets_of(c.prediction->prediction(), c, c.crash_step, &*c.prediction);
+    c.onsets_made = true;
+  };
+  // better(a, b), with the onsets made where it needs them.
+  const auto rank = [&](Candidate& a, Candidate& b) {
+    if (a.crash_step == b.crash_step && a.contact == b.contact) {
+      make_onsets(a);
+      make_onsets(b);
+    }
+    return better(a, b);
   };
   // The crash level of a crash step, and the plan's value with it.
   const auto level_of_step = [&](long long k) {
@@ -552,7 +616,7 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
   // (nor against a later best, which ties only from before the best).
   const auto surely_worse = [&](std::size_t c, std::size_t best) {
     const Candidate& plan = candidates[c];
-    const Candidate& incumbent = candidates[best];
+    Candidate& incumbent = candidates[best];
     const TrafficPrediction independent = predictor.predict_independent(plan.plan, reach);
     const long long k = crash_of(independent, plan, nullptr);
     if (k > steps) return false;
@@ -560,6 +624,11 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
     // At k_b the plan touches at least on the steps the independent vehicles do.
     const long long contact = contact_of(independent, plan, k);
     if (contact != incumbent.contact) return contact > incumbent.contact;
+    // The plan's onsets include the independent vehicles' (their boxes are its own), so they
+    // rank at most as theirs.
+    make_onsets(incumbent);
+    if (const int d = compare_onsets(onsets_of(independent, plan, k), incumbent.onsets); d != 0)
+      return d < 0;
     const double value = value_with(plan, level_of_step(k));
     return incumbent.value > value || (incumbent.value == value && c > best);
   };
@@ -607,8 +676,8 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
         continue;  // it cannot become the best: not predicted
       evaluate(c);
       // Ties: the earlier plan (depth first in preference order).
-      if (!best || better(candidates[c], candidates[*best]) ||
-          (!better(candidates[*best], candidates[c]) && c < *best))
+      if (!best || rank(candidates[c], candidates[*best]) ||
+          (!rank(candidates[*best], candidates[c]) && c < *best))
         best = c;
       if (!o.exhaustive && candidates[c].crash_level > o.depth) break;
       if (++unsafe == kUnsafeBeforeHelp) shared.mark_hot(r);
@@ -634,7 +703,7 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
   std::optional<MetaAction> chosen;
   for (const MetaAction action : kPreference) {
     if (!chosen ||
-        better(candidates[best_of[index_of(action)]], candidates[best_of[index_of(*chosen)]]))
+        rank(candidates[best_of[index_of(action)]], candidates[best_of[index_of(*chosen)]]))
       chosen = action;
   }
   for (std::size_t a = 0; a < decision.action_values.size(); ++a) {

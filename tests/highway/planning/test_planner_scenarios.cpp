@@ -193,6 +193,26 @@ TEST(PlannerScenarios, TheFirstPeriodWithTheRemaindersContainsTheBicycleTruth) {
   EXPECT_GT(lpv_outside, 0) << "the seeds must show the LPV form's misses";
 }
 
+TEST(PlannerScenarios, WhenEveryPlanMayTouchAWideBoxTheOnsetsAfterItDecide) {
+  // With the remainders over the first decision period, a slow vehicle whose speed box is wide
+  // takes the interval sweep there, whose box covers the lanes beside it. D40 seed 32: the ego at
+  // 21 m/s, 23 m behind a vehicle of its lane at 11.5 m/s; L42 seed 12: the ego passes such a
+  // vehicle of the next lane while one of its own lane, ahead, is slower. Every plan may touch
+  // the wide box within the period, at the same step and for as many steps (V = -1 for all), so
+  // the tie went to IDLE, which held its speed into the slower vehicle ahead (a collision in
+  // both). The vehicles' later onsets of contact rank those plans: the ego brakes instead.
+  for (const auto& [family, seed] :
+       {std::pair{TrafficFamily::d40, 32U}, std::pair{TrafficFamily::l42, 12U}}) {
+    Scenario s = traffic_family_scenario(family, seed);
+    s.remainders = BicycleRemainders::first_period;
+    const RobustPlanner planner(planner_options(s));
+    const Episode episode = simulate(s, make_prediction_callback(s), {}, &planner);
+    const EpisodeMetrics m = episode_metrics(episode);
+    EXPECT_EQ(m.collisions, 0) << describe(seed, m);
+    EXPECT_EQ(check_containment(episode).outside, 0) << describe(seed, m);
+  }
+}
+
 TEST(PlannerScenarios, DISABLED_DBrakingStartAtFortyMetres) {
   // A measurement, not a requirement (docs/planner.md): D's traffic 40 m apart per lane, every
   // driver 20-40 m inside its desired gap, braking at the clip to about 11 m/s. The ego's lowest

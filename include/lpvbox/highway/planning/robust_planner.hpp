@@ -26,15 +26,19 @@
 /// (lane(y) = Road::lane_of(y)); the crash step earns `collision_reward` and ends the sequence:
 /// \f$ V = \sum_{j < j_c} \gamma^{j-1} r_j + [j_c \le \mathrm{depth}]\,\gamma^{j_c - 1} r_c\f$.
 /// Unlike highway-env's normalisation we keep the crash at `collision_reward` (< 0) rather than
-/// mapping it to 0, and we **order sequences by (k_c, n_c, V)**, lexicographically: a sequence
-/// that may crash later is always preferred, whatever the rewards before the crash (with rewards
-/// alone a crash at step 3 after two fast steps would beat a slow safe sequence,
-/// 1 + 0.8 - 0.64 > 0). The crash *step*, not its level, ranks them: when no sequence is safe,
-/// the decision delays the first possible contact as long as it can (braking rather than
-/// holding a high speed towards a box within the same decision period). At the same crash step
-/// the fewer steps of contact \f$n_c\f$ among \f$k_c .. k_c + D - 1\f$ win (the vehicles whose
-/// rows are made; a plan that brakes away from a box it cannot avoid touching rather than one
-/// that holds its speed into it).
+/// mapping it to 0, and we **order sequences by (k_c, n_c, onsets, V)**, lexicographically: a
+/// sequence that may crash later is always preferred, whatever the rewards before the crash (with
+/// rewards alone a crash at step 3 after two fast steps would beat a slow safe sequence, 1 + 0.8 -
+/// 0.64 > 0). The crash *step*, not its level, ranks them: when no sequence is safe, the decision
+/// delays the first possible contact as long as it can (braking rather than holding a high speed
+/// towards a box within the same decision period). At the same crash step the fewer steps of
+/// contact \f$n_c\f$ among \f$k_c .. k_c + D - 1\f$ win (the vehicles whose rows are made; a plan
+/// that brakes away from a box it cannot avoid touching rather than one that holds its speed into
+/// it). Then the *onsets*: the steps \f$k \ge k_c\f$ at which some vehicle's box starts to overlap
+/// the plan, ascending, compared lexicographically (a later onset, or none where the other has one,
+/// wins; a vehicle whose lateral rows were not needed counts at its x box in any lane): when every
+/// plan may touch one box early, the plan that adds no later contact wins (it brakes behind the
+/// slower vehicle ahead rather than holding its speed beside the box into it).
 ///
 /// **Choice.** A first action's value is its best continuation's (in that order); the decision
 /// takes the best first action. Ties: the earliest in the preference order IDLE, LANE_LEFT,
@@ -43,8 +47,9 @@
 /// **Pruning (exact).** V of a safe plan depends on the ego's motion alone. For each first
 /// action the plans are predicted in decreasing safe value; the first safe one is that action's
 /// best, and the others are not predicted; nor is a plan that the vehicles independent of it
-/// already make worse than the best so far (an earlier crash step, more contact steps, or as
-/// many and a lower value). `exhaustive` predicts every plan: the same decision.
+/// already make worse than the best so far (an earlier crash step, more contact steps, earlier
+/// onsets, or as many and a lower value; the plan's onsets include theirs). `exhaustive`
+/// predicts every plan: the same decision.
 
 #include <lpvbox/highway/traffic/ego_controller.hpp>
 #include <lpvbox/highway/prediction/prediction_options.hpp>
