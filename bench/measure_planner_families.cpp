@@ -20,8 +20,9 @@
 /// whose y is wider than a lane, and the boxes of the first decision period (k <= 15, the steps
 /// the ego follows the plan the prediction assumed) that miss the truth.
 ///
-/// Two reference columns from the truth, independent of the predictor, for the density-1 speed
-/// target (docs/planner.md "What limits the ego's speed at density 1"):
+/// Two reference columns from the truth (not the boxes; they depend on the planner only through
+/// where the ego is), for the density-1 speed target (docs/planner.md "What limits the ego's
+/// speed at density 1"):
 /// - traffic near the ego: the mean speed of the others within 50 m behind to 150 m ahead of the
 ///   ego, averaged over the steps;
 /// - best lane's flow: per step, the fastest lane's slowest vehicle within 150 m ahead of the ego
