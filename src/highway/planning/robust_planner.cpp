@@ -478,16 +478,19 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
   // pending vehicle is completed when its box, any y, may overlap: its completed boxes are
   // within, so the result is that of the complete prediction.
   const double reach = overlap_reach(o.margin);
+  // The rows of step k: those of `p`, or on the steps of the bicycle period those of c's first
+  // action's period prediction (complete: nothing deferred).
+  const auto rows_at = [&](const TrafficPrediction& p, const Candidate& c,
+                           long long k) -> const TrafficPrediction& {
+    return k <= period_steps ? period_predictions[c.first] : p;
+  };
   // Vehicle i's box (its first mode) that the plan may overlap at step k, null when none.
   const auto vehicle_overlaps = [&](const TrafficPrediction& p, std::size_t i, const Candidate& c,
                                     long long k, DeferredPrediction* deferred,
                                     Pending pending) -> const StateBox* {
     const auto ku = static_cast<std::size_t>(k);
-    const TrafficPrediction* q = &p;
-    if (k <= period_steps) {
-      q = &period_predictions[c.first];
-      deferred = nullptr;
-    }
+    const TrafficPrediction* q = &rows_at(p, c, k);
+    if (q != &p) deferred = nullptr;
     if (q->boxes[i].empty()) return nullptr;
     if (!may_overlap(c.plan.states[ku], q->boxes[i][ku], o.margin)) return nullptr;
     if (deferred != nullptr && deferred->pending(i)) {
@@ -507,11 +510,10 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
   };
   const auto overlaps_at = [&](const TrafficPrediction& p, const Candidate& c, long long k,
                                std::optional<ConstrainingBox>* constraint,
-                               DeferredPrediction* deferred, bool complete = true) {
-    const TrafficPrediction& q = k <= period_steps ? period_predictions[c.first] : p;
+                               DeferredPrediction* deferred, Pending pending = Pending::complete) {
+    const TrafficPrediction& q = rows_at(p, c, k);
     for (std::size_t i = 0; i < q.boxes.size(); ++i) {
-      const StateBox* box =
-          vehicle_overlaps(p, i, c, k, deferred, complete ? Pending::complete : Pending::skip);
+      const StateBox* box = vehicle_overlaps(p, i, c, k, deferred, pending);
       if (box == nullptr) continue;
       if (constraint != nullptr) *constraint = ConstrainingBox{c.sequence, q.ids[i], k, *box};
       return true;
@@ -539,7 +541,7 @@ PlanDecision RobustPlanner::decide(const TrafficSnapshot& snapshot, const EgoCon
                               DeferredPrediction* deferred = nullptr) {
     long long count = 0;
     for (long long k = crash; k <= std::min(steps, crash + per_decision - 1); ++k)
-      count += overlaps_at(p, c, k, nullptr, deferred, false) ? 1 : 0;
+      count += overlaps_at(p, c, k, nullptr, deferred, Pending::skip) ? 1 : 0;
     return count;
   };
   // The onsets of plan c from `crash` on (Candidate::onsets), over every vehicle. When every

@@ -1,3 +1,4 @@
+#include <lpvbox/errors.hpp>
 #include <lpvbox/highway/traffic/traffic_families.hpp>
 
 #include <string>
@@ -15,7 +16,8 @@ std::string_view to_string(TrafficFamily family) {
     case TrafficFamily::l42:
       return "L42";
   }
-  return "?";
+  LPVBOX_DEMAND(false);
+  return {};
 }
 
 Scenario traffic_family_scenario(TrafficFamily family, std::uint64_t seed) {
